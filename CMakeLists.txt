@@ -1,0 +1,36 @@
+cmake_minimum_required(VERSION 3.16)
+project(listereo)
+
+# The core is plain C++17; the Debian ROS 1 packages are built with the same compiler.
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_package(catkin REQUIRED COMPONENTS
+  roscpp nodelet pluginlib std_msgs sensor_msgs stereo_msgs
+  image_transport cv_bridge tf2_ros tf2_eigen message_filters rosbag
+  pcl_conversions message_generation)
+find_package(Eigen3 REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
+find_package(yaml-cpp REQUIRED)
+
+add_message_files(FILES FusionStats.msg)
+generate_messages(DEPENDENCIES std_msgs)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES listereo_core
+  CATKIN_DEPENDS message_runtime std_msgs sensor_msgs stereo_msgs
+  DEPENDS OpenCV)
+
+# Where the bundled fixtures live (tests, bench, demo); tools take --data to override.
+set(LISTEREO_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/test/data")
+
+# One folder per layer (ARCHITECTURE.md); each owns its library, tools and tests.
+add_subdirectory(src/core)
+add_subdirectory(src/tools)
+
+install(DIRECTORY include/listereo/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

@@ -1,0 +1,29 @@
+# listereo: the README's two commands are `make demo` and `make test`.
+# Every target installs missing Debian packages first (scripts/install_deps.sh) and builds
+# in the catkin workspace .ws/ (scripts/build.sh).
+SHELL := /bin/bash
+OUT ?= out/demo
+
+.PHONY: all deps build test demo bench clean
+
+all: build
+
+deps:
+	scripts/install_deps.sh
+
+build: deps
+	scripts/build.sh
+
+# The whole suite (gtest + rostest) through ctest; non-zero exit on any failure.
+test: deps
+	scripts/run_tests.sh
+
+# The main job: for now, project the bundled real KITTI object frame into a sparse depth map.
+demo: build
+	source .ws/devel/setup.bash && rosrun listereo listereo_project --out $(OUT)
+
+bench: build
+	source .ws/devel/setup.bash && rosrun listereo listereo_bench
+
+clean:
+	rm -rf .ws

@@ -1,0 +1,57 @@
+#pragma once
+/// @file KITTI calibration files: raw-drive (calib_cam_to_cam.txt, calib_velo_to_cam.txt) and
+/// object-format (calib.txt with P2, P3, R0_rect, Tr_velo_to_cam).
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "listereo/core/stereo_camera.h"
+
+namespace listereo {
+
+/// A "key: v1 v2 ..." calibration file. Non-numeric values (calib_time) are kept as text
+/// and only rejected when asked for as numbers.
+class CalibFile {
+ public:
+  /// @throws std::runtime_error when the file cannot be read or a line has no "key:".
+  static CalibFile load(const std::string& path);
+  static CalibFile parse(const std::string& text, const std::string& name = "<string>");
+
+  bool has(const std::string& key) const { return entries_.count(key) > 0; }
+  /// @throws std::runtime_error naming the file and key when it is missing, not numeric,
+  ///         or does not hold exactly `count` values.
+  std::vector<double> numbers(const std::string& key, std::size_t count) const;
+  Eigen::Matrix<double, 3, 4> matrix3x4(const std::string& key) const;
+  Eigen::Matrix3d matrix3x3(const std::string& key) const;
+
+ private:
+  std::string name_;
+  std::map<std::string, std::string> entries_;
+};
+
+/// What the projection and the network need from a KITTI calibration: the rectified stereo
+/// pair of the colour cameras (image_02 left, image_03 right) and the Velodyne pose in the
+/// left rectified optical frame.
+struct KittiStereoCalib {
+  StereoCamera camera;
+  Eigen::Isometry3d T_cam_velo = Eigen::Isometry3d::Identity();  ///< p_cam2 = T_cam_velo * p_velo [m]
+};
+
+/// Raw drive calibration from the date folder (calib_cam_to_cam.txt + calib_velo_to_cam.txt).
+/// The image size is S_rect_02. @throws std::runtime_error / std::invalid_argument with the
+/// file name and the problem.
+KittiStereoCalib loadKittiRawCalib(const std::string& cam_to_cam_path, const std::string& velo_to_cam_path);
+
+/// Object-format calib.txt (no image size inside: pass the size of image_2).
+KittiStereoCalib loadKittiObjectCalib(const std::string& calib_path, const cv::Size& image_size);
+
+/// T_cam2_velo from R_rect_00, Tr_velo_to_cam and the left P's offset (KITTI's chain
+/// P2 * R0_rect * Tr_velo_to_cam, with the intrinsics split off).
+Eigen::Isometry3d kittiCamFromVelo(const StereoCamera& camera, const Eigen::Matrix3d& R_rect,
+                                   const Eigen::Isometry3d& T_cam0_velo);
+
+}  // namespace listereo

@@ -1,0 +1,18 @@
+#pragma once
+/// @file Colour views of depth images for people (demo, reports, README pictures).
+
+#include <opencv2/core.hpp>
+
+namespace listereo {
+
+/// Colourizes depth by inverse depth (near = warm, far = cool) with OpenCV's TURBO map;
+/// pixels without depth (0, NaN) are black. @param depth CV_32FC1 [m] @return CV_8UC3 BGR
+/// @param min_depth, max_depth colour range [m]
+cv::Mat colorizeDepth(const cv::Mat& depth, float min_depth = 2.f, float max_depth = 80.f);
+
+/// Draws sparse depth over a BGR image: each valid pixel becomes a filled dot of `radius` [px]
+/// in the colour of colorizeDepth, so that a LiDAR scan is visible at full-frame scale.
+cv::Mat overlaySparseDepth(const cv::Mat& bgr, const cv::Mat& sparse_depth, int radius = 1, float min_depth = 2.f,
+                           float max_depth = 80.f);
+
+}  // namespace listereo

@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Installs the Debian packages listereo needs (scripts/debian-packages.txt), only if some are missing.
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+mapfile -t pkgs < <(grep -v '^#' "$here/debian-packages.txt" | tr ' ' '\n' | grep -v '^$')
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install_deps: all ${#pkgs[@]} Debian packages present"
+  exit 0
+fi
+echo "install_deps: installing ${#missing[@]} missing packages: ${missing[*]}"
+sudo=""
+[ "$(id -u)" -eq 0 ] || sudo="sudo"
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -q
+$sudo apt-get install -y -q --no-install-recommends "${missing[@]}"

@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Builds the test executables and runs the whole suite with ctest; exits non-zero on any failure
+# (catkin_make run_tests would exit 0 even when tests fail).
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+export PATH="/usr/bin:/bin:$PATH"
+"$root/scripts/build.sh" tests
+# rostests need a ROS environment and a private log/home folder, never the user's ~/.ros.
+set +u
+source "$root/.ws/devel/setup.bash"
+set -u
+export ROS_HOME="$root/.ws/ros_home" ROS_LOG_DIR="$root/.ws/ros_home/log"
+cd "$root/.ws/build"
+ctest --output-on-failure --timeout 900 "$@"

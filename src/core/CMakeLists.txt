@@ -1,0 +1,25 @@
+# listereo_core: ROS-free and LibTorch-free (Eigen + OpenCV only).
+add_library(listereo_core
+  stereo_camera.cpp
+  projection.cpp
+  depth_conversions.cpp
+  kitti_calib.cpp
+  kitti_io.cpp
+  metrics.cpp
+  visualization.cpp)
+target_include_directories(listereo_core PUBLIC
+  ${PROJECT_SOURCE_DIR}/include ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(listereo_core PUBLIC ${OpenCV_LIBS})
+target_compile_options(listereo_core PRIVATE -Wall -Wextra)
+install(TARGETS listereo_core
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  set(core_tests stereo_camera projection depth_conversions kitti_calib kitti_io metrics real_geometry)
+  foreach(t ${core_tests})
+    catkin_add_gtest(test_core_${t} ${PROJECT_SOURCE_DIR}/test/core/test_${t}.cpp)
+    target_link_libraries(test_core_${t} listereo_core gtest_main)
+    target_compile_definitions(test_core_${t} PRIVATE LISTEREO_TEST_DATA="${LISTEREO_DATA_DIR}")
+  endforeach()
+endif()

@@ -1,0 +1,126 @@
+#include "listereo/core/kitti_calib.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace listereo {
+namespace {
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r\n");
+  if (b == std::string::npos) return "";
+  const auto e = s.find_last_not_of(" \t\r\n");
+  return s.substr(b, e - b + 1);
+}
+
+Eigen::Isometry3d isometryFromRt(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, const std::string& what) {
+  // Calibration files print R with ~7 digits: accept that, reject anything that is not a rotation.
+  if ((R * R.transpose() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-4 || R.determinant() < 0)
+    throw std::runtime_error(what + ": rotation is not orthonormal with determinant +1");
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = R;
+  T.translation() = t;
+  return T;
+}
+
+}  // namespace
+
+CalibFile CalibFile::load(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot open calibration file " + path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse(ss.str(), path);
+}
+
+CalibFile CalibFile::parse(const std::string& text, const std::string& name) {
+  CalibFile f;
+  f.name_ = name;
+  std::istringstream in(text);
+  std::string line;
+  int line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (trim(line).empty()) continue;
+    const auto colon = line.find(':');
+    if (colon == std::string::npos || trim(line.substr(0, colon)).empty())
+      throw std::runtime_error(name + ":" + std::to_string(line_no) + ": expected \"key: values\", got \"" +
+                               trim(line) + "\"");
+    f.entries_[trim(line.substr(0, colon))] = trim(line.substr(colon + 1));
+  }
+  return f;
+}
+
+std::vector<double> CalibFile::numbers(const std::string& key, std::size_t count) const {
+  const auto it = entries_.find(key);
+  if (it == entries_.end()) throw std::runtime_error(name_ + ": missing key " + key);
+  std::istringstream in(it->second);
+  std::vector<double> v;
+  std::string tok;
+  while (in >> tok) {
+    std::size_t used = 0;
+    double x = 0;
+    try {
+      x = std::stod(tok, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != tok.size() || !std::isfinite(x))
+      throw std::runtime_error(name_ + ": key " + key + " has a non-numeric value \"" + tok + "\"");
+    v.push_back(x);
+  }
+  if (v.size() != count)
+    throw std::runtime_error(name_ + ": key " + key + " has " + std::to_string(v.size()) + " values, expected " +
+                             std::to_string(count) + " (truncated file?)");
+  return v;
+}
+
+Eigen::Matrix<double, 3, 4> CalibFile::matrix3x4(const std::string& key) const {
+  const auto v = numbers(key, 12);
+  return Eigen::Map<const Eigen::Matrix<double, 3, 4, Eigen::RowMajor>>(v.data());
+}
+
+Eigen::Matrix3d CalibFile::matrix3x3(const std::string& key) const {
+  const auto v = numbers(key, 9);
+  return Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(v.data());
+}
+
+Eigen::Isometry3d kittiCamFromVelo(const StereoCamera& camera, const Eigen::Matrix3d& R_rect,
+                                   const Eigen::Isometry3d& T_cam0_velo) {
+  // P2 * R_rect * Tr = K [I | left_offset] * R_rect * Tr: rotate into the rectified frame,
+  // then shift to camera 2's optical centre.
+  Eigen::Isometry3d rect = isometryFromRt(R_rect, Eigen::Vector3d::Zero(), "R_rect");
+  Eigen::Isometry3d T = rect * T_cam0_velo;
+  T.pretranslate(camera.left_offset);
+  return T;
+}
+
+KittiStereoCalib loadKittiRawCalib(const std::string& cam_to_cam_path, const std::string& velo_to_cam_path) {
+  const CalibFile cam = CalibFile::load(cam_to_cam_path);
+  const CalibFile velo = CalibFile::load(velo_to_cam_path);
+  const auto s2 = cam.numbers("S_rect_02", 2), s3 = cam.numbers("S_rect_03", 2);
+  const cv::Size size2(static_cast<int>(std::lround(s2[0])), static_cast<int>(std::lround(s2[1])));
+  const cv::Size size3(static_cast<int>(std::lround(s3[0])), static_cast<int>(std::lround(s3[1])));
+  KittiStereoCalib c;
+  c.camera = StereoCamera::fromProjections(cam.matrix3x4("P_rect_02"), cam.matrix3x4("P_rect_03"), size2, size3);
+  const auto t = velo.numbers("T", 3);
+  const Eigen::Isometry3d T_cam0_velo =
+      isometryFromRt(velo.matrix3x3("R"), Eigen::Vector3d(t[0], t[1], t[2]), velo_to_cam_path + ": R");
+  c.T_cam_velo = kittiCamFromVelo(c.camera, cam.matrix3x3("R_rect_00"), T_cam0_velo);
+  return c;
+}
+
+KittiStereoCalib loadKittiObjectCalib(const std::string& calib_path, const cv::Size& image_size) {
+  const CalibFile f = CalibFile::load(calib_path);
+  KittiStereoCalib c;
+  c.camera = StereoCamera::fromProjections(f.matrix3x4("P2"), f.matrix3x4("P3"), image_size, image_size);
+  const Eigen::Matrix<double, 3, 4> tr = f.matrix3x4("Tr_velo_to_cam");
+  const Eigen::Isometry3d T_cam0_velo =
+      isometryFromRt(tr.leftCols<3>(), tr.col(3), calib_path + ": Tr_velo_to_cam");
+  c.T_cam_velo = kittiCamFromVelo(c.camera, f.matrix3x3("R0_rect"), T_cam0_velo);
+  return c;
+}
+
+}  // namespace listereo

@@ -1,0 +1,61 @@
+#include "listereo/core/visualization.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <opencv2/imgproc.hpp>
+
+namespace listereo {
+namespace {
+
+// Colour level 0..255 by inverse depth: spreads the colours over the near range where most of the scene is.
+uchar depthLevel(float d, float min_depth, float max_depth) {
+  const float t = (1.f / std::max(d, min_depth) - 1.f / max_depth) / (1.f / min_depth - 1.f / max_depth);
+  return cv::saturate_cast<uchar>(255.f * std::min(std::max(t, 0.f), 1.f));
+}
+
+const cv::Mat& turboLut() {
+  static const cv::Mat lut = [] {
+    cv::Mat ramp(256, 1, CV_8UC1), colours;
+    for (int i = 0; i < 256; ++i) ramp.at<uchar>(i) = static_cast<uchar>(i);
+    cv::applyColorMap(ramp, colours, cv::COLORMAP_TURBO);
+    return colours;
+  }();
+  return lut;
+}
+
+inline bool hasDepth(float d) { return std::isfinite(d) && d > 0; }
+
+}  // namespace
+
+cv::Mat colorizeDepth(const cv::Mat& depth, float min_depth, float max_depth) {
+  if (depth.type() != CV_32FC1) throw std::invalid_argument("colorizeDepth: expected CV_32FC1 depth [m]");
+  cv::Mat bgr(depth.size(), CV_8UC3);
+  const cv::Mat& lut = turboLut();
+  for (int r = 0; r < depth.rows; ++r) {
+    const float* d = depth.ptr<float>(r);
+    cv::Vec3b* out = bgr.ptr<cv::Vec3b>(r);
+    for (int c = 0; c < depth.cols; ++c)
+      out[c] = hasDepth(d[c]) ? lut.at<cv::Vec3b>(depthLevel(d[c], min_depth, max_depth)) : cv::Vec3b(0, 0, 0);
+  }
+  return bgr;
+}
+
+cv::Mat overlaySparseDepth(const cv::Mat& bgr, const cv::Mat& sparse_depth, int radius, float min_depth,
+                           float max_depth) {
+  if (bgr.type() != CV_8UC3 || sparse_depth.type() != CV_32FC1 || bgr.size() != sparse_depth.size())
+    throw std::invalid_argument("overlaySparseDepth: expected CV_8UC3 image and CV_32FC1 depth of the same size");
+  cv::Mat out = bgr.clone();
+  for (int r = 0; r < sparse_depth.rows; ++r) {
+    const float* d = sparse_depth.ptr<float>(r);
+    for (int c = 0; c < sparse_depth.cols; ++c) {
+      if (!hasDepth(d[c])) continue;
+      const cv::Vec3b col = turboLut().at<cv::Vec3b>(depthLevel(d[c], min_depth, max_depth));
+      cv::circle(out, {c, r}, radius, cv::Scalar(col[0], col[1], col[2]), cv::FILLED);
+    }
+  }
+  return out;
+}
+
+}  // namespace listereo

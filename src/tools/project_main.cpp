@@ -1,0 +1,75 @@
+// listereo_project: projects one KITTI object-format frame (calib.txt, left.png, lidar.bin)
+// into the left camera and writes the sparse depth as a KITTI 16-bit PNG plus coloured views.
+// With no arguments it uses the bundled real frame (test/data/kitti_object).
+#include <filesystem>
+#include <iostream>
+#include <string>
+
+#include <opencv2/imgcodecs.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include "listereo/core/kitti_calib.h"
+#include "listereo/core/kitti_io.h"
+#include "listereo/core/projection.h"
+#include "listereo/core/visualization.h"
+
+namespace fs = std::filesystem;
+using namespace listereo;
+
+namespace {
+
+int usage() {
+  std::cerr << "usage: listereo_project [--frame DIR] [--out DIR] [--config FILE]\n"
+               "  DIR holds calib.txt, left.png, lidar.bin (KITTI object format); default: the bundled frame\n"
+               "  --out     where to write sparse_depth.png, sparse_depth_color.png, sparse_overlay.png (default: out/demo)\n"
+               "  --config  YAML with min_range/max_range [m] (default: config/listereo.yaml)\n";
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string frame = std::string(LISTEREO_DATA_DIR) + "/kitti_object";
+  std::string out_dir = "out/demo";
+  std::string config = std::string(LISTEREO_CONFIG_DIR) + "/listereo.yaml";
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a.rfind("__", 0) == 0) continue;  // roslaunch's __name:= and __log:=
+    if (i + 1 >= argc) return usage();
+    if (a == "--frame") frame = argv[++i];
+    else if (a == "--out") out_dir = argv[++i];
+    else if (a == "--config") config = argv[++i];
+    else return usage();
+  }
+  try {
+    ProjectionOptions options;
+    const YAML::Node yaml = YAML::LoadFile(config);
+    options.min_range = yaml["min_range"].as<double>(options.min_range);
+    options.max_range = yaml["max_range"].as<double>(options.max_range);
+
+    const cv::Mat left = cv::imread(frame + "/left.png", cv::IMREAD_COLOR);
+    if (left.empty()) throw std::runtime_error("cannot read " + frame + "/left.png");
+    const KittiStereoCalib calib = loadKittiObjectCalib(frame + "/calib.txt", left.size());
+    const VelodyneScan scan = readVelodyneBin(frame + "/lidar.bin");
+    const SparseDepth sparse =
+        projectToSparseDepth(PointBuffer::fromFloats(scan.xyzi.data(), scan.size()), calib.T_cam_velo, calib.camera, options);
+
+    fs::create_directories(out_dir);
+    writeDepthPng(out_dir + "/sparse_depth.png", sparse.depth);
+    cv::imwrite(out_dir + "/sparse_depth_color.png", overlaySparseDepth(cv::Mat::zeros(left.size(), CV_8UC3), sparse.depth));
+    cv::imwrite(out_dir + "/sparse_overlay.png", overlaySparseDepth(left, sparse.depth));
+
+    const ProjectionCounts& c = sparse.counts;
+    std::cout << "camera: fx=" << calib.camera.fx << " px, baseline=" << calib.camera.baseline << " m, "
+              << calib.camera.size.width << "x" << calib.camera.size.height << "\n"
+              << "points: " << c.total << " total, " << c.in_image << " in the image, " << c.occluded
+              << " occluded, " << c.behind << " behind the camera, " << c.outside_image << " outside the image, "
+              << c.out_of_range << " out of range, " << c.non_finite << " non-finite\n"
+              << "wrote " << out_dir << "/sparse_depth.png (KITTI 16-bit, m*256), sparse_depth_color.png, "
+              << "sparse_overlay.png\n";
+  } catch (const std::exception& e) {
+    std::cerr << "listereo_project: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
