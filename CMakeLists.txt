@@ -29,8 +29,14 @@ catkin_package(
 set(LISTEREO_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/test/data")
 
 # One folder per layer (ARCHITECTURE.md); each owns its library, tools and tests.
+# Order matters: later layers add their benchmarks to listereo_bench (defined in src/tools).
 add_subdirectory(src/core)
 add_subdirectory(src/tools)
+foreach(layer net sim ros)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${layer}/CMakeLists.txt)
+    add_subdirectory(src/${layer})
+  endif()
+endforeach()
 
 install(DIRECTORY include/listereo/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

@@ -5,13 +5,13 @@
 # (source .ws/devel/setup.bash for rosrun).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-ws="$root/.ws"
+ws="${LISTEREO_WS:-$root/.ws}"  # another folder (e.g. .ws_net) for a second, independent build
 # A pyenv/conda python3 ahead of /usr/bin breaks catkin (no catkin_pkg): use the system one.
 export PATH="/usr/bin:/bin:$PATH"
 mkdir -p "$ws/src/listereo"
 find "$ws/src/listereo" -maxdepth 1 -type l -delete
 for entry in "$root"/* "$root"/.ci; do
-  case "$(basename "$entry")" in .ws|out) ;; *) ln -s "$entry" "$ws/src/listereo/" ;; esac
+  case "$(basename "$entry")" in .ws*|out) ;; *) ln -s "$entry" "$ws/src/listereo/" ;; esac
 done
 cd "$ws"
 jobs=${LISTEREO_JOBS:-$(nproc)}

@@ -4,11 +4,12 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 export PATH="/usr/bin:/bin:$PATH"
+ws="${LISTEREO_WS:-$root/.ws}"
 "$root/scripts/build.sh" tests
 # rostests need a ROS environment and a private log/home folder, never the user's ~/.ros.
 set +u
-source "$root/.ws/devel/setup.bash"
+source "$ws/devel/setup.bash"
 set -u
-export ROS_HOME="$root/.ws/ros_home" ROS_LOG_DIR="$root/.ws/ros_home/log"
-cd "$root/.ws/build"
+export ROS_HOME="$ws/ros_home" ROS_LOG_DIR="$ws/ros_home/log"
+cd "$ws/build"
 ctest --output-on-failure --timeout 900 "$@"
