@@ -2,7 +2,8 @@
 add_executable(listereo_bench
   bench/bench_registry.cpp
   bench/bench_main.cpp
-  bench/bench_projection.cpp)
+  bench/bench_projection.cpp
+  bench/bench_baselines.cpp)
 target_link_libraries(listereo_bench listereo_core)
 target_compile_definitions(listereo_bench PRIVATE LISTEREO_DATA_DIR="${LISTEREO_DATA_DIR}")
 

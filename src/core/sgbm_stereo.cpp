@@ -1,0 +1,35 @@
+#include "listereo/core/sgbm_stereo.h"
+
+#include <stdexcept>
+
+#include <opencv2/calib3d.hpp>
+
+#include "listereo/core/depth_conversions.h"
+
+namespace listereo {
+
+StereoResult sgbmStereo(const cv::Mat& left, const cv::Mat& right, const StereoCamera& camera,
+                        const SgbmOptions& o) {
+  if (left.empty() || left.size() != right.size() || left.type() != right.type() ||
+      (left.type() != CV_8UC3 && left.type() != CV_8UC1))
+    throw std::invalid_argument("sgbmStereo: expected two 8-bit images of the same size and type");
+  const int area = left.channels() * o.block_size * o.block_size;
+  auto sgbm = cv::StereoSGBM::create(0, o.num_disparities, o.block_size, o.p1_per_pixel * area,
+                                     o.p2_per_pixel * area, o.disp12_max_diff, 0, o.uniqueness_ratio,
+                                     o.speckle_window, o.speckle_range,
+                                     o.three_way ? cv::StereoSGBM::MODE_SGBM_3WAY : cv::StereoSGBM::MODE_SGBM);
+  cv::Mat fixed;  // CV_16S, disparity * 16, negative = invalid
+  sgbm->compute(left, right, fixed);
+  StereoResult r;
+  fixed.convertTo(r.disparity, CV_32FC1, 1.0 / 16);
+  r.disparity.setTo(0, r.disparity <= 0);
+  // OpenCV's disparity is x_left - x_right; ours excludes the principal-point offset.
+  if (camera.doffs != 0) {
+    const cv::Mat valid = r.disparity > 0;
+    cv::subtract(r.disparity, static_cast<float>(camera.doffs), r.disparity, valid);
+  }
+  r.depth = disparityToDepth(r.disparity, camera.focalBaseline(), 0.5);
+  return r;
+}
+
+}  // namespace listereo

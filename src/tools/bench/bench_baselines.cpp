@@ -1,0 +1,66 @@
+// The classical baselines on the real KITTI object frame (1242x375): per-frame time.
+#include <algorithm>
+#include <functional>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "bench_registry.h"
+#include "listereo/core/ip_basic.h"
+#include "listereo/core/kitti_calib.h"
+#include "listereo/core/kitti_io.h"
+#include "listereo/core/nearest_fill.h"
+#include "listereo/core/projection.h"
+#include "listereo/core/sgbm_stereo.h"
+
+namespace listereo::bench {
+namespace {
+
+struct ObjectFrame {
+  cv::Mat left, right, sparse;
+  KittiStereoCalib calib;
+};
+
+ObjectFrame loadObjectFrame(const Context& ctx) {
+  const std::string dir = ctx.data_dir + "/kitti_object/";
+  ObjectFrame f;
+  f.left = cv::imread(dir + "left.png");
+  f.right = cv::imread(dir + "right.png");
+  if (f.left.empty() || f.right.empty()) throw std::runtime_error("cannot read the stereo pair in " + dir);
+  f.calib = loadKittiObjectCalib(dir + "calib.txt", f.left.size());
+  const VelodyneScan scan = readVelodyneBin(dir + "lidar.bin");
+  f.sparse = projectToSparseDepth(PointBuffer::fromFloats(scan.xyzi.data(), scan.size()), f.calib.T_cam_velo,
+                                  f.calib.camera)
+                 .depth;
+  return f;
+}
+
+// OpenCV parallelises SGBM and the filters over all cores; the figures say how many.
+Result timeBaseline(const Context& ctx, const std::string& name, const std::function<void(const ObjectFrame&)>& run) {
+  const ObjectFrame f = loadObjectFrame(ctx);
+  Result r;
+  r.name = name;
+  r.threads = cv::getNumThreads();
+  r.times_ms = timeRuns(std::max(5, ctx.runs / 5), [&] { run(f); }, 1);
+  return r;
+}
+
+const Registrar kIpBasic{"baseline_ip_basic_1242x375", "IP-Basic fast completion with extrapolation, real KITTI frame",
+                         [](const Context& c) {
+                           return timeBaseline(c, "baseline_ip_basic_1242x375",
+                                               [](const ObjectFrame& f) { ipBasicComplete(f.sparse); });
+                         }};
+const Registrar kNearest{"baseline_nearest_fill_1242x375", "nearest-neighbour fill of the sparse depth, real KITTI frame",
+                         [](const Context& c) {
+                           return timeBaseline(c, "baseline_nearest_fill_1242x375",
+                                               [](const ObjectFrame& f) { nearestFill(f.sparse); });
+                         }};
+const Registrar kSgbm{"baseline_sgbm_1242x375", "OpenCV StereoSGBM (3-way, 192 disparities, 5x5), real KITTI frame",
+                      [](const Context& c) {
+                        return timeBaseline(c, "baseline_sgbm_1242x375", [](const ObjectFrame& f) {
+                          sgbmStereo(f.left, f.right, f.calib.camera);
+                        });
+                      }};
+
+}  // namespace
+}  // namespace listereo::bench

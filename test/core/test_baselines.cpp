@@ -1,0 +1,150 @@
+// The classical baselines: nearest-neighbour fill, IP-Basic (LiDAR only), SGBM (stereo only).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include <opencv2/imgproc.hpp>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "listereo/core/ip_basic.h"
+#include "listereo/core/kitti_calib.h"
+#include "listereo/core/kitti_io.h"
+#include "listereo/core/metrics.h"
+#include "listereo/core/nearest_fill.h"
+#include "listereo/core/projection.h"
+#include "listereo/core/sgbm_stereo.h"
+
+using namespace listereo;
+
+namespace {
+
+const std::string kFrame = std::string(LISTEREO_TEST_DATA) + "/kitti_object/";
+
+// A road seen from 1.65 m: depth = fy * h / (v - cy) below the horizon, with a box standing on it.
+cv::Mat roadScene(cv::Size size, double fy = 720, double cy = 170) {
+  cv::Mat depth(size, CV_32FC1, cv::Scalar(0));
+  for (int r = 0; r < size.height; ++r)
+    for (int c = 0; c < size.width; ++c) {
+      const double z = r > cy + 5 ? fy * 1.65 / (r - cy) : 0.0;
+      depth.at<float>(r, c) = static_cast<float>(z > 80 ? 0 : z);
+    }
+  depth(cv::Rect(size.width / 3, static_cast<int>(cy) - 20, size.width / 6, 80)).setTo(12.f);  // a van 12 m ahead
+  return depth;
+}
+
+// LiDAR-like sampling: every 4th row, every 2nd column, only where there is depth.
+cv::Mat sampleSparse(const cv::Mat& dense) {
+  cv::Mat sparse = cv::Mat::zeros(dense.size(), CV_32FC1);
+  for (int r = 0; r < dense.rows; r += 4)
+    for (int c = 0; c < dense.cols; c += 2) sparse.at<float>(r, c) = dense.at<float>(r, c);
+  return sparse;
+}
+
+}  // namespace
+
+TEST(NearestFill, TakesTheNearestReturn) {
+  cv::Mat sparse = cv::Mat::zeros(5, 20, CV_32FC1);
+  sparse.at<float>(2, 2) = 5.f;
+  sparse.at<float>(2, 17) = 30.f;
+  const cv::Mat dense = nearestFill(sparse);
+  EXPECT_FLOAT_EQ(dense.at<float>(0, 0), 5.f);
+  EXPECT_FLOAT_EQ(dense.at<float>(4, 8), 5.f);
+  EXPECT_FLOAT_EQ(dense.at<float>(4, 11), 30.f);
+  EXPECT_FLOAT_EQ(dense.at<float>(0, 19), 30.f);
+  EXPECT_EQ(cv::countNonZero(nearestFill(cv::Mat::zeros(4, 4, CV_32FC1))), 0);
+}
+
+TEST(IpBasic, DenseAndCloseToTheTruthOnARoadScene) {
+  const cv::Mat truth = roadScene(cv::Size(400, 300));
+  const DepthMetrics m = computeDepthMetrics(ipBasicComplete(sampleSparse(truth)), truth);
+  EXPECT_GT(m.coverage, 0.99);
+  // Dilation of inverted depth takes the nearer of two LiDAR rows, a bias that grows towards the
+  // horizon; still, the relative error stays small.
+  EXPECT_LT(m.abs_rel, 0.05);
+  EXPECT_GT(m.delta1, 0.97);
+}
+
+TEST(IpBasic, ExtrapolationFillsAboveTheTopReturn) {
+  cv::Mat sparse = cv::Mat::zeros(200, 100, CV_32FC1);
+  for (int r = 120; r < 200; r += 4)
+    for (int c = 0; c < 100; c += 2) sparse.at<float>(r, c) = 10.f;
+  IpBasicOptions opt;
+  opt.extrapolate = true;
+  EXPECT_NEAR(ipBasicComplete(sparse, opt).at<float>(5, 50), 10.f, 1e-3);
+  opt.extrapolate = false;
+  EXPECT_EQ(ipBasicComplete(sparse, opt).at<float>(5, 50), 0.f);
+  opt.blur = IpBasicOptions::Blur::Gaussian;
+  EXPECT_NEAR(ipBasicComplete(sparse, opt).at<float>(160, 50), 10.f, 1e-3);
+}
+
+TEST(IpBasic, NearerReturnWinsAtAnEdge) {
+  // Dilating inverted depth keeps foreground edges: a pixel between a 5 m and a 50 m return takes 5 m.
+  cv::Mat sparse = cv::Mat::zeros(9, 9, CV_32FC1);
+  sparse.at<float>(4, 3) = 5.f;
+  sparse.at<float>(4, 5) = 50.f;
+  IpBasicOptions opt;
+  opt.extrapolate = false;
+  EXPECT_NEAR(ipBasicComplete(sparse, opt).at<float>(4, 4), 5.f, 0.5f);
+}
+
+TEST(Sgbm, RecoversAKnownShiftOnTexture) {
+  std::mt19937 rng(7);
+  cv::Mat tex(120, 300, CV_8UC1);
+  for (auto it = tex.begin<uchar>(); it != tex.end<uchar>(); ++it) *it = static_cast<uchar>(rng() % 256);
+  cv::Mat left, right;
+  cv::cvtColor(tex, left, cv::COLOR_GRAY2BGR);
+  right = cv::Mat::zeros(left.size(), left.type());
+  const int shift = 20;  // right(x) = left(x + 20): disparity 20 px everywhere
+  left(cv::Rect(shift, 0, left.cols - shift, left.rows)).copyTo(right(cv::Rect(0, 0, left.cols - shift, left.rows)));
+  StereoCamera cam;
+  cam.fx = cam.fy = 500;
+  cam.baseline = 0.5;
+  cam.size = left.size();
+  SgbmOptions opt;
+  opt.num_disparities = 64;
+  const StereoResult r = sgbmStereo(left, right, cam, opt);
+  int good = 0, valid = 0;
+  for (int y = 10; y < 110; ++y)
+    for (int x = 80; x < 280; ++x) {
+      const float d = r.disparity.at<float>(y, x);
+      if (d <= 0) continue;
+      ++valid;
+      good += std::abs(d - shift) < 1.f;
+      ASSERT_NEAR(r.depth.at<float>(y, x), 250.f / d, 1e-3);
+    }
+  EXPECT_GT(valid, 0.9 * 100 * 200);
+  EXPECT_GT(good, 0.95 * valid);
+}
+
+TEST(Baselines, RealKittiFrameWithHeldOutLidar) {
+  // 80 % of the returns in, 20 % held out for scoring (fixed seed): every baseline gives finite
+  // errors, and the complete ones beat nothing-at-all by far.
+  const cv::Mat left = cv::imread(kFrame + "left.png"), right = cv::imread(kFrame + "right.png");
+  const auto calib = loadKittiObjectCalib(kFrame + "calib.txt", left.size());
+  const auto scan = readVelodyneBin(kFrame + "lidar.bin");
+  const cv::Mat sparse =
+      projectToSparseDepth(PointBuffer::fromFloats(scan.xyzi.data(), scan.size()), calib.T_cam_velo, calib.camera).depth;
+  cv::Mat input = sparse.clone(), held = cv::Mat::zeros(sparse.size(), CV_32FC1);
+  std::mt19937 rng(42);
+  for (int r = 0; r < sparse.rows; ++r)
+    for (int c = 0; c < sparse.cols; ++c)
+      if (sparse.at<float>(r, c) > 0 && rng() % 5 == 0) {
+        held.at<float>(r, c) = sparse.at<float>(r, c);
+        input.at<float>(r, c) = 0;
+      }
+  const DepthMetrics nn = computeDepthMetrics(nearestFill(input), held);
+  const DepthMetrics ip = computeDepthMetrics(ipBasicComplete(input), held);
+  const DepthMetrics sgbm = computeDepthMetrics(sgbmStereo(left, right, calib.camera).depth, held);
+  EXPECT_GT(nn.pixels, 3000u);
+  for (const auto* m : {&nn, &ip, &sgbm}) {
+    EXPECT_TRUE(std::isfinite(m->rmse_mm));
+    EXPECT_TRUE(std::isfinite(m->irmse_km));
+  }
+  EXPECT_LT(nn.rmse_mm, 5000.0);
+  EXPECT_LT(ip.rmse_mm, nn.rmse_mm);  // IP-Basic beats the nearest-neighbour floor
+  EXPECT_GT(sgbm.coverage, 0.6);
+  std::cout << "held-out RMSE [mm]: nn " << nn.rmse_mm << ", ip-basic " << ip.rmse_mm << ", sgbm " << sgbm.rmse_mm
+            << " (coverage " << sgbm.coverage << ")" << std::endl;
+}
