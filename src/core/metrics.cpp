@@ -21,14 +21,14 @@ inline bool valid(float v) { return std::isfinite(v) && v > 0; }
 
 }  // namespace
 
-DepthMetricsAccumulator::Sums DepthMetricsAccumulator::sums(const cv::Mat& pred, const cv::Mat& gt) {
+DepthMetricsAccumulator::Sums DepthMetricsAccumulator::sums(const cv::Mat& pred, const cv::Mat& gt, DepthRange range) {
   requirePair(pred, gt, "depth metrics");
   Sums s;
   for (int r = 0; r < gt.rows; ++r) {
     const float* g = gt.ptr<float>(r);
     const float* p = pred.ptr<float>(r);
     for (int c = 0; c < gt.cols; ++c) {
-      if (!valid(g[c])) continue;
+      if (!valid(g[c]) || g[c] < range.min || g[c] >= range.max) continue;
       const double gm = g[c];
       const bool ok = valid(p[c]);
       const double pm = ok ? p[c] : 0.0;
@@ -62,12 +62,12 @@ DepthMetrics DepthMetricsAccumulator::fromSums(const Sums& s) {
   return m;
 }
 
-DepthMetrics computeDepthMetrics(const cv::Mat& pred, const cv::Mat& gt) {
-  return DepthMetricsAccumulator::fromSums(DepthMetricsAccumulator::sums(pred, gt));
+DepthMetrics computeDepthMetrics(const cv::Mat& pred, const cv::Mat& gt, DepthRange range) {
+  return DepthMetricsAccumulator::fromSums(DepthMetricsAccumulator::sums(pred, gt, range));
 }
 
 bool DepthMetricsAccumulator::add(const cv::Mat& pred, const cv::Mat& gt) {
-  const Sums s = sums(pred, gt);
+  const Sums s = sums(pred, gt, range_);
   if (s.n == 0) return false;
   const DepthMetrics m = fromSums(s);
   per_image_sum_.rmse_mm += m.rmse_mm;

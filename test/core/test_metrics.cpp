@@ -71,3 +71,20 @@ TEST(Metrics, StereoD1AndEpe) {
   EXPECT_NEAR(m.epe, (4.0 + 4.0 + 50.0) / 3, 1e-9);
   EXPECT_NEAR(m.coverage, 2.0 / 3, 1e-12);
 }
+
+TEST(Metrics, DistanceBinsScoreOnlyTheirGroundTruth) {
+  cv::Mat gt = (cv::Mat_<float>(1, 4) << 5.f, 15.f, 30.f, 60.f);
+  cv::Mat pred = (cv::Mat_<float>(1, 4) << 6.f, 15.f, 30.f, 50.f);
+  const DepthMetrics near = computeDepthMetrics(pred, gt, {0.f, 10.f});
+  EXPECT_EQ(near.pixels, 1u);
+  EXPECT_NEAR(near.mae_mm, 1000.0, 1e-9);
+  const DepthMetrics far = computeDepthMetrics(pred, gt, {40.f, 80.f});
+  EXPECT_EQ(far.pixels, 1u);
+  EXPECT_NEAR(far.mae_mm, 10000.0, 1e-9);
+  DepthMetricsAccumulator mid({10.f, 40.f});
+  EXPECT_TRUE(mid.add(pred, gt));
+  EXPECT_EQ(mid.mean().pixels, 2u);
+  EXPECT_DOUBLE_EQ(mid.mean().rmse_mm, 0.0);
+  DepthMetricsAccumulator none({80.f, 100.f});
+  EXPECT_FALSE(none.add(pred, gt));  // no ground truth in that bin: the image is not counted
+}

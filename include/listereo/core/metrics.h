@@ -7,6 +7,7 @@
 /// sparse methods are not rewarded for abstaining; `coverage` says how often they did.
 
 #include <cstddef>
+#include <limits>
 
 #include <opencv2/core.hpp>
 
@@ -23,13 +24,21 @@ struct DepthMetrics {
   std::size_t pixels = 0;  ///< pixels with ground truth
 };
 
+/// Which ground-truth pixels are scored: gt in [min, max) [m], e.g. the distance bins
+/// 0-10, 10-20, 20-40, 40-80 m. The default scores every pixel with gt > 0.
+struct DepthRange {
+  float min = 0.f;
+  float max = std::numeric_limits<float>::infinity();
+};
+
 /// Metrics of one image. @param pred, gt CV_32FC1 [m] of the same size; gt 0 or NaN = no ground truth.
-DepthMetrics computeDepthMetrics(const cv::Mat& pred, const cv::Mat& gt);
+DepthMetrics computeDepthMetrics(const cv::Mat& pred, const cv::Mat& gt, DepthRange range = {});
 
 /// Collects images; mean() is the devkit's figure (per image, then averaged over images),
 /// pooled() treats all pixels of all images as one set.
 class DepthMetricsAccumulator {
  public:
+  explicit DepthMetricsAccumulator(DepthRange range = {}) : range_(range) {}
   /// Adds one image; images without ground truth are skipped (returns false).
   bool add(const cv::Mat& pred, const cv::Mat& gt);
   DepthMetrics mean() const;
@@ -40,12 +49,13 @@ class DepthMetricsAccumulator {
   struct Sums {
     double sq = 0, abs = 0, isq = 0, iabs = 0, rel = 0, delta1 = 0, valid = 0, n = 0;
   };
-  static Sums sums(const cv::Mat& pred, const cv::Mat& gt);
+  static Sums sums(const cv::Mat& pred, const cv::Mat& gt, DepthRange range);
   static DepthMetrics fromSums(const Sums& s);
   DepthMetrics per_image_sum_;
   Sums pooled_;
   std::size_t images_ = 0;
-  friend DepthMetrics computeDepthMetrics(const cv::Mat&, const cv::Mat&);
+  DepthRange range_;
+  friend DepthMetrics computeDepthMetrics(const cv::Mat&, const cv::Mat&, DepthRange);
 };
 
 /// KITTI 2015 stereo metrics over pixels with a ground-truth disparity > 0.
