@@ -1,0 +1,39 @@
+#pragma once
+/// @file A depth-completion method as the evaluator sees it: stereo pair + sparse depth in,
+/// dense depth out. The classical baselines and LiStereo checkpoints implement it.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "listereo/core/stereo_camera.h"
+
+namespace listereo::eval {
+
+struct MethodInput {
+  const cv::Mat& left;    ///< CV_8UC3 BGR, rectified
+  const cv::Mat& right;   ///< CV_8UC3 BGR, rectified
+  const cv::Mat& sparse;  ///< CV_32FC1 [m], 0 = none (after LoS subsampling / hold-out)
+  const StereoCamera& camera;
+};
+
+class DepthMethod {
+ public:
+  virtual ~DepthMethod() = default;
+  /// Short identifier used in tables, file names and --methods (e.g. "ip_basic").
+  virtual std::string name() const = 0;
+  /// One line for the report: what it is and its settings.
+  virtual std::string description() const = 0;
+  /// Dense depth CV_32FC1 [m]; 0 or NaN where the method gives nothing (counted as misses).
+  virtual cv::Mat complete(const MethodInput& in) = 0;
+};
+
+/// The built-in classical methods by name: "nearest" (nearest-neighbour fill), "ip_basic"
+/// (IP-Basic fast with extrapolation), "ip_basic_noextrap", "sgbm" (stereo only).
+/// @throws std::invalid_argument for an unknown name, listing the known ones.
+std::unique_ptr<DepthMethod> makeBaseline(const std::string& name);
+std::vector<std::string> baselineNames();
+
+}  // namespace listereo::eval

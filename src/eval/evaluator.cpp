@@ -1,0 +1,138 @@
+#include "listereo/eval/evaluator.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include <opencv2/imgproc.hpp>
+
+#include "listereo/core/sparsity.h"
+#include "listereo/core/visualization.h"
+
+namespace listereo::eval {
+namespace {
+
+cv::Mat sparseOf(const StereoLidarFrame& f, const KittiStereoCalib& calib, const ProjectionOptions& opt) {
+  if (!f.scan.xyzi.empty())
+    return projectToSparseDepth(PointBuffer::fromFloats(f.scan.xyzi.data(), f.scan.size()), calib.T_cam_velo,
+                                calib.camera, opt)
+        .depth;
+  if (!f.depth_sparse.empty()) return f.depth_sparse;
+  throw std::invalid_argument("frame has neither a LiDAR scan nor a sparse depth image");
+}
+
+// |pred - target| [m] at the target pixels, coloured (0 m blue ... >= 5 m red), dilated to be visible.
+cv::Mat errorMap(const cv::Mat& pred, const cv::Mat& target) {
+  cv::Mat level = cv::Mat::zeros(target.size(), CV_8UC1), mask = cv::Mat::zeros(target.size(), CV_8UC1);
+  for (int r = 0; r < target.rows; ++r)
+    for (int c = 0; c < target.cols; ++c) {
+      const float t = target.at<float>(r, c);
+      if (!(t > 0)) continue;
+      const float p = pred.at<float>(r, c);
+      const float e = std::isfinite(p) && p > 0 ? std::abs(p - t) : t;
+      level.at<uchar>(r, c) = cv::saturate_cast<uchar>(255.f * std::min(e / 5.f, 1.f));
+      mask.at<uchar>(r, c) = 255;
+    }
+  const cv::Mat k = cv::getStructuringElement(cv::MORPH_ELLIPSE, {3, 3});
+  cv::dilate(level, level, k);
+  cv::dilate(mask, mask, k);
+  cv::Mat colour, out = cv::Mat::zeros(target.size(), CV_8UC3);
+  cv::applyColorMap(level, colour, cv::COLORMAP_JET);
+  colour.copyTo(out, mask);
+  return out;
+}
+
+}  // namespace
+
+const char* protocolName(Protocol p) { return p == Protocol::GroundTruth ? "ground_truth" : "held_out_lidar"; }
+
+Evaluator::Evaluator(std::vector<std::unique_ptr<DepthMethod>> methods, EvalOptions options)
+    : methods_(std::move(methods)), options_(std::move(options)) {
+  if (methods_.empty()) throw std::invalid_argument("Evaluator: no methods to evaluate");
+  for (double los : options_.los)
+    if (!(los > 0 && los <= 1)) throw std::invalid_argument("Evaluator: LoS must be in (0, 1], got " + std::to_string(los));
+}
+
+void Evaluator::addFrame(const StereoLidarFrame& frame, const KittiStereoCalib& calib) {
+  const cv::Size size = calib.camera.size;
+  if (frame.left.size() != size || frame.right.size() != size)
+    throw std::invalid_argument("frame images are not the calibrated size " + std::to_string(size.width) + "x" +
+                                std::to_string(size.height));
+  const cv::Mat sparse = sparseOf(frame, calib, options_.projection);
+  const bool has_gt = !frame.depth_gt.empty();
+  if (has_gt && frame.depth_gt.size() != size) throw std::invalid_argument("ground truth is not the image size");
+  const Protocol protocol = has_gt ? Protocol::GroundTruth : Protocol::HeldOutLidar;
+  cv::Mat available = sparse, target = frame.depth_gt;
+  if (!has_gt) {
+    HeldOutSplit split = holdOutSparse(sparse, options_.held_out_fraction, options_.held_out_seed);
+    available = split.input;
+    target = split.target;
+  }
+  const bool keep_panel = static_cast<int>(panels_.size()) < options_.visualize_frames;
+  FramePanel panel;
+  panel.frame = frames_;
+
+  for (std::size_t l = 0; l < options_.los.size(); ++l) {
+    const double los = options_.los[l];
+    const cv::Mat input = los < 1 ? subsampleSparse(available, los, options_.los_seed) : available;
+    if (keep_panel && l == 0) panel.input = overlaySparseDepth(frame.left, input);
+    for (auto& m : methods_) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const cv::Mat pred = m->complete({frame.left, frame.right, input, calib.camera});
+      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      if (pred.type() != CV_32FC1 || pred.size() != size)
+        throw std::runtime_error("method " + m->name() + " returned an image of the wrong type or size");
+
+      auto [it, inserted] = acc_.try_emplace({m->name(), los});
+      Accumulators& a = it->second;
+      if (inserted)
+        for (const auto& b : options_.bins) a.bins.emplace_back(b);
+      a.all.add(pred, target);
+      for (auto& b : a.bins) b.add(pred, target);
+      a.times_ms.push_back(ms);
+      records_.push_back({frames_, frame.stamp_ns, m->name(), los, protocol, computeDepthMetrics(pred, target), ms,
+                          static_cast<std::size_t>(cv::countNonZero(input))});
+      if (keep_panel && l == 0) {
+        panel.depth[m->name()] = colorizeDepth(pred);
+        panel.error[m->name()] = errorMap(pred, target);
+      }
+    }
+  }
+  if (keep_panel) panels_.push_back(std::move(panel));
+  ++frames_;
+}
+
+std::vector<MethodSummary> Evaluator::summary() const {
+  std::vector<MethodSummary> out;
+  for (double los : options_.los)
+    for (const auto& m : methods_) {
+      const auto it = acc_.find({m->name(), los});
+      if (it == acc_.end()) continue;
+      const Accumulators& a = it->second;
+      MethodSummary s;
+      s.method = m->name();
+      s.description = m->description();
+      s.los = los;
+      s.frames = a.all.images();
+      s.mean = a.all.mean();
+      s.pooled = a.all.pooled();
+      for (const auto& b : a.bins) s.bins.push_back(b.mean());
+      std::vector<double> t = a.times_ms;
+      std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
+      s.median_time_ms = t.empty() ? 0 : t[t.size() / 2];
+      out.push_back(std::move(s));
+    }
+  return out;
+}
+
+std::vector<Protocol> Evaluator::protocols() const {
+  bool gt = false, held = false;
+  for (const auto& r : records_) (r.protocol == Protocol::GroundTruth ? gt : held) = true;
+  std::vector<Protocol> p;
+  if (gt) p.push_back(Protocol::GroundTruth);
+  if (held) p.push_back(Protocol::HeldOutLidar);
+  return p;
+}
+
+}  // namespace listereo::eval

@@ -1,0 +1,187 @@
+#include "listereo/eval/report.h"
+
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "listereo/core/plot.h"
+
+namespace fs = std::filesystem;
+
+namespace listereo::eval {
+namespace {
+
+std::ofstream openOut(const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write " + path);
+  return out;
+}
+
+nlohmann::json toJson(const DepthMetrics& m) {
+  return {{"rmse_mm", m.rmse_mm}, {"mae_mm", m.mae_mm},   {"irmse_1_per_km", m.irmse_km},
+          {"imae_1_per_km", m.imae_km}, {"abs_rel", m.abs_rel}, {"delta1", m.delta1},
+          {"coverage", m.coverage}, {"pixels", m.pixels}};
+}
+
+std::string binName(const DepthRange& b) {
+  std::ostringstream s;
+  s << b.min << "-" << b.max << " m";
+  return s.str();
+}
+
+std::string fixed(double v, int digits) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << v;
+  return s.str();
+}
+
+void writeJson(const std::string& dir, const Evaluator& ev, const std::vector<MethodSummary>& summary,
+               const std::string& source) {
+  nlohmann::json j;
+  j["source"] = source;
+  j["frames"] = ev.frames();
+  for (Protocol p : ev.protocols()) j["protocols"].push_back(protocolName(p));
+  j["held_out_fraction"] = ev.options().held_out_fraction;
+  j["held_out_seed"] = ev.options().held_out_seed;
+  j["los"] = ev.options().los;
+  for (const auto& s : summary) {
+    nlohmann::json m = {{"method", s.method},       {"description", s.description}, {"los", s.los},
+                        {"frames", s.frames},       {"mean", toJson(s.mean)},       {"pooled", toJson(s.pooled)},
+                        {"median_time_ms", s.median_time_ms}};
+    for (std::size_t b = 0; b < s.bins.size(); ++b) {
+      nlohmann::json bj = toJson(s.bins[b]);
+      bj["min_m"] = ev.options().bins[b].min;
+      bj["max_m"] = ev.options().bins[b].max;
+      m["bins"].push_back(bj);
+    }
+    j["results"].push_back(m);
+  }
+  openOut(dir + "/summary.json") << j.dump(2) << "\n";
+}
+
+void writeMarkdown(const std::string& dir, const Evaluator& ev, const std::vector<MethodSummary>& summary,
+                   const std::string& source) {
+  std::ofstream md = openOut(dir + "/summary.md");
+  md << "# Evaluation\n\nSource: `" << source << "`, " << ev.frames() << " frames. Protocol: ";
+  for (Protocol p : ev.protocols())
+    md << (p == Protocol::GroundTruth ? "ground truth " : "held-out LiDAR (" + fixed(100 * ev.options().held_out_fraction, 0) +
+                                                              " % of the sparse pixels withheld, seed " +
+                                                              std::to_string(ev.options().held_out_seed) + ") ");
+  md << "\nMetrics: KITTI devkit, per image then averaged over images; a missing prediction is a miss.\n";
+  for (double los : ev.options().los) {
+    md << "\n## LoS " << los << "\n\n| method | RMSE mm | MAE mm | iRMSE 1/km | iMAE 1/km | δ<1.25 | coverage | ms/frame |\n"
+       << "|---|---|---|---|---|---|---|---|\n";
+    for (const auto& s : summary) {
+      if (s.los != los) continue;
+      md << "| " << s.method << " | " << fixed(s.mean.rmse_mm, 1) << " | " << fixed(s.mean.mae_mm, 1) << " | "
+         << fixed(s.mean.irmse_km, 2) << " | " << fixed(s.mean.imae_km, 2) << " | " << fixed(s.mean.delta1, 3) << " | "
+         << fixed(s.mean.coverage, 3) << " | " << fixed(s.median_time_ms, 1) << " |\n";
+    }
+  }
+  const double los0 = ev.options().los.front();
+  md << "\n## RMSE [mm] per ground-truth distance (LoS " << los0 << ")\n\n| method |";
+  for (const auto& b : ev.options().bins) md << " " << binName(b) << " |";
+  md << "\n|---|";
+  for (std::size_t i = 0; i < ev.options().bins.size(); ++i) md << "---|";
+  md << "\n";
+  for (const auto& s : summary) {
+    if (s.los != los0) continue;
+    md << "| " << s.method << " |";
+    for (const auto& b : s.bins) md << " " << (b.pixels ? fixed(b.rmse_mm, 1) : "–") << " |";
+    md << "\n";
+  }
+  md << "\n## Methods\n\n";
+  for (const auto& s : summary)
+    if (s.los == los0) md << "- `" << s.method << "`: " << s.description << "\n";
+}
+
+void writeCsv(const std::string& dir, const Evaluator& ev) {
+  std::ofstream csv = openOut(dir + "/frames.csv");
+  csv << "frame,stamp_ns,method,los,protocol,rmse_mm,mae_mm,irmse_1_per_km,imae_1_per_km,delta1,coverage,pixels,"
+         "input_pixels,time_ms\n";
+  for (const auto& r : ev.records())
+    csv << r.frame << "," << r.stamp_ns << "," << r.method << "," << r.los << "," << protocolName(r.protocol) << ","
+        << r.metrics.rmse_mm << "," << r.metrics.mae_mm << "," << r.metrics.irmse_km << "," << r.metrics.imae_km << ","
+        << r.metrics.delta1 << "," << r.metrics.coverage << "," << r.metrics.pixels << "," << r.input_pixels << ","
+        << r.time_ms << "\n";
+}
+
+void writePlots(const std::string& dir, const Evaluator& ev, const std::vector<MethodSummary>& summary) {
+  std::map<std::string, PlotSeries> by_los, by_range;
+  const double los0 = ev.options().los.front();
+  for (const auto& s : summary) {
+    by_los[s.method].label = s.method;
+    by_los[s.method].x.push_back(s.los);
+    by_los[s.method].y.push_back(s.mean.rmse_mm);
+    if (s.los != los0) continue;
+    PlotSeries& r = by_range[s.method];
+    r.label = s.method;
+    for (std::size_t b = 0; b < s.bins.size(); ++b) {
+      r.x.push_back(0.5 * (ev.options().bins[b].min + ev.options().bins[b].max));
+      r.y.push_back(s.bins[b].pixels ? s.bins[b].rmse_mm : NAN);
+    }
+  }
+  auto values = [](const std::map<std::string, PlotSeries>& m) {
+    std::vector<PlotSeries> v;
+    for (const auto& [k, s] : m) v.push_back(s);
+    return v;
+  };
+  if (ev.options().los.size() > 1) {
+    PlotOptions o;
+    o.title = "RMSE vs level of sparsity (input fraction of LiDAR pixels)";
+    o.x_label = "LoS";
+    o.y_label = "RMSE [mm]";
+    o.log_x = true;
+    writeLinePlot(dir + "/rmse_vs_los.png", values(by_los), o);
+  }
+  PlotOptions o;
+  o.title = "RMSE per ground-truth distance bin (bin centre)";
+  o.x_label = "distance [m]";
+  o.y_label = "RMSE [mm]";
+  writeLinePlot(dir + "/rmse_vs_distance.png", values(by_range), o);
+}
+
+cv::Mat labelled(const cv::Mat& img, const std::string& text) {
+  cv::Mat out = img.clone();
+  cv::putText(out, text, {10, 28}, cv::FONT_HERSHEY_SIMPLEX, 0.8, cv::Scalar::all(0), 4, cv::LINE_AA);
+  cv::putText(out, text, {10, 28}, cv::FONT_HERSHEY_SIMPLEX, 0.8, cv::Scalar::all(255), 1, cv::LINE_AA);
+  return out;
+}
+
+void writePanels(const std::string& dir, const Evaluator& ev) {
+  for (const auto& p : ev.panels()) {
+    std::vector<cv::Mat> rows = {labelled(p.input, "input: left image + sparse depth")};
+    for (const auto& [name, depth] : p.depth) {
+      cv::Mat row;
+      cv::hconcat(labelled(depth, name + ": depth"), labelled(p.error.at(name), name + ": |error| 0-5 m"), row);
+      rows.push_back(row);
+    }
+    // The input row is half as wide as the method rows: pad it with black.
+    const int width = rows.size() > 1 ? rows[1].cols : rows[0].cols;
+    cv::copyMakeBorder(rows[0], rows[0], 0, 0, 0, width - rows[0].cols, cv::BORDER_CONSTANT, cv::Scalar::all(0));
+    cv::Mat panel;
+    cv::vconcat(rows, panel);
+    std::ostringstream name;
+    name << dir << "/frame_" << std::setw(4) << std::setfill('0') << p.frame << ".png";
+    if (!cv::imwrite(name.str(), panel)) throw std::runtime_error("cannot write " + name.str());
+  }
+}
+
+}  // namespace
+
+void writeReport(const std::string& dir, const Evaluator& evaluator, const std::string& source) {
+  fs::create_directories(dir);
+  const auto summary = evaluator.summary();
+  writeJson(dir, evaluator, summary, source);
+  writeMarkdown(dir, evaluator, summary, source);
+  writeCsv(dir, evaluator);
+  writePlots(dir, evaluator, summary);
+  writePanels(dir, evaluator);
+}
+
+}  // namespace listereo::eval

@@ -1,0 +1,126 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "listereo/core/kitti_io.h"
+#include "listereo/eval/evaluator.h"
+#include "listereo/eval/report.h"
+
+using namespace listereo;
+using namespace listereo::eval;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kFrame = std::string(LISTEREO_TEST_DATA) + "/kitti_object/";
+
+struct RealFrame {
+  StereoLidarFrame frame;
+  KittiStereoCalib calib;
+};
+
+const RealFrame& realFrame() {
+  static const RealFrame f = [] {
+    RealFrame r;
+    r.frame.left = cv::imread(kFrame + "left.png");
+    r.frame.right = cv::imread(kFrame + "right.png");
+    r.calib = loadKittiObjectCalib(kFrame + "calib.txt", r.frame.left.size());
+    r.frame.scan.xyzi = readVelodyneBin(kFrame + "lidar.bin").xyzi;
+    return r;
+  }();
+  return f;
+}
+
+std::vector<std::unique_ptr<DepthMethod>> methods(std::initializer_list<const char*> names) {
+  std::vector<std::unique_ptr<DepthMethod>> m;
+  for (const char* n : names) m.push_back(makeBaseline(n));
+  return m;
+}
+
+const MethodSummary& find(const std::vector<MethodSummary>& s, const std::string& method, double los) {
+  for (const auto& x : s)
+    if (x.method == method && x.los == los) return x;
+  throw std::runtime_error("no summary for " + method);
+}
+
+}  // namespace
+
+TEST(Evaluator, RealFrameHeldOutLidarAllBaselines) {
+  EvalOptions opt;
+  opt.los = {1.0, 0.1};
+  Evaluator ev(methods({"nearest", "ip_basic", "ip_basic_noextrap", "sgbm"}), opt);
+  ev.addFrame(realFrame().frame, realFrame().calib);
+  ASSERT_EQ(ev.protocols(), std::vector<Protocol>{Protocol::HeldOutLidar});
+  EXPECT_EQ(ev.records().size(), 8u);
+  const auto s = ev.summary();
+  for (const auto& m : s) {
+    EXPECT_TRUE(std::isfinite(m.mean.rmse_mm)) << m.method;
+    EXPECT_GT(m.mean.pixels, 3000u) << m.method;  // ~20 % of ~17.8k LiDAR pixels
+  }
+  EXPECT_LT(find(s, "ip_basic", 1.0).mean.rmse_mm, find(s, "nearest", 1.0).mean.rmse_mm);
+  // Fewer LiDAR pixels in, larger error out, for the LiDAR-only methods.
+  EXPECT_GT(find(s, "ip_basic", 0.1).mean.rmse_mm, find(s, "ip_basic", 1.0).mean.rmse_mm);
+  // SGBM does not see the LiDAR: LoS does not change it.
+  EXPECT_DOUBLE_EQ(find(s, "sgbm", 0.1).mean.rmse_mm, find(s, "sgbm", 1.0).mean.rmse_mm);
+}
+
+TEST(Evaluator, GroundTruthProtocolScoresTheGroundTruth) {
+  StereoLidarFrame f = realFrame().frame;
+  const cv::Mat sparse = projectToSparseDepth(PointBuffer::fromFloats(f.scan.xyzi.data(), f.scan.size()),
+                                              realFrame().calib.T_cam_velo, realFrame().calib.camera)
+                             .depth;
+  f.depth_gt = sparse.clone();  // the scan itself as "ground truth": nearest fill is then exact on it
+  Evaluator ev(methods({"nearest"}), {});
+  ev.addFrame(f, realFrame().calib);
+  EXPECT_EQ(ev.protocols(), std::vector<Protocol>{Protocol::GroundTruth});
+  EXPECT_NEAR(ev.summary()[0].mean.rmse_mm, 0.0, 1e-6);
+  EXPECT_EQ(ev.summary()[0].mean.pixels, static_cast<std::size_t>(cv::countNonZero(sparse)));
+}
+
+TEST(Evaluator, ReportFilesDecodeAndParse) {
+  EvalOptions opt;
+  opt.los = {1.0, 0.3};
+  opt.visualize_frames = 1;
+  Evaluator ev(methods({"nearest", "ip_basic"}), opt);
+  ev.addFrame(realFrame().frame, realFrame().calib);
+  ev.addFrame(realFrame().frame, realFrame().calib);
+  const std::string dir = ::testing::TempDir() + "listereo_report";
+  fs::remove_all(dir);
+  writeReport(dir, ev, "test frames");
+  std::ifstream js(dir + "/summary.json");
+  const nlohmann::json j = nlohmann::json::parse(js);
+  EXPECT_EQ(j["frames"], 2);
+  EXPECT_EQ(j["results"].size(), 4u);
+  EXPECT_EQ(j["results"][0]["bins"].size(), 4u);
+  EXPECT_EQ(j["protocols"][0], "held_out_lidar");
+  for (const char* png : {"rmse_vs_los.png", "rmse_vs_distance.png", "frame_0000.png"})
+    EXPECT_FALSE(cv::imread(dir + "/" + png).empty()) << png;
+  EXPECT_FALSE(fs::exists(dir + "/frame_0001.png"));  // only the first N frames get panels
+  std::ifstream csv(dir + "/frames.csv");
+  int lines = 0;
+  for (std::string line; std::getline(csv, line);) ++lines;
+  EXPECT_EQ(lines, 1 + 2 * 2 * 2);
+  std::ifstream md(dir + "/summary.md");
+  const std::string text((std::istreambuf_iterator<char>(md)), {});
+  EXPECT_NE(text.find("| ip_basic |"), std::string::npos);
+  EXPECT_NE(text.find("held-out LiDAR"), std::string::npos);
+}
+
+TEST(Evaluator, BadInputIsAClearError) {
+  EXPECT_THROW(Evaluator({}, {}), std::invalid_argument);
+  EvalOptions bad_los;
+  bad_los.los = {0.0};
+  EXPECT_THROW(Evaluator(methods({"nearest"}), bad_los), std::invalid_argument);
+  EXPECT_THROW(makeBaseline("psmnet"), std::invalid_argument);
+  Evaluator ev(methods({"nearest"}), {});
+  StereoLidarFrame no_lidar = realFrame().frame;
+  no_lidar.scan = {};
+  EXPECT_THROW(ev.addFrame(no_lidar, realFrame().calib), std::invalid_argument);
+  StereoLidarFrame small = realFrame().frame;
+  small.left = cv::Mat(10, 10, CV_8UC3);
+  EXPECT_THROW(ev.addFrame(small, realFrame().calib), std::invalid_argument);
+}
