@@ -32,7 +32,7 @@ set(LISTEREO_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/test/data")
 # Order matters: later layers add their benchmarks to listereo_bench (defined in src/tools).
 add_subdirectory(src/core)
 add_subdirectory(src/tools)
-foreach(layer net sim ros eval)
+foreach(layer net sim ros data train eval nodelets)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${layer}/CMakeLists.txt)
     add_subdirectory(src/${layer})
   endif()

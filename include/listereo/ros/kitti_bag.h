@@ -24,23 +24,37 @@ inline constexpr const char* kRightFrame = "camera_color_right";  ///< right opt
 inline constexpr const char* kVeloFrame = "velo_link";
 }  // namespace kitti_names
 
+/// Chunk compression of a written bag (rosbag's; readers decompress transparently).
+enum class BagCompression { kNone, kLz4, kBz2 };
+
 /// Writes frames of one rig into a bag with the kitti2bag layout: bgr8 images, CameraInfo
-/// (P from calib.camera, right P(0,3) = -fx*B), PointCloud2 x,y,z,intensity[,ring] float32
-/// (ring uint16) in velo_link, 32FC1 depth images, and /tf_static once (velo_link and
-/// camera_color_right relative to camera_color_left).
-/// The bag is written to a temporary name and renamed by close(); if the writer is destroyed
-/// without close() (an error, Ctrl-C) the partial file is removed.
+/// (P from calib.camera in the ROS convention: left P(0,3) = 0, right P(0,3) = -fx*B; K, R = I,
+/// D = plumb_bob zeros), PointCloud2 x,y,z,intensity[,ring] float32 (ring uint16) in velo_link,
+/// 32FC1 depth images [m] with NaN = none (REP 118), and /tf_static once, latched, at the first
+/// stamp (velo_link and camera_color_right relative to camera_color_left).
+/// Every message of a frame carries the frame's stamp in its header and as its bag time.
+/// Topics appear only for what a frame holds: no cloud for an empty scan, no depth message for
+/// an empty depth_sparse / depth_gt.
+/// The bag is written to a temporary name (path + ".partial") and renamed by close(); if the
+/// writer is destroyed without close() (an error, Ctrl-C turned into an exception) the partial
+/// file is removed, and an existing file at `path` is left untouched.
 class KittiBagWriter {
  public:
-  KittiBagWriter(const std::string& path, const KittiStereoCalib& calib);
+  /// @throws std::runtime_error when the bag cannot be created (path named in the message).
+  KittiBagWriter(const std::string& path, const KittiStereoCalib& calib,
+                 BagCompression compression = BagCompression::kNone);
   ~KittiBagWriter();
   KittiBagWriter(const KittiBagWriter&) = delete;
   KittiBagWriter& operator=(const KittiBagWriter&) = delete;
 
-  /// @throws std::invalid_argument when the images do not match calib.camera.size.
+  /// @throws std::invalid_argument when the images are not CV_8UC3 of calib.camera.size, a depth
+  ///         image is not CV_32FC1 of that size, the scan is malformed, or the stamp is not
+  ///         positive and later than the previous frame's; std::logic_error after close().
   void write(const StereoLidarFrame& frame);
+  /// Finishes the bag and moves it to `path`. Idempotent. @throws std::runtime_error on I/O errors.
   void close();
   std::size_t framesWritten() const;
+  const std::string& path() const;
 
  private:
   struct Impl;
