@@ -21,10 +21,10 @@ install(TARGETS listereo_core
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  set(core_tests stereo_camera projection depth_conversions kitti_calib kitti_io metrics real_geometry baselines sparsity plot)
+  set(core_tests stereo_camera projection depth_conversions kitti_calib kitti_io metrics real_geometry baselines sparsity plot latest_slot)
   foreach(t ${core_tests})
     catkin_add_gtest(test_core_${t} ${PROJECT_SOURCE_DIR}/test/core/test_${t}.cpp)
-    target_link_libraries(test_core_${t} listereo_core gtest_main)
+    target_link_libraries(test_core_${t} listereo_core gtest_main pthread)
     target_compile_definitions(test_core_${t} PRIVATE LISTEREO_TEST_DATA="${LISTEREO_DATA_DIR}")
   endforeach()
 endif()
