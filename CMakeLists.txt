@@ -10,11 +10,13 @@ endif()
 
 find_package(catkin REQUIRED COMPONENTS
   roscpp nodelet pluginlib std_msgs sensor_msgs stereo_msgs
-  image_transport cv_bridge tf2_ros tf2_eigen message_filters rosbag
-  pcl_conversions message_generation)
+  image_transport cv_bridge tf2_ros tf2_eigen tf2_msgs message_filters rosbag
+  pcl_conversions diagnostic_updater rosgraph_msgs message_generation)
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 find_package(yaml-cpp REQUIRED)
+# Here, not in src/net: imported targets are directory-scoped, and later layers link listereo_net.
+find_package(Torch REQUIRED)
 
 add_message_files(FILES FusionStats.msg)
 generate_messages(DEPENDENCIES std_msgs)

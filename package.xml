@@ -23,6 +23,8 @@
   <depend>cv_bridge</depend>
   <depend>tf2_ros</depend>
   <depend>tf2_eigen</depend>
+  <depend>tf2_msgs</depend>
+  <depend>diagnostic_updater</depend>
   <depend>message_filters</depend>
   <depend>rosbag</depend>
   <depend>pcl_conversions</depend>
@@ -38,7 +40,10 @@
 
   <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>
+  <test_depend>rosgraph_msgs</test_depend>
+  <depend>nlohmann-json-dev</depend>
 
   <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml" />
   </export>
 </package>

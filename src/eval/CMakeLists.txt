@@ -12,3 +12,22 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_eval_evaluator listereo_eval gtest_main nlohmann_json::nlohmann_json)
   target_compile_definitions(test_eval_evaluator PRIVATE LISTEREO_TEST_DATA="${LISTEREO_DATA_DIR}")
 endif()
+
+# LiStereo checkpoints as methods, and the tools (offline and online evaluation).
+if(TARGET listereo_net AND TARGET listereo_ros AND TARGET listereo_sim)
+  target_sources(listereo_eval PRIVATE listereo_method.cpp)
+  target_link_libraries(listereo_eval PUBLIC listereo_net)
+
+  add_executable(listereo_eval_tool ${PROJECT_SOURCE_DIR}/src/tools/eval_main.cpp)
+  set_target_properties(listereo_eval_tool PROPERTIES OUTPUT_NAME listereo_eval)
+  target_include_directories(listereo_eval_tool PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(listereo_eval_tool listereo_eval listereo_ros listereo_sim)
+
+  add_executable(listereo_eval_node ${PROJECT_SOURCE_DIR}/src/tools/eval_node_main.cpp)
+  target_include_directories(listereo_eval_node PRIVATE ${catkin_INCLUDE_DIRS}
+    ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+  target_link_libraries(listereo_eval_node listereo_ros listereo_core nlohmann_json::nlohmann_json ${catkin_LIBRARIES})
+  add_dependencies(listereo_eval_node ${PROJECT_NAME}_generate_messages_cpp)
+
+  install(TARGETS listereo_eval_tool listereo_eval_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endif()

@@ -1,0 +1,17 @@
+#pragma once
+/// @file A LiStereo (or LiMono) checkpoint as an evaluation method.
+
+#include <memory>
+#include <string>
+
+#include "listereo/eval/depth_method.h"
+
+namespace listereo::eval {
+
+/// Loads `checkpoint` with the inference Engine. The method's name is "listereo" (or "limono"
+/// for a checkpoint whose config has stereo = false), followed by ":" and the file's stem.
+/// @throws std::runtime_error when the checkpoint cannot be loaded (missing, corrupt, ...).
+std::unique_ptr<DepthMethod> makeLiStereoMethod(const std::string& checkpoint, const std::string& device = "auto",
+                                                int threads = 0);
+
+}  // namespace listereo::eval

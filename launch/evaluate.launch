@@ -1,0 +1,32 @@
+<launch>
+  <!-- Online evaluation: plays a bag with ground truth in real time (or slower) through the
+       actual nodelet, and listereo_eval_node scores depth/image against the ground-truth topic
+       and records latency and drops, as the vehicle would see them. The evaluator ends the launch
+       (required) once no depth image has come for idle_timeout seconds, and writes its report. -->
+  <arg name="bag" />
+  <arg name="rate" default="1.0" />
+  <arg name="out" default="$(env PWD)/out/eval_online" />
+  <arg name="model" default="$(find listereo)/models/listereo_lite.pt" />
+  <arg name="params" default="$(find listereo)/config/listereo.yaml" />
+  <arg name="device" default="auto" />
+  <arg name="depth_gt" default="/kitti/camera_color_left/depth_gt" />
+
+  <include file="$(find listereo)/launch/replay.launch">
+    <arg name="bag" value="$(arg bag)" />
+    <arg name="rate" value="$(arg rate)" />
+    <arg name="model" value="$(arg model)" />
+    <arg name="params" value="$(arg params)" />
+    <arg name="device" value="$(arg device)" />
+    <arg name="player_required" value="false" />
+  </include>
+
+  <arg name="idle_timeout" default="10.0" doc="[s] without depth after the first frame: the replay is over" />
+  <node pkg="listereo" type="listereo_eval_node" name="evaluator" output="screen" required="true">
+    <param name="idle_timeout" value="$(arg idle_timeout)" />
+    <param name="out" value="$(arg out)" />
+    <param name="method" value="listereo:$(arg model)" />
+    <remap from="depth" to="/listereo/depth/image" />
+    <remap from="depth_gt" to="$(arg depth_gt)" />
+    <remap from="stats" to="/listereo/stats" />
+  </node>
+</launch>

@@ -1,0 +1,38 @@
+<launch>
+  <!-- LiStereo dense depth on a vehicle. Inputs (remap them to your drivers):
+         left/image_rect_color, left/camera_info, right/image_rect_color, right/camera_info, velodyne_points
+       Outputs in the node's namespace (ns): depth/image (+camera_info), disparity, points,
+         confidence/image, sparse_depth/image, stats, and /diagnostics. -->
+  <arg name="ns" default="listereo" />
+  <arg name="model" default="$(find listereo)/models/listereo_lite.pt" doc="LiStereo checkpoint" />
+  <arg name="params" default="$(find listereo)/config/listereo.yaml" doc="node parameters (README table)" />
+  <arg name="device" default="auto" doc="cpu, cuda or auto" />
+  <arg name="manager" default="" doc="nodelet manager to load into; empty: a standalone nodelet process" />
+  <arg name="left" default="/stereo/left" doc="namespace of the left rectified image and camera_info" />
+  <arg name="right" default="/stereo/right" />
+  <arg name="left_image" default="$(arg left)/image_rect_color" />
+  <arg name="right_image" default="$(arg right)/image_rect_color" />
+  <arg name="left_info" default="$(arg left)/camera_info" />
+  <arg name="right_info" default="$(arg right)/camera_info" />
+  <arg name="velodyne_points" default="/velodyne_points" />
+  <arg name="lidar_input" default="cloud" doc="cloud, or sparse_depth (a 32FC1 image on sparse_depth_in)" />
+  <arg name="sparse_depth_in" default="sparse_depth_in" />
+  <arg name="image_transport" default="raw" doc="raw, compressed, ... for the image inputs" />
+
+  <group ns="$(arg ns)">
+    <node pkg="nodelet" type="nodelet" name="dense_depth" output="screen"
+          args="$(eval ('standalone listereo/DenseDepthNodelet' if manager == '' else 'load listereo/DenseDepthNodelet ' + manager))">
+      <rosparam file="$(arg params)" command="load" />
+      <param name="model" value="$(arg model)" />
+      <param name="device" value="$(arg device)" />
+      <param name="lidar_input" value="$(arg lidar_input)" />
+      <param name="image_transport" value="$(arg image_transport)" />
+      <remap from="left/image_rect_color" to="$(arg left_image)" />
+      <remap from="right/image_rect_color" to="$(arg right_image)" />
+      <remap from="left/camera_info" to="$(arg left_info)" />
+      <remap from="right/camera_info" to="$(arg right_info)" />
+      <remap from="velodyne_points" to="$(arg velodyne_points)" />
+      <remap from="sparse_depth_in" to="$(arg sparse_depth_in)" />
+    </node>
+  </group>
+</launch>

@@ -1,0 +1,45 @@
+#include "listereo/eval/listereo_method.h"
+
+#include <filesystem>
+
+#include "listereo/net/engine.h"
+
+namespace listereo::eval {
+namespace {
+
+class LiStereoMethod : public DepthMethod {
+ public:
+  LiStereoMethod(const std::string& checkpoint, const net::EngineOptions& options)
+      : engine_(checkpoint, options), checkpoint_(checkpoint) {
+    const auto& cfg = engine_.config();
+    name_ = std::string(cfg.stereo ? "listereo" : "limono") + ":" + std::filesystem::path(checkpoint).stem().string();
+  }
+  std::string name() const override { return name_; }
+  std::string description() const override {
+    const auto& cfg = engine_.config();
+    const auto& meta = engine_.checkpoint().metadata;
+    return std::string(cfg.stereo ? "LiStereo" : "LiMono") + " checkpoint " + checkpoint_ + " (config " + cfg.name +
+           ", " + std::to_string(meta.steps) + " steps; trained on: " + (meta.data.empty() ? "?" : meta.data) +
+           ") on " + engine_.device().str();
+  }
+  cv::Mat complete(const MethodInput& in) override {
+    engine_.infer(in.left, in.right, in.sparse, in.camera, out_);
+    return out_.depth.clone();  // out_ is reused by the next frame
+  }
+
+ private:
+  net::Engine engine_;
+  net::EngineOutput out_;
+  std::string checkpoint_, name_;
+};
+
+}  // namespace
+
+std::unique_ptr<DepthMethod> makeLiStereoMethod(const std::string& checkpoint, const std::string& device, int threads) {
+  net::EngineOptions o;
+  o.device = device;
+  o.threads = threads;
+  return std::make_unique<LiStereoMethod>(checkpoint, o);
+}
+
+}  // namespace listereo::eval

@@ -1,0 +1,51 @@
+# listereo_nodelets: the dense-depth nodelet (the only ROS node code besides src/ros).
+if(NOT TARGET listereo_net OR NOT TARGET listereo_ros)
+  return()
+endif()
+
+add_library(listereo_nodelets dense_depth_nodelet.cpp dense_depth_processor.cpp output_messages.cpp)
+target_include_directories(listereo_nodelets PRIVATE ${catkin_INCLUDE_DIRS}
+  ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+target_link_libraries(listereo_nodelets listereo_ros listereo_net ${catkin_LIBRARIES})
+add_dependencies(listereo_nodelets ${PROJECT_NAME}_generate_messages_cpp)
+target_compile_options(listereo_nodelets PRIVATE -Wall -Wextra)
+
+# listereo_node: the nodelet in its own process, for users who do not run a manager.
+add_executable(listereo_node ${PROJECT_SOURCE_DIR}/src/tools/node_main.cpp)
+target_include_directories(listereo_node PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(listereo_node ${catkin_LIBRARIES})
+
+add_executable(listereo_init_model ${PROJECT_SOURCE_DIR}/src/tools/init_model_main.cpp)
+target_link_libraries(listereo_init_model listereo_net)
+
+install(TARGETS listereo_nodelets
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+install(TARGETS listereo_node listereo_init_model RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(FILES ${PROJECT_SOURCE_DIR}/nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_nodelets_output_messages ${PROJECT_SOURCE_DIR}/test/nodelets/test_output_messages.cpp)
+  target_include_directories(test_nodelets_output_messages PRIVATE ${PROJECT_SOURCE_DIR}/src/nodelets ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_nodelets_output_messages listereo_nodelets gtest_main)
+
+  # The rostest needs a network of the lite shape; its weights are the initialisation (the
+  # test checks plumbing and conventions, not accuracy).
+  set(test_model ${CATKIN_DEVEL_PREFIX}/share/${PROJECT_NAME}/test_models/lite_init.pt)
+  add_custom_command(OUTPUT ${test_model}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CATKIN_DEVEL_PREFIX}/share/${PROJECT_NAME}/test_models
+    COMMAND listereo_init_model --config ${PROJECT_SOURCE_DIR}/config/model_lite.yaml --out ${test_model}
+    DEPENDS listereo_init_model ${PROJECT_SOURCE_DIR}/config/model_lite.yaml)
+  add_custom_target(listereo_test_model DEPENDS ${test_model})
+  add_dependencies(tests listereo_test_model)
+
+  find_package(rostest REQUIRED)
+  catkin_add_executable_with_gtest(test_dense_depth_node ${PROJECT_SOURCE_DIR}/test/nodelets/test_dense_depth_node.cpp)
+  add_rostest(${PROJECT_SOURCE_DIR}/test/nodelets/dense_depth.test ARGS model:=${test_model}
+    DEPENDENCIES test_dense_depth_node listereo_nodelets listereo_test_model)
+  target_include_directories(test_dense_depth_node PRIVATE ${catkin_INCLUDE_DIRS}
+    ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+  target_link_libraries(test_dense_depth_node listereo_ros ${catkin_LIBRARIES} gtest)
+  target_compile_definitions(test_dense_depth_node PRIVATE LISTEREO_TEST_DATA="${LISTEREO_DATA_DIR}")
+  add_dependencies(test_dense_depth_node listereo_nodelets listereo_test_model ${PROJECT_NAME}_generate_messages_cpp)
+endif()

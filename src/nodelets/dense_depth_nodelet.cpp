@@ -1,0 +1,412 @@
+// listereo/DenseDepthNodelet: left/right rectified images + camera_info + a Velodyne cloud (or a
+// sparse depth image) -> LiStereo dense depth, disparity, confidence, an XYZRGB cloud and stats.
+// Inference runs in a worker thread fed by a one-slot latest-frame queue (see LatestSlot).
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <diagnostic_updater/publisher.h>
+#include <image_transport/image_transport.h>
+#include <image_transport/subscriber_filter.h>
+#include <message_filters/subscriber.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <sensor_msgs/point_cloud2_iterator.h>
+#include <stereo_msgs/DisparityImage.h>
+#include <tf2_eigen/tf2_eigen.h>
+#include <tf2_ros/transform_listener.h>
+
+#include "dense_depth_processor.h"
+#include "listereo/FusionStats.h"
+#include "listereo/core/latest_slot.h"
+#include "listereo/ros/conversions.h"
+#include "listereo/ros/stereo_lidar_sync.h"
+#include "output_messages.h"
+
+namespace listereo {
+
+using sensor_msgs::CameraInfoConstPtr;
+using sensor_msgs::ImageConstPtr;
+using sensor_msgs::PointCloud2ConstPtr;
+using Clock = std::chrono::steady_clock;
+
+class DenseDepthNodelet : public nodelet::Nodelet {
+ public:
+  ~DenseDepthNodelet() override {
+    slot_.close();
+    if (worker_.joinable()) worker_.join();
+  }
+
+ private:
+  // One synchronized input set; exactly one of cloud / sparse is set.
+  struct InputSet {
+    ImageConstPtr left, right, sparse;
+    CameraInfoConstPtr left_info, right_info;
+    PointCloud2ConstPtr cloud;
+    ::ros::Time received;  // when the synchronizer completed the set (ROS time: sim time during replay)
+  };
+
+  void onInit() override;
+  void connectCb();
+  void connectSync();  // once: filters -> synchronizer -> slot
+  void subscribe();
+  void unsubscribe();
+  void workerLoop();
+  void processSet(const InputSet& in);
+  bool lookupExtrinsic(const std::string& lidar_frame, const std::string& camera_frame, const ::ros::Time& stamp,
+                       Eigen::Isometry3d& T_cam_lidar);
+  void publish(const InputSet& in, const cv::Mat& left_bgr, const StereoCamera& camera,
+               const nodelets::DenseDepthResult& r, FusionStats& stats);
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
+  void watchInputs(const ::ros::TimerEvent&);
+  /// True at most once per `period` for each problem key, so that different problems are each
+  /// reported while a repeated one is throttled (ROS's *_THROTTLE throttles per call site).
+  bool throttle(const std::string& key, double period = 5.0);
+
+  // Parameters
+  bool lidar_is_cloud_ = true;
+  ::ros::Duration tf_timeout_;
+  int decimation_ = 2;
+  double points_max_range_ = 80.0;
+  ::ros::SubscribeOptions sub_options_;
+  std::string transport_;
+
+  std::unique_ptr<image_transport::ImageTransport> it_;
+  std::unique_ptr<nodelets::DenseDepthProcessor> processor_;
+  std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+
+  // Inputs (created while someone listens to an output)
+  ::ros::NodeHandle in_nh_;
+  ::ros::SubscriberStatusCallback connect_cb_;
+  std::mutex connect_mutex_;
+  bool subscribed_ = false;
+  listereo::ros::SyncPolicy sync_policy_;
+  image_transport::SubscriberFilter sub_left_, sub_right_, sub_sparse_;
+  message_filters::Subscriber<sensor_msgs::CameraInfo> sub_left_info_, sub_right_info_;
+  message_filters::Subscriber<sensor_msgs::PointCloud2> sub_cloud_;
+  std::unique_ptr<listereo::ros::StereoLidarSync<sensor_msgs::PointCloud2>> cloud_sync_;
+  std::unique_ptr<listereo::ros::StereoLidarSync<sensor_msgs::Image>> sparse_sync_;
+
+  // Outputs
+  image_transport::CameraPublisher pub_depth_;
+  image_transport::Publisher pub_confidence_, pub_sparse_;
+  ::ros::Publisher pub_disparity_, pub_points_, pub_stats_;
+  std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
+  std::unique_ptr<diagnostic_updater::TopicDiagnostic> depth_rate_;
+  double min_rate_ = 1.0, max_rate_ = 20.0;  // [Hz] expected output rate (diagnostics)
+  ::ros::Timer diagnostics_timer_;
+
+  // Worker
+  LatestSlot<InputSet> slot_;
+  std::thread worker_;
+  std::mutex stats_mutex_;
+  double last_latency_ms_ = 0;
+  std::uint64_t frames_done_ = 0;
+
+  std::mutex throttle_mutex_;
+  std::map<std::string, ::ros::WallTime> last_report_;
+
+  // Input watchdog: when inputs arrive but never synchronize, say which one is missing.
+  std::array<std::atomic<double>, 5> last_input_{};  // wall time [s] of the last message per input, 0 = never
+  std::atomic<double> last_synced_{0};
+  ::ros::Timer watchdog_timer_;
+
+  // Cached per (lidar frame, camera frame) when the transform is static (a rigid LiDAR-camera mount)
+  bool extrinsic_static_ = true;
+  std::map<std::pair<std::string, std::string>, Eigen::Isometry3d> extrinsic_cache_;
+};
+
+void DenseDepthNodelet::onInit() {
+  ::ros::NodeHandle& nh = getNodeHandle();
+  ::ros::NodeHandle& pnh = getPrivateNodeHandle();
+  in_nh_ = nh;
+  it_ = std::make_unique<image_transport::ImageTransport>(nh);
+
+  // Network
+  net::EngineOptions engine_options;
+  const std::string model = pnh.param<std::string>("model", "");
+  engine_options.device = pnh.param<std::string>("device", "auto");
+  engine_options.threads = pnh.param("threads", 0);
+  ProjectionOptions projection;
+  projection.min_range = pnh.param("min_range", 2.5);
+  projection.max_range = pnh.param("max_range", 120.0);
+  try {
+    processor_ = std::make_unique<nodelets::DenseDepthProcessor>(
+        std::make_unique<net::Engine>(model, engine_options), projection);
+  } catch (const std::exception& e) {
+    NODELET_FATAL("cannot load the LiStereo model '%s': %s", model.c_str(), e.what());
+    throw;  // a node without its model is useless: fail loudly at start-up, not per frame
+  }
+  NODELET_INFO("LiStereo model %s on %s", model.c_str(), processor_->engine().device().str().c_str());
+
+  // Inputs and sync
+  lidar_is_cloud_ = pnh.param<std::string>("lidar_input", "cloud") != "sparse_depth";
+  sync_policy_.approximate = pnh.param("approximate_sync", true);
+  sync_policy_.queue_size = static_cast<std::uint32_t>(std::max(1, pnh.param("queue_size", 10)));
+  sync_policy_.max_interval = pnh.param("max_interval", 0.05);
+  transport_ = pnh.param<std::string>("image_transport", "raw");
+  tf_timeout_ = ::ros::Duration(pnh.param("tf_timeout", 0.1));
+  extrinsic_static_ = pnh.param("static_extrinsic", true);
+  decimation_ = std::max(1, pnh.param("points_decimation", 2));
+  points_max_range_ = pnh.param("points_max_range", 80.0);
+
+  connectSync();
+  tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
+  tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
+
+  // Outputs; the connect callbacks drive the lazy subscription.
+  connect_cb_ = boost::bind(&DenseDepthNodelet::connectCb, this);
+  const image_transport::SubscriberStatusCallback it_cb = boost::bind(&DenseDepthNodelet::connectCb, this);
+  std::lock_guard<std::mutex> lock(connect_mutex_);
+  pub_depth_ = it_->advertiseCamera("depth/image", 1, it_cb, it_cb, connect_cb_, connect_cb_);
+  pub_confidence_ = it_->advertise("confidence/image", 1, it_cb, it_cb);
+  pub_sparse_ = it_->advertise("sparse_depth/image", 1, it_cb, it_cb);
+  pub_disparity_ = nh.advertise<stereo_msgs::DisparityImage>("disparity", 1, connect_cb_, connect_cb_);
+  pub_points_ = nh.advertise<sensor_msgs::PointCloud2>("points", 1, connect_cb_, connect_cb_);
+  pub_stats_ = nh.advertise<FusionStats>("stats", 10, connect_cb_, connect_cb_);
+
+  diagnostics_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
+  diagnostics_->setHardwareID(processor_->engine().device().str());
+  diagnostics_->add("LiStereo pipeline", this, &DenseDepthNodelet::diagnose);
+  min_rate_ = pnh.param("diagnostic_min_rate", min_rate_);
+  max_rate_ = pnh.param("diagnostic_max_rate", max_rate_);
+  depth_rate_ = std::make_unique<diagnostic_updater::TopicDiagnostic>(
+      "depth/image", *diagnostics_, diagnostic_updater::FrequencyStatusParam(&min_rate_, &max_rate_, 0.1, 10),
+      diagnostic_updater::TimeStampStatusParam(-1, 5));
+  diagnostics_timer_ = nh.createTimer(::ros::Duration(1.0), [this](const ::ros::TimerEvent&) { diagnostics_->update(); });
+
+  watchdog_timer_ = nh.createTimer(::ros::Duration(1.0), &DenseDepthNodelet::watchInputs, this);
+  worker_ = std::thread(&DenseDepthNodelet::workerLoop, this);
+}
+
+void DenseDepthNodelet::connectCb() {
+  std::lock_guard<std::mutex> lock(connect_mutex_);
+  const bool wanted = pub_depth_.getNumSubscribers() || pub_confidence_.getNumSubscribers() ||
+                      pub_sparse_.getNumSubscribers() || pub_disparity_.getNumSubscribers() ||
+                      pub_points_.getNumSubscribers() || pub_stats_.getNumSubscribers();
+  if (wanted && !subscribed_) subscribe();
+  else if (!wanted && subscribed_) unsubscribe();
+}
+
+void DenseDepthNodelet::connectSync() {
+  auto enqueue = [this](InputSet s) {
+    s.received = ::ros::Time::now();
+    last_synced_ = ::ros::WallTime::now().toSec();
+    slot_.put(std::move(s));
+  };
+  // Arrival times per input, for the watchdog that names a missing input.
+  auto stamp_input = [this](int i) { last_input_[i] = ::ros::WallTime::now().toSec(); };
+  sub_left_.registerCallback(boost::function<void(const ImageConstPtr&)>([=](const ImageConstPtr&) { stamp_input(0); }));
+  sub_left_info_.registerCallback(
+      boost::function<void(const CameraInfoConstPtr&)>([=](const CameraInfoConstPtr&) { stamp_input(1); }));
+  sub_right_.registerCallback(boost::function<void(const ImageConstPtr&)>([=](const ImageConstPtr&) { stamp_input(2); }));
+  sub_right_info_.registerCallback(
+      boost::function<void(const CameraInfoConstPtr&)>([=](const CameraInfoConstPtr&) { stamp_input(3); }));
+  if (lidar_is_cloud_) {
+    sub_cloud_.registerCallback(
+        boost::function<void(const PointCloud2ConstPtr&)>([=](const PointCloud2ConstPtr&) { stamp_input(4); }));
+    cloud_sync_ = std::make_unique<listereo::ros::StereoLidarSync<sensor_msgs::PointCloud2>>(sync_policy_);
+    cloud_sync_->connectInput(sub_left_, sub_left_info_, sub_right_, sub_right_info_, sub_cloud_);
+    cloud_sync_->registerCallback([enqueue](const ImageConstPtr& l, const CameraInfoConstPtr& li, const ImageConstPtr& r,
+                                            const CameraInfoConstPtr& ri, const PointCloud2ConstPtr& c) {
+      enqueue({l, r, nullptr, li, ri, c, {}});
+    });
+  } else {
+    sub_sparse_.registerCallback(boost::function<void(const ImageConstPtr&)>([=](const ImageConstPtr&) { stamp_input(4); }));
+    sparse_sync_ = std::make_unique<listereo::ros::StereoLidarSync<sensor_msgs::Image>>(sync_policy_);
+    sparse_sync_->connectInput(sub_left_, sub_left_info_, sub_right_, sub_right_info_, sub_sparse_);
+    sparse_sync_->registerCallback([enqueue](const ImageConstPtr& l, const CameraInfoConstPtr& li,
+                                             const ImageConstPtr& r, const CameraInfoConstPtr& ri,
+                                             const ImageConstPtr& s) { enqueue({l, r, s, li, ri, nullptr, {}}); });
+  }
+}
+
+void DenseDepthNodelet::subscribe() {
+  const image_transport::TransportHints hints(transport_, ::ros::TransportHints(), getPrivateNodeHandle());
+  const std::uint32_t q = sync_policy_.queue_size;
+  sub_left_.subscribe(*it_, "left/image_rect_color", q, hints);
+  sub_right_.subscribe(*it_, "right/image_rect_color", q, hints);
+  sub_left_info_.subscribe(in_nh_, "left/camera_info", q);
+  sub_right_info_.subscribe(in_nh_, "right/camera_info", q);
+  if (lidar_is_cloud_) sub_cloud_.subscribe(in_nh_, "velodyne_points", q);
+  else sub_sparse_.subscribe(*it_, "sparse_depth_in", q, hints);
+  subscribed_ = true;
+  NODELET_DEBUG("an output has subscribers: subscribing to the inputs");
+}
+
+void DenseDepthNodelet::unsubscribe() {
+  sub_left_.unsubscribe();
+  sub_right_.unsubscribe();
+  sub_left_info_.unsubscribe();
+  sub_right_info_.unsubscribe();
+  sub_cloud_.unsubscribe();
+  sub_sparse_.unsubscribe();
+  subscribed_ = false;
+  NODELET_DEBUG("no output has subscribers: unsubscribed from the inputs");
+}
+
+bool DenseDepthNodelet::throttle(const std::string& key, double period) {
+  std::lock_guard<std::mutex> lock(throttle_mutex_);
+  const ::ros::WallTime now = ::ros::WallTime::now();
+  auto it = last_report_.find(key);
+  if (it != last_report_.end() && (now - it->second).toSec() < period) return false;
+  last_report_[key] = now;
+  return true;
+}
+
+// Bad input never stops the node: each stage that can fail names itself, the problem is
+// reported (throttled per stage), and the worker waits for the next frame.
+struct StageError : std::runtime_error {
+  StageError(const std::string& stage, const std::string& what) : std::runtime_error(what), stage(stage) {}
+  std::string stage;
+};
+
+template <class F>
+auto stage(const char* name, F&& f) {
+  try {
+    return f();
+  } catch (const std::exception& e) {
+    throw StageError(name, std::string(name) + ": " + e.what());
+  }
+}
+
+void DenseDepthNodelet::workerLoop() {
+  while (auto set = slot_.take()) {
+    try {
+      processSet(*set);
+    } catch (const StageError& e) {
+      if (throttle(e.stage))
+        NODELET_ERROR("dropping frame at %.3f: %s", set->left->header.stamp.toSec(), e.what());
+    } catch (const std::exception& e) {
+      if (throttle("processing")) NODELET_ERROR("dropping frame at %.3f: %s", set->left->header.stamp.toSec(), e.what());
+    }
+  }
+}
+
+void DenseDepthNodelet::watchInputs(const ::ros::TimerEvent&) {
+  static const char* names[5] = {"left image", "left camera_info", "right image", "right camera_info", "LiDAR input"};
+  const double now = ::ros::WallTime::now().toSec(), window = 3.0;
+  bool any_recent = false;
+  std::string missing;
+  for (int i = 0; i < 5; ++i) {
+    const double t = last_input_[i];
+    if (t > 0 && now - t < window) any_recent = true;
+    else missing += std::string(missing.empty() ? "" : ", ") + names[i] + (t > 0 ? " (stale)" : " (never received)");
+  }
+  if (any_recent && now - last_synced_ > window && throttle("sync", 10.0))
+    NODELET_WARN("inputs arrive but no synchronized set in the last %.0f s; missing: %s (check the remappings, "
+                 "approximate_sync and max_interval)",
+                 window, missing.empty() ? "none: stamps too far apart?" : missing.c_str());
+}
+
+bool DenseDepthNodelet::lookupExtrinsic(const std::string& lidar_frame, const std::string& camera_frame,
+                                        const ::ros::Time& stamp, Eigen::Isometry3d& T_cam_lidar) {
+  const auto key = std::make_pair(lidar_frame, camera_frame);
+  if (extrinsic_static_) {
+    const auto it = extrinsic_cache_.find(key);
+    if (it != extrinsic_cache_.end()) {
+      T_cam_lidar = it->second;
+      return true;
+    }
+  }
+  try {
+    const auto tf = tf_buffer_->lookupTransform(camera_frame, lidar_frame, stamp, tf_timeout_);
+    T_cam_lidar = tf2::transformToEigen(tf);
+  } catch (const tf2::TransformException& e) {
+    if (throttle("tf"))
+      NODELET_WARN("no transform %s -> %s at %.3f (tf_timeout %.2f s), dropping the frame: %s", lidar_frame.c_str(),
+                   camera_frame.c_str(), stamp.toSec(), tf_timeout_.toSec(), e.what());
+    return false;
+  }
+  if (extrinsic_static_) extrinsic_cache_[key] = T_cam_lidar;
+  return true;
+}
+
+void DenseDepthNodelet::processSet(const InputSet& in) {
+  FusionStats stats;
+  stats.header = in.left->header;
+  stats.sync_wait_ms = static_cast<float>((in.received.toSec() - in.left->header.stamp.toSec()) * 1e3);
+
+  const cv::Mat left = stage("left image", [&] { return listereo::ros::colorImageFromMsg(*in.left); });
+  const cv::Mat right = stage("right image", [&] { return listereo::ros::colorImageFromMsg(*in.right); });
+  const StereoCamera camera = stage("camera_info", [&] {
+    return listereo::ros::stereoCameraFromInfos(*in.left_info, *in.right_info);
+  });
+  stage("image size", [&] {
+    if (left.size() != camera.size || right.size() != camera.size)
+      throw std::invalid_argument("left " + std::to_string(left.cols) + "x" + std::to_string(left.rows) + " and right " +
+                                  std::to_string(right.cols) + "x" + std::to_string(right.rows) +
+                                  " images do not both match camera_info's " + std::to_string(camera.size.width) +
+                                  "x" + std::to_string(camera.size.height));
+  });
+
+  const nodelets::DenseDepthResult* result = nullptr;
+  if (in.cloud) {
+    const PointBuffer points = stage("cloud", [&] { return listereo::ros::pointBufferFromCloud(*in.cloud); });
+    Eigen::Isometry3d T_cam_lidar;
+    if (!lookupExtrinsic(in.cloud->header.frame_id, in.left->header.frame_id, in.cloud->header.stamp, T_cam_lidar))
+      return;
+    result = &processor_->process(left, right, points, T_cam_lidar, camera);
+    const ProjectionCounts& c = result->counts;
+    if (c.total == 0 && throttle("empty cloud"))
+      NODELET_WARN("empty cloud (0 points): this frame's depth comes from stereo alone");
+    else if (c.total > 0 && c.in_image == 0 && throttle("no lidar in image"))
+      NODELET_WARN("cloud of %zu points (%zu NaN/Inf, %zu out of range, %zu behind the camera, %zu outside the image) "
+                   "put no LiDAR depth into the image: this frame's depth comes from stereo alone",
+                   c.total, c.non_finite, c.out_of_range, c.behind, c.outside_image);
+  } else {
+    const cv::Mat sparse = stage("sparse depth", [&] { return listereo::ros::depthImageFromMsg(*in.sparse); });
+    result = &processor_->processSparse(left, right, sparse, camera);
+  }
+  publish(in, left, camera, *result, stats);
+}
+
+void DenseDepthNodelet::publish(const InputSet& in, const cv::Mat& left_bgr, const StereoCamera& camera,
+                                const nodelets::DenseDepthResult& r, FusionStats& stats) {
+  const auto t0 = Clock::now();
+  const std_msgs::Header& header = in.left->header;  // every output carries the left image's stamp and frame
+  if (pub_depth_.getNumSubscribers()) {
+    pub_depth_.publish(listereo::ros::depthImageToMsg(r.depth, header), *in.left_info);
+    depth_rate_->tick(header.stamp);
+  }
+  if (pub_confidence_.getNumSubscribers()) pub_confidence_.publish(nodelets::floatImageMsg(r.confidence, header));
+  if (pub_sparse_.getNumSubscribers()) pub_sparse_.publish(listereo::ros::depthImageToMsg(r.sparse, header));
+  if (pub_disparity_.getNumSubscribers())
+    pub_disparity_.publish(nodelets::disparityMsg(r.disparity, camera, processor_->engine().config().maxDisparity(), header));
+  if (pub_points_.getNumSubscribers())
+    pub_points_.publish(nodelets::pointsMsg(r.depth, left_bgr, camera, decimation_, points_max_range_, header));
+
+  stats.projection_ms = static_cast<float>(r.timings.projection_ms);
+  stats.preprocessing_ms = static_cast<float>(r.timings.preprocessing_ms);
+  stats.network_ms = static_cast<float>(r.timings.network_ms);
+  stats.publishing_ms = static_cast<float>(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+  stats.lidar_points_in_image = static_cast<std::uint32_t>(r.counts.in_image);
+  stats.sparse_density = static_cast<float>(cv::countNonZero(r.sparse) / static_cast<double>(r.sparse.total()));
+  stats.frames_dropped = slot_.dropped();
+  stats.device = processor_->engine().device().str();
+  pub_stats_.publish(stats);
+
+  std::lock_guard<std::mutex> lock(stats_mutex_);
+  last_latency_ms_ = (::ros::Time::now() - header.stamp).toSec() * 1e3;  // left stamp -> all outputs out
+  ++frames_done_;
+}
+
+void DenseDepthNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+  std::lock_guard<std::mutex> lock(stats_mutex_);
+  stat.summary(diagnostic_msgs::DiagnosticStatus::OK, frames_done_ ? "running" : "waiting for input");
+  stat.add("frames processed", frames_done_);
+  stat.add("frames dropped", slot_.dropped());
+  stat.add("last latency [ms]", last_latency_ms_);
+  stat.add("device", processor_->engine().device().str());
+}
+
+}  // namespace listereo
+
+PLUGINLIB_EXPORT_CLASS(listereo::DenseDepthNodelet, nodelet::Nodelet)

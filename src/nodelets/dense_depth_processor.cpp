@@ -1,0 +1,61 @@
+#include "dense_depth_processor.h"
+
+#include "listereo/net/profiler.h"
+
+#include <chrono>
+#include <stdexcept>
+
+namespace listereo::nodelets {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+}  // namespace
+
+DenseDepthProcessor::DenseDepthProcessor(std::unique_ptr<net::Engine> engine, ProjectionOptions projection)
+    : engine_(std::move(engine)), projection_(projection) {
+  if (!engine_) throw std::invalid_argument("DenseDepthProcessor: no engine");
+}
+
+const DenseDepthResult& DenseDepthProcessor::process(const cv::Mat& left, const cv::Mat& right,
+                                                     const PointBuffer& points, const Eigen::Isometry3d& T_cam_lidar,
+                                                     const StereoCamera& camera) {
+  const auto t0 = Clock::now();
+  projectToSparseDepth(points, T_cam_lidar, camera, projection_, sparse_buffer_);
+  result_.timings.projection_ms = msSince(t0);
+  result_.counts = sparse_buffer_.counts;
+  result_.sparse = sparse_buffer_.depth;
+  infer(left, right, camera);
+  return result_;
+}
+
+const DenseDepthResult& DenseDepthProcessor::processSparse(const cv::Mat& left, const cv::Mat& right,
+                                                           const cv::Mat& sparse, const StereoCamera& camera) {
+  if (sparse.type() != CV_32FC1 || sparse.size() != camera.size)
+    throw std::invalid_argument("sparse depth must be CV_32FC1 of the camera size");
+  result_.timings.projection_ms = 0;
+  result_.sparse = sparse;
+  result_.counts = ProjectionCounts{};
+  result_.counts.total = result_.counts.in_image = static_cast<std::size_t>(cv::countNonZero(sparse > 0));
+  infer(left, right, camera);
+  return result_;
+}
+
+void DenseDepthProcessor::infer(const cv::Mat& left, const cv::Mat& right, const StereoCamera& camera) {
+  net::EngineOutput& out = engine_output_;
+  // The profiler times the network's stages; the rest of Engine::infer is the conversion of the
+  // images and the sparse depth to tensors and of the outputs back ("preprocessing").
+  const auto t0 = Clock::now();
+  {
+    net::ForwardProfiler profiler;
+    engine_->infer(left, right, result_.sparse, camera, out);
+    result_.timings.network_ms = profiler.totalMs();
+  }
+  result_.timings.preprocessing_ms = msSince(t0) - result_.timings.network_ms;
+  result_.depth = out.depth;
+  result_.disparity = out.disparity;
+  result_.confidence = out.confidence;
+}
+
+}  // namespace listereo::nodelets

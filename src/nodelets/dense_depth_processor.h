@@ -1,0 +1,56 @@
+#pragma once
+/// @file The ROS-free work of one frame of the dense-depth nodelet: sparse projection of the
+/// scan, the LiStereo network, and the per-stage timings (stereo_image_proc's "processor").
+
+#include <memory>
+#include <string>
+
+#include <Eigen/Geometry>
+#include <opencv2/core.hpp>
+
+#include "listereo/core/projection.h"
+#include "listereo/core/stereo_camera.h"
+#include "listereo/net/engine.h"
+
+namespace listereo::nodelets {
+
+struct ProcessorTimings {
+  double projection_ms = 0, preprocessing_ms = 0, network_ms = 0;
+};
+
+struct DenseDepthResult {
+  cv::Mat sparse;      ///< CV_32FC1 [m], 0 = none: the projected scan (or the given sparse image)
+  cv::Mat depth;       ///< CV_32FC1 [m]
+  cv::Mat disparity;   ///< CV_32FC1 [px]
+  cv::Mat confidence;  ///< CV_32FC1 [0,1]
+  ProjectionCounts counts;
+  ProcessorTimings timings;
+};
+
+class DenseDepthProcessor {
+ public:
+  DenseDepthProcessor(std::unique_ptr<net::Engine> engine, ProjectionOptions projection);
+
+  /// Projects `points` (p_cam = T_cam_lidar * p_lidar) into the left camera, then infers.
+  /// @throws std::invalid_argument for images that do not match the camera size.
+  const DenseDepthResult& process(const cv::Mat& left, const cv::Mat& right, const PointBuffer& points,
+                                  const Eigen::Isometry3d& T_cam_lidar, const StereoCamera& camera);
+
+  /// The same for data whose LiDAR comes as a sparse depth image (CV_32FC1 [m], 0 = none).
+  const DenseDepthResult& processSparse(const cv::Mat& left, const cv::Mat& right, const cv::Mat& sparse,
+                                        const StereoCamera& camera);
+
+  const net::Engine& engine() const { return *engine_; }
+  const ProjectionOptions& projection() const { return projection_; }
+
+ private:
+  void infer(const cv::Mat& left, const cv::Mat& right, const StereoCamera& camera);
+
+  std::unique_ptr<net::Engine> engine_;
+  ProjectionOptions projection_;
+  SparseDepth sparse_buffer_;       // reused per frame
+  net::EngineOutput engine_output_;  // reused per frame
+  DenseDepthResult result_;
+};
+
+}  // namespace listereo::nodelets

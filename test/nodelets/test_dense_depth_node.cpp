@@ -1,0 +1,343 @@
+// rostest for listereo/DenseDepthNodelet (test/nodelets/dense_depth.test starts the node).
+// The real KITTI object frame is written into a bag with KittiBagWriter and replayed from it;
+// the bad-input matrix is published to the live node, and /rosout is read for its reports.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <deque>
+#include <mutex>
+
+#include <opencv2/imgcodecs.hpp>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Log.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <stereo_msgs/DisparityImage.h>
+#include <tf2_msgs/TFMessage.h>
+#include <tf2_ros/static_transform_broadcaster.h>
+
+#include "listereo/FusionStats.h"
+#include "listereo/core/kitti_io.h"
+#include "listereo/ros/conversions.h"
+#include "listereo/ros/kitti_bag.h"
+
+using namespace listereo;
+namespace names = listereo::ros::kitti_names;
+
+namespace {
+
+const std::string kFrame = std::string(LISTEREO_TEST_DATA) + "/kitti_object/";
+constexpr double kWait = 30.0;  // [s] generous: inference on a loaded 2-core CI machine
+
+// The five inputs of one frame, as messages.
+struct InputMsgs {
+  sensor_msgs::Image left, right;
+  sensor_msgs::CameraInfo left_info, right_info;
+  sensor_msgs::PointCloud2 cloud;
+
+  void stamp(const ::ros::Time& t) {
+    left.header.stamp = right.header.stamp = left_info.header.stamp = right_info.header.stamp = cloud.header.stamp = t;
+  }
+};
+
+// Latest message of one output topic.
+template <class M>
+struct Latest {
+  std::mutex m;
+  boost::shared_ptr<const M> msg;
+  void cb(const boost::shared_ptr<const M>& p) {
+    std::lock_guard<std::mutex> l(m);
+    msg = p;
+  }
+  boost::shared_ptr<const M> get() {
+    std::lock_guard<std::mutex> l(m);
+    return msg;
+  }
+};
+
+class DenseDepthNodeTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    nh_ = new ::ros::NodeHandle;
+    writeAndReadBag();
+    pub_left_ = nh_->advertise<sensor_msgs::Image>(names::kLeftImage, 5);
+    pub_right_ = nh_->advertise<sensor_msgs::Image>(names::kRightImage, 5);
+    pub_left_info_ = nh_->advertise<sensor_msgs::CameraInfo>(names::kLeftInfo, 5);
+    pub_right_info_ = nh_->advertise<sensor_msgs::CameraInfo>(names::kRightInfo, 5);
+    pub_cloud_ = nh_->advertise<sensor_msgs::PointCloud2>(names::kCloud, 5);
+    rosout_ = nh_->subscribe("/rosout", 100, &DenseDepthNodeTest::onLog);
+    spinner_ = new ::ros::AsyncSpinner(2);
+    spinner_->start();
+  }
+
+  // The bag is the replay source: one real frame written by the project's writer, read back raw.
+  static void writeAndReadBag() {
+    StereoLidarFrame f;
+    f.left = cv::imread(kFrame + "left.png");
+    f.right = cv::imread(kFrame + "right.png");
+    f.scan.xyzi = readVelodyneBin(kFrame + "lidar.bin").xyzi;
+    f.stamp_ns = 1317000000000000000LL;
+    const KittiStereoCalib calib = loadKittiObjectCalib(kFrame + "calib.txt", f.left.size());
+    const std::string path = ::testing::TempDir() + "nodelet_replay.bag";
+    {
+      listereo::ros::KittiBagWriter writer(path, calib);
+      writer.write(f);
+      writer.close();
+    }
+    rosbag::Bag bag(path, rosbag::bagmode::Read);
+    for (const rosbag::MessageInstance& m : rosbag::View(bag)) {
+      if (m.getTopic() == names::kLeftImage) good_.left = *m.instantiate<sensor_msgs::Image>();
+      if (m.getTopic() == names::kRightImage) good_.right = *m.instantiate<sensor_msgs::Image>();
+      if (m.getTopic() == names::kLeftInfo) good_.left_info = *m.instantiate<sensor_msgs::CameraInfo>();
+      if (m.getTopic() == names::kRightInfo) good_.right_info = *m.instantiate<sensor_msgs::CameraInfo>();
+      if (m.getTopic() == names::kCloud) good_.cloud = *m.instantiate<sensor_msgs::PointCloud2>();
+      if (m.getTopic() == names::kTfStatic) tf_static_ = *m.instantiate<tf2_msgs::TFMessage>();
+    }
+    camera_ = StereoCamera::fromProjections(listereo::ros::projectionFromCameraInfo(good_.left_info),
+                                            listereo::ros::projectionFromCameraInfo(good_.right_info),
+                                            calib.camera.size, calib.camera.size);
+  }
+
+  static void onLog(const rosgraph_msgs::LogConstPtr& log) {
+    if (log->name.find("dense_depth") == std::string::npos) return;
+    std::lock_guard<std::mutex> l(log_mutex_);
+    logs_.push_back(*log);
+  }
+
+  static void broadcastTf() {
+    static tf2_ros::StaticTransformBroadcaster broadcaster;
+    broadcaster.sendTransform(tf_static_.transforms);
+  }
+
+  // Publishes one set; `skip_right_info` leaves that input out.
+  static void publish(InputMsgs m, const ::ros::Time& stamp, bool skip_right_info = false) {
+    m.stamp(stamp);
+    pub_left_info_.publish(m.left_info);
+    if (!skip_right_info) pub_right_info_.publish(m.right_info);
+    pub_cloud_.publish(m.cloud);
+    pub_right_.publish(m.right);
+    pub_left_.publish(m.left);
+  }
+
+  static ::ros::Time nextStamp() {
+    static double t = 1317000001.0;
+    t += 1.0;  // far beyond max_interval: sets never mix
+    return ::ros::Time(t);
+  }
+
+  template <class Pred>
+  static bool waitFor(Pred pred, double timeout = kWait) {
+    const ::ros::WallTime end = ::ros::WallTime::now() + ::ros::WallDuration(timeout);
+    while (::ros::WallTime::now() < end) {
+      if (pred()) return true;
+      ::ros::WallDuration(0.02).sleep();
+    }
+    return false;
+  }
+
+  // The node's report (WARN or worse) containing `text`, since `since` (wall clock of the log).
+  static bool reported(const std::string& text, const ::ros::Time& after_stamp) {
+    std::lock_guard<std::mutex> l(log_mutex_);
+    for (const auto& log : logs_)
+      if (log.level >= rosgraph_msgs::Log::WARN && log.msg.find(text) != std::string::npos &&
+          log.header.stamp >= after_stamp)
+        return true;
+    return false;
+  }
+
+  static ::ros::NodeHandle* nh_;
+  static ::ros::AsyncSpinner* spinner_;
+  static ::ros::Publisher pub_left_, pub_right_, pub_left_info_, pub_right_info_, pub_cloud_;
+  static ::ros::Subscriber rosout_;
+  static InputMsgs good_;
+  static tf2_msgs::TFMessage tf_static_;
+  static StereoCamera camera_;
+  static std::mutex log_mutex_;
+  static std::deque<rosgraph_msgs::Log> logs_;
+};
+
+::ros::NodeHandle* DenseDepthNodeTest::nh_;
+::ros::AsyncSpinner* DenseDepthNodeTest::spinner_;
+::ros::Publisher DenseDepthNodeTest::pub_left_, DenseDepthNodeTest::pub_right_, DenseDepthNodeTest::pub_left_info_,
+    DenseDepthNodeTest::pub_right_info_, DenseDepthNodeTest::pub_cloud_;
+::ros::Subscriber DenseDepthNodeTest::rosout_;
+InputMsgs DenseDepthNodeTest::good_;
+tf2_msgs::TFMessage DenseDepthNodeTest::tf_static_;
+StereoCamera DenseDepthNodeTest::camera_;
+std::mutex DenseDepthNodeTest::log_mutex_;
+std::deque<rosgraph_msgs::Log> DenseDepthNodeTest::logs_;
+
+}  // namespace
+
+// Runs first (gtest keeps declaration order): nothing subscribes to an output yet.
+TEST_F(DenseDepthNodeTest, LazySubscription) {
+  // Let the node come up and connect to our publishers if it (wrongly) would.
+  ASSERT_TRUE(waitFor([] { return ::ros::master::check(); }, 10.0));
+  ::ros::WallDuration(3.0).sleep();
+  EXPECT_EQ(pub_left_.getNumSubscribers(), 0u) << "the node subscribed to its inputs with no output subscriber";
+  EXPECT_EQ(pub_cloud_.getNumSubscribers(), 0u);
+
+  Latest<sensor_msgs::Image> depth;
+  ::ros::Subscriber sub = nh_->subscribe("/listereo/depth/image", 1, &Latest<sensor_msgs::Image>::cb, &depth);
+  EXPECT_TRUE(waitFor([] { return pub_left_.getNumSubscribers() > 0 && pub_cloud_.getNumSubscribers() > 0; }, 10.0))
+      << "a subscriber to depth/image did not start the input subscription";
+  sub.shutdown();
+  EXPECT_TRUE(waitFor([] { return pub_left_.getNumSubscribers() == 0; }, 10.0))
+      << "the node kept its inputs after the last output subscriber left";
+}
+
+TEST_F(DenseDepthNodeTest, ReplayedFrameGivesConsistentOutputs) {
+  Latest<sensor_msgs::Image> depth, confidence, sparse;
+  Latest<sensor_msgs::CameraInfo> depth_info;
+  Latest<stereo_msgs::DisparityImage> disparity;
+  Latest<sensor_msgs::PointCloud2> points;
+  Latest<FusionStats> stats;
+  auto s1 = nh_->subscribe("/listereo/depth/image", 1, &Latest<sensor_msgs::Image>::cb, &depth);
+  auto s2 = nh_->subscribe("/listereo/depth/camera_info", 1, &Latest<sensor_msgs::CameraInfo>::cb, &depth_info);
+  auto s3 = nh_->subscribe("/listereo/confidence/image", 1, &Latest<sensor_msgs::Image>::cb, &confidence);
+  auto s4 = nh_->subscribe("/listereo/sparse_depth/image", 1, &Latest<sensor_msgs::Image>::cb, &sparse);
+  auto s5 = nh_->subscribe("/listereo/disparity", 1, &Latest<stereo_msgs::DisparityImage>::cb, &disparity);
+  auto s6 = nh_->subscribe("/listereo/points", 1, &Latest<sensor_msgs::PointCloud2>::cb, &points);
+  auto s7 = nh_->subscribe("/listereo/stats", 1, &Latest<FusionStats>::cb, &stats);
+  ASSERT_TRUE(waitFor([] { return pub_left_.getNumSubscribers() > 0 && pub_cloud_.getNumSubscribers() > 0; }, 10.0));
+  broadcastTf();
+  ::ros::WallDuration(0.5).sleep();
+
+  const ::ros::Time t = nextStamp();
+  publish(good_, t);
+  auto all = [&] {
+    for (auto p : {depth.get(), confidence.get(), sparse.get()})
+      if (!p || p->header.stamp != t) return false;
+    return depth_info.get() && disparity.get() && disparity.get()->header.stamp == t && points.get() &&
+           points.get()->header.stamp == t && stats.get() && stats.get()->header.stamp == t;
+  };
+  ASSERT_TRUE(waitFor(all)) << "not every output arrived for the replayed frame";
+
+  const int W = camera_.size.width, H = camera_.size.height;
+  for (auto img : {depth.get(), confidence.get(), sparse.get()}) {
+    EXPECT_EQ(img->encoding, "32FC1");
+    EXPECT_EQ(static_cast<int>(img->width), W);
+    EXPECT_EQ(static_cast<int>(img->height), H);
+    EXPECT_EQ(img->header.frame_id, names::kLeftFrame);
+  }
+  EXPECT_EQ(depth_info.get()->header.stamp, t);
+
+  // DisparityImage agrees with camera_info, and depth = f*T / disparity on valid pixels.
+  const auto& d = *disparity.get();
+  EXPECT_NEAR(d.f, camera_.fx, 1e-3);
+  EXPECT_NEAR(d.T, camera_.baseline, 1e-6);
+  EXPECT_EQ(d.image.encoding, "32FC1");
+  EXPECT_EQ(static_cast<int>(d.valid_window.width), W);
+  EXPECT_GT(d.max_disparity, d.min_disparity);
+  const cv::Mat dm = listereo::ros::depthImageFromMsg(d.image);  // same layout; 0 where not valid
+  const cv::Mat zm = listereo::ros::depthImageFromMsg(*depth.get());
+  const cv::Mat cm = listereo::ros::depthImageFromMsg(*confidence.get());
+  int checked = 0;
+  for (int r = 0; r < H; r += 7)
+    for (int c = 0; c < W; c += 7) {
+      const float disp = dm.at<float>(r, c), z = zm.at<float>(r, c);
+      ASSERT_GE(cm.at<float>(r, c), 0.f);
+      ASSERT_LE(cm.at<float>(r, c), 1.f + 1e-6f);
+      if (disp <= 0 || z <= 0) continue;
+      ASSERT_NEAR(z, d.f * d.T / disp, 1e-3 * z + 1e-3);
+      ++checked;
+    }
+  EXPECT_GT(checked, 1000);
+
+  // points: organized, decimated by points_decimation (2 in the .test).
+  const auto& pc = *points.get();
+  EXPECT_EQ(pc.width * pc.height, static_cast<std::uint32_t>(((W + 1) / 2) * ((H + 1) / 2)));
+  EXPECT_EQ(pc.header.frame_id, names::kLeftFrame);
+  EXPECT_EQ(pc.fields.size(), 4u);
+
+  const cv::Mat sm = listereo::ros::depthImageFromMsg(*sparse.get());
+  EXPECT_GT(cv::countNonZero(sm), 15000);  // ~17.8k returns of this scan fall into the image
+  EXPECT_EQ(stats.get()->lidar_points_in_image, static_cast<std::uint32_t>(cv::countNonZero(sm)));
+  EXPECT_GT(stats.get()->network_ms, 0.f);
+}
+
+// Each bad input: a report that names the problem, the node stays alive, the next good frame is processed.
+TEST_F(DenseDepthNodeTest, BadInputMatrix) {
+  Latest<sensor_msgs::Image> depth;
+  auto sub = nh_->subscribe("/listereo/depth/image", 1, &Latest<sensor_msgs::Image>::cb, &depth);
+  ASSERT_TRUE(waitFor([] { return pub_left_.getNumSubscribers() > 0 && pub_cloud_.getNumSubscribers() > 0; }, 10.0));
+  broadcastTf();
+  ::ros::WallDuration(0.5).sleep();
+
+  struct Case {
+    const char* name;
+    std::function<void(InputMsgs&)> spoil;
+    const char* report;
+    bool skip_right_info = false;
+  };
+  const std::vector<Case> cases = {
+      {"wrong image encoding", [](InputMsgs& m) { m.left.encoding = "16UC1"; }, "left image"},
+      {"left/right size mismatch",
+       [](InputMsgs& m) {
+         m.right.width /= 2;
+         m.right.step /= 2;
+         m.right.data.resize(m.right.step * m.right.height);
+       },
+       "image size"},
+      {"cloud without x/y/z",
+       [](InputMsgs& m) {
+         for (auto& f : m.cloud.fields) f.name = "a" + f.name;
+       },
+       "cloud"},
+      {"NaN-only cloud",
+       [](InputMsgs& m) {
+         for (std::size_t i = 0; i + 12 <= m.cloud.data.size(); i += m.cloud.point_step) {
+           const float nan = std::nanf("");
+           for (int k = 0; k < 3; ++k) std::memcpy(&m.cloud.data[i + 4 * k], &nan, 4);
+         }
+       },
+       "no LiDAR depth"},
+      {"empty cloud",
+       [](InputMsgs& m) {
+         m.cloud.width = 0;
+         m.cloud.row_step = 0;
+         m.cloud.data.clear();
+       },
+       "empty cloud"},
+      {"missing tf", [](InputMsgs& m) { m.cloud.header.frame_id = "lidar_without_tf"; }, "no transform"},
+      {"missing right camera_info", [](InputMsgs&) {}, "right camera_info", true},
+      {"camera_info with zero focal length",
+       [](InputMsgs& m) {
+         for (auto* info : {&m.left_info, &m.right_info}) info->P[0] = info->P[5] = 0;
+       },
+       "focal length"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    InputMsgs bad = good_;
+    c.spoil(bad);
+    const ::ros::Time t_bad = nextStamp();
+    const ::ros::Time since = ::ros::Time::now();
+    // The watchdog case needs inputs to keep arriving without ever synchronizing.
+    const int repeats = c.skip_right_info ? 8 : 1;
+    bool seen = false;
+    for (int i = 0; i < repeats && !seen; ++i) {
+      publish(bad, i == 0 ? t_bad : nextStamp(), c.skip_right_info);
+      seen = waitFor([&] { return reported(c.report, since); }, c.skip_right_info ? 1.0 : kWait);
+    }
+    EXPECT_TRUE(seen) << "no WARN/ERROR containing '" << c.report << "'";
+
+    const ::ros::Time t_good = nextStamp();
+    publish(good_, t_good);
+    EXPECT_TRUE(waitFor([&] { return depth.get() && depth.get()->header.stamp == t_good; }))
+        << "the good frame after the bad one was not processed";
+  }
+  EXPECT_TRUE(::ros::master::check());
+  std::vector<std::string> nodes;
+  ::ros::master::getNodes(nodes);
+  EXPECT_NE(std::find(nodes.begin(), nodes.end(), "/listereo/dense_depth"), nodes.end()) << "the node died";
+}
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  ::ros::init(argc, argv, "test_dense_depth_node");
+  return RUN_ALL_TESTS();
+}
