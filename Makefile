@@ -18,9 +18,10 @@ build: deps
 test: deps
 	scripts/run_tests.sh
 
-# The main job: for now, project the bundled real KITTI object frame into a sparse depth map.
+# The main job: bundled KITTI frames + a synthetic street -> bags -> the nodelet with the shipped
+# model -> depth PNGs, PLY clouds, panels and an evaluation against the baselines in $(OUT).
 demo: build
-	source .ws/devel/setup.bash && rosrun listereo listereo_project --out $(OUT)
+	scripts/demo.sh $(OUT)
 
 bench: build
 	source .ws/devel/setup.bash && rosrun listereo listereo_bench

@@ -1,9 +1,31 @@
 <launch>
-  <!-- Projects one KITTI object-format frame (default: the bundled real frame) into a sparse
-       depth map and writes it with colour views; the README's `make demo` runs the same tool. -->
-  <arg name="frame" default="$(find listereo)/test/data/kitti_object" />
-  <arg name="out" default="$(env PWD)/out/demo" />
-  <arg name="config" default="$(find listereo)/config/listereo.yaml" />
-  <node pkg="listereo" type="listereo_project" name="listereo_project" output="screen" required="true"
-        args="--frame $(arg frame) --out $(arg out) --config $(arg config)" />
+  <!-- The README's main job: replays a bag through the LiStereo nodelet and records what it
+       publishes (colourized depth, 16-bit depth, PLY clouds, panels) into `out`.
+       scripts/demo.sh makes the bags from the bundled KITTI frames and runs this per bag. -->
+  <arg name="bag" />
+  <arg name="out" />
+  <arg name="model" default="$(find listereo)/models/listereo_lite.pt" />
+  <arg name="lidar_input" default="cloud" doc="cloud, or sparse_depth for bags with projected depth only" />
+  <arg name="rate" default="0.5" doc="slow enough that no frame is dropped on 2 cores" />
+  <arg name="rviz" default="false" />
+  <arg name="max_frames" default="3" doc="PLY clouds and panels for the first N frames" />
+
+  <include file="$(find listereo)/launch/replay.launch">
+    <arg name="bag" value="$(arg bag)" />
+    <arg name="model" value="$(arg model)" />
+    <arg name="lidar_input" value="$(arg lidar_input)" />
+    <arg name="rate" value="$(arg rate)" />
+    <arg name="rviz" value="$(arg rviz)" />
+    <arg name="player_required" value="false" />
+  </include>
+
+  <node pkg="listereo" type="listereo_demo_recorder" name="recorder" output="screen" required="true">
+    <param name="out" value="$(arg out)" />
+    <param name="max_frames" value="$(arg max_frames)" />
+    <param name="idle_timeout" value="8.0" />
+    <remap from="left/image" to="/kitti/camera_color_left/image_raw" />
+    <remap from="left/camera_info" to="/kitti/camera_color_left/camera_info" />
+    <remap from="depth" to="/listereo/depth/image" />
+    <remap from="sparse" to="/listereo/sparse_depth/image" />
+  </node>
 </launch>

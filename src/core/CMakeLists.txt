@@ -5,13 +5,15 @@ add_library(listereo_core
   depth_conversions.cpp
   kitti_calib.cpp
   kitti_io.cpp
+  kitti_folder.cpp
   metrics.cpp
   visualization.cpp
   ip_basic.cpp
   sgbm_stereo.cpp
   nearest_fill.cpp
   sparsity.cpp
-  plot.cpp)
+  plot.cpp
+  ply_io.cpp)
 target_include_directories(listereo_core PUBLIC
   ${PROJECT_SOURCE_DIR}/include ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(listereo_core PUBLIC ${OpenCV_LIBS})
@@ -21,7 +23,7 @@ install(TARGETS listereo_core
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  set(core_tests stereo_camera projection depth_conversions kitti_calib kitti_io metrics real_geometry baselines sparsity plot latest_slot)
+  set(core_tests stereo_camera projection depth_conversions kitti_calib kitti_io metrics real_geometry baselines sparsity plot latest_slot ply_io)
   foreach(t ${core_tests})
     catkin_add_gtest(test_core_${t} ${PROJECT_SOURCE_DIR}/test/core/test_${t}.cpp)
     target_link_libraries(test_core_${t} listereo_core gtest_main pthread)

@@ -29,6 +29,7 @@ StereoResult sgbmStereo(const cv::Mat& left, const cv::Mat& right, const StereoC
     cv::subtract(r.disparity, static_cast<float>(camera.doffs), r.disparity, valid);
   }
   r.depth = disparityToDepth(r.disparity, camera.focalBaseline(), 0.5);
+  cv::min(r.depth, o.max_depth, r.depth);
   return r;
 }
 

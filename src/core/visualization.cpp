@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include <opencv2/imgproc.hpp>
+
+#include "listereo/core/depth_conversions.h"
 
 namespace listereo {
 namespace {
@@ -56,6 +59,32 @@ cv::Mat overlaySparseDepth(const cv::Mat& bgr, const cv::Mat& sparse_depth, int 
     }
   }
   return out;
+}
+
+cv::Mat renderCloudView(const OrganizedCloud& cloud, const cv::Size& size, double fx, double back, double up,
+                        double pitch_deg, int point_size) {
+  cv::Mat image(size, CV_8UC3, cv::Scalar(30, 30, 30));
+  cv::Mat zbuf(size, CV_32FC1, cv::Scalar(std::numeric_limits<float>::infinity()));
+  // Viewer at (0, -up, -back) in the optical frame (y points down), pitched down about x.
+  const double a = pitch_deg * CV_PI / 180.0, ca = std::cos(a), sa = std::sin(a);
+  const double cx = size.width / 2.0, cy = size.height / 2.0;
+  for (const PointXYZRGB& p : cloud.points) {
+    if (!std::isfinite(p.z)) continue;
+    const double x = p.x, y = p.y + up, z = p.z + back;
+    const double yv = ca * y - sa * z, zv = sa * y + ca * z;  // rotate the scene up = look down
+    if (zv < 0.5) continue;
+    const int u = static_cast<int>(fx * x / zv + cx), v = static_cast<int>(fx * yv / zv + cy);
+    for (int dv = 0; dv < point_size; ++dv)
+      for (int du = 0; du < point_size; ++du) {
+        const int uu = u + du, vv = v + dv;
+        if (uu < 0 || vv < 0 || uu >= size.width || vv >= size.height) continue;
+        float& zb = zbuf.at<float>(vv, uu);
+        if (zv >= zb) continue;
+        zb = static_cast<float>(zv);
+        image.at<cv::Vec3b>(vv, uu) = cv::Vec3b(p.b, p.g, p.r);
+      }
+  }
+  return image;
 }
 
 }  // namespace listereo

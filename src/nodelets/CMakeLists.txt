@@ -15,13 +15,17 @@ add_executable(listereo_node ${PROJECT_SOURCE_DIR}/src/tools/node_main.cpp)
 target_include_directories(listereo_node PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(listereo_node ${catkin_LIBRARIES})
 
+add_executable(listereo_demo_recorder ${PROJECT_SOURCE_DIR}/src/tools/demo_recorder_main.cpp)
+target_include_directories(listereo_demo_recorder PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(listereo_demo_recorder listereo_ros ${catkin_LIBRARIES})
+
 add_executable(listereo_init_model ${PROJECT_SOURCE_DIR}/src/tools/init_model_main.cpp)
 target_link_libraries(listereo_init_model listereo_net)
 
 install(TARGETS listereo_nodelets
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
-install(TARGETS listereo_node listereo_init_model RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS listereo_node listereo_init_model listereo_demo_recorder RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(FILES ${PROJECT_SOURCE_DIR}/nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)

@@ -112,10 +112,14 @@ TEST(Sgbm, RecoversAKnownShiftOnTexture) {
       if (d <= 0) continue;
       ++valid;
       good += std::abs(d - shift) < 1.f;
-      ASSERT_NEAR(r.depth.at<float>(y, x), 250.f / d, 1e-3);
+      ASSERT_NEAR(r.depth.at<float>(y, x), std::min(250.f / d, 100.f), 1e-3);
     }
   EXPECT_GT(valid, 0.9 * 100 * 200);
   EXPECT_GT(good, 0.95 * valid);
+  opt.max_depth = 10.0;  // 12.5 m everywhere: capped
+  double max_depth = 0;
+  cv::minMaxLoc(sgbmStereo(left, right, cam, opt).depth, nullptr, &max_depth);
+  EXPECT_DOUBLE_EQ(max_depth, 10.0);
 }
 
 TEST(Baselines, RealKittiFrameWithHeldOutLidar) {

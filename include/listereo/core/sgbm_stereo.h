@@ -18,6 +18,9 @@ struct SgbmOptions {
   int speckle_range = 2;      ///< [px] disparity variation within a speckle region
   int disp12_max_diff = 1;    ///< [px] left-right consistency check
   bool three_way = true;      ///< MODE_SGBM_3WAY: faster, about as accurate as the 5-path default
+  /// [m] depth ceiling, as the network's d_max: sub-pixel disparities would otherwise become
+  /// depths of hundreds of metres and dominate any RMSE
+  double max_depth = 100.0;
 };
 
 struct StereoResult {

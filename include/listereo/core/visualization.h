@@ -5,6 +5,8 @@
 
 namespace listereo {
 
+struct OrganizedCloud;  // depth_conversions.h
+
 /// Colourizes depth by inverse depth (near = warm, far = cool) with OpenCV's TURBO map;
 /// pixels without depth (0, NaN) are black. @param depth CV_32FC1 [m] @return CV_8UC3 BGR
 /// @param min_depth, max_depth colour range [m]
@@ -14,5 +16,13 @@ cv::Mat colorizeDepth(const cv::Mat& depth, float min_depth = 2.f, float max_dep
 /// in the colour of colorizeDepth, so that a LiDAR scan is visible at full-frame scale.
 cv::Mat overlaySparseDepth(const cv::Mat& bgr, const cv::Mat& sparse_depth, int radius = 1, float min_depth = 2.f,
                            float max_depth = 80.f);
+
+/// A picture of a coloured cloud from a virtual camera behind and above the left camera, so that
+/// the 3D structure of a dense depth map shows in a flat image (README, reports; no display needed).
+/// Points are splatted as `point_size` px squares with a z-buffer.
+/// @param back, up how far behind and above the left camera the viewer sits [m]
+/// @param pitch_deg how far the viewer looks down [deg]
+cv::Mat renderCloudView(const OrganizedCloud& cloud, const cv::Size& size, double fx, double back = 12.0,
+                        double up = 6.0, double pitch_deg = 18.0, int point_size = 2);
 
 }  // namespace listereo

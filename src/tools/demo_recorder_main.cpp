@@ -1,0 +1,115 @@
+// listereo_demo_recorder: writes what the nodelet publishes to a folder, frame by frame:
+// colourized depth PNG, KITTI 16-bit depth PNG, the dense cloud as PLY, and a 2x2 panel
+// (left image | sparse LiDAR on it / dense depth | the dense cloud from behind and above).
+//
+// Topics: left/image (the input left image), left/camera_info, depth (depth/image), sparse
+// (sparse_depth/image), matched by exact stamp. Parameters (private): ~out, ~max_frames (PLY and
+// panels for the first N frames; 0 = all), ~idle_timeout [s] (no new frame: the replay is over).
+#include <filesystem>
+#include <iomanip>
+#include <sstream>
+
+#include <message_filters/subscriber.h>
+#include <message_filters/sync_policies/exact_time.h>
+#include <message_filters/synchronizer.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <ros/ros.h>
+
+#include "listereo/core/depth_conversions.h"
+#include "listereo/core/kitti_io.h"
+#include "listereo/core/ply_io.h"
+#include "listereo/core/visualization.h"
+#include "listereo/ros/conversions.h"
+
+namespace {
+
+using sensor_msgs::CameraInfo;
+using sensor_msgs::Image;
+
+cv::Mat labelled(const cv::Mat& img, const std::string& text) {
+  cv::Mat out = img.clone();
+  cv::putText(out, text, {12, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.9, cv::Scalar::all(0), 4, cv::LINE_AA);
+  cv::putText(out, text, {12, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.9, cv::Scalar::all(255), 1, cv::LINE_AA);
+  return out;
+}
+
+class Recorder {
+ public:
+  Recorder(::ros::NodeHandle& nh, ::ros::NodeHandle& pnh) : sync_(Policy(20)) {
+    out_ = pnh.param<std::string>("out", "out/demo/frames");
+    max_frames_ = pnh.param("max_frames", 3);
+    std::filesystem::create_directories(out_);
+    left_.subscribe(nh, "left/image", 20);
+    info_.subscribe(nh, "left/camera_info", 20);
+    depth_.subscribe(nh, "depth", 5);
+    sparse_.subscribe(nh, "sparse", 5);
+    sync_.connectInput(left_, info_, depth_, sparse_);
+    sync_.registerCallback(boost::bind(&Recorder::onFrame, this, boost::placeholders::_1, boost::placeholders::_2,
+                                       boost::placeholders::_3, boost::placeholders::_4));
+    const double idle = pnh.param("idle_timeout", 15.0);
+    timer_ = nh.createWallTimer(::ros::WallDuration(0.5), [this, idle](const ::ros::WallTimerEvent&) {
+      if (frames_ > 0 && (::ros::WallTime::now() - last_).toSec() > idle) ::ros::shutdown();
+    });
+  }
+  int frames() const { return frames_; }
+
+ private:
+  using Policy = message_filters::sync_policies::ExactTime<Image, CameraInfo, Image, Image>;
+
+  void onFrame(const sensor_msgs::ImageConstPtr& left_msg, const sensor_msgs::CameraInfoConstPtr& info,
+               const sensor_msgs::ImageConstPtr& depth_msg, const sensor_msgs::ImageConstPtr& sparse_msg) {
+    last_ = ::ros::WallTime::now();
+    try {
+      const cv::Mat left = listereo::ros::colorImageFromMsg(*left_msg);
+      const cv::Mat depth = listereo::ros::depthImageFromMsg(*depth_msg);
+      const cv::Mat sparse = listereo::ros::depthImageFromMsg(*sparse_msg);
+      listereo::StereoCamera cam;
+      cam.fx = info->P[0];
+      cam.fy = info->P[5];
+      cam.cx = info->P[2];
+      cam.cy = info->P[6];
+      cam.size = left.size();
+      std::ostringstream base;
+      base << out_ << "/frame_" << std::setw(4) << std::setfill('0') << frames_;
+      const cv::Mat colour = listereo::colorizeDepth(depth);
+      cv::imwrite(base.str() + "_depth.png", colour);
+      listereo::writeDepthPng(base.str() + "_depth16.png", depth);
+      if (max_frames_ == 0 || frames_ < max_frames_) {
+        const listereo::OrganizedCloud cloud = listereo::backProject(depth, left, cam, 1, 80.f);
+        listereo::writePly(base.str() + ".ply", cloud);
+        cv::Mat top, bottom, panel;
+        cv::hconcat(labelled(left, "left image"), labelled(listereo::overlaySparseDepth(left, sparse, 1), "sparse LiDAR"), top);
+        cv::hconcat(labelled(colour, "LiStereo dense depth"),
+                    labelled(listereo::renderCloudView(listereo::backProject(depth, left, cam, 2, 60.f), left.size(), cam.fx),
+                             "dense cloud (from behind, above)"),
+                    bottom);
+        cv::vconcat(top, bottom, panel);
+        cv::imwrite(base.str() + "_panel.png", panel);
+      }
+      ++frames_;
+      ROS_INFO("recorded frame %d at %.3f", frames_, depth_msg->header.stamp.toSec());
+    } catch (const std::exception& e) {
+      ROS_ERROR_THROTTLE(5.0, "cannot record the frame at %.3f: %s", depth_msg->header.stamp.toSec(), e.what());
+    }
+  }
+
+  std::string out_;
+  int max_frames_ = 3, frames_ = 0;
+  ::ros::WallTime last_;
+  ::ros::WallTimer timer_;
+  message_filters::Subscriber<Image> left_, depth_, sparse_;
+  message_filters::Subscriber<CameraInfo> info_;
+  message_filters::Synchronizer<Policy> sync_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ::ros::init(argc, argv, "listereo_demo_recorder");
+  ::ros::NodeHandle nh, pnh("~");
+  Recorder recorder(nh, pnh);
+  ::ros::spin();
+  ROS_INFO("recorded %d frames", recorder.frames());
+  return recorder.frames() > 0 ? 0 : 1;
+}
