@@ -55,6 +55,7 @@ class KittiBagWriter {
   void close();
   std::size_t framesWritten() const;
   const std::string& path() const;
+  const KittiStereoCalib& calibration() const;
 
  private:
   struct Impl;

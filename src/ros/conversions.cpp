@@ -1,0 +1,273 @@
+#include "listereo/ros/conversions.h"
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+
+#include <opencv2/imgproc.hpp>
+#include <sensor_msgs/distortion_models.h>
+#include <sensor_msgs/image_encodings.h>
+#include <tf2_eigen/tf2_eigen.h>
+
+namespace listereo::ros {
+namespace {
+
+namespace enc = sensor_msgs::image_encodings;
+
+void require(bool ok, const std::string& msg) {
+  if (!ok) throw std::invalid_argument(msg);
+}
+
+std::string imageName(const sensor_msgs::Image& msg) {
+  return "image (frame " + (msg.header.frame_id.empty() ? std::string("?") : msg.header.frame_id) + ")";
+}
+
+/// A Mat header over the message bytes after checking that step and data hold the image.
+cv::Mat viewOf(const sensor_msgs::Image& msg, int cv_type) {
+  const std::size_t row_bytes = static_cast<std::size_t>(msg.width) * CV_ELEM_SIZE(cv_type);
+  require(msg.width > 0 && msg.height > 0, imageName(msg) + ": empty (width or height is 0)");
+  require(msg.step >= row_bytes, imageName(msg) + ": step " + std::to_string(msg.step) + " is less than width*" +
+                                     std::to_string(CV_ELEM_SIZE(cv_type)) + " bytes for " + msg.encoding);
+  require(msg.step % CV_ELEM_SIZE1(cv_type) == 0,
+          imageName(msg) + ": step " + std::to_string(msg.step) + " is not a multiple of the channel size");
+  require(msg.data.size() >= static_cast<std::size_t>(msg.step) * msg.height,
+          imageName(msg) + ": data has " + std::to_string(msg.data.size()) + " bytes, expected step*height = " +
+              std::to_string(static_cast<std::size_t>(msg.step) * msg.height));
+  return cv::Mat(static_cast<int>(msg.height), static_cast<int>(msg.width), cv_type,
+                 const_cast<std::uint8_t*>(msg.data.data()), msg.step);
+}
+
+bool hostIsBigEndian() {
+  const std::uint16_t one = 1;
+  std::uint8_t first = 0;
+  std::memcpy(&first, &one, 1);
+  return first == 0;
+}
+
+const sensor_msgs::PointField* findField(const sensor_msgs::PointCloud2& cloud, const std::string& name) {
+  for (const auto& f : cloud.fields)
+    if (f.name == name) return &f;
+  return nullptr;
+}
+
+std::size_t floatFieldOffset(const sensor_msgs::PointCloud2& cloud, const std::string& name) {
+  const sensor_msgs::PointField* f = findField(cloud, name);
+  require(f != nullptr, "PointCloud2 (frame " + cloud.header.frame_id + "): no field \"" + name +
+                            "\" (x, y, z are required)");
+  require(f->datatype == sensor_msgs::PointField::FLOAT32 && f->count == 1,
+          "PointCloud2 (frame " + cloud.header.frame_id + "): field \"" + name + "\" must be one FLOAT32, got datatype " +
+              std::to_string(f->datatype) + " count " + std::to_string(f->count));
+  require(f->offset + 4 <= cloud.point_step, "PointCloud2: field \"" + name + "\" at offset " +
+                                                 std::to_string(f->offset) + " does not fit point_step " +
+                                                 std::to_string(cloud.point_step));
+  return f->offset;
+}
+
+sensor_msgs::PointField field(const std::string& name, std::uint32_t offset, std::uint8_t type) {
+  sensor_msgs::PointField f;
+  f.name = name;
+  f.offset = offset;
+  f.datatype = type;
+  f.count = 1;
+  return f;
+}
+
+}  // namespace
+
+ProjectionMatrix projectionFromCameraInfo(const sensor_msgs::CameraInfo& info) {
+  ProjectionMatrix P;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) P(r, c) = info.P[4 * r + c];
+  return P;
+}
+
+StereoCamera stereoCameraFromInfos(const sensor_msgs::CameraInfo& left, const sensor_msgs::CameraInfo& right) {
+  require(left.width > 0 && left.height > 0, "left camera_info (frame " + left.header.frame_id + ") has no image size");
+  require(right.width > 0 && right.height > 0,
+          "right camera_info (frame " + right.header.frame_id + ") has no image size");
+  const cv::Size ls(static_cast<int>(left.width), static_cast<int>(left.height));
+  const cv::Size rs(static_cast<int>(right.width), static_cast<int>(right.height));
+  try {
+    return StereoCamera::fromProjections(projectionFromCameraInfo(left), projectionFromCameraInfo(right), ls, rs);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("camera_info P matrices (left ") + left.header.frame_id + ", right " +
+                                right.header.frame_id + "): " + e.what());
+  }
+}
+
+sensor_msgs::CameraInfo cameraInfoFromStereo(const StereoCamera& camera, bool right_camera,
+                                             const std_msgs::Header& header) {
+  sensor_msgs::CameraInfo info;
+  info.header = header;
+  info.width = static_cast<std::uint32_t>(camera.size.width);
+  info.height = static_cast<std::uint32_t>(camera.size.height);
+  info.distortion_model = sensor_msgs::distortion_models::PLUMB_BOB;
+  info.D.assign(5, 0.0);  // the images are rectified
+  const double cx = right_camera ? camera.cx - camera.doffs : camera.cx;
+  info.K = {camera.fx, 0, cx, 0, camera.fy, camera.cy, 0, 0, 1};
+  info.R = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  const double tx = right_camera ? -camera.fx * camera.baseline : 0.0;
+  info.P = {camera.fx, 0, cx, tx, 0, camera.fy, camera.cy, 0, 0, 0, 1, 0};
+  return info;
+}
+
+cv::Mat colorImageFromMsg(const sensor_msgs::Image& msg) {
+  cv::Mat bgr;
+  if (msg.encoding == enc::BGR8) {
+    viewOf(msg, CV_8UC3).copyTo(bgr);
+  } else if (msg.encoding == enc::RGB8) {
+    cv::cvtColor(viewOf(msg, CV_8UC3), bgr, cv::COLOR_RGB2BGR);
+  } else if (msg.encoding == enc::MONO8) {
+    cv::cvtColor(viewOf(msg, CV_8UC1), bgr, cv::COLOR_GRAY2BGR);
+  } else {
+    throw std::invalid_argument(imageName(msg) + ": encoding \"" + msg.encoding +
+                                "\" is not supported for colour images (expected bgr8, rgb8 or mono8)");
+  }
+  return bgr;
+}
+
+cv::Mat depthImageFromMsg(const sensor_msgs::Image& msg) {
+  require(msg.encoding == enc::TYPE_32FC1, imageName(msg) + ": encoding \"" + msg.encoding +
+                                               "\" is not supported for depth images (expected 32FC1, metres)");
+  require(static_cast<bool>(msg.is_bigendian) == hostIsBigEndian(),
+          imageName(msg) + ": 32FC1 data in the other byte order is not supported");
+  cv::Mat depth = viewOf(msg, CV_32FC1).clone();
+  for (int r = 0; r < depth.rows; ++r) {
+    float* row = depth.ptr<float>(r);
+    for (int c = 0; c < depth.cols; ++c)
+      if (!std::isfinite(row[c]) || row[c] <= 0.f) row[c] = 0.f;
+  }
+  return depth;
+}
+
+sensor_msgs::Image colorImageToMsg(const cv::Mat& bgr, const std_msgs::Header& header) {
+  require(bgr.type() == CV_8UC3, "colour image must be CV_8UC3 (BGR)");
+  sensor_msgs::Image msg;
+  msg.header = header;
+  msg.height = static_cast<std::uint32_t>(bgr.rows);
+  msg.width = static_cast<std::uint32_t>(bgr.cols);
+  msg.encoding = enc::BGR8;
+  msg.is_bigendian = false;
+  msg.step = msg.width * 3;
+  msg.data.resize(static_cast<std::size_t>(msg.step) * msg.height);
+  for (int r = 0; r < bgr.rows; ++r) std::memcpy(&msg.data[r * msg.step], bgr.ptr(r), msg.step);
+  return msg;
+}
+
+sensor_msgs::Image depthImageToMsg(const cv::Mat& depth, const std_msgs::Header& header) {
+  require(depth.type() == CV_32FC1, "depth image must be CV_32FC1 [m]");
+  sensor_msgs::Image msg;
+  msg.header = header;
+  msg.height = static_cast<std::uint32_t>(depth.rows);
+  msg.width = static_cast<std::uint32_t>(depth.cols);
+  msg.encoding = enc::TYPE_32FC1;
+  msg.is_bigendian = hostIsBigEndian();
+  msg.step = msg.width * 4;
+  msg.data.resize(static_cast<std::size_t>(msg.step) * msg.height);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int r = 0; r < depth.rows; ++r) {
+    const float* in = depth.ptr<float>(r);
+    float* out = reinterpret_cast<float*>(&msg.data[r * msg.step]);
+    for (int c = 0; c < depth.cols; ++c) out[c] = (std::isfinite(in[c]) && in[c] > 0.f) ? in[c] : nan;
+  }
+  return msg;
+}
+
+PointBuffer pointBufferFromCloud(const sensor_msgs::PointCloud2& cloud) {
+  const std::string name = "PointCloud2 (frame " + cloud.header.frame_id + ")";
+  require(!cloud.is_bigendian || hostIsBigEndian(), name + ": big-endian data is not supported");
+  PointBuffer b;
+  b.count = static_cast<std::size_t>(cloud.width) * cloud.height;
+  b.stride = cloud.point_step;
+  b.x_offset = floatFieldOffset(cloud, "x");
+  b.y_offset = floatFieldOffset(cloud, "y");
+  b.z_offset = floatFieldOffset(cloud, "z");
+  require(cloud.height <= 1 || cloud.row_step == cloud.width * cloud.point_step,
+          name + ": rows are padded (row_step " + std::to_string(cloud.row_step) + " != width*point_step)");
+  require(cloud.data.size() >= b.count * b.stride, name + ": data has " + std::to_string(cloud.data.size()) +
+                                                       " bytes, expected width*height*point_step = " +
+                                                       std::to_string(b.count * b.stride));
+  for (const char* intensity : {"intensity", "i"}) {
+    const sensor_msgs::PointField* f = findField(cloud, intensity);
+    if (f && f->datatype == sensor_msgs::PointField::FLOAT32 && f->offset + 4 <= cloud.point_step) {
+      b.intensity_offset = static_cast<int>(f->offset);
+      break;
+    }
+  }
+  b.data = cloud.data.data();
+  return b;
+}
+
+LidarScan lidarScanFromCloud(const sensor_msgs::PointCloud2& cloud) {
+  const PointBuffer b = pointBufferFromCloud(cloud);
+  const sensor_msgs::PointField* ring = findField(cloud, "ring");
+  const bool has_ring = ring && ring->datatype == sensor_msgs::PointField::UINT16 && ring->offset + 2 <= b.stride;
+  LidarScan scan;
+  scan.xyzi.resize(4 * b.count);
+  if (has_ring) scan.ring.resize(b.count);
+  for (std::size_t i = 0; i < b.count; ++i) {
+    const std::uint8_t* p = b.data + i * b.stride;
+    float* out = &scan.xyzi[4 * i];
+    std::memcpy(&out[0], p + b.x_offset, 4);
+    std::memcpy(&out[1], p + b.y_offset, 4);
+    std::memcpy(&out[2], p + b.z_offset, 4);
+    if (b.intensity_offset >= 0) std::memcpy(&out[3], p + b.intensity_offset, 4);
+    else out[3] = 0.f;
+    if (has_ring) std::memcpy(&scan.ring[i], p + ring->offset, 2);
+  }
+  return scan;
+}
+
+sensor_msgs::PointCloud2 cloudFromLidarScan(const LidarScan& scan, const std_msgs::Header& header) {
+  require(scan.xyzi.size() % 4 == 0, "LidarScan: xyzi holds " + std::to_string(scan.xyzi.size()) +
+                                         " floats, not a multiple of 4");
+  const std::size_t n = scan.size();
+  const bool has_ring = !scan.ring.empty();
+  require(!has_ring || scan.ring.size() == n, "LidarScan: " + std::to_string(scan.ring.size()) + " rings for " +
+                                                  std::to_string(n) + " points");
+  sensor_msgs::PointCloud2 cloud;
+  cloud.header = header;
+  cloud.height = 1;
+  cloud.width = static_cast<std::uint32_t>(n);
+  cloud.fields = {field("x", 0, sensor_msgs::PointField::FLOAT32), field("y", 4, sensor_msgs::PointField::FLOAT32),
+                  field("z", 8, sensor_msgs::PointField::FLOAT32),
+                  field("intensity", 12, sensor_msgs::PointField::FLOAT32)};
+  if (has_ring) cloud.fields.push_back(field("ring", 16, sensor_msgs::PointField::UINT16));
+  cloud.is_bigendian = hostIsBigEndian();
+  cloud.point_step = has_ring ? 20 : 16;  // ring padded to keep every point 4-byte aligned
+  cloud.row_step = cloud.point_step * cloud.width;
+  cloud.data.assign(static_cast<std::size_t>(cloud.row_step), 0);
+  bool dense = true;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint8_t* p = &cloud.data[i * cloud.point_step];
+    std::memcpy(p, &scan.xyzi[4 * i], 16);
+    if (has_ring) std::memcpy(p + 16, &scan.ring[i], 2);
+    dense = dense && std::isfinite(scan.xyzi[4 * i]) && std::isfinite(scan.xyzi[4 * i + 1]) &&
+            std::isfinite(scan.xyzi[4 * i + 2]);
+  }
+  cloud.is_dense = dense;
+  return cloud;
+}
+
+::ros::Time rosTimeFromNs(std::int64_t stamp_ns) {
+  constexpr std::int64_t kNs = 1000000000;
+  require(stamp_ns >= 0 && stamp_ns / kNs <= std::numeric_limits<std::uint32_t>::max(),
+          "stamp " + std::to_string(stamp_ns) + " ns is outside the range of ros::Time");
+  return ::ros::Time(static_cast<std::uint32_t>(stamp_ns / kNs), static_cast<std::uint32_t>(stamp_ns % kNs));
+}
+
+std::int64_t nsFromRosTime(const ::ros::Time& t) {
+  return static_cast<std::int64_t>(t.sec) * 1000000000 + t.nsec;
+}
+
+geometry_msgs::TransformStamped transformMsg(const Eigen::Isometry3d& T_parent_child, const std::string& parent,
+                                             const std::string& child, const ::ros::Time& stamp) {
+  geometry_msgs::TransformStamped t = tf2::eigenToTransform(T_parent_child);  // rotation(): nearest rotation
+  t.header.frame_id = parent;
+  t.header.stamp = stamp;
+  t.child_frame_id = child;
+  return t;
+}
+
+}  // namespace listereo::ros

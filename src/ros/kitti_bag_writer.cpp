@@ -1,0 +1,172 @@
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+
+#include <boost/make_shared.hpp>
+#include <ros/message_traits.h>
+#include <rosbag/bag.h>
+#include <rosbag/exceptions.h>
+#include <tf2_msgs/TFMessage.h>
+
+#include "listereo/ros/conversions.h"
+#include "listereo/ros/kitti_bag.h"
+
+namespace listereo::ros {
+namespace {
+
+namespace fs = std::filesystem;
+namespace names = kitti_names;
+
+constexpr const char* kCallerId = "/listereo_kitti_bag_writer";
+
+/// The connection header rosbag stores for a latched topic, so that `rosbag play` republishes
+/// /tf_static latched, as tf2_ros's static broadcaster does.
+template <class M>
+boost::shared_ptr<::ros::M_string> latchedConnectionHeader(const std::string& topic) {
+  auto h = boost::make_shared<::ros::M_string>();
+  (*h)["topic"] = topic;
+  (*h)["type"] = ::ros::message_traits::datatype<M>();
+  (*h)["md5sum"] = ::ros::message_traits::md5sum<M>();
+  (*h)["message_definition"] = ::ros::message_traits::definition<M>();
+  (*h)["callerid"] = kCallerId;
+  (*h)["latching"] = "1";
+  return h;
+}
+
+rosbag::compression::CompressionType rosbagCompression(BagCompression c) {
+  switch (c) {
+    case BagCompression::kLz4: return rosbag::compression::LZ4;
+    case BagCompression::kBz2: return rosbag::compression::BZ2;
+    case BagCompression::kNone: break;
+  }
+  return rosbag::compression::Uncompressed;
+}
+
+void requireImage(const cv::Mat& m, int type, const cv::Size& size, const std::string& what) {
+  if (m.type() != type || m.size() != size)
+    throw std::invalid_argument("KittiBagWriter: " + what + " is " + std::to_string(m.cols) + "x" +
+                                std::to_string(m.rows) + " type " + std::to_string(m.type()) + ", expected " +
+                                std::to_string(size.width) + "x" + std::to_string(size.height) + " type " +
+                                std::to_string(type) + " (calib.camera.size)");
+}
+
+std_msgs::Header header(const std::string& frame_id, const ::ros::Time& stamp, std::uint32_t seq) {
+  std_msgs::Header h;
+  h.frame_id = frame_id;
+  h.stamp = stamp;
+  h.seq = seq;
+  return h;
+}
+
+}  // namespace
+
+struct KittiBagWriter::Impl {
+  std::string path, partial_path;
+  KittiStereoCalib calib;
+  rosbag::Bag bag;
+  bool open = false;
+  std::size_t frames = 0;
+  std::int64_t last_stamp_ns = 0;
+
+  void writeStaticTransforms(const ::ros::Time& stamp) {
+    tf2_msgs::TFMessage tf;
+    tf.transforms.push_back(transformMsg(calib.T_cam_velo, names::kLeftFrame, names::kVeloFrame, stamp));
+    Eigen::Isometry3d T_left_right = Eigen::Isometry3d::Identity();
+    T_left_right.translation() = Eigen::Vector3d(calib.camera.baseline, 0, 0);  // right camera at +x
+    tf.transforms.push_back(transformMsg(T_left_right, names::kLeftFrame, names::kRightFrame, stamp));
+    bag.write(names::kTfStatic, stamp, tf, latchedConnectionHeader<tf2_msgs::TFMessage>(names::kTfStatic));
+  }
+
+  void discard() noexcept {
+    if (!open) return;
+    open = false;
+    try {
+      bag.close();
+    } catch (...) {
+    }
+    std::error_code ec;
+    fs::remove(partial_path, ec);
+  }
+};
+
+KittiBagWriter::KittiBagWriter(const std::string& path, const KittiStereoCalib& calib, BagCompression compression)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->path = path;
+  impl_->partial_path = path + ".partial";
+  impl_->calib = calib;
+  if (calib.camera.fx <= 0 || calib.camera.size.empty() || calib.camera.baseline <= 0)
+    throw std::invalid_argument("KittiBagWriter: calibration has no camera (fx, size and baseline must be positive)");
+  try {
+    impl_->bag.open(impl_->partial_path, rosbag::bagmode::Write);
+  } catch (const rosbag::BagException& e) {
+    throw std::runtime_error("cannot create bag " + impl_->partial_path + ": " + e.what());
+  }
+  impl_->bag.setCompression(rosbagCompression(compression));
+  impl_->open = true;
+}
+
+KittiBagWriter::~KittiBagWriter() { impl_->discard(); }
+
+void KittiBagWriter::write(const StereoLidarFrame& frame) {
+  Impl& d = *impl_;
+  if (!d.open) throw std::logic_error("KittiBagWriter::write after close() of " + d.path);
+  const cv::Size size = d.calib.camera.size;
+  requireImage(frame.left, CV_8UC3, size, "left image");
+  requireImage(frame.right, CV_8UC3, size, "right image");
+  if (!frame.depth_sparse.empty()) requireImage(frame.depth_sparse, CV_32FC1, size, "depth_sparse");
+  if (!frame.depth_gt.empty()) requireImage(frame.depth_gt, CV_32FC1, size, "depth_gt");
+  if (frame.stamp_ns <= 0 || frame.stamp_ns <= d.last_stamp_ns)
+    throw std::invalid_argument("KittiBagWriter: frame " + std::to_string(d.frames) + " has stamp " +
+                                std::to_string(frame.stamp_ns) + " ns; stamps must be positive and increasing (previous " +
+                                std::to_string(d.last_stamp_ns) + " ns)");
+  const ::ros::Time stamp = rosTimeFromNs(frame.stamp_ns);
+  const auto seq = static_cast<std::uint32_t>(d.frames);
+  // Convert everything first: a malformed scan must not leave half a frame in the bag.
+  const auto left_header = header(names::kLeftFrame, stamp, seq);
+  const auto right_header = header(names::kRightFrame, stamp, seq);
+  sensor_msgs::PointCloud2 cloud;
+  if (frame.scan.size() > 0) cloud = cloudFromLidarScan(frame.scan, header(names::kVeloFrame, stamp, seq));
+
+  try {
+    if (d.frames == 0) d.writeStaticTransforms(stamp);
+    d.bag.write(names::kLeftInfo, stamp, cameraInfoFromStereo(d.calib.camera, false, left_header));
+    d.bag.write(names::kLeftImage, stamp, colorImageToMsg(frame.left, left_header));
+    d.bag.write(names::kRightInfo, stamp, cameraInfoFromStereo(d.calib.camera, true, right_header));
+    d.bag.write(names::kRightImage, stamp, colorImageToMsg(frame.right, right_header));
+    if (frame.scan.size() > 0) d.bag.write(names::kCloud, stamp, cloud);
+    if (!frame.depth_sparse.empty())
+      d.bag.write(names::kDepthSparse, stamp, depthImageToMsg(frame.depth_sparse, left_header));
+    if (!frame.depth_gt.empty()) d.bag.write(names::kDepthGt, stamp, depthImageToMsg(frame.depth_gt, left_header));
+  } catch (const rosbag::BagException& e) {
+    throw std::runtime_error("writing " + d.partial_path + ": " + e.what());
+  }
+  d.last_stamp_ns = frame.stamp_ns;
+  ++d.frames;
+}
+
+void KittiBagWriter::close() {
+  Impl& d = *impl_;
+  if (!d.open) return;
+  try {
+    d.bag.close();
+  } catch (const rosbag::BagException& e) {
+    d.discard();
+    throw std::runtime_error("closing " + d.partial_path + ": " + e.what());
+  }
+  d.open = false;
+  std::error_code ec;
+  fs::rename(d.partial_path, d.path, ec);
+  if (ec) {
+    std::error_code ignored;
+    fs::remove(d.partial_path, ignored);
+    throw std::runtime_error("cannot move " + d.partial_path + " to " + d.path + ": " + ec.message());
+  }
+}
+
+std::size_t KittiBagWriter::framesWritten() const { return impl_->frames; }
+
+const std::string& KittiBagWriter::path() const { return impl_->path; }
+
+const KittiStereoCalib& KittiBagWriter::calibration() const { return impl_->calib; }
+
+}  // namespace listereo::ros

@@ -1,0 +1,201 @@
+// kitti_to_bag: KITTI raw drives, depth-completion annotations and object frames to bags with
+// the kitti2bag layout (listereo::ros::importKitti*), plus the paper's random split of the
+// depth-completion validation set into frame lists.
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "listereo/ros/kitti_import.h"
+
+namespace fs = std::filesystem;
+using namespace listereo;
+using namespace listereo::ros;
+
+namespace {
+
+volatile std::sig_atomic_t g_interrupted = 0;
+void onSignal(int) { g_interrupted = 1; }
+
+int usage() {
+  std::cerr <<
+      "usage:\n"
+      "  kitti_to_bag raw DRIVE_DIR -o OUT.bag [--calib-dir DIR] [--depth-root DIR]... [--frames A-B|A,B,...]\n"
+      "      a raw sync drive (<date>/<date>_drive_<nnnn>_sync); calibration from its parent folder;\n"
+      "      proj_depth/velodyne_raw and groundtruth from the drive or from a --depth-root\n"
+      "      (data_depth_velodyne, data_depth_annotated: <root>[/train|/val]/<drive>/proj_depth)\n"
+      "  kitti_to_bag object DIR -o OUT.bag [--ids ID,ID,...]\n"
+      "      object format: DIR/image_2, image_3, velodyne, calib; or one frame: calib.txt, left.png,\n"
+      "      right.png, lidar.bin\n"
+      "  kitti_to_bag split --raw-root ROOT --list LIST.txt [--list ...] --out-dir DIR [--depth-root DIR]...\n"
+      "      each list becomes DIR/<list name>/<drive>.bag (drives in ROOT/<date>/<drive>)\n"
+      "  kitti_to_bag make-split --depth-root VAL_DIR --out-dir DIR [--sizes 2426,1000] [--names test,val] [--seed 0]\n"
+      "      the paper's protocol: frames with ground truth in VAL_DIR (data_depth_annotated/val)\n"
+      "      shuffled with the seed and cut into DIR/<name>.txt lists\n"
+      "common: --compression none|lz4|bz2 (default none)\n";
+  return 2;
+}
+
+struct Args {
+  std::string command, input, out, calib_dir, raw_root, out_dir, frames, ids, compression = "none";
+  std::vector<std::string> depth_roots, lists;
+  std::string sizes = "2426,1000", names = "test,val";
+  std::string seed = "0";
+};
+
+std::vector<std::string> splitComma(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  std::string tok;
+  while (std::getline(in, tok, ','))
+    if (!tok.empty()) out.push_back(tok);
+  return out;
+}
+
+/// A non-negative integer option value, or an error that names the option.
+unsigned long long toNumber(const std::string& text, const std::string& option) {
+  std::size_t used = 0;
+  unsigned long long v = 0;
+  try {
+    v = std::stoull(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (text.empty() || used != text.size() || text[0] == '-')
+    throw std::invalid_argument(option + ": \"" + text + "\" is not a non-negative integer");
+  return v;
+}
+
+/// "5-100" or "5,6,9" -> file numbers.
+std::vector<int> parseFrames(const std::string& s) {
+  std::vector<int> out;
+  for (const std::string& tok : splitComma(s)) {
+    const auto dash = tok.find('-');
+    if (dash == std::string::npos) {
+      out.push_back(static_cast<int>(toNumber(tok, "--frames")));
+    } else {
+      const int a = static_cast<int>(toNumber(tok.substr(0, dash), "--frames"));
+      const int b = static_cast<int>(toNumber(tok.substr(dash + 1), "--frames"));
+      if (b < a) throw std::invalid_argument("--frames: range \"" + tok + "\" ends before it starts");
+      for (int i = a; i <= b; ++i) out.push_back(i);
+    }
+  }
+  return out;
+}
+
+BagCompression parseCompression(const std::string& s) {
+  static const std::map<std::string, BagCompression> m = {
+      {"none", BagCompression::kNone}, {"lz4", BagCompression::kLz4}, {"bz2", BagCompression::kBz2}};
+  const auto it = m.find(s);
+  if (it == m.end()) throw std::invalid_argument("--compression must be none, lz4 or bz2, got \"" + s + "\"");
+  return it->second;
+}
+
+/// Progress on stderr at most every 2 s per bag and at its last frame; Ctrl-C stops the import
+/// (the unfinished bag is removed by the writer).
+ProgressCallback progressPrinter() {
+  auto last = std::make_shared<std::chrono::steady_clock::time_point>();
+  auto start = std::make_shared<std::chrono::steady_clock::time_point>();
+  return [last, start](const ImportProgress& p) {
+    if (g_interrupted) throw std::runtime_error("interrupted; " + p.bag + " was not written");
+    const auto now = std::chrono::steady_clock::now();
+    if (p.done == 1) *start = now;
+    if (p.done != p.total && now - *last < std::chrono::seconds(2)) return;
+    *last = now;
+    const double s = std::chrono::duration<double>(now - *start).count();
+    std::cerr << "kitti_to_bag: " << p.bag << ": " << p.done << "/" << p.total << " frames ("
+              << 100 * p.done / p.total << "%)";
+    if (p.done > 1 && s > 0) std::cerr << ", " << static_cast<int>((p.done - 1) / s * 10) / 10.0 << " frames/s";
+    std::cerr << "\n";
+  };
+}
+
+void printReport(const ImportReport& r) {
+  std::cout << "wrote " << r.bag << ": " << r.frames << " frames (" << r.with_scan << " with a scan, "
+            << r.with_sparse_depth << " with sparse depth, " << r.with_ground_truth << " with ground truth)\n";
+}
+
+int run(const Args& a) {
+  KittiImportOptions options;
+  options.compression = parseCompression(a.compression);
+  options.progress = progressPrinter();
+  KittiRawOptions raw;
+  raw.calib_dir = a.calib_dir;
+  raw.depth_roots = a.depth_roots;
+  if (a.command == "raw") {
+    if (a.input.empty() || a.out.empty()) return usage();
+    const KittiRawDrive drive = openKittiRawDrive(a.input, raw);
+    printReport(importKittiRawDrive(drive, a.out, a.frames.empty() ? std::vector<int>{} : parseFrames(a.frames), options));
+  } else if (a.command == "object") {
+    if (a.input.empty() || a.out.empty()) return usage();
+    printReport(importKittiObjectFrames(listKittiObjectFrames(a.input, splitComma(a.ids)), a.out, options));
+  } else if (a.command == "split") {
+    if (a.raw_root.empty() || a.lists.empty() || a.out_dir.empty()) return usage();
+    for (const ImportReport& r : importKittiSplits(a.raw_root, a.lists, a.out_dir, raw, options)) printReport(r);
+  } else if (a.command == "make-split") {
+    if (a.depth_roots.size() != 1 || a.out_dir.empty()) return usage();
+    std::vector<std::size_t> sizes;
+    for (const std::string& s : splitComma(a.sizes)) sizes.push_back(toNumber(s, "--sizes"));
+    const std::vector<std::string> names = splitComma(a.names);
+    if (names.size() != sizes.size()) throw std::invalid_argument("--names and --sizes differ in length");
+    const std::vector<KittiFrameRef> all = listAnnotatedFrames(a.depth_roots.front());
+    const auto parts = randomSplit(all, sizes, toNumber(a.seed, "--seed"));
+    fs::create_directories(a.out_dir);
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+      const std::string path = (fs::path(a.out_dir) / (names[i] + ".txt")).string();
+      writeKittiFrameList(path, parts[i]);
+      std::cout << "wrote " << path << ": " << parts[i].size() << " of " << all.size() << " frames (seed " << a.seed
+                << ")\n";
+    }
+  } else {
+    return usage();
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args a;
+  std::vector<std::string> positional;
+  for (int i = 1; i < argc; ++i) {
+    const std::string k = argv[i];
+    if (k.rfind("__", 0) == 0) continue;  // roslaunch's __name:= and __log:=
+    if (k == "-h" || k == "--help") return usage();
+    if (k.rfind("-", 0) != 0) {
+      positional.push_back(k);
+      continue;
+    }
+    if (i + 1 >= argc) return usage();
+    const std::string v = argv[++i];
+    if (k == "-o" || k == "--out") a.out = v;
+    else if (k == "--calib-dir") a.calib_dir = v;
+    else if (k == "--depth-root") a.depth_roots.push_back(v);
+    else if (k == "--frames") a.frames = v;
+    else if (k == "--ids") a.ids = v;
+    else if (k == "--raw-root") a.raw_root = v;
+    else if (k == "--list") a.lists.push_back(v);
+    else if (k == "--out-dir") a.out_dir = v;
+    else if (k == "--sizes") a.sizes = v;
+    else if (k == "--names") a.names = v;
+    else if (k == "--seed") a.seed = v;
+    else if (k == "--compression") a.compression = v;
+    else return usage();
+  }
+  if (positional.empty() || positional.size() > 2) return usage();
+  a.command = positional[0];
+  if (positional.size() == 2) a.input = positional[1];
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  try {
+    return run(a);
+  } catch (const std::exception& e) {
+    std::cerr << "kitti_to_bag: " << e.what() << "\n";
+    return 1;
+  }
+}

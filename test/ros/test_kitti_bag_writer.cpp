@@ -1,0 +1,180 @@
+// KittiBagWriter: two frames written, read back with the plain rosbag API.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+
+#include <opencv2/imgproc.hpp>
+
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <tf2_eigen/tf2_eigen.h>
+#include <tf2_msgs/TFMessage.h>
+
+#include "listereo/ros/conversions.h"
+#include "listereo/ros/kitti_bag.h"
+#include "test_util.h"
+
+using namespace listereo;
+using namespace listereo::ros;
+namespace names = listereo::ros::kitti_names;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr std::int64_t kStamp0 = 1317043079287203584;  // 2011-09-26 13:17:59.287203584 (UTC)
+constexpr std::int64_t kStep = 103765000;              // ~10 Hz [ns]
+
+}  // namespace
+
+TEST(KittiBagWriter, TwoFramesReadBackWithRosbag) {
+  test::TempDir dir;
+  const KittiStereoCalib calib = test::smallRig();
+  const StereoLidarFrame f0 = test::smallFrame(calib, 0, kStamp0);
+  StereoLidarFrame f1 = test::smallFrame(calib, 1, kStamp0 + kStep);
+  f1.depth_gt.release();  // GT is optional per frame (KITTI has none for the first/last 5 frames)
+  {
+    KittiBagWriter writer(dir / "out.bag", calib);
+    writer.write(f0);
+    writer.write(f1);
+    EXPECT_EQ(writer.framesWritten(), 2u);
+    EXPECT_TRUE(fs::exists(dir / "out.bag.partial"));
+    EXPECT_FALSE(fs::exists(dir / "out.bag"));
+    writer.close();
+  }
+  EXPECT_FALSE(fs::exists(dir / "out.bag.partial"));
+
+  rosbag::Bag bag(dir / "out.bag", rosbag::bagmode::Read);
+  rosbag::View view(bag);
+  std::map<std::string, int> count;
+  std::map<std::string, std::string> type;
+  for (const rosbag::ConnectionInfo* c : view.getConnections()) type[c->topic] = c->datatype;
+  EXPECT_EQ(type[names::kLeftImage], "sensor_msgs/Image");
+  EXPECT_EQ(type[names::kLeftInfo], "sensor_msgs/CameraInfo");
+  EXPECT_EQ(type[names::kCloud], "sensor_msgs/PointCloud2");
+  EXPECT_EQ(type[names::kTfStatic], "tf2_msgs/TFMessage");
+  for (const rosbag::ConnectionInfo* c : view.getConnections())
+    if (c->topic == names::kTfStatic) EXPECT_EQ(c->header->at("latching"), "1");
+
+  const std::int64_t stamps[2] = {kStamp0, kStamp0 + kStep};
+  for (const rosbag::MessageInstance& m : view) {
+    const int k = count[m.getTopic()]++;
+    ASSERT_LT(k, 2) << m.getTopic();
+    EXPECT_EQ(nsFromRosTime(m.getTime()), stamps[k]) << m.getTopic();  // write time = stamp
+    const StereoLidarFrame& f = k == 0 ? f0 : f1;
+    if (auto img = m.instantiate<sensor_msgs::Image>()) {
+      EXPECT_EQ(nsFromRosTime(img->header.stamp), stamps[k]);
+      if (m.getTopic() == names::kLeftImage || m.getTopic() == names::kRightImage) {
+        EXPECT_EQ(img->encoding, "bgr8");
+        const cv::Mat expected = m.getTopic() == names::kLeftImage ? f.left : f.right;
+        EXPECT_EQ(cv::norm(colorImageFromMsg(*img), expected, cv::NORM_INF), 0.0);
+        EXPECT_EQ(img->header.frame_id, m.getTopic() == names::kLeftImage ? names::kLeftFrame : names::kRightFrame);
+      } else {
+        EXPECT_EQ(img->encoding, "32FC1");
+        EXPECT_EQ(img->header.frame_id, names::kLeftFrame);
+        const cv::Mat& expected = m.getTopic() == names::kDepthSparse ? f.depth_sparse : f.depth_gt;
+        EXPECT_EQ(cv::norm(depthImageFromMsg(*img), expected, cv::NORM_INF), 0.0);
+        EXPECT_TRUE(std::isnan(reinterpret_cast<const float*>(img->data.data())[0]));  // REP 118: NaN = none
+      }
+    } else if (auto info = m.instantiate<sensor_msgs::CameraInfo>()) {
+      EXPECT_EQ(nsFromRosTime(info->header.stamp), stamps[k]);
+      EXPECT_EQ(info->width, 64u);
+      EXPECT_EQ(info->height, 32u);
+      EXPECT_EQ(info->distortion_model, "plumb_bob");
+      ASSERT_EQ(info->D.size(), 5u);
+      EXPECT_EQ(info->K[0], 50.0);
+      EXPECT_EQ(info->R[4], 1.0);
+      const bool right = m.getTopic() == names::kRightInfo;
+      EXPECT_NEAR(info->P[3], right ? -25.0 : 0.0, 1e-12);
+      EXPECT_EQ(info->header.frame_id, right ? names::kRightFrame : names::kLeftFrame);
+    } else if (auto cloud = m.instantiate<sensor_msgs::PointCloud2>()) {
+      EXPECT_EQ(cloud->header.frame_id, names::kVeloFrame);
+      ASSERT_EQ(cloud->fields.size(), 5u);
+      EXPECT_EQ(cloud->fields[3].name, "intensity");
+      EXPECT_EQ(cloud->fields[4].name, "ring");
+      EXPECT_EQ(cloud->fields[4].datatype, sensor_msgs::PointField::UINT16);
+      const LidarScan back = lidarScanFromCloud(*cloud);
+      EXPECT_EQ(back.xyzi, f.scan.xyzi);
+      EXPECT_EQ(back.ring, f.scan.ring);
+    } else if (auto tf = m.instantiate<tf2_msgs::TFMessage>()) {
+      ASSERT_EQ(tf->transforms.size(), 2u);
+      for (const auto& t : tf->transforms) {
+        EXPECT_EQ(t.header.frame_id, names::kLeftFrame);
+        EXPECT_EQ(nsFromRosTime(t.header.stamp), kStamp0);
+        const Eigen::Isometry3d T = tf2::transformToEigen(t);
+        if (t.child_frame_id == names::kVeloFrame) {
+          EXPECT_LT((T.matrix() - calib.T_cam_velo.matrix()).cwiseAbs().maxCoeff(), 1e-12);
+        } else {
+          EXPECT_EQ(t.child_frame_id, names::kRightFrame);
+          EXPECT_NEAR(T.translation().x(), 0.5, 1e-12);
+        }
+      }
+    } else {
+      ADD_FAILURE() << "unexpected message type on " << m.getTopic();
+    }
+  }
+  EXPECT_EQ(count[names::kTfStatic], 1);  // latched, written once
+  for (const char* t : {names::kLeftImage, names::kLeftInfo, names::kRightImage, names::kRightInfo, names::kCloud,
+                        names::kDepthSparse})
+    EXPECT_EQ(count[t], 2) << t;
+  EXPECT_EQ(count[names::kDepthGt], 1);
+}
+
+TEST(KittiBagWriter, CompressedBagReadsBack) {
+  test::TempDir dir;
+  const KittiStereoCalib calib = test::smallRig();
+  KittiBagWriter writer(dir / "lz4.bag", calib, BagCompression::kLz4);
+  writer.write(test::smallFrame(calib, 0, kStamp0, false));
+  writer.close();
+  rosbag::Bag bag(dir / "lz4.bag", rosbag::bagmode::Read);
+  rosbag::View view(bag, rosbag::TopicQuery(names::kCloud));
+  ASSERT_EQ(view.size(), 1u);
+  const auto cloud = view.begin()->instantiate<sensor_msgs::PointCloud2>();
+  ASSERT_TRUE(cloud);
+  EXPECT_EQ(cloud->fields.size(), 4u);  // no ring field for a scan without rings
+  EXPECT_EQ(cloud->point_step, 16u);
+}
+
+TEST(KittiBagWriter, PartialBagRemovedWithoutClose) {
+  test::TempDir dir;
+  const KittiStereoCalib calib = test::smallRig();
+  {
+    KittiBagWriter writer(dir / "out.bag", calib);
+    writer.write(test::smallFrame(calib, 0, kStamp0));
+    // destroyed without close(), as when an exception unwinds the importer
+  }
+  EXPECT_TRUE(fs::is_empty(dir.path()));
+}
+
+TEST(KittiBagWriter, RejectsBadFramesWithoutWritingHalfAFrame) {
+  test::TempDir dir;
+  const KittiStereoCalib calib = test::smallRig();
+  KittiBagWriter writer(dir / "out.bag", calib);
+  StereoLidarFrame small = test::smallFrame(calib, 0, kStamp0);
+  cv::resize(small.left, small.left, cv::Size(32, 16));
+  EXPECT_NE(test::errorOf([&] { writer.write(small); }).find("left image is 32x16"), std::string::npos);
+
+  StereoLidarFrame bad_rings = test::smallFrame(calib, 0, kStamp0);
+  bad_rings.scan.ring.pop_back();
+  EXPECT_NE(test::errorOf([&] { writer.write(bad_rings); }).find("rings for"), std::string::npos);
+
+  writer.write(test::smallFrame(calib, 0, kStamp0));
+  EXPECT_NE(test::errorOf([&] { writer.write(test::smallFrame(calib, 1, kStamp0)); }).find("increasing"),
+            std::string::npos);
+  writer.close();
+  EXPECT_NE(test::errorOf([&] { writer.write(test::smallFrame(calib, 2, kStamp0 + kStep)); }).find("after close"),
+            std::string::npos);
+
+  rosbag::Bag bag(dir / "out.bag", rosbag::bagmode::Read);
+  EXPECT_EQ(rosbag::View(bag, rosbag::TopicQuery(names::kLeftInfo)).size(), 1u);
+  EXPECT_EQ(rosbag::View(bag, rosbag::TopicQuery(names::kLeftImage)).size(), 1u);
+}
+
+TEST(KittiBagWriter, UnwritableFolderIsAClearError) {
+  const std::string msg = test::errorOf([] { KittiBagWriter w("/nonexistent_dir/x.bag", test::smallRig()); });
+  EXPECT_NE(msg.find("cannot create bag /nonexistent_dir/x.bag.partial"), std::string::npos) << msg;
+}

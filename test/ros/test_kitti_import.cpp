@@ -1,0 +1,318 @@
+// The KITTI importer and the kitti_to_bag tool: the real drive 0023 and object frame, synthetic
+// drives with scans and ground truth, split lists, and bad input that must leave no bag behind.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include <opencv2/imgcodecs.hpp>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <tf2/buffer_core.h>
+#include <tf2_eigen/tf2_eigen.h>
+#include <tf2_msgs/TFMessage.h>
+
+#include "listereo/core/kitti_io.h"
+#include "listereo/core/projection.h"
+#include "listereo/ros/bag_frame_reader.h"
+#include "listereo/ros/conversions.h"
+#include "listereo/ros/kitti_import.h"
+#include "test_util.h"
+
+using namespace listereo;
+using namespace listereo::ros;
+namespace names = listereo::ros::kitti_names;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kData = LISTEREO_TEST_DATA;
+const std::string kDrive = kData + "/kitti_raw/2011_09_26/2011_09_26_drive_0023_sync";
+
+std::map<std::string, std::vector<std::int64_t>> stampsPerTopic(const std::string& bag_path) {
+  rosbag::Bag bag(bag_path, rosbag::bagmode::Read);
+  std::map<std::string, std::vector<std::int64_t>> out;
+  for (const rosbag::MessageInstance& m : rosbag::View(bag)) out[m.getTopic()].push_back(nsFromRosTime(m.getTime()));
+  return out;
+}
+
+/// A synthetic raw drive with scans; ground truth on the frames >= 1 (KITTI leaves some out).
+StereoLidarSequence syntheticDrive(const std::string& date_dir, const std::string& drive, int n, std::int64_t t0) {
+  StereoLidarSequence seq;
+  seq.calib = test::smallRig();
+  for (int k = 0; k < n; ++k) {
+    seq.frames.push_back(test::smallFrame(seq.calib, k, t0 + k * 100000000, /*rings=*/false));
+    if (k == 0) seq.frames.back().depth_gt.release();
+  }
+  writeKittiRawDrive(date_dir, drive, seq);
+  return seq;
+}
+
+bool folderHasNoBag(const fs::path& dir) {
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (name.find(".bag") != std::string::npos) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+TEST(KittiImport, Drive0023HoldsSevenSyncedFramesWithTheOriginalStamps) {
+  test::TempDir dir;
+  const ImportReport r = importKittiRawDrive(openKittiRawDrive(kDrive), dir / "0023.bag");
+  EXPECT_EQ(r.frames, 7u);
+  EXPECT_EQ(r.with_scan, 0u);
+  EXPECT_EQ(r.with_sparse_depth, 7u);
+  EXPECT_EQ(r.with_ground_truth, 0u);
+
+  const std::vector<std::int64_t> original = readKittiTimestamps(kDrive + "/image_02/timestamps.txt");
+  const std::vector<std::int64_t> first7(original.begin(), original.begin() + 7);
+  const auto stamps = stampsPerTopic(dir / "0023.bag");
+  for (const char* topic : {names::kLeftImage, names::kLeftInfo, names::kRightImage, names::kRightInfo,
+                            names::kDepthSparse})
+    EXPECT_EQ(stamps.at(topic), first7) << topic;
+  EXPECT_EQ(stamps.count(names::kCloud), 0u);  // the bundled drive has no .bin scans
+  EXPECT_EQ(stamps.at(names::kTfStatic).size(), 1u);
+
+  // The project's reader syncs all 7, with the sparse depth image as the LiDAR input.
+  std::vector<std::int64_t> read_stamps;
+  BagFrameReader().read(dir / "0023.bag", [&](const StereoLidarFrame& f, const KittiStereoCalib& c) {
+    const int i = static_cast<int>(read_stamps.size());
+    read_stamps.push_back(f.stamp_ns);
+    char name[32];
+    std::snprintf(name, sizeof(name), "/%010d.png", i);
+    const cv::Mat png = readDepthPng(kDrive + "/proj_depth/velodyne_raw/image_02" + name);
+    EXPECT_EQ(cv::norm(f.depth_sparse, png, cv::NORM_INF), 0.0);
+    EXPECT_EQ(cv::norm(f.left, cv::imread(kDrive + "/image_02/data" + name), cv::NORM_INF), 0.0);
+    EXPECT_NEAR(c.camera.baseline, 0.5327, 1e-4);
+  });
+  EXPECT_EQ(read_stamps, first7);
+}
+
+TEST(KittiImport, ObjectFrameCloudProjectsThroughTheBagsTfAndCameraInfo) {
+  test::TempDir dir;
+  const auto files = listKittiObjectFrames(kData + "/kitti_object");
+  importKittiObjectFrames(files, dir / "object.bag");
+
+  // Straight from calib.txt.
+  const cv::Mat left = cv::imread(kData + "/kitti_object/left.png");
+  const KittiStereoCalib calib = loadKittiObjectCalib(kData + "/kitti_object/calib.txt", left.size());
+  const VelodyneScan scan = readVelodyneBin(kData + "/kitti_object/lidar.bin");
+  const SparseDepth expected =
+      projectToSparseDepth(PointBuffer::fromFloats(scan.xyzi.data(), scan.size()), calib.T_cam_velo, calib.camera);
+
+  // From the bag alone: the cloud, tf_static through tf2, and the camera_info pair.
+  rosbag::Bag bag(dir / "object.bag", rosbag::bagmode::Read);
+  tf2::BufferCore tf;
+  sensor_msgs::CameraInfoConstPtr left_info, right_info;
+  sensor_msgs::PointCloud2ConstPtr cloud;
+  for (const rosbag::MessageInstance& m : rosbag::View(bag)) {
+    if (auto t = m.instantiate<tf2_msgs::TFMessage>())
+      for (const auto& x : t->transforms) tf.setTransform(x, "test", true);
+    if (m.getTopic() == names::kLeftInfo) left_info = m.instantiate<sensor_msgs::CameraInfo>();
+    if (m.getTopic() == names::kRightInfo) right_info = m.instantiate<sensor_msgs::CameraInfo>();
+    if (m.getTopic() == names::kCloud) cloud = m.instantiate<sensor_msgs::PointCloud2>();
+  }
+  ASSERT_TRUE(left_info && right_info && cloud);
+  EXPECT_EQ(nsFromRosTime(cloud->header.stamp), kObjectStamp0);
+  const Eigen::Isometry3d T = tf2::transformToEigen(
+      tf.lookupTransform(left_info->header.frame_id, cloud->header.frame_id, ::ros::Time(0)));
+  const SparseDepth from_bag =
+      projectToSparseDepth(pointBufferFromCloud(*cloud), T, stereoCameraFromInfos(*left_info, *right_info));
+
+  // Every point lands at the same depth and pixel position, in double precision.
+  const StereoCamera bag_camera = stereoCameraFromInfos(*left_info, *right_info);
+  std::size_t in_front = 0;
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    const Eigen::Vector3d p(scan.xyzi[4 * i], scan.xyzi[4 * i + 1], scan.xyzi[4 * i + 2]);
+    const Eigen::Vector3d a = calib.T_cam_velo * p, b = T * p;
+    if (a.z() < 1.0) continue;
+    ++in_front;
+    ASSERT_NEAR(b.z(), a.z(), 1e-4) << "point " << i;
+    ASSERT_NEAR(bag_camera.fx * b.x() / b.z() + bag_camera.cx, calib.camera.fx * a.x() / a.z() + calib.camera.cx, 1e-3);
+    ASSERT_NEAR(bag_camera.fy * b.y() / b.z() + bag_camera.cy, calib.camera.fy * a.y() / a.z() + calib.camera.cy, 1e-3);
+  }
+  EXPECT_GT(in_front, 40000u);
+  // So the sparse depth maps agree within 1e-4 m, except where a point lies within rounding of a
+  // pixel border (the bag's rotation is a unit quaternion; calib.txt's R0_rect * Tr_velo_to_cam is
+  // orthonormal to 1e-7 only): 2 of 17,781 pixels here.
+  EXPECT_GT(expected.counts.in_image, 15000u);
+  const int differing = cv::countNonZero(cv::abs(from_bag.depth - expected.depth) > 1e-4);
+  EXPECT_LE(differing, 5) << "of " << expected.counts.in_image;
+  EXPECT_LE(std::abs(static_cast<long>(from_bag.counts.in_image) - static_cast<long>(expected.counts.in_image)), 2);
+
+  // The reader agrees (T_cam_velo and camera) for the tool's bag.
+  const StereoLidarSequence seq = BagFrameReader().readSequence(dir / "object.bag");
+  ASSERT_EQ(seq.frames.size(), 1u);
+  EXPECT_EQ(seq.frames[0].scan.xyzi, scan.xyzi);
+  EXPECT_LT((seq.calib.T_cam_velo.matrix() - calib.T_cam_velo.matrix()).cwiseAbs().maxCoeff(), 1e-6);
+}
+
+TEST(KittiImport, DriveWithScansAndGroundTruth) {
+  test::TempDir dir;
+  const StereoLidarSequence seq = syntheticDrive(dir / "2011_09_26", "2011_09_26_drive_0001_sync", 4, 1317043079287203584);
+  const KittiRawDrive d = openKittiRawDrive(dir / "2011_09_26/2011_09_26_drive_0001_sync");
+  std::vector<ImportProgress> progress;
+  KittiImportOptions o;
+  o.progress = [&](const ImportProgress& p) { progress.push_back(p); };
+  const ImportReport r = importKittiRawDrive(d, dir / "d1.bag", {3, 1, 2}, o);  // a subset, any order
+  EXPECT_EQ(r.frames, 3u);
+  EXPECT_EQ(r.with_scan, 3u);
+  EXPECT_EQ(r.with_ground_truth, 3u);
+  ASSERT_EQ(progress.size(), 3u);
+  EXPECT_EQ(progress.back().done, 3u);
+  EXPECT_EQ(progress.back().total, 3u);
+
+  const StereoLidarSequence back = BagFrameReader().readSequence(dir / "d1.bag");
+  ASSERT_EQ(back.frames.size(), 3u);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(back.frames[k].stamp_ns, seq.frames[k + 1].stamp_ns);
+    EXPECT_EQ(back.frames[k].scan.xyzi, seq.frames[k + 1].scan.xyzi);
+    EXPECT_FALSE(back.frames[k].depth_gt.empty());
+  }
+  EXPECT_LT((back.calib.T_cam_velo.matrix() - seq.calib.T_cam_velo.matrix()).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_NE(test::errorOf([&] { importKittiRawDrive(d, dir / "x.bag", {9}); }).find("has no frame 9"),
+            std::string::npos);
+}
+
+TEST(KittiImport, FailuresLeaveNoBag) {
+  test::TempDir dir;
+  fs::copy(kData + "/kitti_raw/2011_09_26", dir / "2011_09_26", fs::copy_options::recursive);
+  const std::string drive = dir / "2011_09_26/2011_09_26_drive_0023_sync";
+  fs::create_directories(dir / "out");
+  // A frame that cannot be read half way through the drive.
+  std::ofstream(drive + "/image_03/data/0000000003.png") << "not a png";
+  std::string msg = test::errorOf([&] { importKittiRawDrive(openKittiRawDrive(drive), dir / "out/0023.bag"); });
+  EXPECT_NE(msg.find("cannot read image"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("image_03/data/0000000003.png"), std::string::npos) << msg;
+  EXPECT_TRUE(fs::is_empty(dir / "out"));
+
+  // An interrupted import (the tool's Ctrl-C handler throws from the progress callback).
+  fs::copy(kData + "/kitti_raw/2011_09_26/2011_09_26_drive_0023_sync/image_03/data/0000000003.png",
+           drive + "/image_03/data/0000000003.png", fs::copy_options::overwrite_existing);
+  KittiImportOptions stop;
+  stop.progress = [](const ImportProgress& p) {
+    if (p.done == 2) throw std::runtime_error("interrupted");
+  };
+  EXPECT_EQ(test::errorOf([&] { importKittiRawDrive(openKittiRawDrive(drive), dir / "out/0023.bag", {}, stop); }),
+            "interrupted");
+  EXPECT_TRUE(fs::is_empty(dir / "out"));
+
+  // No LiDAR data at all.
+  fs::remove_all(drive + "/proj_depth");
+  msg = test::errorOf([&] { importKittiRawDrive(openKittiRawDrive(drive), dir / "out/0023.bag"); });
+  EXPECT_NE(msg.find("has neither velodyne_points/data nor proj_depth/velodyne_raw"), std::string::npos) << msg;
+  EXPECT_TRUE(fs::is_empty(dir / "out"));
+
+  // Object frames of two calibrations in one bag.
+  fs::create_directories(dir / "obj");
+  for (const char* sub : {"image_2", "image_3", "velodyne", "calib"}) fs::create_directories(dir.path() / "obj" / sub);
+  for (const char* id : {"000001", "000002"}) {
+    const std::string i(id);
+    fs::copy(kData + "/kitti_object/left.png", dir / ("obj/image_2/" + i + ".png"));
+    fs::copy(kData + "/kitti_object/right.png", dir / ("obj/image_3/" + i + ".png"));
+    fs::copy(kData + "/kitti_object/lidar.bin", dir / ("obj/velodyne/" + i + ".bin"));
+    fs::copy(kData + "/kitti_object/calib.txt", dir / ("obj/calib/" + i + ".txt"));
+  }
+  {
+    std::ifstream in(dir / "obj/calib/000002.txt");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    text.replace(text.find("-2.717806000000e-01"), 19, "-3.000000000000e-01");  // LiDAR 3 cm lower
+    std::ofstream(dir / "obj/calib/000002.txt") << text;
+  }
+  msg = test::errorOf([&] { importKittiObjectFrames(listKittiObjectFrames(dir / "obj"), dir / "out/obj.bag"); });
+  EXPECT_NE(msg.find("KITTI object frame 000002"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("has another calibration than frame 000001"), std::string::npos) << msg;
+  EXPECT_TRUE(fs::is_empty(dir / "out"));
+  EXPECT_EQ(importKittiObjectFrames(listKittiObjectFrames(dir / "obj", {"000001"}), dir / "out/obj.bag").frames, 1u);
+}
+
+TEST(KittiImport, SplitListsBecomeOneBagPerDrive) {
+  test::TempDir dir;
+  const std::string root = dir / "raw";
+  syntheticDrive(root + "/2011_09_26", "2011_09_26_drive_0001_sync", 5, 1317043079000000000);
+  syntheticDrive(root + "/2011_09_28", "2011_09_28_drive_0002_sync", 3, 1317216000000000000);
+  std::ofstream(dir / "test.txt") << "# the test part\n"
+                                     "2011_09_26_drive_0001_sync 0000000004\n"
+                                     "2011_09_26/2011_09_26_drive_0001_sync 1 l\n"
+                                     "val/2011_09_28_drive_0002_sync/proj_depth/groundtruth/image_02/0000000002.png\n";
+  std::ofstream(dir / "val.txt") << "2011_09_26_drive_0001_sync 0000000002\n";
+  const auto reports = importKittiSplits(root, {dir / "test.txt", dir / "val.txt"}, dir / "bags");
+  ASSERT_EQ(reports.size(), 3u);
+  EXPECT_EQ(reports[0].bag, dir / "bags/test/2011_09_26_drive_0001_sync.bag");
+  EXPECT_EQ(reports[0].frames, 2u);
+  EXPECT_EQ(reports[1].bag, dir / "bags/test/2011_09_28_drive_0002_sync.bag");
+  EXPECT_EQ(reports[2].bag, dir / "bags/val/2011_09_26_drive_0001_sync.bag");
+  const auto seq = BagFrameReader().readSequence(reports[0].bag);
+  ASSERT_EQ(seq.frames.size(), 2u);
+  EXPECT_EQ(seq.frames[0].stamp_ns, 1317043079000000000 + 100000000);  // frame 1 before frame 4
+  EXPECT_EQ(seq.frames[1].stamp_ns, 1317043079000000000 + 400000000);
+
+  // Everything is checked before the first bag is written.
+  std::ofstream(dir / "bad.txt") << "2011_09_26_drive_0001_sync 1\n2011_09_28_drive_0002_sync 7\n";
+  const std::string msg = test::errorOf([&] { importKittiSplits(root, {dir / "bad.txt"}, dir / "bags2"); });
+  EXPECT_NE(msg.find("bad.txt: frame 7 of 2011_09_28_drive_0002_sync is not in"), std::string::npos) << msg;
+  EXPECT_FALSE(fs::exists(dir / "bags2"));
+}
+
+TEST(KittiSplit, ListsAndThePapersRandomSplit) {
+  test::TempDir dir;
+  std::ofstream(dir / "r.txt") << "2011_09_26_drive_0001_sync 3 r\n";
+  EXPECT_NE(test::errorOf([&] { readKittiFrameList(dir / "r.txt"); }).find("r.txt:1: names the right camera"),
+            std::string::npos);
+  std::ofstream(dir / "bad.txt") << "\n2011_09_26_drive_0001_sync\n";
+  EXPECT_NE(test::errorOf([&] { readKittiFrameList(dir / "bad.txt"); }).find("bad.txt:2: expected"), std::string::npos);
+
+  // A val folder of the depth benchmark: 2 drives, 10 annotated frames.
+  for (const auto& [drive, n] : {std::pair{"2011_09_26_drive_0002_sync", 6}, std::pair{"2011_10_03_drive_0047_sync", 4}}) {
+    const fs::path gt = dir.path() / "val" / drive / "proj_depth/groundtruth/image_02";
+    fs::create_directories(gt);
+    for (int i = 0; i < n; ++i) writeDepthPng((gt / ("000000000" + std::to_string(i) + ".png")).string(), cv::Mat::zeros(4, 4, CV_32FC1));
+  }
+  const auto all = listAnnotatedFrames(dir / "val");
+  ASSERT_EQ(all.size(), 10u);
+  const auto a = randomSplit(all, {6, 3}, 0), b = randomSplit(all, {6, 3}, 0), c = randomSplit(all, {6, 3}, 1);
+  EXPECT_EQ(a, b);  // deterministic
+  EXPECT_NE(a, c);
+  ASSERT_EQ(a[0].size(), 6u);
+  for (const auto& f : a[1]) EXPECT_EQ(std::count(a[0].begin(), a[0].end(), f), 0);  // disjoint
+  writeKittiFrameList(dir / "test.txt", a[0]);
+  EXPECT_EQ(readKittiFrameList(dir / "test.txt"), a[0]);
+  EXPECT_NE(test::errorOf([&] { randomSplit(all, {8, 3}, 0); }).find("parts of 11 frames from only 10"),
+            std::string::npos);
+}
+
+TEST(KittiToBagTool, ConvertsAndFailsCleanly) {
+  test::TempDir dir;
+  const std::string tool = KITTI_TO_BAG;
+  const auto run = [&](const std::string& args) {
+    const int status = std::system((tool + " " + args + " >" + (dir / "log.txt") + " 2>&1").c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+  const auto log = [&] {
+    std::ifstream in(dir / "log.txt");
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  ASSERT_EQ(run("raw " + kDrive + " -o " + (dir / "0023.bag") + " --compression lz4"), 0) << log();
+  EXPECT_NE(log().find("wrote " + (dir / "0023.bag") + ": 7 frames (0 with a scan, 7 with sparse depth"),
+            std::string::npos)
+      << log();
+  EXPECT_NE(log().find("7/7 frames (100%)"), std::string::npos) << log();  // progress
+  EXPECT_EQ(BagFrameReader().readSequence(dir / "0023.bag").frames.size(), 7u);
+
+  ASSERT_EQ(run("object " + kData + "/kitti_object -o " + (dir / "object.bag")), 0) << log();
+  EXPECT_EQ(BagFrameReader().readSequence(dir / "object.bag").frames.size(), 1u);
+
+  fs::create_directories(dir / "out");
+  EXPECT_EQ(run("raw " + kDrive + " -o " + (dir / "out/x.bag") + " --frames 2-9"), 1);
+  EXPECT_NE(log().find("kitti_to_bag: KITTI raw drive 2011_09_26_drive_0023_sync has no frame 7"), std::string::npos)
+      << log();
+  EXPECT_EQ(run("raw /nonexistent -o " + (dir / "out/x.bag")), 1);
+  EXPECT_EQ(run("raw " + kDrive + " -o " + (dir / "out/x.bag") + " --compression zip"), 1);
+  EXPECT_NE(log().find("--compression must be none, lz4 or bz2"), std::string::npos) << log();
+  EXPECT_EQ(run("convert " + kDrive), 2);  // usage
+  EXPECT_TRUE(folderHasNoBag(dir / "out"));
+}
