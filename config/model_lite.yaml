@@ -1,0 +1,23 @@
+# LiStereo lite: every component of the paper's network, smaller, for a CPU (docs/network.md says
+# what each choice costs). Target: <= 250 ms per 1242x375 KITTI frame on 2 cores (docs/BENCHMARKS.md).
+name: lite
+backbone: resnet18            # basic blocks (3x3, 3x3)
+stem_channels: 16
+stage_channels: [16, 32]
+stage_blocks: [2, 2]
+feature_channels: 32
+feature_stride: 8
+max_displacement: 24          # the full 0..192 px range, as in the paper
+transform_channels: 32
+psp_bins: [1, 2, 3, 6]
+context_channels: 32
+fusion_channels: 64
+residual_blocks: 6
+upsampling_blocks: 4          # 1/8 -> 1/4, then three refinements at 1/4
+decoder_channels: [32, 32, 32, 32]
+disparity_bins: 49            # 0..192 px in 4 px steps (1 px steps at 1/4 scale)
+output_stride: 4              # distribution at 1/4 resolution, disparity upsampled bilinearly
+stereo: true
+lidar_conv: regular
+d_max: 100.0
+leaky_relu_slope: 0.2

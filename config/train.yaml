@@ -1,0 +1,67 @@
+# listereo_train: the paper's training settings (Zhang et al., LiStereo; docs/METHOD.md). Every key can
+# be overridden on the command line: `--epochs 3` or `--set epochs=3`; `listereo_train --list-keys`
+# prints them all. Relative paths in this file are relative to this file's folder.
+
+# --- data ----------------------------------------------------------------------------------------
+train_bags: []             # bags to train on (or give them as arguments)
+val_bags: []               # held-out bags, validated after every epoch (none: no validation)
+left_image_topic: /kitti/camera_color_left/image_raw      # kitti2bag's names (replay.launch's defaults)
+left_info_topic: /kitti/camera_color_left/camera_info
+right_image_topic: /kitti/camera_color_right/image_raw
+right_info_topic: /kitti/camera_color_right/camera_info
+cloud_topic: /kitti/velo/pointcloud
+sparse_depth_topic: /kitti/camera_color_left/depth_sparse # 32FC1 [m]: bags of projected scans
+lidar_input: auto          # auto (cloud when the bag has it) | cloud | sparse_depth
+gt_topic: ""               # ground truth 32FC1 [m] for training: set it to train supervised
+val_gt_topic: /kitti/camera_color_left/depth_gt           # validation scores it where a frame has it
+approximate_sync: true     # message_filters ApproximateTime (false: ExactTime), as the nodelet
+queue_size: 10
+max_interval: 0.05         # [s] largest stamp spread of one synced set
+min_range: 2.5             # [m] projection of the scan, as config/listereo.yaml
+max_range: 120.0           # [m]
+min_depth: 0.1             # [m]
+max_frames: 0              # frames per bag, 0 = all
+cache_dir: ""              # decoded samples; "" = <output_dir>/cache
+
+# --- model ---------------------------------------------------------------------------------------
+model_config: model_paper.yaml   # or model_lite.yaml (CPU); a checkpoint stores the config it used
+limono: false              # LiMono: no right image branch, no correlation (the paper's Table I)
+
+# --- optimisation (the paper's) ------------------------------------------------------------------
+epochs: 12
+batch_size: 10             # per process; data-parallel: batch_size x world_size samples per step
+learning_rate: 1.0e-4
+lr_milestones: [6]         # after 6 epochs ...
+lr_gamma: 0.5              # ... 1e-4 -> 5e-5
+adam_beta1: 0.9
+adam_beta2: 0.999
+adam_eps: 1.0e-8
+weight_decay: 0.0
+crop_width: 1024           # [px] random crops from the bottom of the image; 0 x 0 = whole images
+crop_height: 256
+los: 1.0                   # level of sparsity at training time: fraction of LiDAR pixels kept
+alpha: 1.0                 # L_depth
+beta: 0.5                  # L_photometric
+gamma: 0.01                # L_smooth, self-supervised
+gamma_supervised: 0.001    # L_smooth when gt_topic is set
+ssim_weight: 0.85          # lambda1 of L_photometric
+l1_weight: 0.2             # lambda2
+seed: 1                    # initial weights, data order, crops, LoS pixels
+
+# --- run -----------------------------------------------------------------------------------------
+output_dir: train_out      # checkpoint.pt, model.pt, train_log.csv, val_log.csv, curves.png, cache/
+checkpoint_every: 200      # steps; also at the end and on SIGINT/SIGTERM; 0 = only then
+log_every: 10              # steps between progress lines
+threads: 0                 # torch intra-op threads, 0 = all cores
+device: cpu                # cpu | cuda | cuda:N
+val_max_frames: 0          # validation frames per epoch, 0 = all
+val_baselines: [ip_basic]  # listereo_eval baselines scored once, for reference
+max_steps: 0               # stop after this many steps in total (a quick run), 0 = all epochs
+
+# --- distributed data parallel (torch c10d; one process per rank) --------------------------------
+world_size: 1
+rank: 0
+master_addr: 127.0.0.1     # rank 0 hosts the TCPStore rendezvous here
+master_port: 29500
+backend: auto              # auto (nccl for cuda where built with it, else gloo) | gloo | nccl
+dist_timeout: 1800         # [s] how long a rank waits for the others (rank 0 validates between steps)

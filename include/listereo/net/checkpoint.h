@@ -1,0 +1,57 @@
+#pragma once
+/// @file Checkpoint files: weights (and BatchNorm statistics), optional optimizer state, the
+/// ModelConfig the network was built from, and metadata. One torch::serialize archive per file,
+/// written atomically (temporary file + rename), so a crash never leaves a half-written checkpoint.
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+
+#include <torch/torch.h>
+
+#include "listereo/net/listereo_net.h"
+#include "listereo/net/model_config.h"
+
+namespace listereo::net {
+
+/// Why a checkpoint could not be used; what() names the file and the problem.
+struct CheckpointError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// Where a checkpoint came from.
+struct CheckpointMetadata {
+  std::string data;      ///< what it was trained on (data set, sequences, sample count)
+  int64_t steps = 0;     ///< optimizer steps taken
+  int64_t epoch = 0;     ///< epochs completed
+  std::string date;      ///< ISO 8601 UTC; saveCheckpoint fills it in when empty
+  std::string revision;  ///< source revision of the code that trained it (e.g. git describe)
+};
+
+/// What a checkpoint holds besides the tensors.
+struct CheckpointInfo {
+  ModelConfig config;
+  CheckpointMetadata metadata;
+  bool has_optimizer = false;  ///< optimizer state was saved (training checkpoints)
+};
+
+/// Writes `model` (and `optimizer`, when given) with its config and `metadata` to `path`.
+/// @throws CheckpointError when the file cannot be written (the old file, if any, stays intact)
+void saveCheckpoint(const std::string& path, LiStereoNet& model, const CheckpointMetadata& metadata,
+                    const torch::optim::Optimizer* optimizer = nullptr);
+
+/// Config and metadata only (the weights are read but not kept).
+/// @throws CheckpointError for a missing, truncated, corrupt or foreign file
+CheckpointInfo readCheckpointInfo(const std::string& path);
+
+/// Builds the network the checkpoint describes and loads its weights (on the CPU).
+/// @param info out (optional): the checkpoint's config and metadata
+/// @throws CheckpointError as readCheckpointInfo, or when the weights do not fit the stored config
+LiStereoNet loadModel(const std::string& path, CheckpointInfo* info = nullptr);
+
+/// Loads weights (and optimizer state, when `optimizer` is given) into an existing network.
+/// @throws CheckpointError as loadModel, when the checkpoint's config differs from model's
+///         (the message lists the differing fields), or when optimizer state is asked for but absent
+CheckpointInfo loadCheckpoint(const std::string& path, LiStereoNet& model, torch::optim::Optimizer* optimizer = nullptr);
+
+}  // namespace listereo::net

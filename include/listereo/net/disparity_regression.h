@@ -1,0 +1,35 @@
+#pragma once
+/// @file From the output distribution to disparity [px], depth [m] and confidence.
+
+#include <torch/torch.h>
+
+#include "listereo/net/model_config.h"
+
+namespace listereo::net {
+
+/// The disparity of each output channel [px]: k * binSpacing(), k = 0..disparity_bins-1. [K]
+torch::Tensor disparityBins(const ModelConfig& config, const torch::Device& device = torch::kCPU);
+
+/// Soft argmax (Kendall et al. 2017): sum_k p_k * d_k.
+/// @param probabilities [B, K, h, w], summing to 1 over K;  @param bins [K] [px]
+/// @return [B, 1, h, w] [px]
+torch::Tensor softArgmax(const torch::Tensor& probabilities, const torch::Tensor& bins);
+
+/// depth [m] = f*B / disparity, with the disparity clamped below at f*B / d_max so that depth
+/// stays finite and at most d_max (as the input inversion assumes).
+/// @param disparity [B, 1, H, W] [px];  @param focal_baseline [B] f*B [px*m] per sample
+torch::Tensor disparityToDepth(const torch::Tensor& disparity, const torch::Tensor& focal_baseline, double d_max);
+
+/// Confidence in [0, 1]: the probability mass of the bins within one bin spacing of the soft
+/// argmax, i.e. sum_k p_k [|d_k - d| <= spacing]. 1 for a distribution concentrated there, about
+/// 3/K for a uniform one, low for a spread-out or multi-modal one (where the mean lies between modes).
+/// @param probabilities [B, K, h, w];  @param disparity [B, 1, h, w] its soft argmax [px]
+/// @param bins [K] [px];  @return [B, 1, h, w]
+torch::Tensor distributionConfidence(const torch::Tensor& probabilities, const torch::Tensor& disparity,
+                                     const torch::Tensor& bins);
+
+/// IP-Basic inversion of a sparse depth tensor: D_max - min(d, D_max) where d > 0, 0 elsewhere.
+/// @param depth [B, 1, H, W] [m], 0 = no measurement
+torch::Tensor invertSparseDepth(const torch::Tensor& depth, double d_max);
+
+}  // namespace listereo::net

@@ -1,0 +1,73 @@
+#pragma once
+/// @file Engine: runs a LiStereoNet on core images (cv::Mat) and returns depth, disparity and
+/// confidence maps. Device and thread count are chosen at run time; buffers are reused per frame.
+
+#include <string>
+
+#include <opencv2/core.hpp>
+#include <torch/torch.h>
+
+#include "listereo/core/stereo_camera.h"
+#include "listereo/net/checkpoint.h"
+#include "listereo/net/listereo_net.h"
+
+namespace listereo::net {
+
+struct EngineOptions {
+  std::string device = "auto";  ///< "cpu", "cuda", "cuda:N", or "auto" (CUDA when LibTorch has it)
+  int threads = 0;              ///< intra-op threads (torch::set_num_threads, process-wide); 0 = all cores
+};
+
+/// One frame's result; all HxW CV_32FC1 at the input size.
+struct EngineOutput {
+  cv::Mat depth;       ///< [m], in (0, d_max]
+  cv::Mat disparity;   ///< [px]
+  cv::Mat confidence;  ///< [0, 1]: distributionConfidence, upsampled to the input like the disparity
+};
+
+/// "cpu", "cuda", "cuda:N" or "auto" -> a device.
+/// @throws std::invalid_argument for another name, or CUDA asked for where LibTorch has none
+torch::Device resolveDevice(const std::string& name);
+
+/// Inference on one stereo + sparse-depth frame at a time (not thread-safe: one caller at a time).
+class Engine {
+ public:
+  /// Loads a checkpoint (see checkpoint.h). @throws CheckpointError, std::invalid_argument (device)
+  explicit Engine(const std::string& checkpoint_path, const EngineOptions& options = {});
+  /// Uses a constructed (e.g. freshly trained) network. The module is shared, not copied: it is
+  /// switched to eval mode and moved to the device for the caller too.
+  explicit Engine(LiStereoNet model, const EngineOptions& options = {});
+
+  /// @param left, right rectified CV_8UC3 BGR of the same size (right may be empty for LiMono)
+  /// @param sparse_depth CV_32FC1 [m] of that size, 0 or NaN = no measurement; empty = no LiDAR
+  /// @param camera the rig: f*B gives depth; its size, when set, must match the images
+  /// @param out reused: its Mats are reallocated only when the image size changes
+  /// @throws std::invalid_argument on wrong types or sizes
+  void infer(const cv::Mat& left, const cv::Mat& right, const cv::Mat& sparse_depth, const StereoCamera& camera,
+             EngineOutput& out);
+  EngineOutput infer(const cv::Mat& left, const cv::Mat& right, const cv::Mat& sparse_depth,
+                     const StereoCamera& camera);
+
+  const ModelConfig& config() const { return model_->config(); }
+  const torch::Device& device() const { return device_; }
+  int threads() const { return threads_; }
+  /// Config and metadata of the loaded checkpoint (default-constructed metadata for a given model).
+  const CheckpointInfo& checkpoint() const { return info_; }
+  LiStereoNet& model() { return model_; }
+
+ private:
+  void setUp(const EngineOptions& options);
+  const torch::Tensor& onDevice(const torch::Tensor& cpu, torch::Tensor& device_buffer);
+
+  LiStereoNet model_{nullptr};
+  CheckpointInfo info_;
+  torch::Device device_ = torch::kCPU;
+  int threads_ = 1;
+  // Per-frame buffers, kept while the image size stays the same.
+  cv::Mat left_scratch_, right_scratch_;
+  torch::Tensor left_, right_, sparse_;              // CPU inputs
+  torch::Tensor left_dev_, right_dev_, sparse_dev_;  // their device copies (CUDA only)
+  torch::Tensor focal_baseline_;
+};
+
+}  // namespace listereo::net

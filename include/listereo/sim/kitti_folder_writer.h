@@ -1,0 +1,57 @@
+#pragma once
+/// @file Frames streamed into a KITTI raw "sync" drive plus the depth-completion annotations, the
+/// layout that core's openKittiRawDrive / loadKittiRawFrame read (kitti_folder.h), frame by
+/// frame so that a long drive never has to sit in memory:
+///
+///     DATE_DIR/calib_cam_to_cam.txt, calib_velo_to_cam.txt
+///     DATE_DIR/DRIVE/image_02/data/0000000000.png, image_02/timestamps.txt   (left, RGB PNG)
+///     DATE_DIR/DRIVE/image_03/data/..., image_03/timestamps.txt              (right)
+///     DATE_DIR/DRIVE/velodyne_points/data/0000000000.bin, timestamps.txt (+ _start, _end)
+///     DATE_DIR/DRIVE/proj_depth/velodyne_raw/image_02/0000000000.png         (projected scan)
+///     DATE_DIR/DRIVE/proj_depth/groundtruth/image_02/0000000000.png          (depth_gt)
+///
+/// Depth PNGs are KITTI's uint16 depth * 256; .bin holds x, y, z, intensity float32 (the ring is
+/// not part of the format).
+
+#include <cstdint>
+#include <fstream>
+#include <string>
+
+#include "listereo/core/frame.h"
+
+namespace listereo::sim {
+
+/// Writes calib_cam_to_cam.txt and calib_velo_to_cam.txt into `date_dir` with every key of
+/// KITTI's files (cameras 00-03, R_rect = identity, no distortion); loadKittiRawCalib reads them
+/// back to the same camera and T_cam_velo. Numbers are printed with 17 significant digits.
+/// @throws std::runtime_error when a file cannot be written.
+void writeKittiRawCalib(const std::string& date_dir, const KittiStereoCalib& calib);
+
+class KittiFolderWriter {
+ public:
+  /// Creates the folders and writes the calibration. @throws std::runtime_error when it cannot.
+  /// @param rate_hz LiDAR revolutions per second: velodyne_points/timestamps_start/_end.txt hold
+  ///        stamp -/+ half a revolution (KITTI triggers the cameras as the LiDAR faces forward).
+  KittiFolderWriter(const std::string& date_dir, const std::string& drive, const KittiStereoCalib& calib,
+                    double rate_hz = 10.0);
+
+  /// Writes frame number framesWritten(); the scan, depth_sparse and depth_gt only where present.
+  /// @throws std::invalid_argument when an image does not match the calibration's size or type,
+  ///         std::runtime_error when a file cannot be written.
+  void write(const StereoLidarFrame& frame);
+  /// Flushes the timestamp files (also done by the destructor).
+  void close();
+  ~KittiFolderWriter();
+
+  std::string driveDir() const { return drive_dir_; }
+  std::size_t framesWritten() const { return frames_; }
+
+ private:
+  KittiStereoCalib calib_;
+  std::string drive_dir_;
+  std::ofstream stamps_left_, stamps_right_, stamps_velo_, stamps_velo_start_, stamps_velo_end_;
+  std::int64_t half_sweep_ns_ = 50000000;
+  std::size_t frames_ = 0;
+};
+
+}  // namespace listereo::sim

@@ -1,0 +1,106 @@
+#pragma once
+/// @file TrainConfig: every setting of a training run (config/train.yaml). Keys are flat so that
+/// each can be overridden on the command line (`--key value` or `--set key=value`); a checkpoint
+/// stores the whole configuration so that `--resume` rebuilds the run it interrupted.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace listereo::train {
+
+struct TrainConfig {
+  // --- data: bags, topics (kitti2bag's names by default), sync and projection
+  std::vector<std::string> train_bags;  ///< bags to train on (also the tool's positional arguments)
+  std::vector<std::string> val_bags;    ///< held-out bags, validated after every epoch; empty = none
+  std::string left_image_topic = "/kitti/camera_color_left/image_raw";
+  std::string left_info_topic = "/kitti/camera_color_left/camera_info";
+  std::string right_image_topic = "/kitti/camera_color_right/image_raw";
+  std::string right_info_topic = "/kitti/camera_color_right/camera_info";
+  std::string cloud_topic = "/kitti/velo/pointcloud";
+  std::string sparse_depth_topic = "/kitti/camera_color_left/depth_sparse";  ///< 32FC1 [m], bags without scans
+  std::string lidar_input = "auto";  ///< auto | cloud | sparse_depth
+  /// Ground truth 32FC1 [m] for training; non-empty = supervised (L_depth on the ground truth,
+  /// gamma_supervised). Frames without it are skipped.
+  std::string gt_topic;
+  std::string val_gt_topic = "/kitti/camera_color_left/depth_gt";  ///< scored when a val frame has it
+  bool approximate_sync = true;
+  int queue_size = 10;
+  double max_interval = 0.05;  ///< [s] ApproximateTime spread of one set
+  double min_range = 2.5;      ///< [m] projection, as config/listereo.yaml
+  double max_range = 120.0;    ///< [m]
+  double min_depth = 0.1;      ///< [m]
+  int max_frames = 0;          ///< per bag, 0 = all
+  std::string cache_dir;       ///< decoded-sample cache; empty = <output_dir>/cache
+
+  // --- model
+  std::string model_config = "model_paper.yaml";  ///< relative paths: to the train YAML's folder
+  bool limono = false;                            ///< LiMono: the model without the right branch
+
+  // --- optimisation (the paper's settings)
+  int epochs = 12;
+  int batch_size = 10;                    ///< per process; the effective batch is batch_size * world_size
+  double learning_rate = 1e-4;
+  std::vector<int> lr_milestones{6};      ///< after this many epochs the rate is multiplied by lr_gamma
+  double lr_gamma = 0.5;                  ///< 1e-4 -> 5e-5 after epoch 6
+  double adam_beta1 = 0.9, adam_beta2 = 0.999, adam_eps = 1e-8;
+  double weight_decay = 0;
+  int crop_width = 1024, crop_height = 256;  ///< random crops from the bottom [px]; 0 = whole image
+  double los = 1.0;                       ///< level of sparsity at training time: fraction of LiDAR pixels kept
+  double alpha = 1.0, beta = 0.5, gamma = 0.01;  ///< loss weights: depth, photometric, smoothness
+  double gamma_supervised = 0.001;        ///< gamma when gt_topic is set
+  double ssim_weight = 0.85, l1_weight = 0.2;    ///< lambda1, lambda2 of the photometric term
+  std::uint64_t seed = 1;                 ///< weights, data order, crops, LoS pixels
+
+  // --- run
+  std::string output_dir = "train_out";  ///< checkpoints, train_log.csv, val_log.csv, curves.png, cache
+  int checkpoint_every = 200;   ///< steps between checkpoints (and at the end, and on SIGINT/SIGTERM); 0 = end only
+  int log_every = 10;           ///< steps between progress lines
+  int threads = 0;              ///< torch::set_num_threads; 0 = all cores
+  std::string device = "cpu";   ///< cpu | cuda
+  int val_max_frames = 0;       ///< validation frames per epoch, 0 = all
+  std::vector<std::string> val_baselines{"ip_basic"};  ///< listereo_eval baselines scored once for reference
+  int max_steps = 0;            ///< stop after this many steps in total (quick runs, tests); 0 = all epochs
+
+  // --- distributed data parallel (torch c10d)
+  int world_size = 1;
+  int rank = 0;
+  std::string master_addr = "127.0.0.1";
+  int master_port = 29500;
+  std::string backend = "auto";  ///< auto (nccl on cuda, else gloo) | gloo | nccl
+  double dist_timeout = 1800;    ///< [s] how long a rank waits for the others (rendezvous, each step)
+
+  bool supervised() const { return !gt_topic.empty(); }
+  /// gamma of the current mode.
+  double smoothnessWeight() const { return supervised() ? gamma_supervised : gamma; }
+  /// Learning rate during epoch `epoch` (0-based).
+  double learningRateAt(int epoch) const;
+
+  /// @throws std::invalid_argument naming the first key whose value is out of range.
+  void validate() const;
+
+  /// Sets one key from its YAML text ("12", "[a.bag, b.bag]", "true"). A list key also takes a
+  /// comma-separated list ("a.bag,b.bag").
+  /// @throws std::invalid_argument for an unknown key (listing the known ones) or a bad value.
+  void set(const std::string& key, const std::string& value);
+  static bool hasKey(const std::string& key);
+  static std::vector<std::string> keys();
+
+  /// Every key as YAML (what checkpoints store).
+  std::string toYaml() const;
+  /// @param source names the origin in error messages. Keys not given keep their defaults.
+  /// @throws std::invalid_argument on bad YAML, unknown keys or bad values.
+  static TrainConfig fromYaml(const std::string& text, const std::string& source = "train config");
+
+  /// Keys that `--resume` may change: everything else fixes the data order, the model or the
+  /// optimisation, and changing it would not continue the same run.
+  static bool changeableOnResume(const std::string& key);
+  /// Keys whose values differ, comma-separated; empty when equal.
+  std::string differences(const TrainConfig& other, bool only_fixed_on_resume = false) const;
+};
+
+/// Loads a YAML file; relative paths inside (model_config, bags) are resolved against its folder.
+/// @throws std::invalid_argument naming the file when it is missing or invalid.
+TrainConfig loadTrainConfig(const std::string& path);
+
+}  // namespace listereo::train

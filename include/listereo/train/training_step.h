@@ -1,0 +1,48 @@
+#pragma once
+/// @file One optimisation step of LiStereo: forward pass, the weighted losses, backward pass,
+/// gradient averaging over the data-parallel ranks, Adam update at the scheduled rate.
+
+#include <torch/torch.h>
+
+#include "listereo/net/listereo_net.h"
+#include "listereo/net/losses.h"
+#include "listereo/train/batch.h"
+#include "listereo/train/data_parallel.h"
+#include "listereo/train/train_config.h"
+
+namespace listereo::train {
+
+/// Loss terms of one step (means over all ranks' batches) and whether any rank asked to stop.
+struct StepLosses {
+  double total = 0, depth = 0, photometric = 0, smooth = 0;
+  bool stop = false;
+};
+
+/// The loss weights of a configuration (gamma_supervised in supervised mode).
+net::LossWeights lossWeights(const TrainConfig& config);
+
+class TrainingStep {
+ public:
+  /// Adam over all parameters of `model` with the configuration's betas, eps and weight decay.
+  /// `parallel` must outlive this object.
+  TrainingStep(net::LiStereoNet model, const TrainConfig& config, DataParallel& parallel);
+
+  /// Zeroes the gradients, runs forward and backward on `batch` (already on the model's device)
+  /// and averages the gradients over the ranks. The model must be in train mode.
+  /// @param stop_requested this rank's stop request, shared with all ranks in the same all-reduce
+  StepLosses computeGradients(const Batch& batch, bool stop_requested = false);
+
+  /// Adam update with learning rate `lr` (the schedule is the caller's).
+  void apply(double lr);
+
+  net::LiStereoNet& model() { return model_; }
+  torch::optim::Adam& optimizer() { return optimizer_; }
+
+ private:
+  net::LiStereoNet model_;
+  net::LossWeights weights_;
+  DataParallel& parallel_;
+  torch::optim::Adam optimizer_;
+};
+
+}  // namespace listereo::train

@@ -1,0 +1,22 @@
+# listereo_data: training samples, random bottom crops, LoS subsampling, the decoded-sample cache
+# and the per-epoch order and rank shards. ROS-free and LibTorch-free (OpenCV + core only).
+add_library(listereo_data
+  training_sample.cpp
+  sampling.cpp
+  epoch_order.cpp
+  sample_cache.cpp
+  sample_set.cpp)
+target_include_directories(listereo_data PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(listereo_data PUBLIC listereo_core)
+target_compile_options(listereo_data PRIVATE -Wall -Wextra)
+install(TARGETS listereo_data
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  # The data layer's tests live with the trainer's in test/train (test/data holds fixtures).
+  foreach(t sampling epoch_order sample_cache)
+    catkin_add_gtest(test_data_${t} ${PROJECT_SOURCE_DIR}/test/train/test_data_${t}.cpp)
+    target_link_libraries(test_data_${t} listereo_data gtest_main)
+  endforeach()
+endif()

@@ -1,0 +1,59 @@
+#include "listereo/data/training_sample.h"
+
+#include <stdexcept>
+#include <string>
+
+namespace listereo::data {
+namespace {
+
+std::string describe(const cv::Mat& m) {
+  return std::to_string(m.cols) + "x" + std::to_string(m.rows) + " type " + std::to_string(m.type());
+}
+
+void requireImage(const cv::Mat& m, const cv::Size& size, const char* what, std::int64_t stamp) {
+  if (m.type() != CV_8UC3 || m.size() != size)
+    throw std::invalid_argument(std::string("training sample at stamp ") + std::to_string(stamp) + ": " + what +
+                                " must be CV_8UC3 " + std::to_string(size.width) + "x" +
+                                std::to_string(size.height) + ", got " + describe(m));
+}
+
+void requireDepth(const cv::Mat& m, const cv::Size& size, const char* what, std::int64_t stamp) {
+  if (m.type() != CV_32FC1 || m.size() != size)
+    throw std::invalid_argument(std::string("training sample at stamp ") + std::to_string(stamp) + ": " + what +
+                                " must be CV_32FC1 " + std::to_string(size.width) + "x" +
+                                std::to_string(size.height) + ", got " + describe(m));
+}
+
+}  // namespace
+
+TrainingSample makeTrainingSample(const StereoLidarFrame& frame, const KittiStereoCalib& calib,
+                                  const ProjectionOptions& projection) {
+  const cv::Size size = calib.camera.size;
+  requireImage(frame.left, size, "left image", frame.stamp_ns);
+  requireImage(frame.right, size, "right image", frame.stamp_ns);
+  TrainingSample s;
+  s.stamp_ns = frame.stamp_ns;
+  s.left = frame.left;
+  s.right = frame.right;
+  s.camera = calib.camera;
+  if (!(s.focalBaseline() > 0))
+    throw std::invalid_argument("training sample at stamp " + std::to_string(frame.stamp_ns) +
+                                ": f*B must be positive (check the right camera_info P(0,3))");
+  if (frame.scan.size() > 0) {
+    const PointBuffer points = PointBuffer::fromFloats(frame.scan.xyzi.data(), frame.scan.size());
+    s.sparse = projectToSparseDepth(points, calib.T_cam_velo, calib.camera, projection).depth;
+  } else if (!frame.depth_sparse.empty()) {
+    requireDepth(frame.depth_sparse, size, "depth_sparse", frame.stamp_ns);
+    s.sparse = frame.depth_sparse;
+  } else {
+    throw std::invalid_argument("training sample at stamp " + std::to_string(frame.stamp_ns) +
+                                ": the frame has neither a LiDAR scan nor a sparse depth image");
+  }
+  if (!frame.depth_gt.empty()) {
+    requireDepth(frame.depth_gt, size, "depth_gt", frame.stamp_ns);
+    s.gt = frame.depth_gt;
+  }
+  return s;
+}
+
+}  // namespace listereo::data

@@ -1,0 +1,38 @@
+# listereo_net: the LiStereo network, losses, checkpoints and the inference Engine (LibTorch, ROS-free).
+find_package(Torch REQUIRED)
+
+set(net_sources
+  model_config.cpp
+  profiler.cpp
+  layers.cpp
+  feature_branch.cpp
+  correlation.cpp
+  pyramid_pooling.cpp
+  decoder.cpp
+  disparity_regression.cpp
+  listereo_net.cpp
+  losses.cpp
+  checkpoint.cpp
+  preprocessing.cpp
+  engine.cpp)
+add_library(listereo_net ${net_sources})
+target_include_directories(listereo_net PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(listereo_net PUBLIC listereo_core ${TORCH_LIBRARIES} PRIVATE yaml-cpp)
+target_compile_options(listereo_net PRIVATE -Wall -Wextra)
+install(TARGETS listereo_net
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  foreach(t model_config layers net_shapes losses training checkpoint engine)
+    catkin_add_gtest(test_net_${t} ${PROJECT_SOURCE_DIR}/test/net/test_${t}.cpp)
+    target_link_libraries(test_net_${t} listereo_net gtest_main)
+    target_compile_definitions(test_net_${t} PRIVATE LISTEREO_TEST_DATA="${LISTEREO_DATA_DIR}"
+      LISTEREO_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+  endforeach()
+endif()
+
+# Benchmarks of this layer, compiled into listereo_bench (src/tools).
+target_sources(listereo_bench PRIVATE ${PROJECT_SOURCE_DIR}/src/tools/bench/bench_net.cpp)
+target_link_libraries(listereo_bench listereo_net)
+target_compile_definitions(listereo_bench PRIVATE LISTEREO_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")

@@ -1,0 +1,33 @@
+#include "listereo/net/disparity_regression.h"
+
+#include "listereo/net/profiler.h"
+
+namespace listereo::net {
+
+torch::Tensor disparityBins(const ModelConfig& c, const torch::Device& device) {
+  return torch::arange(c.disparity_bins, torch::TensorOptions().dtype(torch::kFloat32).device(device)) *
+         c.binSpacing();
+}
+
+torch::Tensor softArgmax(const torch::Tensor& probabilities, const torch::Tensor& bins) {
+  if (ForwardProfiler::active()) addMacs(static_cast<double>(probabilities.numel()));
+  return (probabilities * bins.view({1, -1, 1, 1})).sum(1, /*keepdim=*/true);
+}
+
+torch::Tensor disparityToDepth(const torch::Tensor& disparity, const torch::Tensor& focal_baseline, double d_max) {
+  const torch::Tensor fb = focal_baseline.to(disparity.options()).view({-1, 1, 1, 1});
+  return fb / torch::max(disparity, fb / d_max);
+}
+
+torch::Tensor distributionConfidence(const torch::Tensor& probabilities, const torch::Tensor& disparity,
+                                     const torch::Tensor& bins) {
+  const double spacing = bins.size(0) > 1 ? (bins[1] - bins[0]).item<double>() : 1.0;
+  const torch::Tensor near = (bins.view({1, -1, 1, 1}) - disparity).abs() <= spacing * (1.0 + 1e-4);
+  return (probabilities * near).sum(1, /*keepdim=*/true).clamp(0.0, 1.0);
+}
+
+torch::Tensor invertSparseDepth(const torch::Tensor& depth, double d_max) {
+  return torch::where(depth > 0, d_max - depth.clamp_max(d_max), torch::zeros_like(depth));
+}
+
+}  // namespace listereo::net

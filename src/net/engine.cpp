@@ -1,0 +1,96 @@
+#include "listereo/net/engine.h"
+
+#include <stdexcept>
+#include <thread>
+
+#include "listereo/net/disparity_regression.h"
+#include "listereo/net/preprocessing.h"
+
+namespace listereo::net {
+
+torch::Device resolveDevice(const std::string& name) {
+  if (name == "auto") return torch::cuda::is_available() ? torch::Device(torch::kCUDA) : torch::Device(torch::kCPU);
+  if (name == "cpu") return torch::kCPU;
+  if (name.rfind("cuda", 0) == 0) {
+    if (!torch::cuda::is_available())
+      throw std::invalid_argument("device '" + name + "': this LibTorch has no CUDA or no GPU is visible");
+    try {
+      return torch::Device(name);
+    } catch (const c10::Error&) {
+      throw std::invalid_argument("device '" + name + "' is not a valid CUDA device name (cuda, cuda:N)");
+    }
+  }
+  throw std::invalid_argument("device '" + name + "' is not one of cpu, cuda, cuda:N, auto");
+}
+
+Engine::Engine(const std::string& checkpoint_path, const EngineOptions& options) {
+  model_ = loadModel(checkpoint_path, &info_);  // in the body: info_ is constructed after model_
+  setUp(options);
+}
+
+Engine::Engine(LiStereoNet model, const EngineOptions& options) : model_(std::move(model)) {
+  if (!model_) throw std::invalid_argument("Engine: the model is null");
+  info_.config = model_->config();
+  setUp(options);
+}
+
+void Engine::setUp(const EngineOptions& options) {
+  if (options.threads < 0) throw std::invalid_argument("Engine: threads must be >= 0 (0 = all cores)");
+  device_ = resolveDevice(options.device);
+  threads_ = options.threads > 0 ? options.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  torch::set_num_threads(threads_);
+  model_->eval();
+  model_->to(device_);
+}
+
+const torch::Tensor& Engine::onDevice(const torch::Tensor& cpu, torch::Tensor& device_buffer) {
+  if (device_.is_cpu()) return cpu;
+  if (!device_buffer.defined() || device_buffer.sizes() != cpu.sizes())
+    device_buffer = torch::empty(cpu.sizes(), cpu.options().device(device_));
+  device_buffer.copy_(cpu);
+  return device_buffer;
+}
+
+void Engine::infer(const cv::Mat& left, const cv::Mat& right, const cv::Mat& sparse_depth, const StereoCamera& camera,
+                   EngineOutput& out) {
+  const ModelConfig& c = model_->config();
+  const cv::Size size = left.size();
+  if (c.stereo && right.size() != size)
+    throw std::invalid_argument("Engine: the right image must be as large as the left one");
+  if (!sparse_depth.empty() && sparse_depth.size() != size)
+    throw std::invalid_argument("Engine: the sparse depth must be as large as the left image");
+  if (!camera.size.empty() && camera.size != size)
+    throw std::invalid_argument("Engine: the images are not of the camera's size");
+  if (!(camera.focalBaseline() > 0)) throw std::invalid_argument("Engine: the camera's f*B must be > 0");
+
+  imageToTensor(left, left_scratch_, left_);
+  if (c.stereo) imageToTensor(right, right_scratch_, right_);
+  if (sparse_depth.empty()) {
+    if (!sparse_.defined() || sparse_.size(2) != size.height || sparse_.size(3) != size.width)
+      sparse_ = torch::zeros({1, 1, size.height, size.width});
+    else
+      sparse_.zero_();
+  } else {
+    sparseDepthToTensor(sparse_depth, c.d_max, sparse_);
+  }
+  if (!focal_baseline_.defined()) focal_baseline_ = torch::empty({1});
+  focal_baseline_.fill_(camera.focalBaseline());
+
+  torch::NoGradGuard no_grad;
+  const NetOutput net = model_->forward(onDevice(left_, left_dev_), c.stereo ? onDevice(right_, right_dev_) : torch::Tensor(),
+                                        onDevice(sparse_, sparse_dev_), focal_baseline_);
+  const torch::Tensor confidence = model_->toInputSize(
+      distributionConfidence(net.probabilities, net.disparity_lowres, model_->bins()), size.height, size.width);
+  tensorToMat(net.depth, out.depth);
+  tensorToMat(net.disparity, out.disparity);
+  tensorToMat(confidence, out.confidence);
+}
+
+EngineOutput Engine::infer(const cv::Mat& left, const cv::Mat& right, const cv::Mat& sparse_depth,
+                           const StereoCamera& camera) {
+  EngineOutput out;
+  infer(left, right, sparse_depth, camera, out);
+  return out;
+}
+
+}  // namespace listereo::net

@@ -1,0 +1,155 @@
+#include "listereo/net/listereo_net.h"
+
+#include <stdexcept>
+#include <string>
+
+#include "listereo/net/disparity_regression.h"
+#include "listereo/net/profiler.h"
+
+namespace listereo::net {
+namespace F = torch::nn::functional;
+
+namespace {
+
+int64_t roundUp(int64_t v, int64_t m) { return (v + m - 1) / m * m; }
+
+torch::Tensor padTo(const torch::Tensor& x, int64_t hp, int64_t wp, bool replicate) {
+  const int64_t dh = hp - x.size(2), dw = wp - x.size(3);
+  if (dh == 0 && dw == 0) return x;
+  auto options = F::PadFuncOptions({0, dw, 0, dh});
+  return F::pad(x, replicate ? options.mode(torch::kReplicate) : options.mode(torch::kConstant));
+}
+
+std::string shapeOf(const torch::Tensor& t) {
+  if (!t.defined()) return "undefined";
+  std::string s = "[";
+  for (int64_t i = 0; i < t.dim(); ++i) s += (i ? "," : "") + std::to_string(t.size(i));
+  return s + "]";
+}
+
+}  // namespace
+
+LiStereoNetImpl::LiStereoNetImpl(const ModelConfig& c) : config_(c) {
+  c.validate();
+  const float s = c.leaky_relu_slope;
+  image_branch = register_module("image_branch", FeatureBranch(c, 3, 7));
+  if (c.stereo) correlation = register_module("correlation", CorrelationLayer(c.max_displacement));
+  transform = register_module("transform",
+                              ConvLayer(ConvSpec{c.feature_channels, c.transform_channels, 3, 1, true, true, s}));
+  pyramid_pooling =
+      register_module("pyramid_pooling", PyramidPooling(c.feature_channels, c.psp_bins, c.context_channels, s));
+  if (c.lidar_conv == LidarConv::regular)
+    lidar_branch = register_module("lidar_branch", FeatureBranch(c, 1, 5));
+  else
+    sparse_lidar_branch = register_module("sparse_lidar_branch", SparseFeatureBranch(c));
+
+  int width = (c.stereo ? c.max_displacement + 1 : 0) + c.context_channels + c.transform_channels + c.feature_channels;
+  for (int i = 0; i < c.residual_blocks; ++i) {
+    fusion->push_back(ResidualUnit(width, threeDeepLayout(c.fusion_channels), 1, s));
+    width = c.fusion_channels;
+  }
+  register_module("fusion", fusion);
+  decoder = register_module("decoder", Decoder(c, width));
+  head = register_module("head", ConvLayer(ConvSpec{c.decoder_channels.back(), c.disparity_bins, 3, 1, false, false, s}));
+  bins_ = register_buffer("bins", disparityBins(c));
+  initialiseWeights(*this);
+}
+
+NetOutput LiStereoNetImpl::forward(const torch::Tensor& left, const torch::Tensor& right,
+                                   const torch::Tensor& sparse_inverted, double focal_baseline) {
+  const int64_t batch = left.defined() && left.dim() == 4 ? left.size(0) : 1;
+  return forward(left, right, sparse_inverted, torch::full({batch}, focal_baseline));
+}
+
+NetOutput LiStereoNetImpl::forward(const torch::Tensor& left, const torch::Tensor& right,
+                                   const torch::Tensor& sparse_inverted, const torch::Tensor& focal_baseline) {
+  if (!left.defined() || left.dim() != 4 || left.size(1) != 3 || left.size(2) < 1 || left.size(3) < 1)
+    throw std::invalid_argument("LiStereoNet: left must be [B,3,H,W], got " + shapeOf(left));
+  const int64_t B = left.size(0), H = left.size(2), W = left.size(3);
+  if (config_.stereo && (!right.defined() || right.sizes() != left.sizes()))
+    throw std::invalid_argument("LiStereoNet: right must match left " + shapeOf(left) + ", got " + shapeOf(right));
+  if (!sparse_inverted.defined() || sparse_inverted.dim() != 4 || sparse_inverted.size(0) != B ||
+      sparse_inverted.size(1) != 1 || sparse_inverted.size(2) != H || sparse_inverted.size(3) != W)
+    throw std::invalid_argument("LiStereoNet: sparse depth must be [B,1,H,W] with B,H,W of left " + shapeOf(left) +
+                                ", got " + shapeOf(sparse_inverted));
+  if (!focal_baseline.defined() || focal_baseline.numel() != B)
+    throw std::invalid_argument("LiStereoNet: focal_baseline must hold one f*B per sample (" + std::to_string(B) + ")");
+
+  const int64_t Hp = roundUp(H, config_.feature_stride), Wp = roundUp(W, config_.feature_stride);
+  const torch::Tensor l = padTo(left, Hp, Wp, true);
+  const torch::Tensor lidar = padTo(sparse_inverted, Hp, Wp, false);
+
+  BranchFeatures lf;
+  {
+    StageScope scope("image_branch");
+    lf = image_branch->forward(l);
+  }
+  std::vector<torch::Tensor> fused;
+  if (config_.stereo) {
+    torch::Tensor rf;
+    {
+      StageScope scope("image_branch");
+      rf = image_branch->forward(padTo(right, Hp, Wp, true)).features;
+    }
+    StageScope scope("correlation");
+    fused.push_back(correlation->forward(lf.features, rf));
+  }
+  {
+    StageScope scope("pyramid_pooling");
+    fused.push_back(pyramid_pooling->forward(lf.features));
+  }
+  {
+    StageScope scope("transform");
+    fused.push_back(transform->forward(lf.features));
+  }
+  {
+    StageScope scope("lidar_branch");
+    fused.push_back(lidar_branch ? lidar_branch->forward(lidar).features : sparse_lidar_branch->forward(lidar));
+  }
+  torch::Tensor x;
+  {
+    StageScope scope("fusion");
+    x = fusion->forward(torch::cat(fused, 1));
+  }
+  {
+    StageScope scope("decoder");
+    x = decoder->forward(x, DecoderSkips{lf.quarter, lf.half, l});
+  }
+  NetOutput out;
+  {
+    StageScope scope("head");
+    out.logits = head->forward(x);
+  }
+  {
+    StageScope scope("soft_argmax");
+    out.probabilities = torch::softmax(out.logits, 1);
+    out.disparity_lowres = softArgmax(out.probabilities, bins_);
+  }
+  StageScope scope("upsample_depth");
+  out.disparity = toInputSize(out.disparity_lowres, H, W);
+  out.depth = disparityToDepth(out.disparity, focal_baseline, config_.d_max);
+  return out;
+}
+
+torch::Tensor LiStereoNetImpl::toInputSize(const torch::Tensor& lowres, int64_t H, int64_t W) const {
+  const int64_t Hp = roundUp(H, config_.feature_stride), Wp = roundUp(W, config_.feature_stride);
+  if (lowres.size(2) * config_.output_stride != Hp || lowres.size(3) * config_.output_stride != Wp)
+    throw std::invalid_argument("LiStereoNet::toInputSize: " + shapeOf(lowres) + " is not 1/" +
+                                std::to_string(config_.output_stride) + " of the padded " + std::to_string(H) + "x" +
+                                std::to_string(W) + " input");
+  torch::Tensor full = lowres;
+  if (config_.output_stride != 1)
+    full = F::interpolate(lowres, F::InterpolateFuncOptions()
+                                      .size(std::vector<int64_t>{Hp, Wp})
+                                      .mode(torch::kBilinear)
+                                      .align_corners(false));
+  return full.narrow(2, 0, H).narrow(3, 0, W);
+}
+
+int64_t LiStereoNetImpl::parameterCount() const {
+  int64_t n = 0;
+  for (const auto& p : parameters()) n += p.numel();
+  return n;
+}
+
+}  // namespace listereo::net

@@ -1,0 +1,53 @@
+# listereo_sim: ROS-free synthetic street scenes (core + Eigen + OpenCV, std::thread).
+find_package(Threads REQUIRED)
+add_library(listereo_sim
+  random.cpp
+  primitives.cpp
+  bvh.cpp
+  materials.cpp
+  lighting.cpp
+  street_builder.cpp
+  street_scene.cpp
+  scene_snapshot.cpp
+  camera_renderer.cpp
+  lidar_model.cpp
+  sim_rig.cpp
+  ground_truth.cpp
+  generator.cpp
+  kitti_folder_writer.cpp
+  sim_command_line.cpp)
+target_include_directories(listereo_sim PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(listereo_sim PUBLIC listereo_core Threads::Threads)
+target_compile_options(listereo_sim PRIVATE -Wall -Wextra)
+install(TARGETS listereo_sim
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+
+target_sources(listereo_bench PRIVATE ${PROJECT_SOURCE_DIR}/src/tools/bench/bench_sim.cpp)
+target_link_libraries(listereo_bench listereo_sim)
+
+# The tool writes bags through listereo_ros (src/ros), which is configured after this folder:
+# link it by name when that layer is present.
+if(EXISTS ${PROJECT_SOURCE_DIR}/src/ros/kitti_bag_writer.cpp)
+  add_executable(listereo_sim_tool ${PROJECT_SOURCE_DIR}/src/tools/sim_main.cpp)
+  set_target_properties(listereo_sim_tool PROPERTIES OUTPUT_NAME listereo_sim)
+  target_link_libraries(listereo_sim_tool listereo_sim listereo_ros)
+  install(TARGETS listereo_sim_tool RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endif()
+
+if(CATKIN_ENABLE_TESTING)
+  set(sim_tests geometry scene ground_truth determinism kitti_folder)
+  foreach(t ${sim_tests})
+    catkin_add_gtest(test_sim_${t} ${PROJECT_SOURCE_DIR}/test/sim/test_sim_${t}.cpp)
+    target_link_libraries(test_sim_${t} listereo_sim gtest_main)
+    target_compile_definitions(test_sim_${t} PRIVATE LISTEREO_TEST_DATA="${LISTEREO_DATA_DIR}")
+  endforeach()
+endif()
+
+# The bag test drives the tool and reads its bag with the rosbag API (needs listereo_ros).
+if(CATKIN_ENABLE_TESTING AND TARGET listereo_sim_tool)
+  catkin_add_gtest(test_sim_bag ${PROJECT_SOURCE_DIR}/test/sim/test_sim_bag.cpp)
+  target_link_libraries(test_sim_bag listereo_sim listereo_ros gtest_main)
+  target_compile_definitions(test_sim_bag PRIVATE LISTEREO_SIM_TOOL="$<TARGET_FILE:listereo_sim_tool>")
+  add_dependencies(test_sim_bag listereo_sim_tool)
+endif()

@@ -1,0 +1,225 @@
+// The LiStereo network: forward latency, GFLOPs (counted from the layers' shapes), parameters,
+// peak RSS and time per module, for the paper and lite configs; the Engine on the real KITTI
+// frame; one training step; and what predicting the disparity at 1/2 or 1/4 resolution costs.
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <torch/torch.h>
+
+#include "bench_registry.h"
+#include "listereo/core/kitti_calib.h"
+#include "listereo/core/kitti_io.h"
+#include "listereo/core/metrics.h"
+#include "listereo/core/nearest_fill.h"
+#include "listereo/core/projection.h"
+#include "listereo/core/sgbm_stereo.h"
+#include "listereo/net/disparity_regression.h"
+#include "listereo/net/engine.h"
+#include "listereo/net/losses.h"
+#include "listereo/net/profiler.h"
+
+namespace listereo::bench {
+namespace {
+
+using namespace listereo::net;
+
+// The paper model takes seconds per frame on a CPU: a few runs give a stable median.
+constexpr int kPaperMaxRuns = 3;
+
+ModelConfig benchConfig(const std::string& name) {
+  return loadModelConfig(std::string(LISTEREO_CONFIG_DIR) + "/model_" + name + ".yaml");
+}
+
+// Peak resident set size [MiB] since the last reset (Linux: VmHWM; writing 5 to clear_refs resets it).
+void resetPeakRss() { std::ofstream("/proc/self/clear_refs") << "5"; }
+double peakRssMb() {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
+  return -1;
+}
+
+struct Inputs {
+  torch::Tensor left, right, sparse;
+};
+
+// Random images and a 5 %-dense sparse depth (about a Velodyne HDL-64E's density in KITTI).
+Inputs randomInputs(int64_t batch, int64_t h, int64_t w, double d_max) {
+  torch::manual_seed(0);
+  Inputs in;
+  in.left = torch::rand({batch, 3, h, w}) * 2 - 1;
+  in.right = torch::rand({batch, 3, h, w}) * 2 - 1;
+  const torch::Tensor depth = (torch::rand({batch, 1, h, w}) < 0.05).to(torch::kFloat32) * (torch::rand({batch, 1, h, w}) * 75 + 5);
+  in.sparse = invertSparseDepth(depth, d_max);
+  return in;
+}
+
+// Median wall time of each stage over the timed runs.
+class StageTimes {
+ public:
+  void record(const ForwardProfiler& p) {
+    for (const auto& s : p.stages()) ms_[s.name].push_back(s.ms);
+    macs_ = p.totalMacs();
+    if (order_.empty())
+      for (const auto& s : p.stages()) order_.push_back(s.name), stage_macs_[s.name] = s.macs;
+  }
+  void addTo(Result& r) const {
+    r.add("gflops", 2 * macs_ / 1e9);
+    for (const auto& name : order_) {
+      r.add("ms_" + name, percentile(ms_.at(name), 0.5));
+      r.add("gflops_" + name, 2 * stage_macs_.at(name) / 1e9);
+    }
+  }
+  double gflops() const { return 2 * macs_ / 1e9; }
+
+ private:
+  std::map<std::string, std::vector<double>> ms_;
+  std::map<std::string, double> stage_macs_;
+  std::vector<std::string> order_;
+  double macs_ = 0;
+};
+
+Result forward(const Context& ctx, const std::string& config, int h, int w, int threads) {
+  torch::set_num_threads(threads);
+  resetPeakRss();
+  const ModelConfig c = benchConfig(config);
+  torch::manual_seed(0);
+  LiStereoNet net(c);
+  net->eval();
+  const Inputs in = randomInputs(1, h, w, c.d_max);
+  const bool paper = config == "paper";
+  const int runs = paper ? std::min(ctx.runs, kPaperMaxRuns) : ctx.runs;
+  torch::NoGradGuard no_grad;
+  StageTimes stages;
+  int call = 0;
+  const int warmup = paper ? 1 : 3;
+  Result r;
+  r.name = "net_forward_" + config + "_" + std::to_string(w) + "x" + std::to_string(h) + "_t" + std::to_string(threads);
+  r.threads = threads;
+  r.times_ms = timeRuns(runs, [&] {
+    ForwardProfiler profiler;
+    net->forward(in.left, in.right, in.sparse, 388.8);
+    if (call++ >= warmup) stages.record(profiler);
+  }, warmup);
+  r.add("min_ms", percentile(r.times_ms, 0.0));  // the least disturbed run, where others share the cores
+  r.add("params", static_cast<double>(net->parameterCount()));
+  r.add("gflops_per_s", stages.gflops() / (percentile(r.times_ms, 0.5) / 1000.0));
+  r.add("peak_rss_mb", peakRssMb());
+  stages.addTo(r);
+  return r;
+}
+
+Result engineOnKitti(const Context& ctx) {
+  const std::string dir = ctx.data_dir + "/kitti_object/";
+  const cv::Mat left = cv::imread(dir + "left.png"), right = cv::imread(dir + "right.png");
+  if (left.empty() || right.empty()) throw std::runtime_error("cannot read the images in " + dir);
+  const KittiStereoCalib calib = loadKittiObjectCalib(dir + "calib.txt", left.size());
+  const VelodyneScan scan = readVelodyneBin(dir + "lidar.bin");
+  const cv::Mat sparse =
+      projectToSparseDepth(PointBuffer::fromFloats(scan.xyzi.data(), scan.size()), calib.T_cam_velo, calib.camera).depth;
+  resetPeakRss();
+  torch::manual_seed(0);
+  Engine engine(LiStereoNet(benchConfig("lite")), EngineOptions{"cpu", 2});
+  EngineOutput out;
+  Result r;
+  r.name = "net_engine_lite_kitti_object_1242x375_t2";
+  r.threads = 2;
+  r.times_ms = timeRuns(ctx.runs, [&] { engine.infer(left, right, sparse, calib.camera, out); });
+  r.add("min_ms", percentile(r.times_ms, 0.0));
+  r.add("peak_rss_mb", peakRssMb());
+  return r;
+}
+
+Result trainStep(const Context& ctx) {
+  torch::set_num_threads(2);
+  resetPeakRss();
+  const ModelConfig c = benchConfig("lite");
+  torch::manual_seed(0);
+  LiStereoNet net(c);
+  net->train();
+  const Inputs in = randomInputs(2, 256, 1024, c.d_max);
+  const torch::Tensor target = torch::where(in.sparse > 0, c.d_max - in.sparse, torch::zeros_like(in.sparse));
+  torch::optim::Adam adam(net->parameters(), torch::optim::AdamOptions(1e-4));
+  Result r;
+  r.name = "net_train_step_lite_256x1024_b2_t2";
+  r.threads = 2;
+  double total = 0;
+  r.times_ms = timeRuns(std::min(ctx.runs, 10), [&] {
+    adam.zero_grad();
+    const NetOutput o = net->forward(in.left, in.right, in.sparse, 388.8);
+    const LossTerms t = totalLoss(o.disparity, o.depth, in.left, in.right, target);
+    t.total.backward();
+    adam.step();
+    total = t.total.item<double>();
+  }, 1);
+  r.add("loss", total);
+  r.add("peak_rss_mb", peakRssMb());
+  return r;
+}
+
+// A lower bound on what a distribution at 1/s costs: even a perfect 1/s disparity map (the dense
+// full-resolution map area-averaged to 1/s), upsampled bilinearly as the network does, differs
+// from the full-resolution map at edges. Reference: SGBM on the real KITTI pair, scored on its
+// valid pixels (holes nearest-filled before the downsampling so they do not bleed in as zeros).
+Result lowresCost(const Context& ctx) {
+  const std::string dir = ctx.data_dir + "/kitti_object/";
+  const cv::Mat left = cv::imread(dir + "left.png"), right = cv::imread(dir + "right.png");
+  if (left.empty() || right.empty()) throw std::runtime_error("cannot read the images in " + dir);
+  const KittiStereoCalib calib = loadKittiObjectCalib(dir + "calib.txt", left.size());
+  const StereoResult sgbm = sgbmStereo(left, right, calib.camera);
+  const cv::Mat dense = nearestFill(sgbm.disparity);
+  Result r;
+  r.name = "net_lowres_cost_kitti_object";
+  r.threads = 1;
+  std::map<int, cv::Mat> up;
+  r.times_ms = timeRuns(std::min(ctx.runs, 5), [&] {
+    for (int s : {2, 4, 8}) {
+      cv::Mat low;
+      cv::resize(dense, low, cv::Size(), 1.0 / s, 1.0 / s, cv::INTER_AREA);
+      cv::resize(low, up[s], dense.size(), 0, 0, cv::INTER_LINEAR);
+    }
+  }, 0);
+  const double fb = calib.camera.focalBaseline();
+  for (int s : {2, 4, 8}) {
+    const DisparityMetrics m = computeDisparityMetrics(up[s], sgbm.disparity);
+    cv::Mat depth_gt = sgbm.depth, depth_up = fb / cv::max(up[s], 1e-3);
+    const DepthMetrics d = computeDepthMetrics(depth_up, depth_gt, DepthRange{0.f, 80.f});
+    const std::string k = "s" + std::to_string(s) + "_";
+    r.add(k + "epe_px", m.epe);
+    r.add(k + "d1_all", m.d1_all);
+    r.add(k + "rmse_mm", d.rmse_mm);
+    r.add(k + "mae_mm", d.mae_mm);
+    if (s == 2) r.add("pixels", static_cast<double>(m.pixels));
+  }
+  return r;
+}
+
+const bool kRegistered = [] {
+  for (const std::string config : {"lite", "paper"})
+    for (auto [w, h] : {std::pair<int, int>{1242, 375}, {1024, 256}})
+      for (int t : {1, 2}) {
+        std::ostringstream name, what;
+        name << "net_forward_" << config << "_" << w << "x" << h << "_t" << t;
+        what << config << " model forward, batch 1, " << w << "x" << h << ", " << t << " thread(s), random inputs"
+             << (config == "paper" ? " (at most 3 runs)" : "");
+        Registrar(name.str(), what.str(), [=](const Context& ctx) { return forward(ctx, config, h, w, t); });
+      }
+  Registrar("net_engine_lite_kitti_object_1242x375_t2",
+            "Engine::infer (preprocessing, lite forward, confidence, cv::Mat out) on the real KITTI frame, 2 threads",
+            engineOnKitti);
+  Registrar("net_train_step_lite_256x1024_b2_t2",
+            "lite forward + self-supervised loss + backward + Adam, batch 2 of 256x1024, 2 threads (at most 10 runs)",
+            trainStep);
+  Registrar("net_lowres_cost_kitti_object",
+            "error of a perfect 1/2, 1/4, 1/8 disparity map upsampled bilinearly, vs SGBM on the real KITTI pair",
+            lowresCost);
+  return true;
+}();
+
+}  // namespace
+}  // namespace listereo::bench

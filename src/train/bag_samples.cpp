@@ -1,0 +1,114 @@
+#include "listereo/train/bag_samples.h"
+
+#include <chrono>
+#include <filesystem>
+#include <ostream>
+#include <sstream>
+#include <stdexcept>
+
+#include "listereo/data/sample_cache.h"
+#include "listereo/data/training_sample.h"
+#include "listereo/ros/bag_frame_reader.h"
+
+namespace listereo::train {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Bump when the way a frame becomes a sample changes: old caches are then rebuilt.
+constexpr const char* kSampleFormat = "listereo-training-samples 1";
+
+ros::BagReaderOptions readerOptions(const TrainConfig& c, BagRole role) {
+  ros::BagReaderOptions o;
+  o.topics.left_image = c.left_image_topic;
+  o.topics.left_info = c.left_info_topic;
+  o.topics.right_image = c.right_image_topic;
+  o.topics.right_info = c.right_info_topic;
+  o.topics.cloud = c.cloud_topic;
+  o.topics.depth_sparse = c.sparse_depth_topic;
+  o.topics.depth_gt = role == BagRole::kValidation ? c.val_gt_topic : c.gt_topic;  // "" = none
+  o.lidar = c.lidar_input == "cloud"          ? ros::LidarInput::kCloud
+            : c.lidar_input == "sparse_depth" ? ros::LidarInput::kSparseDepth
+                                              : ros::LidarInput::kAuto;
+  o.sync.approximate = c.approximate_sync;
+  o.sync.queue_size = static_cast<std::uint32_t>(c.queue_size);
+  o.sync.max_interval = c.max_interval;
+  o.max_frames = static_cast<std::size_t>(c.max_frames);
+  return o;
+}
+
+ProjectionOptions projectionOptions(const TrainConfig& c) {
+  ProjectionOptions p;
+  p.min_range = c.min_range;
+  p.max_range = c.max_range;
+  p.min_depth = c.min_depth;
+  return p;
+}
+
+std::string cacheDir(const TrainConfig& c) { return c.cache_dir.empty() ? c.output_dir + "/cache" : c.cache_dir; }
+
+}  // namespace
+
+std::string bagCacheKey(const std::string& bag, const TrainConfig& c, BagRole role) {
+  const ros::BagReaderOptions o = readerOptions(c, role);
+  const ProjectionOptions p = projectionOptions(c);
+  std::ostringstream key;
+  key.precision(17);
+  key << kSampleFormat << "\n"
+      << data::fileIdentity(bag) << "\n"
+      << "topics " << o.topics.left_image << " " << o.topics.left_info << " " << o.topics.right_image << " "
+      << o.topics.right_info << " " << o.topics.cloud << " " << o.topics.depth_sparse << " gt=" << o.topics.depth_gt
+      << " tf=" << o.topics.tf_static << "\n"
+      << "lidar_input " << c.lidar_input << " lidar_frame " << o.lidar_frame << "\n"
+      << "sync approximate=" << o.sync.approximate << " queue=" << o.sync.queue_size
+      << " max_interval=" << o.sync.max_interval << " attach=" << o.attach_tolerance << "\n"
+      << "projection min_range=" << p.min_range << " max_range=" << p.max_range << " min_depth=" << p.min_depth << "\n"
+      << "max_frames " << o.max_frames << " role " << (role == BagRole::kValidation ? "validation" : "training")
+      << "\n";
+  return key.str();
+}
+
+BagSamples loadBagSamples(const std::vector<std::string>& bags, const TrainConfig& config, BagRole role,
+                          std::ostream& out, const std::function<bool()>& stop_requested) {
+  const ros::BagFrameReader reader(readerOptions(config, role));
+  const ProjectionOptions projection = projectionOptions(config);
+  const bool need_gt = role == BagRole::kTraining && config.supervised();
+  BagSamples result;
+  for (const std::string& bag : bags) {
+    if (!fs::is_regular_file(bag)) throw std::runtime_error("bag " + bag + " does not exist");
+    const std::string file = cacheDir(config) + "/" + data::cacheFileName(bag);
+    std::size_t frames = 0, skipped = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    bool rebuilt = false;
+    const auto producer = [&](const data::SampleCache::Sink& sink) {
+      out << "decoding " << bag << " into " << file << " ..." << std::endl;
+      reader.read(bag, [&](const StereoLidarFrame& frame, const KittiStereoCalib& calib) {
+        if (stop_requested()) throw std::runtime_error("interrupted while decoding " + bag);
+        ++frames;
+        if (need_gt && frame.depth_gt.empty()) {
+          ++skipped;
+          return;
+        }
+        sink(data::makeTrainingSample(frame, calib, projection));
+      });
+      if (frames == skipped)
+        throw std::runtime_error("bag " + bag + ": none of its " + std::to_string(frames) +
+                                 " frames has a ground truth on " + config.gt_topic + " (supervised training)");
+    };
+    data::SampleCache cache = data::SampleCache::openOrBuild(file, bagCacheKey(bag, config, role), producer, &rebuilt);
+    if (rebuilt) {
+      out << "  " << cache.size() << " samples in "
+          << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s";
+      if (skipped) out << " (" << skipped << " frames without ground truth skipped)";
+      out << "\n";
+    } else {
+      out << "using the cache of " << bag << " (" << cache.size() << " samples)\n";
+    }
+    result.description += (result.description.empty() ? "" : ", ") + fs::path(bag).filename().string() + " (" +
+                          std::to_string(cache.size()) + " frames)";
+    result.samples.add(std::move(cache));
+  }
+  return result;
+}
+
+}  // namespace listereo::train

@@ -1,0 +1,68 @@
+#include "listereo/train/batch.h"
+
+#include <stdexcept>
+#include <string>
+
+#include "listereo/net/preprocessing.h"
+
+namespace listereo::train {
+namespace {
+
+// Writes into `slot` (a [1, C, H, W] view of the batch tensor); preprocessing reuses a buffer of
+// the right shape, and the copy below only runs if it ever allocates its own.
+template <class Fill>
+void fillSlot(torch::Tensor batch, std::int64_t b, Fill&& fill) {
+  const torch::Tensor view = batch.narrow(0, b, 1);
+  torch::Tensor slot = view;
+  fill(slot);
+  if (!slot.is_same(view)) view.copy_(slot);
+}
+
+// A CV_32FC1 image (possibly a crop view, rows apart by its step) into a [1, H, W] slot.
+void copyDepth(const cv::Mat& depth, torch::Tensor slot) {
+  slot.copy_(torch::from_blob(depth.data, {1, depth.rows, depth.cols},
+                              {static_cast<std::int64_t>(depth.total()), static_cast<std::int64_t>(depth.step1()), 1},
+                              torch::kFloat32));
+}
+
+}  // namespace
+
+Batch Batch::to(const torch::Device& device) const {
+  if (device.is_cpu()) return *this;
+  return {left.to(device), right.to(device), sparse_inverted.to(device), depth_target.to(device),
+          focal_baseline.to(device)};
+}
+
+Batch makeBatch(const std::vector<data::TrainingSample>& samples, float d_max, bool supervised) {
+  if (samples.empty()) throw std::invalid_argument("makeBatch: no samples");
+  const cv::Size size = samples.front().size();
+  const auto B = static_cast<std::int64_t>(samples.size());
+  Batch batch;
+  batch.left = torch::empty({B, 3, size.height, size.width});
+  batch.right = torch::empty({B, 3, size.height, size.width});
+  batch.sparse_inverted = torch::empty({B, 1, size.height, size.width});
+  batch.depth_target = torch::empty({B, 1, size.height, size.width});
+  batch.focal_baseline = torch::empty({B}, torch::kFloat64);
+  auto fb = batch.focal_baseline.accessor<double, 1>();
+  cv::Mat scratch;
+  for (std::int64_t b = 0; b < B; ++b) {
+    const data::TrainingSample& s = samples[static_cast<std::size_t>(b)];
+    if (s.size() != size)
+      throw std::invalid_argument("makeBatch: sample " + std::to_string(b) + " is " + std::to_string(s.size().width) +
+                                  "x" + std::to_string(s.size().height) + ", the first is " +
+                                  std::to_string(size.width) + "x" + std::to_string(size.height) +
+                                  " (crop, or use images of one size)");
+    if (supervised && !s.hasGroundTruth())
+      throw std::invalid_argument("makeBatch: supervised training, but the sample at stamp " +
+                                  std::to_string(s.stamp_ns) + " has no ground truth");
+    fillSlot(batch.left, b, [&](torch::Tensor& t) { net::imageToTensor(s.left, scratch, t); });
+    fillSlot(batch.right, b, [&](torch::Tensor& t) { net::imageToTensor(s.right, scratch, t); });
+    fillSlot(batch.sparse_inverted, b, [&](torch::Tensor& t) { net::sparseDepthToTensor(s.sparse, d_max, t); });
+    copyDepth(supervised ? s.gt : s.sparse, batch.depth_target[b]);
+    fb[b] = s.focalBaseline();
+  }
+  batch.focal_baseline = batch.focal_baseline.to(torch::kFloat32);
+  return batch;
+}
+
+}  // namespace listereo::train

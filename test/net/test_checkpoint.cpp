@@ -1,0 +1,176 @@
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include "listereo/net/checkpoint.h"
+#include "net_test_utils.h"
+
+using namespace listereo::net;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string tempPath(const std::string& name) { return testing::TempDir() + "/listereo_ckpt_" + name; }
+
+// A small but complete configuration: every module, few channels, so the files stay small.
+ModelConfig tinyConfig() {
+  ModelConfig c = test::shippedConfig("lite");
+  c.stem_channels = 8;
+  c.stage_channels = {8, 16};
+  c.feature_channels = 16;
+  c.fusion_channels = 16;
+  return c;
+}
+
+torch::Tensor outputOf(LiStereoNet& net) {
+  torch::NoGradGuard no_grad;
+  net->eval();
+  torch::manual_seed(42);
+  const torch::Tensor l = torch::rand({1, 3, 40, 72}) * 2 - 1, r = torch::rand({1, 3, 40, 72}) * 2 - 1;
+  const torch::Tensor s = (torch::rand({1, 1, 40, 72}) < 0.05).to(torch::kFloat32) * 30.0;
+  return net->forward(l, r, s, 388.8).disparity;
+}
+
+// Trains a few steps so that BatchNorm statistics and Adam moments are not at their defaults.
+void train(LiStereoNet& net, torch::optim::Adam& adam, int steps) {
+  net->train();
+  for (int i = 0; i < steps; ++i) {
+    adam.zero_grad();
+    const NetOutput o = net->forward(torch::rand({2, 3, 32, 64}), torch::rand({2, 3, 32, 64}),
+                                     torch::zeros({2, 1, 32, 64}), 388.8);
+    o.disparity.mean().backward();
+    adam.step();
+  }
+}
+
+void expectError(const std::function<void()>& f, const std::string& expected) {
+  try {
+    f();
+    ADD_FAILURE() << "no error; expected one containing '" << expected << "'";
+  } catch (const CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+
+
+TEST(Checkpoint, RoundTripGivesBitIdenticalOutputs) {
+  torch::manual_seed(0);
+  LiStereoNet net(tinyConfig());
+  torch::optim::Adam adam(net->parameters(), torch::optim::AdamOptions(1e-3));
+  train(net, adam, 2);
+  const std::string path = tempPath("roundtrip.pt");
+  CheckpointMetadata meta;
+  meta.data = "synthetic";
+  meta.steps = 2;
+  meta.epoch = 1;
+  meta.revision = "test-rev";
+  saveCheckpoint(path, net, meta, &adam);
+  EXPECT_FALSE(fs::exists(path + ".tmp." + std::to_string(::getpid()))) << "temporary file left behind";
+
+  CheckpointInfo info;
+  LiStereoNet loaded = loadModel(path, &info);
+  EXPECT_TRUE(torch::equal(outputOf(net), outputOf(loaded)));
+  EXPECT_TRUE(info.config.differences(net->config()).empty());
+  EXPECT_EQ(info.metadata.data, "synthetic");
+  EXPECT_EQ(info.metadata.steps, 2);
+  EXPECT_EQ(info.metadata.epoch, 1);
+  EXPECT_EQ(info.metadata.revision, "test-rev");
+  EXPECT_EQ(info.metadata.date.size(), 20u) << info.metadata.date;  // 2024-01-02T03:04:05Z
+  EXPECT_TRUE(info.has_optimizer);
+  EXPECT_EQ(readCheckpointInfo(path).metadata.steps, 2);
+  std::remove(path.c_str());
+}
+
+TEST(Checkpoint, OptimizerStateResumesTheSameTrajectory) {
+  torch::manual_seed(0);
+  LiStereoNet net(tinyConfig());
+  torch::optim::Adam adam(net->parameters(), torch::optim::AdamOptions(1e-3));
+  train(net, adam, 2);
+  const std::string path = tempPath("resume.pt");
+  saveCheckpoint(path, net, {}, &adam);
+
+  torch::manual_seed(7);
+  train(net, adam, 1);  // continue in place
+
+  torch::manual_seed(123);
+  LiStereoNet resumed(tinyConfig());
+  torch::optim::Adam adam2(resumed->parameters(), torch::optim::AdamOptions(1e-3));
+  loadCheckpoint(path, resumed, &adam2);
+  torch::manual_seed(7);
+  train(resumed, adam2, 1);  // the same step after loading
+  EXPECT_TRUE(torch::equal(outputOf(net), outputOf(resumed)));
+  std::remove(path.c_str());
+}
+
+TEST(Checkpoint, BadFilesRaiseErrorsThatSayWhich) {
+  torch::manual_seed(0);
+  LiStereoNet net(tinyConfig());
+  const std::string good = tempPath("good.pt");
+  saveCheckpoint(good, net, {});
+  std::string bytes;
+  {
+    std::ifstream in(good, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  ASSERT_GT(bytes.size(), 10000u);
+  auto write = [](const std::string& path, const std::string& content) {
+    std::ofstream(path, std::ios::binary) << content;
+  };
+
+  expectError([] { loadModel("/nonexistent/model.pt"); }, "does not exist");
+
+  const std::string truncated = tempPath("truncated.pt");
+  write(truncated, bytes.substr(0, bytes.size() / 2));
+  expectError([&] { loadModel(truncated); }, "truncated or corrupt");
+
+  const std::string garbage = tempPath("garbage.pt");
+  write(garbage, std::string(5000, 'x'));
+  expectError([&] { loadModel(garbage); }, "truncated or corrupt");
+
+  // One flipped byte inside the weights (the largest stored record sits in the middle of the file).
+  const std::string flipped = tempPath("flipped.pt");
+  std::string f = bytes;
+  f[f.size() / 2] = static_cast<char>(f[f.size() / 2] ^ 0x40);
+  write(flipped, f);
+  expectError([&] { loadModel(flipped); }, "do not match their stored digest");
+
+  const std::string foreign = tempPath("foreign.pt");
+  torch::save(torch::ones({3}), foreign);
+  expectError([&] { loadModel(foreign); }, "not a listereo checkpoint");
+
+  ModelConfig other = tinyConfig();
+  other.disparity_bins = 25;
+  LiStereoNet different(other);
+  expectError([&] { loadCheckpoint(good, different); }, "disparity_bins=25 vs 49");
+
+  expectError([&] {
+    torch::optim::Adam adam(net->parameters());
+    loadCheckpoint(good, net, &adam);
+  }, "no optimizer state");
+
+  for (const auto& p : {good, truncated, garbage, flipped, foreign}) std::remove(p.c_str());
+}
+
+TEST(Checkpoint, OverwritingReplacesTheFileWhole) {
+  torch::manual_seed(0);
+  const std::string path = tempPath("overwrite.pt");
+  LiStereoNet a(tinyConfig());
+  saveCheckpoint(path, a, {});
+  ModelConfig c = tinyConfig();
+  c.stereo = false;
+  LiStereoNet b(c);
+  CheckpointMetadata m;
+  m.steps = 5;
+  saveCheckpoint(path, b, m);
+  const CheckpointInfo info = readCheckpointInfo(path);
+  EXPECT_FALSE(info.config.stereo);
+  EXPECT_EQ(info.metadata.steps, 5);
+  EXPECT_THROW(saveCheckpoint("/nonexistent/dir/model.pt", a, {}), CheckpointError);
+  std::remove(path.c_str());
+}

@@ -1,0 +1,167 @@
+// Engine on the bundled real KITTI frame (with an untrained lite model: shapes, units, invariants).
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "listereo/core/kitti_calib.h"
+#include "listereo/core/kitti_io.h"
+#include "listereo/core/projection.h"
+#include "listereo/net/engine.h"
+#include "net_test_utils.h"
+
+using namespace listereo;
+using namespace listereo::net;
+
+namespace {
+
+struct KittiFrame {
+  cv::Mat left, right, sparse;
+  StereoCamera camera;
+};
+
+const KittiFrame& kittiFrame() {
+  static const KittiFrame frame = [] {
+    const std::string dir = std::string(LISTEREO_TEST_DATA) + "/kitti_object/";
+    KittiFrame f;
+    f.left = cv::imread(dir + "left.png", cv::IMREAD_COLOR);
+    f.right = cv::imread(dir + "right.png", cv::IMREAD_COLOR);
+    const KittiStereoCalib calib = loadKittiObjectCalib(dir + "calib.txt", f.left.size());
+    const VelodyneScan scan = readVelodyneBin(dir + "lidar.bin");
+    f.sparse = projectToSparseDepth(PointBuffer::fromFloats(scan.xyzi.data(), scan.size()), calib.T_cam_velo,
+                                    calib.camera)
+                   .depth;
+    f.camera = calib.camera;
+    return f;
+  }();
+  return frame;
+}
+
+LiStereoNet liteModel() {
+  torch::manual_seed(0);
+  return LiStereoNet(test::shippedConfig("lite"));
+}
+
+}  // namespace
+
+TEST(Engine, RealKittiFrameGivesMapsInUnits) {
+  const KittiFrame& f = kittiFrame();
+  ASSERT_EQ(f.left.size(), cv::Size(1242, 375));
+  Engine engine(liteModel(), EngineOptions{"cpu", 2});
+  EXPECT_EQ(engine.threads(), 2);
+  EXPECT_EQ(torch::get_num_threads(), 2);
+  EXPECT_TRUE(engine.device().is_cpu());
+  EngineOutput out;
+  engine.infer(f.left, f.right, f.sparse, f.camera, out);
+  for (const cv::Mat* m : {&out.depth, &out.disparity, &out.confidence}) {
+    EXPECT_EQ(m->size(), f.left.size());
+    EXPECT_EQ(m->type(), CV_32FC1);
+    EXPECT_TRUE(cv::checkRange(*m));
+  }
+  double lo, hi;
+  cv::minMaxLoc(out.confidence, &lo, &hi);
+  EXPECT_GE(lo, 0.0);
+  EXPECT_LE(hi, 1.0);
+  cv::minMaxLoc(out.depth, &lo, &hi);
+  EXPECT_GT(lo, 0.0);
+  EXPECT_LE(hi, 100.0 + 1e-3);
+  cv::minMaxLoc(out.disparity, &lo, &hi);
+  EXPECT_GE(lo, 0.0);
+  EXPECT_LE(hi, 192.0 + 1e-3);
+  // depth = f*B / disparity wherever the d_max ceiling is not reached.
+  const double fb = f.camera.focalBaseline();
+  for (int r = 0; r < out.depth.rows; r += 37)
+    for (int c = 0; c < out.depth.cols; c += 41) {
+      const float d = out.disparity.at<float>(r, c);
+      if (d > fb / 100.0) EXPECT_NEAR(out.depth.at<float>(r, c) * d, fb, 1e-3 * fb);
+    }
+}
+
+TEST(Engine, ReusesItsBuffersAndMatchesTheModel) {
+  const KittiFrame& f = kittiFrame();
+  LiStereoNet model = liteModel();
+  Engine engine(model, EngineOptions{"cpu", 1});
+  EngineOutput out;
+  engine.infer(f.left, f.right, f.sparse, f.camera, out);
+  const void* depth_data = out.depth.data;
+  const void* conf_data = out.confidence.data;
+  const cv::Mat first = out.disparity.clone();
+  engine.infer(f.left, f.right, f.sparse, f.camera, out);
+  EXPECT_EQ(out.depth.data, depth_data) << "the output Mats must be reused";
+  EXPECT_EQ(out.confidence.data, conf_data);
+  EXPECT_EQ(cv::norm(first, out.disparity, cv::NORM_INF), 0.0) << "same frame, same result";
+
+  // The Engine's preprocessing equals the documented one: RGB in [-1, 1] and the inverted depth.
+  cv::Mat sparse = f.sparse.clone();
+  torch::Tensor inv = torch::from_blob(sparse.data, {1, 1, sparse.rows, sparse.cols}).clone();
+  inv = torch::where(inv > 0, 100.0 - inv.clamp_max(100.0), torch::zeros_like(inv));
+  auto toTensor = [](const cv::Mat& bgr) {
+    cv::Mat rgb;
+    cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+    return torch::from_blob(rgb.data, {rgb.rows, rgb.cols, 3}, torch::kUInt8).permute({2, 0, 1}).unsqueeze(0).to(torch::kFloat32) /
+               127.5 - 1.0;
+  };
+  torch::NoGradGuard no_grad;
+  const NetOutput direct = model->forward(toTensor(f.left), toTensor(f.right), inv, f.camera.focalBaseline());
+  const torch::Tensor engine_disp = torch::from_blob(out.disparity.data, {1, 1, out.disparity.rows, out.disparity.cols});
+  // Not bit-equal: oneDNN sums in another order for the differently laid out input tensors.
+  EXPECT_TRUE(torch::allclose(direct.disparity, engine_disp, 0.0, 0.01))
+      << "max difference " << (direct.disparity - engine_disp).abs().max().item<float>() << " px";
+}
+
+TEST(Engine, LoadsACheckpointAndGivesTheSameMaps) {
+  const KittiFrame& f = kittiFrame();
+  LiStereoNet model = liteModel();
+  const std::string path = testing::TempDir() + "/listereo_engine.pt";
+  saveCheckpoint(path, model, CheckpointMetadata{"none (untrained)", 0, 0, "", "test"});
+  Engine from_model(model, EngineOptions{"cpu", 2});
+  Engine from_file(path, EngineOptions{"auto", 2});
+  EXPECT_EQ(from_file.checkpoint().metadata.data, "none (untrained)");
+  if (!torch::cuda::is_available()) EXPECT_TRUE(from_file.device().is_cpu());
+  const EngineOutput a = from_model.infer(f.left, f.right, f.sparse, f.camera);
+  const EngineOutput b = from_file.infer(f.left, f.right, f.sparse, f.camera);
+  EXPECT_LE(cv::norm(a.depth, b.depth, cv::NORM_INF), 1e-4);
+  std::remove(path.c_str());
+}
+
+TEST(Engine, OddSizesLiMonoAndNoLidar) {
+  torch::manual_seed(0);
+  ModelConfig c = test::shippedConfig("lite");
+  c.stereo = false;
+  Engine engine(LiStereoNet(c), EngineOptions{"cpu", 1});
+  const cv::Mat left = kittiFrame().left(cv::Rect(3, 5, 301, 99)).clone();
+  StereoCamera camera = kittiFrame().camera;
+  camera.size = left.size();
+  const EngineOutput out = engine.infer(left, cv::Mat(), cv::Mat(), camera);
+  EXPECT_EQ(out.depth.size(), left.size());
+  EXPECT_TRUE(cv::checkRange(out.depth));
+}
+
+TEST(Engine, RejectsBadInputsAndDevices) {
+  const KittiFrame& f = kittiFrame();
+  Engine engine(liteModel(), EngineOptions{"cpu", 1});
+  cv::Mat gray;
+  f.left.convertTo(gray, CV_32FC3);
+  EXPECT_THROW(engine.infer(gray, f.right, f.sparse, f.camera), std::invalid_argument);
+  EXPECT_THROW(engine.infer(f.left, f.right(cv::Rect(0, 0, 100, 100)), f.sparse, f.camera), std::invalid_argument);
+  EXPECT_THROW(engine.infer(f.left, f.right, cv::Mat(10, 10, CV_32FC1), f.camera), std::invalid_argument);
+  cv::Mat depth16;
+  f.sparse.convertTo(depth16, CV_16UC1);
+  EXPECT_THROW(engine.infer(f.left, f.right, depth16, f.camera), std::invalid_argument);
+  StereoCamera no_baseline = f.camera;
+  no_baseline.baseline = 0;
+  EXPECT_THROW(engine.infer(f.left, f.right, f.sparse, no_baseline), std::invalid_argument);
+
+  EXPECT_THROW(resolveDevice("gpu"), std::invalid_argument);
+  EXPECT_TRUE(resolveDevice("cpu").is_cpu());
+  if (torch::cuda::is_available()) {
+    EXPECT_TRUE(resolveDevice("auto").is_cuda());
+    EXPECT_TRUE(resolveDevice("cuda:0").is_cuda());
+  } else {
+    EXPECT_TRUE(resolveDevice("auto").is_cpu());
+    EXPECT_THROW(resolveDevice("cuda"), std::invalid_argument);
+  }
+  EXPECT_THROW(Engine(liteModel(), EngineOptions{"cpu", -1}), std::invalid_argument);
+  EXPECT_THROW(Engine("/nonexistent.pt"), CheckpointError);
+}

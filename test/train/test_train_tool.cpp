@@ -1,0 +1,246 @@
+// listereo_train as a user runs it: on tiny bags written at test time, as a subprocess (SIGINT and
+// --resume included), with its cache and its errors.
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include <rosbag/bag.h>
+#include <tf2_msgs/TFMessage.h>
+
+#include "listereo/ros/conversions.h"
+#include "listereo/ros/kitti_bag.h"
+#include "listereo/train/training_log.h"
+#include "train_test_util.h"
+
+using namespace listereo;
+namespace fs = std::filesystem;
+namespace names = listereo::ros::kitti_names;
+namespace lros = listereo::ros;
+
+namespace {
+
+struct ToolRun {
+  int exit_code = -1;
+  std::string output;  ///< stdout and stderr
+};
+
+/// Runs the tool; with `interrupt_at` set, sends SIGINT once a line containing it was printed.
+ToolRun runTool(const std::vector<std::string>& args, const std::string& interrupt_at = "") {
+  int fds[2];
+  if (::pipe(fds) != 0) throw std::runtime_error("pipe");
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::dup2(fds[1], 1);
+    ::dup2(fds[1], 2);
+    ::close(fds[0]);
+    std::vector<char*> argv{const_cast<char*>(LISTEREO_TRAIN_TOOL)};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(LISTEREO_TRAIN_TOOL, argv.data());
+    ::_exit(127);
+  }
+  ::close(fds[1]);
+  ToolRun run;
+  bool sent = false;
+  char buf[4096];
+  for (ssize_t n; (n = ::read(fds[0], buf, sizeof buf)) > 0;) {
+    run.output.append(buf, static_cast<std::size_t>(n));
+    if (!interrupt_at.empty() && !sent && run.output.find(interrupt_at) != std::string::npos) {
+      ::kill(pid, SIGINT);
+      sent = true;
+    }
+  }
+  ::close(fds[0]);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return run;
+}
+
+KittiStereoCalib rigOf(const data::TrainingSample& s) {
+  KittiStereoCalib calib;
+  calib.camera = s.camera;  // T_cam_velo = identity: the scan is given in the camera's axes
+  return calib;
+}
+
+/// The plane's LiDAR returns as a scan: the sparse pixels back-projected.
+LidarScan scanOf(const data::TrainingSample& s) {
+  LidarScan scan;
+  for (int r = 0; r < s.sparse.rows; ++r)
+    for (int c = 0; c < s.sparse.cols; ++c)
+      if (const float z = s.sparse.at<float>(r, c); z > 0)
+        scan.xyzi.insert(scan.xyzi.end(), {static_cast<float>((c - s.camera.cx) * z / s.camera.fx),
+                                           static_cast<float>((r - s.camera.cy) * z / s.camera.fy), z, 0.5f});
+  return scan;
+}
+
+StereoLidarFrame frameOf(const data::TrainingSample& s) {
+  StereoLidarFrame f;
+  f.stamp_ns = s.stamp_ns;
+  f.left = s.left;
+  f.right = s.right;
+  f.scan = scanOf(s);
+  f.depth_gt = s.gt;
+  return f;
+}
+
+void writePlaneBag(const std::string& path, int frames, bool with_gt, int first_seed) {
+  const data::TrainingSample first = test::planeSample(first_seed, 8.0, with_gt);
+  lros::KittiBagWriter writer(path, rigOf(first));
+  for (int i = 0; i < frames; ++i) writer.write(frameOf(test::planeSample(first_seed + i, 8.0 + (i * 5) % 13, with_gt)));
+  writer.close();
+}
+
+/// A bag whose clouds come 40 ms after the images: nothing synchronizes within 10 ms.
+void writeUnsyncedBag(const std::string& path) {
+  const data::TrainingSample s = test::planeSample(0, 10.0, false);
+  rosbag::Bag bag(path, rosbag::bagmode::Write);
+  tf2_msgs::TFMessage tf;
+  const ::ros::Time t0 = lros::rosTimeFromNs(s.stamp_ns);
+  tf.transforms.push_back(lros::transformMsg(Eigen::Isometry3d::Identity(), names::kLeftFrame, names::kVeloFrame, t0));
+  bag.write(names::kTfStatic, t0, tf);
+  for (int i = 0; i < 3; ++i) {
+    std_msgs::Header h;
+    h.stamp = lros::rosTimeFromNs(s.stamp_ns + i * 100'000'000LL);
+    h.frame_id = names::kLeftFrame;
+    bag.write(names::kLeftImage, h.stamp, lros::colorImageToMsg(s.left, h));
+    bag.write(names::kLeftInfo, h.stamp, lros::cameraInfoFromStereo(s.camera, false, h));
+    bag.write(names::kRightImage, h.stamp, lros::colorImageToMsg(s.right, h));
+    bag.write(names::kRightInfo, h.stamp, lros::cameraInfoFromStereo(s.camera, true, h));
+    std_msgs::Header late = h;
+    late.stamp = lros::rosTimeFromNs(s.stamp_ns + i * 100'000'000LL + 40'000'000LL);
+    late.frame_id = names::kVeloFrame;
+    bag.write(names::kCloud, late.stamp, lros::cloudFromLidarScan(scanOf(s), late));
+  }
+  bag.close();
+}
+
+class TrainTool : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new test::TempDir("train_tool");
+    writePlaneBag(*dir_ / "train.bag", 6, false, 0);
+    writePlaneBag(*dir_ / "val.bag", 2, true, 50);
+    std::ofstream(*dir_ / "tiny.yaml") << test::tinyModel().toYaml();
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    dir_ = nullptr;
+  }
+  static std::string path(const std::string& name) { return *dir_ / name; }
+  /// A small run: 3 steps per epoch of 2 samples, 3 epochs, validation on val.bag.
+  static std::vector<std::string> smallRun(const std::string& out) {
+    return {path("train.bag"), "--val_bags", path("val.bag"), "--model_config", path("tiny.yaml"), "--batch_size", "2",
+            "--crop_width", "256", "--crop_height", "64", "--epochs", "3", "--lr_milestones", "2", "--threads", "1",
+            "--log_every", "1", "--checkpoint_every", "0", "--output_dir", path(out), "--cache_dir", path("cache")};
+  }
+  static test::TempDir* dir_;
+};
+test::TempDir* TrainTool::dir_ = nullptr;
+
+std::vector<std::string> with(std::vector<std::string> args, const std::vector<std::string>& more) {
+  args.insert(args.end(), more.begin(), more.end());
+  return args;
+}
+
+}  // namespace
+
+TEST_F(TrainTool, TrainsFromBagsAndIsResumableAfterSigint) {
+  const ToolRun straight = runTool(smallRun("straight"));
+  ASSERT_EQ(straight.exit_code, 0) << straight.output;
+  EXPECT_NE(straight.output.find("decoding " + path("train.bag")), std::string::npos) << straight.output;
+  for (const char* f : {"checkpoint.pt", "model.pt", "train_log.csv", "val_log.csv", "curves.png", "train_config.yaml"})
+    EXPECT_TRUE(fs::exists(path("straight/") + f)) << f;
+  EXPECT_NE(straight.output.find("validation after epoch 3 (2 frames, ground_truth)"), std::string::npos)
+      << straight.output;
+
+  // Ctrl-C during epoch 1: a checkpoint, exit 130; --resume continues with the same losses.
+  const ToolRun broken = runTool(smallRun("broken"), "step 2/3 (2/9)");
+  ASSERT_EQ(broken.exit_code, 130) << broken.output;
+  EXPECT_NE(broken.output.find("stopped at step"), std::string::npos) << broken.output;
+  EXPECT_NE(broken.output.find("using the cache of " + path("train.bag")), std::string::npos)
+      << "the second run reads the cache, not the bag: " << broken.output;
+  const auto stopped = train::TrainingLog::readSteps(path("broken/train_log.csv"));
+  ASSERT_LT(stopped.size(), 9u);
+  const ToolRun resumed = runTool({"--resume", path("broken/checkpoint.pt"), "--threads", "1"});
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_NE(resumed.output.find("resumed from"), std::string::npos) << resumed.output;
+
+  const auto a = train::TrainingLog::readSteps(path("straight/train_log.csv"));
+  const auto b = train::TrainingLog::readSteps(path("broken/train_log.csv"));
+  ASSERT_EQ(a.size(), 9u);
+  ASSERT_EQ(b.size(), 9u);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].step, b[i].step);
+    EXPECT_NEAR(a[i].total, b[i].total, 1e-6) << "step " << a[i].step;
+    EXPECT_NEAR(a[i].depth, b[i].depth, 1e-6) << "step " << a[i].step;
+    EXPECT_NEAR(a[i].photometric, b[i].photometric, 1e-6) << "step " << a[i].step;
+    EXPECT_NEAR(a[i].smooth, b[i].smooth, 1e-6) << "step " << a[i].step;
+    EXPECT_EQ(a[i].learning_rate, b[i].learning_rate) << "step " << a[i].step;
+  }
+  EXPECT_DOUBLE_EQ(a[5].learning_rate, 1e-4);
+  EXPECT_DOUBLE_EQ(a[6].learning_rate, 5e-5);
+
+  // Resuming with another data order is refused, naming the key.
+  const ToolRun changed = runTool({"--resume", path("broken/checkpoint.pt"), "--seed", "2"});
+  EXPECT_EQ(changed.exit_code, 1);
+  EXPECT_NE(changed.output.find("seed: 1 -> 2"), std::string::npos) << changed.output;
+}
+
+TEST_F(TrainTool, CacheFollowsTheProjectionSettingsAndSupervisedModeUsesTheGroundTruth) {
+  const ToolRun first = runTool(with(smallRun("range"), {"--max_steps", "1", "--max_range", "50"}));
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  const ToolRun again = runTool(with(smallRun("range"), {"--max_steps", "1", "--max_range", "50"}));
+  EXPECT_NE(again.output.find("using the cache of " + path("train.bag")), std::string::npos) << again.output;
+  const ToolRun other = runTool(with(smallRun("range"), {"--max_steps", "1", "--max_range", "40"}));
+  EXPECT_NE(other.output.find("decoding " + path("train.bag")), std::string::npos)
+      << "a projection setting changed: the bag is decoded again: " << other.output;
+
+  // KEY=VALUE (a launch file's args) works like --KEY VALUE.
+  const ToolRun sup = runTool({path("val.bag"), "gt_topic=" + std::string(names::kDepthGt), "--model_config", path("tiny.yaml"),
+                               "--batch_size", "2", "--crop_width", "256", "--crop_height", "64", "--max_steps", "1",
+                               "--threads", "1", "--output_dir", path("sup")});
+  ASSERT_EQ(sup.exit_code, 0) << sup.output;
+  EXPECT_NE(sup.output.find("supervised on " + std::string(names::kDepthGt)), std::string::npos) << sup.output;
+  EXPECT_NE(sup.output.find("gamma 0.001"), std::string::npos) << sup.output;
+  // A training bag without ground truth cannot train supervised.
+  const ToolRun none = runTool(with(smallRun("nogt"), {"--gt_topic", names::kDepthGt, "--max_steps", "1"}));
+  EXPECT_EQ(none.exit_code, 1);
+  EXPECT_NE(none.output.find("has a ground truth"), std::string::npos) << none.output;
+}
+
+TEST_F(TrainTool, BadBagsAndOptionsAreClearErrors) {
+  const ToolRun topics = runTool(with(smallRun("bad1"), {"--lidar_input", "cloud", "--cloud_topic", "/velodyne_points"}));
+  EXPECT_EQ(topics.exit_code, 1);
+  EXPECT_NE(topics.output.find("topic /velodyne_points (sensor_msgs/PointCloud2) is absent"), std::string::npos)
+      << topics.output;
+  EXPECT_NE(topics.output.find(path("train.bag")), std::string::npos) << topics.output;
+
+  writeUnsyncedBag(path("unsynced.bag"));
+  const ToolRun unsynced = runTool({path("unsynced.bag"), "--max_interval", "0.01", "--output_dir", path("bad2")});
+  EXPECT_EQ(unsynced.exit_code, 1);
+  EXPECT_NE(unsynced.output.find("no synchronized frames"), std::string::npos) << unsynced.output;
+  EXPECT_NE(unsynced.output.find(path("unsynced.bag")), std::string::npos) << unsynced.output;
+
+  const ToolRun missing = runTool({path("nope.bag"), "--output_dir", path("bad3")});
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.output.find("does not exist"), std::string::npos) << missing.output;
+
+  const ToolRun option = runTool({path("train.bag"), "--epoch", "3"});
+  EXPECT_EQ(option.exit_code, 2);
+  EXPECT_NE(option.output.find("unknown option --epoch"), std::string::npos) << option.output;
+
+  const ToolRun few = runTool(with(smallRun("bad4"), {"--batch_size", "7"}));
+  EXPECT_EQ(few.exit_code, 2);
+  EXPECT_NE(few.output.find("6 training samples are fewer than batch 7"), std::string::npos) << few.output;
+
+  const ToolRun corrupt_resume = runTool({"--resume", path("train.bag.ckpt")});
+  EXPECT_EQ(corrupt_resume.exit_code, 1);
+  EXPECT_NE(corrupt_resume.output.find("does not exist"), std::string::npos) << corrupt_resume.output;
+}
