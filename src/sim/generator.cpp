@@ -84,7 +84,7 @@ SimFrame Generator::frame(int index) const {
       projectToSparseDepth(PointBuffer::fromFloats(out.frame.scan.xyzi.data(), out.frame.scan.size()), calib_.T_cam_velo,
                            cam, projection)
           .depth;
-  out.depth_semi_dense = semiDenseGroundTruth(out.depth_dense, cam, calib_.T_cam_velo, config_.lidar);
+  out.depth_semi_dense = semiDenseGroundTruth(out.depth_dense, cam, calib_.T_cam_velo, config_.lidar, config_.threads);
   out.frame.depth_gt = config_.ground_truth == GroundTruth::Dense ? out.depth_dense : out.depth_semi_dense;
   out.frame.stamp_ns = stamp(index);
   return out;

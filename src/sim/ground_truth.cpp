@@ -3,10 +3,12 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "parallel.h"
+
 namespace listereo::sim {
 
 cv::Mat semiDenseGroundTruth(const cv::Mat& dense, const StereoCamera& camera, const Eigen::Isometry3d& T_cam_lidar,
-                             const LidarModel& lidar) {
+                             const LidarModel& lidar, int threads) {
   if (dense.type() != CV_32FC1) throw std::invalid_argument("semiDenseGroundTruth: depth must be CV_32FC1");
   constexpr double kDeg = 3.14159265358979323846 / 180.0;
   const double half_step = lidar.beams > 1
@@ -17,7 +19,7 @@ cv::Mat semiDenseGroundTruth(const cv::Mat& dense, const StereoCamera& camera, c
   const double r2_lo = lidar.min_range * lidar.min_range, r2_hi = lidar.max_range * lidar.max_range;
   const Eigen::Isometry3d T_lidar_cam = T_cam_lidar.inverse();
   cv::Mat out = cv::Mat::zeros(dense.size(), CV_32FC1);
-  for (int r = 0; r < dense.rows; ++r) {
+  parallelFor(dense.rows, threads, [&](int r) {
     const float* d = dense.ptr<float>(r);
     float* o = out.ptr<float>(r);
     const double y = (r - camera.cy) / camera.fy;
@@ -27,7 +29,7 @@ cv::Mat semiDenseGroundTruth(const cv::Mat& dense, const StereoCamera& camera, c
       const double rho = std::hypot(p.x(), p.y()), r2 = p.squaredNorm();
       if (p.z() >= tan_lo * rho && p.z() <= tan_hi * rho && r2 >= r2_lo && r2 <= r2_hi) o[c] = d[c];
     }
-  }
+  });
   return out;
 }
 

@@ -1,6 +1,7 @@
 #include "listereo/sim/random.h"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -27,9 +28,11 @@ int Rng::uniformInt(int lo, int hi) {
   if (hi < lo) throw std::invalid_argument("Rng::uniformInt: empty range [" + std::to_string(lo) + ", " +
                                            std::to_string(hi) + "]");
   const std::uint64_t span = static_cast<std::uint64_t>(static_cast<std::int64_t>(hi) - lo) + 1;
-  // Multiply-shift (Lemire) without the rejection step: the bias is below 2^-32 for spans we use.
-  const unsigned __int128 m = static_cast<unsigned __int128>(engine_()) * span;
-  return lo + static_cast<int>(static_cast<std::uint64_t>(m >> 64));
+  // Modulo with rejection of the incomplete last block: exactly uniform.
+  const std::uint64_t limit = std::numeric_limits<std::uint64_t>::max() - std::numeric_limits<std::uint64_t>::max() % span;
+  std::uint64_t x = engine_();
+  while (x >= limit) x = engine_();
+  return static_cast<int>(lo + static_cast<std::int64_t>(x % span));
 }
 
 double Rng::normal(double mean, double sigma) {

@@ -127,6 +127,8 @@ int main(int argc, char** argv) {
       const TrainingCheckpoint stored = readTrainingCheckpoint(checkpoint);
       config = stored.config;
       model = stored.model;
+      // The run continues where its checkpoint is (a moved or copied output folder), unless told otherwise.
+      config.output_dir = fs::path(checkpoint).parent_path().empty() ? "." : fs::path(checkpoint).parent_path().string();
     } else {
       config = loadTrainConfig(args.config);
     }

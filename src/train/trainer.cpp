@@ -10,6 +10,7 @@
 
 #include "listereo/data/epoch_order.h"
 #include "listereo/data/sampling.h"
+#include "listereo/eval/depth_method.h"
 #include "listereo/net/checkpoint.h"
 #include "listereo/net/engine.h"
 #include "listereo/train/progress.h"
@@ -69,6 +70,7 @@ Trainer::Trainer(TrainConfig config, net::ModelConfig model_config, TrainingData
   const int threads = config_.threads > 0 ? config_.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   torch::set_num_threads(threads);
   device_ = net::resolveDevice(config_.device);
+  for (const auto& b : config_.val_baselines) eval::makeBaseline(b);  // an unknown name fails now, not after an epoch
 
   // Fails early, with the numbers, when there is not one full batch per rank.
   steps_per_epoch_ = static_cast<std::int64_t>(

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 
 #include <opencv2/imgproc.hpp>
 
@@ -16,11 +17,10 @@ using namespace listereo::sim;
 
 namespace {
 
-SimFrame render(std::uint64_t seed, int index, const LidarModel& lidar = LidarModel::hdl64()) {
+SimFrame render(std::uint64_t seed, int index) {
   SimConfig c;
   c.seed = seed;
   c.frames = index + 1;
-  c.lidar = lidar;
   return Generator(c).frame(index);
 }
 
@@ -73,6 +73,8 @@ TEST(SimGroundTruth, LidarReturnsMatchTheDenseDepthThroughTheRigCalibration) {
   const LidarAgreement a = compareScan(f, g.calib(), tol);
   ASSERT_GT(a.checked, 10000);
   EXPECT_GE(a.matched, 0.99 * a.checked) << a.matched << " of " << a.checked;
+  std::cout << "hdl64: " << a.matched << " of " << a.checked << " returns away from depth edges within "
+            << tol << " m of the dense depth\n";
   // Every such return lies where the semi-dense (LiDAR field of view) ground truth exists.
   EXPECT_GE(a.in_semi_dense, 0.999 * a.checked);
   // The projected scan the generator stores is the same projection.
@@ -92,6 +94,7 @@ TEST(SimGroundTruth, CheapLidarPresetsAgreeToo) {
     const LidarAgreement a = compareScan(f, g.calib(), 0.05 + 3 * c.lidar.range_sigma);
     ASSERT_GT(a.checked, 1000) << name;
     EXPECT_GE(a.matched, 0.99 * a.checked) << name << ": " << a.matched << " of " << a.checked;
+    std::cout << name << ": " << a.matched << " of " << a.checked << " returns away from depth edges match\n";
     // Rings: one per point, all in range, every ring used.
     ASSERT_EQ(f.frame.scan.ring.size(), f.frame.scan.size());
     std::vector<int> per_ring(c.lidar.beams, 0);

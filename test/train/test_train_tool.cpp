@@ -193,7 +193,7 @@ TEST_F(TrainTool, TrainsFromBagsAndIsResumableAfterSigint) {
   EXPECT_NE(changed.output.find("seed: 1 -> 2"), std::string::npos) << changed.output;
 }
 
-TEST_F(TrainTool, CacheFollowsTheProjectionSettingsAndSupervisedModeUsesTheGroundTruth) {
+TEST_F(TrainTool, CacheFollowsTheSettingsAndTheModesWork) {
   const ToolRun first = runTool(with(smallRun("range"), {"--max_steps", "1", "--max_range", "50"}));
   ASSERT_EQ(first.exit_code, 0) << first.output;
   const ToolRun again = runTool(with(smallRun("range"), {"--max_steps", "1", "--max_range", "50"}));
@@ -209,6 +209,9 @@ TEST_F(TrainTool, CacheFollowsTheProjectionSettingsAndSupervisedModeUsesTheGroun
   ASSERT_EQ(sup.exit_code, 0) << sup.output;
   EXPECT_NE(sup.output.find("supervised on " + std::string(names::kDepthGt)), std::string::npos) << sup.output;
   EXPECT_NE(sup.output.find("gamma 0.001"), std::string::npos) << sup.output;
+  const ToolRun limono = runTool(with(smallRun("limono"), {"--limono", "true", "--max_steps", "1"}));
+  ASSERT_EQ(limono.exit_code, 0) << limono.output;
+  EXPECT_NE(limono.output.find("LiMono"), std::string::npos) << limono.output;
   // A training bag without ground truth cannot train supervised.
   const ToolRun none = runTool(with(smallRun("nogt"), {"--gt_topic", names::kDepthGt, "--max_steps", "1"}));
   EXPECT_EQ(none.exit_code, 1);

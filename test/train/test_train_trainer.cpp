@@ -191,10 +191,13 @@ TEST(Trainer, AFailedSaveKeepsThePreviousCheckpoint) {
   EXPECT_EQ(readTrainingCheckpoint(ckpt).steps, 2) << "the previous checkpoint is intact";
 }
 
-TEST(Trainer, TooFewSamplesForABatchIsAClearError) {
+TEST(Trainer, TooFewSamplesOrAnUnknownBaselineAreClearErrors) {
   test::TempDir dir("trainer_few");
   std::ostringstream out;
   TrainConfig config = tinyRun(dir / "out");
+  config.val_baselines = {"ip_basics"};
+  EXPECT_THROW(Trainer(config, test::tinyModel(), planes(dir), out), std::invalid_argument);
+  config.val_baselines = {};
   config.batch_size = 8;
   try {
     Trainer(config, test::tinyModel(), planes(dir), out);

@@ -14,7 +14,8 @@ namespace listereo::sim {
 /// (half a beam spacing beyond the outer beams) and within [min_range, max_range] of it, and
 /// sets the rest to 0. It does not test whether the LiDAR itself could see the point.
 /// @param dense CV_32FC1 [m], 0 = none;  @param T_cam_lidar p_cam = T * p_lidar
+/// @param threads rows spread over this many threads, 0 = all cores
 cv::Mat semiDenseGroundTruth(const cv::Mat& dense, const StereoCamera& camera, const Eigen::Isometry3d& T_cam_lidar,
-                             const LidarModel& lidar);
+                             const LidarModel& lidar, int threads = 0);
 
 }  // namespace listereo::sim

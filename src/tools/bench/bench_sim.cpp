@@ -1,5 +1,6 @@
 // One synthetic frame: a 1242x375 stereo pair, a LiDAR revolution, dense and semi-dense ground
 // truth and the projected scan, on all cores. Frames cycle through a 100-frame drive (seed 1).
+#include <ctime>
 #include <thread>
 
 #include "bench_registry.h"
@@ -18,6 +19,8 @@ Result simFrame(const Context& ctx, const std::string& name, const std::string& 
   std::size_t points = 0;
   Result r;
   r.name = name;
+  generator.frame(0);  // warm-up outside the CPU-time window
+  const std::clock_t cpu0 = std::clock();
   r.times_ms = timeRuns(
       ctx.runs,
       [&] {
@@ -25,9 +28,12 @@ Result simFrame(const Context& ctx, const std::string& name, const std::string& 
         points = f.frame.scan.size();
         index = (index + 7) % config.frames;  // walk the street, not one spot
       },
-      1);
+      0);
+  // CPU time of all threads per frame: what the frame costs, whatever else shares the machine.
+  const double cpu_ms = 1000.0 * static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC / ctx.runs;
   r.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   r.add("frames_per_s", 1000.0 / percentile(r.times_ms, 0.5));
+  r.add("cpu_ms_per_frame", cpu_ms);
   r.add("points", static_cast<double>(points));
   r.add("primitives", static_cast<double>(generator.scene().primitives.size()));
   return r;

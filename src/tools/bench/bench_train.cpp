@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include <opencv2/core.hpp>
@@ -25,6 +26,14 @@ struct Scratch {
   Scratch() { fs::create_directories(dir); }
   ~Scratch() { fs::remove_all(dir); }
 };
+
+// Peak resident set size of the process [MiB] (Linux VmHWM).
+double peakRssMb() {
+  std::ifstream in("/proc/self/status");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
+  return -1;
+}
 
 data::TrainingSample kittiSizedSample(int seed) {
   data::TrainingSample s;
@@ -66,21 +75,22 @@ train::TrainConfig benchRun(const fs::path& dir, int batch, int steps) {
 }
 
 // Steps of one Trainer::run; the first (allocations, oneDNN primitive creation) is dropped.
-Result throughput(const Context& ctx, const std::string& model, int max_runs) {
+Result throughput(const Context& ctx, const std::string& model, int batch, int max_runs) {
   Scratch scratch;
-  const int batch = 2, runs = std::min(ctx.runs, max_runs);
+  const int runs = std::min(ctx.runs, max_runs);
   const train::TrainConfig config = benchRun(scratch.dir, batch, runs + 1);
   std::ostringstream quiet;
   train::Trainer trainer(config, net::loadModelConfig(std::string(LISTEREO_CONFIG_DIR) + "/model_" + model + ".yaml"),
                          syntheticData(scratch.dir, batch * (runs + 1)), quiet);
   trainer.run([] { return false; });
   Result r;
-  r.name = "train_step_" + model + "_256x1024_b2";
+  r.name = "train_step_" + model + "_256x1024_b" + std::to_string(batch);
   r.threads = config.threads;
   const auto steps = train::TrainingLog::readSteps(config.output_dir + "/train_log.csv");
   for (std::size_t i = 1; i < steps.size(); ++i) r.times_ms.push_back(1000.0 * batch / steps[i].samples_per_s);
   r.add("samples_per_s", batch * 1000.0 / percentile(r.times_ms, 0.5));
   r.add("batch", static_cast<double>(batch));
+  r.add("peak_rss_mb", peakRssMb());
   return r;
 }
 
@@ -102,10 +112,11 @@ Result prepareBatch(const Context& ctx) {
 
 const Registrar kLite{"train_step_lite_256x1024_b2",
                       "Trainer steps, lite model, batch 2 of 256x1024 bottom crops, 2 threads (samples_per_s)",
-                      [](const Context& ctx) { return throughput(ctx, "lite", 10); }};
-const Registrar kPaper{"train_step_paper_256x1024_b2",
-                       "Trainer steps, paper model, batch 2 of 256x1024 bottom crops, 2 threads (3 steps)",
-                       [](const Context& ctx) { return throughput(ctx, "paper", 3); }};
+                      [](const Context& ctx) { return throughput(ctx, "lite", 2, 10); }};
+// The paper model's 193-bin full-resolution distribution needs several GB per sample: batch 1.
+const Registrar kPaper{"train_step_paper_256x1024_b1",
+                       "Trainer steps, paper model, batch 1 of 256x1024 bottom crops, 2 threads (3 steps)",
+                       [](const Context& ctx) { return throughput(ctx, "paper", 1, 3); }};
 const Registrar kPrepare{"train_prepare_batch_b10_kitti",
                          "one batch of 10 from the sample cache: 1242x375 frames, crop, LoS 0.5, tensors",
                          prepareBatch};
