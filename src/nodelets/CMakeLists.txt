@@ -52,4 +52,6 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_dense_depth_node listereo_ros ${catkin_LIBRARIES} gtest)
   target_compile_definitions(test_dense_depth_node PRIVATE LISTEREO_TEST_DATA="${LISTEREO_DATA_DIR}")
   add_dependencies(test_dense_depth_node listereo_nodelets listereo_test_model ${PROJECT_NAME}_generate_messages_cpp)
+  # `make tests` must build the rostest's node too (a fresh workspace otherwise lacks it).
+  add_dependencies(tests test_dense_depth_node)
 endif()

@@ -67,8 +67,7 @@ void renderView(const SceneSnapshot& snapshot, const PinholeView& view, const Re
     for (int c = 0; c < view.size.width; ++c) {
       // Camera ray with z_cam = 1: its parameter t is the depth.
       ray.dir = row_dir + R.col(0) * ((c - view.cx) / view.fx);
-      const double len = ray.dir.norm();
-      const Vec3 unit = ray.dir / len;
+      const Vec3 unit = ray.dir * (1.0 / ray.dir.norm());
       Rgb colour;
       float d = 0.f;
       SurfaceClass cls = SurfaceClass::Sky;
@@ -86,7 +85,7 @@ void renderView(const SceneSnapshot& snapshot, const PinholeView& view, const Re
       }
       float noise[3] = {0, 0, 0};
       if (sigma > 0)
-        pixelNoise(hashMix(options.noise_key, static_cast<std::uint64_t>(r) * view.size.width + c), sigma, noise);
+        pixelNoise(hashStep(options.noise_key ^ (static_cast<std::uint64_t>(r) * view.size.width + c)), sigma, noise);
       px[3 * c + 0] = toByte(colour.z(), noise[0]);  // BGR
       px[3 * c + 1] = toByte(colour.y(), noise[1]);
       px[3 * c + 2] = toByte(colour.x(), noise[2]);

@@ -114,13 +114,16 @@ float valueNoise(double x, double y, std::uint64_t key) {
 
 float fractalNoise(double x, double y, std::uint64_t key, double wavelength, int octaves, double footprint,
                    float gain) {
+  // No division in the loop: lattice coordinates and the octave's size in footprints are
+  // doubled and halved per octave.
+  const double inv_w = 1.0 / wavelength;
+  double lx = x * inv_w, ly = y * inv_w, in_footprints = wavelength / std::max(footprint, 1e-9);
   float sum = 0, amp = 1, power = 0;
-  double w = wavelength;
-  for (int k = 0; k < octaves; ++k, amp *= gain, w *= 0.5) {
+  for (int k = 0; k < octaves; ++k, amp *= gain, lx *= 2, ly *= 2, in_footprints *= 0.5) {
     power += amp * amp;
-    const double fade = detail(w, footprint);
+    const double fade = std::min(1.0, (in_footprints - 1.5) / 1.5);  // as detail()
     if (fade <= 0) continue;  // finer octaves fade too: only their share of the power still counts
-    sum += amp * static_cast<float>(fade) * valueNoise(x / w, y / w, key + 0x632BE59BD9B4E019ULL * (k + 1));
+    sum += amp * static_cast<float>(fade) * valueNoise(lx, ly, key + 0x632BE59BD9B4E019ULL * (k + 1));
   }
   return power > 0 ? sum / std::sqrt(power) : 0.f;
 }

@@ -235,6 +235,13 @@ TEST_F(TrainTool, BadBagsAndOptionsAreClearErrors) {
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_NE(missing.output.find("does not exist"), std::string::npos) << missing.output;
 
+  // The distributed options, spelled as torch.distributed spells them.
+  const ToolRun dist = runTool({"--print-config", "--world-size", "2", "--rank", "1", "--master-addr", "10.0.0.1",
+                                "--master-port", "29777"});
+  EXPECT_EQ(dist.exit_code, 0) << dist.output;
+  for (const char* line : {"world_size: 2\n", "rank: 1\n", "master_addr: \"10.0.0.1\"\n", "master_port: 29777\n"})
+    EXPECT_NE(dist.output.find(line), std::string::npos) << line << " in " << dist.output;
+
   const ToolRun option = runTool({path("train.bag"), "--epoch", "3"});
   EXPECT_EQ(option.exit_code, 2);
   EXPECT_NE(option.output.find("unknown option --epoch"), std::string::npos) << option.output;

@@ -34,7 +34,9 @@ struct SimConfig {
 };
 
 struct SimFrame {
-  StereoLidarFrame frame;      ///< images, scan, projected scan (depth_sparse), depth_gt per SimConfig
+  /// Images, scan (with rings), projected scan (depth_sparse), and depth_gt: the same buffer as
+  /// depth_semi_dense or depth_dense, per SimConfig::ground_truth.
+  StereoLidarFrame frame;
   cv::Mat depth_dense;         ///< CV_32FC1 [m] for every left pixel, 0 = sky
   cv::Mat depth_semi_dense;    ///< CV_32FC1 [m], see semiDenseGroundTruth
   cv::Mat surface_class;       ///< CV_8UC1 SurfaceClass per left pixel: sky, textured, texture-less, glossy
