@@ -31,3 +31,9 @@ if(TARGET listereo_net AND TARGET listereo_ros AND TARGET listereo_sim)
 
   install(TARGETS listereo_eval_tool listereo_eval_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()
+
+# The baselines on a generated street with ground truth.
+if(CATKIN_ENABLE_TESTING AND TARGET listereo_sim)
+  catkin_add_gtest(test_eval_baselines_synthetic ${PROJECT_SOURCE_DIR}/test/eval/test_baselines_synthetic.cpp)
+  target_link_libraries(test_eval_baselines_synthetic listereo_eval listereo_sim gtest_main)
+endif()

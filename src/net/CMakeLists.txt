@@ -14,7 +14,8 @@ set(net_sources
   losses.cpp
   checkpoint.cpp
   preprocessing.cpp
-  engine.cpp)
+  engine.cpp
+  memory_tuning.cpp)
 add_library(listereo_net ${net_sources})
 target_include_directories(listereo_net PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(listereo_net PUBLIC listereo_core ${TORCH_LIBRARIES} PRIVATE yaml-cpp)

@@ -4,6 +4,7 @@
 #include <thread>
 
 #include "listereo/net/disparity_regression.h"
+#include "listereo/net/memory_tuning.h"
 #include "listereo/net/preprocessing.h"
 
 namespace listereo::net {
@@ -39,6 +40,7 @@ void Engine::setUp(const EngineOptions& options) {
   device_ = resolveDevice(options.device);
   threads_ = options.threads > 0 ? options.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   torch::set_num_threads(threads_);
+  if (device_.is_cpu()) keepFreedMemoryForReuse();
   model_->eval();
   model_->to(device_);
 }

@@ -13,6 +13,7 @@
 #include "listereo/eval/depth_method.h"
 #include "listereo/net/checkpoint.h"
 #include "listereo/net/engine.h"
+#include "listereo/net/memory_tuning.h"
 #include "listereo/train/progress.h"
 #include "listereo/train/validation.h"
 
@@ -69,6 +70,7 @@ Trainer::Trainer(TrainConfig config, net::ModelConfig model_config, TrainingData
   model_config.validate();
   const int threads = config_.threads > 0 ? config_.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   torch::set_num_threads(threads);
+  net::keepFreedMemoryForReuse();  // activations and gradients: the same buffers every step
   device_ = net::resolveDevice(config_.device);
   for (const auto& b : config_.val_baselines) eval::makeBaseline(b);  // an unknown name fails now, not after an epoch
 

@@ -20,6 +20,7 @@
 #include "listereo/net/disparity_regression.h"
 #include "listereo/net/engine.h"
 #include "listereo/net/losses.h"
+#include "listereo/net/memory_tuning.h"
 #include "listereo/net/profiler.h"
 
 namespace listereo::bench {
@@ -86,6 +87,7 @@ class StageTimes {
 
 Result forward(const Context& ctx, const std::string& config, int h, int w, int threads) {
   torch::set_num_threads(threads);
+  keepFreedMemoryForReuse();  // as the Engine does
   resetPeakRss();
   const ModelConfig c = benchConfig(config);
   torch::manual_seed(0);
@@ -137,6 +139,7 @@ Result engineOnKitti(const Context& ctx) {
 
 Result trainStep(const Context& ctx) {
   torch::set_num_threads(2);
+  keepFreedMemoryForReuse();  // as the Trainer does
   resetPeakRss();
   const ModelConfig c = benchConfig("lite");
   torch::manual_seed(0);
