@@ -10,6 +10,8 @@
   <arg name="params" default="$(find listereo)/config/listereo.yaml" />
   <arg name="device" default="auto" />
   <arg name="depth_gt" default="/kitti/camera_color_left/depth_gt" />
+  <arg name="delay" default="3" doc="[s] before playing: the nodelet loads its model" />
+  <arg name="evaluator_required" default="true" doc="the launch ends with the evaluator" />
 
   <include file="$(find listereo)/launch/replay.launch">
     <arg name="bag" value="$(arg bag)" />
@@ -18,10 +20,11 @@
     <arg name="params" value="$(arg params)" />
     <arg name="device" value="$(arg device)" />
     <arg name="player_required" value="false" />
+    <arg name="delay" value="$(arg delay)" />
   </include>
 
   <arg name="idle_timeout" default="10.0" doc="[s] without depth after the first frame: the replay is over" />
-  <node pkg="listereo" type="listereo_eval_node" name="evaluator" output="screen" required="true">
+  <node pkg="listereo" type="listereo_eval_node" name="evaluator" output="screen" required="$(arg evaluator_required)">
     <param name="idle_timeout" value="$(arg idle_timeout)" />
     <param name="out" value="$(arg out)" />
     <param name="method" value="listereo:$(arg model)" />

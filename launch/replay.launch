@@ -10,10 +10,15 @@
   <arg name="lidar_input" default="cloud" doc="cloud, or sparse_depth for bags with projected depth only" />
   <arg name="loop" default="false" />
   <arg name="player_required" default="true" doc="end the launch when the bag ends" />
+  <arg name="delay" default="0" doc="[s] before playing: time for the node to load its model and subscribe" />
 
   <param name="use_sim_time" value="true" />
-  <node pkg="rosbag" type="play" name="player" output="screen" required="$(arg player_required)"
-        args="--clock --rate $(arg rate) $(eval '--loop' if loop else '') $(arg bag)" />
+  <!-- rosbag's own delay options wait per advertised topic or for every subscriber: a plain sleep. -->
+  <arg name="player_prefix" value="bash -c 'sleep $(arg delay); $0 $@' " />
+  <node if="$(arg loop)" pkg="rosbag" type="play" name="player" output="screen" required="$(arg player_required)"
+        launch-prefix="$(arg player_prefix)" args="--clock --rate $(arg rate) --loop $(arg bag)" />
+  <node unless="$(arg loop)" pkg="rosbag" type="play" name="player" output="screen" required="$(arg player_required)"
+        launch-prefix="$(arg player_prefix)" args="--clock --rate $(arg rate) $(arg bag)" />
 
   <include file="$(find listereo)/launch/listereo.launch">
     <arg name="model" value="$(arg model)" />

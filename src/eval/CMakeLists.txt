@@ -37,3 +37,23 @@ if(CATKIN_ENABLE_TESTING AND TARGET listereo_sim)
   catkin_add_gtest(test_eval_baselines_synthetic ${PROJECT_SOURCE_DIR}/test/eval/test_baselines_synthetic.cpp)
   target_link_libraries(test_eval_baselines_synthetic listereo_eval listereo_sim gtest_main)
 endif()
+
+# Offline vs online: a 3-frame synthetic bag made at build time, played through evaluate.launch.
+if(CATKIN_ENABLE_TESTING AND TARGET listereo_sim_tool)
+  find_package(rostest REQUIRED)
+  set(test_bag ${CATKIN_DEVEL_PREFIX}/share/${PROJECT_NAME}/test_bags/sim_seed5_3.bag)
+  add_custom_command(OUTPUT ${test_bag}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CATKIN_DEVEL_PREFIX}/share/${PROJECT_NAME}/test_bags
+    COMMAND listereo_sim_tool --out ${test_bag} --frames 3 --seed 5
+    DEPENDS listereo_sim_tool)
+  add_custom_target(listereo_test_bag DEPENDS ${test_bag})
+  add_dependencies(tests listereo_test_bag)
+
+  catkin_add_executable_with_gtest(test_eval_online ${PROJECT_SOURCE_DIR}/test/eval/test_eval_online.cpp)
+  target_include_directories(test_eval_online PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_eval_online listereo_eval listereo_ros nlohmann_json::nlohmann_json ${catkin_LIBRARIES} gtest)
+  add_dependencies(test_eval_online listereo_test_bag listereo_eval_node listereo_nodelets)
+  add_rostest(${PROJECT_SOURCE_DIR}/test/eval/eval_online.test
+    ARGS bag:=${test_bag} out:=${CMAKE_CURRENT_BINARY_DIR}/eval_online_report
+    DEPENDENCIES test_eval_online listereo_test_bag listereo_eval_node listereo_nodelets)
+endif()

@@ -1,0 +1,63 @@
+// Offline and online evaluation agree: listereo_eval's Evaluator on the bag, and the report that
+// listereo_eval_node wrote after the same bag went through the live nodelet (eval_online.test).
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+#include <ros/ros.h>
+
+#include "listereo/eval/evaluator.h"
+#include "listereo/eval/listereo_method.h"
+#include "listereo/ros/bag_frame_reader.h"
+
+namespace fs = std::filesystem;
+using namespace listereo;
+
+namespace {
+std::string param(const std::string& name) {
+  std::string v;
+  if (!::ros::param::get("~" + name, v)) throw std::runtime_error("missing parameter ~" + name);
+  return v;
+}
+}  // namespace
+
+TEST(EvalOnline, OfflineAndOnlineAgreeWithinOnePercent) {
+  const std::string bag = param("bag"), out = param("out"), model = param("model");
+  // The evaluator writes its report once no depth image has come for its idle timeout.
+  const std::string summary = out + "/summary.json";
+  fs::remove(summary);  // a report of an earlier run; this one comes at the end of the replay (> 30 s)
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(240);
+  while (!fs::exists(summary) && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ASSERT_TRUE(fs::exists(summary)) << "the online evaluator wrote no report in " << out;
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // written in full
+  std::ifstream in(summary);
+  const nlohmann::json online = nlohmann::json::parse(in);
+
+  std::vector<std::unique_ptr<eval::DepthMethod>> methods;
+  methods.push_back(eval::makeLiStereoMethod(model, "cpu", 0));
+  eval::Evaluator offline(std::move(methods), {});
+  const listereo::ros::BagFrameReader reader;
+  reader.read(bag, [&](const StereoLidarFrame& f, const KittiStereoCalib& calib) { offline.addFrame(f, calib); });
+  ASSERT_EQ(offline.protocols(), std::vector<eval::Protocol>{eval::Protocol::GroundTruth});
+  const eval::MethodSummary s = offline.summary().at(0);
+
+  EXPECT_EQ(online["frames_scored"].get<std::size_t>(), offline.frames()) << "the nodelet dropped or missed frames";
+  EXPECT_EQ(online["frames_dropped_by_node"].get<std::size_t>(), 0u);
+  const double rmse_online = online["mean"]["rmse_mm"], mae_online = online["mean"]["mae_mm"];
+  EXPECT_GT(s.mean.rmse_mm, 0.0);
+  EXPECT_NEAR(rmse_online, s.mean.rmse_mm, 0.01 * s.mean.rmse_mm);
+  EXPECT_NEAR(mae_online, s.mean.mae_mm, 0.01 * s.mean.mae_mm);
+  EXPECT_EQ(online["mean"]["pixels"].get<std::size_t>(), s.mean.pixels);
+}
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  ::ros::init(argc, argv, "test_eval_online");
+  ::ros::NodeHandle nh;
+  return RUN_ALL_TESTS();
+}
