@@ -4,7 +4,7 @@
 SHELL := /bin/bash
 OUT ?= out/demo
 
-.PHONY: all deps build test demo bench clean
+.PHONY: all deps build test demo bench bench-node screenshot clean
 
 all: build
 
@@ -23,8 +23,21 @@ test: deps
 demo: build
 	scripts/demo.sh $(OUT)
 
+# Benchmarks (docs/BENCHMARKS.md): every listereo_bench case, then the nodelet against
+# stereo_image_proc; `make screenshot` renders docs/rviz_replay.png headless.
 bench: build
+	scripts/install_deps.sh --bench
 	source .ws/devel/setup.bash && rosrun listereo listereo_bench
+	scripts/bench_node.sh latency
+
+bench-node: build
+	scripts/install_deps.sh --bench
+	scripts/bench_node.sh latency
+	scripts/bench_node.sh soak
+
+screenshot: build
+	scripts/install_deps.sh --bench
+	scripts/rviz_screenshot.sh
 
 clean:
 	rm -rf .ws

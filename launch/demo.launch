@@ -8,6 +8,7 @@
   <arg name="lidar_input" default="cloud" doc="cloud, or sparse_depth for bags with projected depth only" />
   <arg name="rate" default="0.5" doc="slow enough that no frame is dropped on 2 cores" />
   <arg name="rviz" default="false" />
+  <arg name="delay" default="4" doc="[s] before playing: the model loads (a one-frame bag would lose its frame)" />
   <arg name="max_frames" default="3" doc="PLY clouds and panels for the first N frames" />
 
   <include file="$(find listereo)/launch/replay.launch">
@@ -17,6 +18,7 @@
     <arg name="rate" value="$(arg rate)" />
     <arg name="rviz" value="$(arg rviz)" />
     <arg name="player_required" value="false" />
+    <arg name="delay" value="$(arg delay)" />
   </include>
 
   <node pkg="listereo" type="listereo_demo_recorder" name="recorder" output="screen" required="true">

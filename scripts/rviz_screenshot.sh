@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# A headless rviz screenshot of a replay (docs/rviz_replay.png, shown in the README): Xvfb,
+# replay.launch with rviz (config/listereo.rviz: dense cloud in RGB, the Velodyne scan, the
+# images), and one capture of the screen (rviz's default window, 1280x800) once the dense cloud is drawn.
+#
+#   scripts/rviz_screenshot.sh [BAG] [PNG]   default: the bundled real KITTI object frame
+#
+# Needs xvfb, x11-apps (xwd) and imagemagick (convert): scripts/install_deps.sh --bench.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+ws="${LISTEREO_WS:-$root/.ws}"
+work=$(mkdir -p "$root/out/rviz" && cd "$root/out/rviz" && pwd)
+bag="${1:-$work/kitti_object.bag}"
+png="${2:-$root/docs/rviz_replay.png}"
+export PATH="/usr/bin:/bin:$PATH"
+set +u
+source "$ws/devel/setup.bash"
+set -u
+export ROS_HOME="$ws/ros_home" ROS_LOG_DIR="$ws/ros_home/log"
+export ROS_MASTER_URI="http://127.0.0.1:${LISTEREO_RVIZ_PORT:-11573}" ROS_IP=127.0.0.1
+[ -f "$bag" ] || rosrun listereo kitti_to_bag object "$root/test/data/kitti_object" -o "$bag"
+
+display=:${LISTEREO_XVFB_DISPLAY:-97}
+Xvfb "$display" -screen 0 1280x800x24 -nolisten tcp >"$work/xvfb.log" 2>&1 &
+xvfb=$!
+roscore -p "${ROS_MASTER_URI##*:}" >"$work/roscore.log" 2>&1 &
+core=$!
+launch=
+trap 'kill $launch $core $xvfb 2>/dev/null; wait 2>/dev/null || true' EXIT
+for _ in $(seq 50); do rostopic list >/dev/null 2>&1 && break; sleep 0.2; done
+
+# Software OpenGL (llvmpipe) in Xvfb; the one-frame bag plays once, the cloud stays on screen.
+DISPLAY=$display LIBGL_ALWAYS_SOFTWARE=1 roslaunch listereo replay.launch bag:="$bag" rviz:=true delay:=6 \
+  player_required:=false >"$work/replay.log" 2>&1 &
+launch=$!
+for _ in $(seq 120); do  # the dense cloud has been published
+  rostopic echo -n 1 /listereo/points/header/stamp >/dev/null 2>&1 && break
+  sleep 1
+done &
+hold=$!
+sleep 15
+wait $hold || true
+sleep "${LISTEREO_RVIZ_SETTLE:-8}"  # rviz draws it
+xwd -root -display "$display" -silent | convert xwd:- "$png"
+echo "wrote $png"
