@@ -32,6 +32,8 @@ set(LISTEREO_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/test/data")
 
 # One folder per layer (ARCHITECTURE.md); each owns its library, tools and tests.
 # Order matters: later layers add their benchmarks to listereo_bench (defined in src/tools).
+# Test helpers shared by the layers (test/common).
+include_directories(${PROJECT_SOURCE_DIR}/test)
 add_subdirectory(src/core)
 add_subdirectory(src/tools)
 foreach(layer net sim ros data train eval nodelets)

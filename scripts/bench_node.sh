@@ -10,17 +10,10 @@
 # Results: OUT/*.json (one per pipeline) and OUT/*.cpu (samples: wall s, CPU ticks, RSS kB).
 set -euo pipefail
 mode="${1:-latency}"
-root=$(cd "$(dirname "$0")/.." && pwd)
-out=$(mkdir -p "${2:-$root/out/bench_node}" && cd "${2:-$root/out/bench_node}" && pwd)
+out=$(mkdir -p "${2:-$(dirname "$0")/../out/bench_node}" && cd "${2:-$(dirname "$0")/../out/bench_node}" && pwd)
 soak_s="${3:-600}"
-ws="${LISTEREO_WS:-$root/.ws}"
+source "$(dirname "$0")/ros_env.sh" "${LISTEREO_BENCH_PORT:-11572}"
 model="${LISTEREO_MODEL:-$root/models/listereo_lite.pt}"
-export PATH="/usr/bin:/bin:$PATH"
-set +u
-source "$ws/devel/setup.bash"
-set -u
-export ROS_HOME="$ws/ros_home" ROS_LOG_DIR="$ws/ros_home/log"
-export ROS_MASTER_URI="http://127.0.0.1:${LISTEREO_BENCH_PORT:-11572}" ROS_IP=127.0.0.1
 frames=100  # 10 s at 10 Hz
 bag="$out/sim_seed2000_${frames}.bag"
 [ -f "$bag" ] || rosrun listereo listereo_sim --out "$bag" --frames $frames --seed 2000 >"$out/sim.log"
@@ -60,12 +53,10 @@ export ROS_PACKAGE_PATH="$shim:$ROS_PACKAGE_PATH"
 kitti=(left/image_raw:=/kitti/camera_color_left/image_raw left/camera_info:=/kitti/camera_color_left/camera_info
        right/image_raw:=/kitti/camera_color_right/image_raw right/camera_info:=/kitti/camera_color_right/camera_info)
 
-roscore -p "${ROS_MASTER_URI##*:}" >"$out/roscore.log" 2>&1 &
-core=$!
+start_roscore "$out/roscore.log"
 pids=()
 cleanup() { kill "${pids[@]}" $core 2>/dev/null || true; wait 2>/dev/null || true; }
 trap cleanup EXIT
-for _ in $(seq 50); do rostopic list >/dev/null 2>&1 && break; sleep 0.2; done
 
 # Samples a process every second until it exits: wall [s], utime+stime [ticks], VmRSS [kB].
 sample() {  # pid file

@@ -4,17 +4,9 @@
 # with the shipped model, records colourized depth / PLY clouds / panels, and scores LiStereo
 # against the classical baselines. Everything lands in OUT (default out/demo).
 set -euo pipefail
-root=$(cd "$(dirname "$0")/.." && pwd)
-out=$(mkdir -p "${1:-$root/out/demo}" && cd "${1:-$root/out/demo}" && pwd)
-ws="${LISTEREO_WS:-$root/.ws}"
+out=$(mkdir -p "${1:-$(dirname "$0")/../out/demo}" && cd "${1:-$(dirname "$0")/../out/demo}" && pwd)
+source "$(dirname "$0")/ros_env.sh" "${LISTEREO_DEMO_PORT:-11571}"
 model="${LISTEREO_MODEL:-$root/models/listereo_lite.pt}"
-export PATH="/usr/bin:/bin:$PATH"
-set +u
-source "$ws/devel/setup.bash"
-set -u
-# A private master and log folder: never the user's running ROS system or ~/.ros.
-export ROS_HOME="$ws/ros_home" ROS_LOG_DIR="$ws/ros_home/log"
-export ROS_MASTER_URI="http://127.0.0.1:${LISTEREO_DEMO_PORT:-11571}" ROS_IP=127.0.0.1
 data="$root/test/data"
 [ -f "$model" ] || { echo "demo: no model at $model (set LISTEREO_MODEL)"; exit 1; }
 
@@ -25,10 +17,8 @@ rosrun listereo kitti_to_bag raw "$data/kitti_raw/2011_09_26/2011_09_26_drive_00
 rosrun listereo listereo_sim --out "$out/sim_seed1000.bag" --frames 8 --seed 1000
 
 echo "== 2/4 replay through the nodelet (roscore on $ROS_MASTER_URI)"
-roscore -p "${ROS_MASTER_URI##*:}" >"$out/roscore.log" 2>&1 &
-core=$!
+start_roscore "$out/roscore.log"
 trap 'kill $core 2>/dev/null; wait $core 2>/dev/null || true' EXIT
-for _ in $(seq 50); do rostopic list >/dev/null 2>&1 && break; sleep 0.2; done
 replay() {  # bag, folder, lidar input
   roslaunch listereo demo.launch bag:="$1" out:="$out/$2" model:="$model" lidar_input:="$3" \
     rviz:="${LISTEREO_RVIZ:-false}" >"$out/$2.log" 2>&1 || { echo "demo: replay of $1 failed, see $out/$2.log"; exit 1; }

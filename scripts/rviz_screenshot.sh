@@ -7,27 +7,18 @@
 #
 # Needs xvfb, x11-apps (xwd) and imagemagick (convert): scripts/install_deps.sh --bench.
 set -euo pipefail
-root=$(cd "$(dirname "$0")/.." && pwd)
-ws="${LISTEREO_WS:-$root/.ws}"
+source "$(dirname "$0")/ros_env.sh" "${LISTEREO_RVIZ_PORT:-11573}"
 work=$(mkdir -p "$root/out/rviz" && cd "$root/out/rviz" && pwd)
 bag="${1:-$work/kitti_object.bag}"
 png="${2:-$root/docs/rviz_replay.png}"
-export PATH="/usr/bin:/bin:$PATH"
-set +u
-source "$ws/devel/setup.bash"
-set -u
-export ROS_HOME="$ws/ros_home" ROS_LOG_DIR="$ws/ros_home/log"
-export ROS_MASTER_URI="http://127.0.0.1:${LISTEREO_RVIZ_PORT:-11573}" ROS_IP=127.0.0.1
 [ -f "$bag" ] || rosrun listereo kitti_to_bag object "$root/test/data/kitti_object" -o "$bag"
 
 display=:${LISTEREO_XVFB_DISPLAY:-97}
 Xvfb "$display" -screen 0 1280x800x24 -nolisten tcp >"$work/xvfb.log" 2>&1 &
 xvfb=$!
-roscore -p "${ROS_MASTER_URI##*:}" >"$work/roscore.log" 2>&1 &
-core=$!
 launch=
-trap 'kill $launch $core $xvfb 2>/dev/null; wait 2>/dev/null || true' EXIT
-for _ in $(seq 50); do rostopic list >/dev/null 2>&1 && break; sleep 0.2; done
+trap 'kill $launch ${core:-} $xvfb 2>/dev/null; wait 2>/dev/null || true' EXIT
+start_roscore "$work/roscore.log"
 
 # Software OpenGL (llvmpipe) in Xvfb; the one-frame bag plays once, the cloud stays on screen.
 DISPLAY=$display LIBGL_ALWAYS_SOFTWARE=1 roslaunch listereo replay.launch bag:="$bag" rviz:=true delay:=6 \

@@ -4,6 +4,9 @@
 #include <sstream>
 
 #include "listereo/core/kitti_calib.h"
+#include "common/error_of.h"
+
+using listereo::test::errorOf;
 
 using namespace listereo;
 
@@ -24,16 +27,6 @@ std::string writeTemp(const std::string& name, const std::string& text) {
   const std::string path = ::testing::TempDir() + name;
   std::ofstream(path) << text;
   return path;
-}
-
-template <class F>
-std::string errorOf(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
 }
 
 }  // namespace

@@ -7,22 +7,15 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "listereo/core/kitti_io.h"
+#include "common/error_of.h"
+
+using listereo::test::errorOf;
 
 using namespace listereo;
 
 namespace {
 
 const std::string kData = LISTEREO_TEST_DATA;
-
-template <class F>
-std::string errorOf(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
 
 }  // namespace
 

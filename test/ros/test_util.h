@@ -10,6 +10,7 @@
 #include <opencv2/core.hpp>
 
 #include "listereo/core/frame.h"
+#include "common/error_of.h"
 
 namespace listereo::test {
 
@@ -32,16 +33,6 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
-
-template <class F>
-std::string errorOf(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
 
 /// A small KITTI-like rig: 64x32 images, fx = 50 px, baseline 0.5 m, LiDAR 0.3 m above and
 /// 0.2 m behind the left camera, axes as in KITTI (x forward, y left, z up).

@@ -7,21 +7,14 @@
 #include "listereo/core/kitti_calib.h"
 #include "listereo/sim/generator.h"
 #include "listereo/sim/sim_command_line.h"
+#include "common/error_of.h"
+
+using listereo::test::errorOf;
 
 using namespace listereo;
 using namespace listereo::sim;
 
 namespace {
-
-template <class F>
-std::string errorOf(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
 
 std::vector<std::string> words(std::initializer_list<const char*> list) { return {list.begin(), list.end()}; }
 
