@@ -87,4 +87,12 @@ cv::Mat renderCloudView(const OrganizedCloud& cloud, const cv::Size& size, doubl
   return image;
 }
 
+cv::Mat labelled(const cv::Mat& img, const std::string& text, double scale) {
+  cv::Mat out = img.clone();
+  const cv::Point origin(static_cast<int>(12 * scale), static_cast<int>(34 * scale));
+  cv::putText(out, text, origin, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar::all(0), 4, cv::LINE_AA);
+  cv::putText(out, text, origin, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar::all(255), 1, cv::LINE_AA);
+  return out;
+}
+
 }  // namespace listereo

@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "listereo/core/plot.h"
+#include "listereo/core/visualization.h"
 
 namespace fs = std::filesystem;
 
@@ -144,13 +145,6 @@ void writePlots(const std::string& dir, const Evaluator& ev, const std::vector<M
   o.x_label = "distance [m]";
   o.y_label = "RMSE [mm]";
   writeLinePlot(dir + "/rmse_vs_distance.png", values(by_range), o);
-}
-
-cv::Mat labelled(const cv::Mat& img, const std::string& text) {
-  cv::Mat out = img.clone();
-  cv::putText(out, text, {10, 28}, cv::FONT_HERSHEY_SIMPLEX, 0.8, cv::Scalar::all(0), 4, cv::LINE_AA);
-  cv::putText(out, text, {10, 28}, cv::FONT_HERSHEY_SIMPLEX, 0.8, cv::Scalar::all(255), 1, cv::LINE_AA);
-  return out;
 }
 
 void writePanels(const std::string& dir, const Evaluator& ev) {

@@ -27,13 +27,6 @@ namespace {
 using sensor_msgs::CameraInfo;
 using sensor_msgs::Image;
 
-cv::Mat labelled(const cv::Mat& img, const std::string& text) {
-  cv::Mat out = img.clone();
-  cv::putText(out, text, {12, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.9, cv::Scalar::all(0), 4, cv::LINE_AA);
-  cv::putText(out, text, {12, 30}, cv::FONT_HERSHEY_SIMPLEX, 0.9, cv::Scalar::all(255), 1, cv::LINE_AA);
-  return out;
-}
-
 class Recorder {
  public:
   Recorder(::ros::NodeHandle& nh, ::ros::NodeHandle& pnh) : sync_(Policy(20)) {
@@ -79,10 +72,10 @@ class Recorder {
         const listereo::OrganizedCloud cloud = listereo::backProject(depth, left, cam, 1, 80.f);
         listereo::writePly(base.str() + ".ply", cloud);
         cv::Mat top, bottom, panel;
-        cv::hconcat(labelled(left, "left image"), labelled(listereo::overlaySparseDepth(left, sparse, 1), "sparse LiDAR"), top);
-        cv::hconcat(labelled(colour, "LiStereo dense depth"),
-                    labelled(listereo::renderCloudView(listereo::backProject(depth, left, cam, 2, 60.f), left.size(), cam.fx),
-                             "dense cloud (from behind, above)"),
+        cv::hconcat(listereo::labelled(left, "left image", 0.9), listereo::labelled(listereo::overlaySparseDepth(left, sparse, 1), "sparse LiDAR", 0.9), top);
+        cv::hconcat(listereo::labelled(colour, "LiStereo dense depth", 0.9),
+                    listereo::labelled(listereo::renderCloudView(listereo::backProject(depth, left, cam, 2, 60.f), left.size(), cam.fx),
+                                       "dense cloud (from behind, above)", 0.9),
                     bottom);
         cv::vconcat(top, bottom, panel);
         cv::imwrite(base.str() + "_panel.png", panel);

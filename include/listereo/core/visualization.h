@@ -1,6 +1,8 @@
 #pragma once
 /// @file Colour views of depth images for people (demo, reports, README pictures).
 
+#include <string>
+
 #include <opencv2/core.hpp>
 
 namespace listereo {
@@ -24,5 +26,9 @@ cv::Mat overlaySparseDepth(const cv::Mat& bgr, const cv::Mat& sparse_depth, int 
 /// @param pitch_deg how far the viewer looks down [deg]
 cv::Mat renderCloudView(const OrganizedCloud& cloud, const cv::Size& size, double fx, double back = 12.0,
                         double up = 6.0, double pitch_deg = 18.0, int point_size = 2);
+
+/// A copy of `img` with `text` in its top-left corner, white on a black outline so that it reads
+/// on any background (panels of the demo and of listereo_eval's report). @param scale font scale
+cv::Mat labelled(const cv::Mat& img, const std::string& text, double scale = 0.8);
 
 }  // namespace listereo
