@@ -26,6 +26,7 @@ cache_dir: ""              # decoded samples; "" = <output_dir>/cache
 # --- model ---------------------------------------------------------------------------------------
 model_config: model_paper.yaml   # or model_lite.yaml (CPU); a checkpoint stores the config it used
 limono: false              # LiMono: no right image branch, no correlation (the paper's Table I)
+init_weights: ""           # fine-tuning: start from this checkpoint's weights (and its model config), step 0
 
 # --- optimisation (the paper's) ------------------------------------------------------------------
 epochs: 12

@@ -134,7 +134,9 @@ int main(int argc, char** argv) {
     }
     applyOverrides(config, args);
     config.validate();
-    if (!args.resume) {
+    if (!args.resume && !config.init_weights.empty()) {
+      model = net::readCheckpointInfo(config.init_weights).config;  // fine-tuning: the network it was trained as
+    } else if (!args.resume) {
       config.model_config = findModelConfig(config.model_config);
       model = net::loadModelConfig(config.model_config);
       if (config.limono) model.stereo = false;

@@ -38,6 +38,7 @@ void forEachField(Config& c, F&& f) {
   f("cache_dir", c.cache_dir);
   f("model_config", c.model_config);
   f("limono", c.limono);
+  f("init_weights", c.init_weights);
   f("epochs", c.epochs);
   f("batch_size", c.batch_size);
   f("learning_rate", c.learning_rate);
@@ -249,6 +250,7 @@ TrainConfig loadTrainConfig(const std::string& path) {
   TrainConfig c = TrainConfig::fromYaml(text.str(), "train config " + path);
   const fs::path dir = fs::path(path).parent_path();
   c.model_config = resolve(dir, c.model_config);
+  if (!c.init_weights.empty()) c.init_weights = resolve(dir, c.init_weights);
   for (auto& b : c.train_bags) b = resolve(dir, b);
   for (auto& b : c.val_bags) b = resolve(dir, b);
   return c;

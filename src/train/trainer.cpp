@@ -81,6 +81,7 @@ Trainer::Trainer(TrainConfig config, net::ModelConfig model_config, TrainingData
 
   torch::manual_seed(config_.seed);
   net::LiStereoNet model(model_config);
+  if (!config_.init_weights.empty()) net::loadCheckpoint(config_.init_weights, model);  // checks the config
   model->to(device_);
   model->train();
 
@@ -105,6 +106,7 @@ Trainer::Trainer(TrainConfig config, net::ModelConfig model_config, TrainingData
          << (parallel_->distributed() ? " (" + parallel_->backend() + ")" : "") << ", " << steps_per_epoch_
          << " steps/epoch, " << config_.epochs << " epochs, crop " << config_.crop_width << "x" << config_.crop_height
          << ", LoS " << config_.los << ", " << threads << " threads on " << device_ << "\n"
+         << (config_.init_weights.empty() ? "" : "  weights from " + config_.init_weights + " (fine-tuning)\n")
          << "  loss weights alpha " << config_.alpha << " beta " << config_.beta << " gamma "
          << config_.smoothnessWeight() << "; output " << config_.output_dir << "\n";
   }

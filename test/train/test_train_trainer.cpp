@@ -225,3 +225,29 @@ TEST(Validation, HeldOutLidarWithoutGroundTruth) {
   EXPECT_GT(records[0].metrics.rmse_mm, 0.0);
   EXPECT_TRUE(model->is_training()) << "validation leaves the model in train mode";
 }
+
+TEST(Trainer, InitWeightsStartsAFreshRunFromACheckpointsWeights) {
+  test::TempDir dir("trainer_init_weights");
+  const TrainConfig first = tinyRun(dir / "first");
+  std::ostringstream out;
+  Trainer(first, test::tinyModel(), planes(dir), out).run([] { return false; });
+
+  TrainConfig fine = tinyRun(dir / "fine");
+  fine.init_weights = first.output_dir + "/model.pt";
+  fine.epochs = 1;
+  fine.seed = 99;  // another initialisation: the weights must come from the file, not the seed
+  Trainer tuned(fine, test::tinyModel(), planes(dir), out);
+  EXPECT_EQ(tuned.steps(), 0);
+  EXPECT_NE(out.str().find("weights from " + fine.init_weights), std::string::npos) << out.str();
+  // Step 0's loss is the first run's final model's, not that of a fresh network.
+  tuned.run([] { return false; });
+  const auto fine_steps = losses(fine.output_dir), first_steps = losses(first.output_dir);
+  ASSERT_FALSE(fine_steps.empty());
+  EXPECT_LT(fine_steps.front().depth, first_steps.front().depth);
+
+  net::ModelConfig other = test::tinyModel();
+  other.residual_blocks += 1;
+  EXPECT_THROW(Trainer(fine, other, planes(dir), out), net::CheckpointError);
+  fine.init_weights = dir / "missing.pt";
+  EXPECT_THROW(Trainer(fine, test::tinyModel(), planes(dir), out), net::CheckpointError);
+}

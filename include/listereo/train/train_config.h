@@ -36,6 +36,10 @@ struct TrainConfig {
   // --- model
   std::string model_config = "model_paper.yaml";  ///< relative paths: to the train YAML's folder
   bool limono = false;                            ///< LiMono: the model without the right branch
+  /// Fine-tuning: a checkpoint (or model.pt) whose weights start this run, with a fresh optimiser
+  /// at step 0; its stored model config is used (model_config and limono are then ignored).
+  /// "" = truncated-normal initialisation from seed.
+  std::string init_weights;
 
   // --- optimisation (the paper's settings)
   int epochs = 12;
