@@ -53,6 +53,7 @@ if(CATKIN_ENABLE_TESTING AND TARGET listereo_sim_tool)
   target_include_directories(test_eval_online PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_eval_online listereo_eval listereo_ros nlohmann_json::nlohmann_json ${catkin_LIBRARIES} gtest)
   add_dependencies(test_eval_online listereo_test_bag listereo_eval_node listereo_nodelets)
+  add_dependencies(tests test_eval_online)  # a rostest's node is not part of `make tests` by itself
   add_rostest(${PROJECT_SOURCE_DIR}/test/eval/eval_online.test
     ARGS bag:=${test_bag} out:=${CMAKE_CURRENT_BINARY_DIR}/eval_online_report
     DEPENDENCIES test_eval_online listereo_test_bag listereo_eval_node listereo_nodelets)
