@@ -8,7 +8,9 @@
   <arg name="lidar_input" default="cloud" doc="cloud, or sparse_depth for bags with projected depth only" />
   <arg name="rate" default="0.5" doc="slow enough that no frame is dropped on 2 cores" />
   <arg name="rviz" default="false" />
-  <arg name="delay" default="4" doc="[s] before playing: the model loads (a one-frame bag would lose its frame)" />
+  <!-- The bag plays once the nodelet (and the recorder) listen: a one-frame bag played while the
+       model still loads would lose its only frame. -->
+  <arg name="lidar_topic" value="$(eval '/kitti/velo/pointcloud' if lidar_input == 'cloud' else '/kitti/camera_color_left/depth_sparse')" />
   <arg name="max_frames" default="3" doc="PLY clouds and panels for the first N frames" />
 
   <include file="$(find listereo)/launch/replay.launch">
@@ -18,7 +20,7 @@
     <arg name="rate" value="$(arg rate)" />
     <arg name="rviz" value="$(arg rviz)" />
     <arg name="player_required" value="false" />
-    <arg name="delay" value="$(arg delay)" />
+    <arg name="play_args" value="--wait-for-subscribers --topics /tf_static /kitti/camera_color_left/image_raw /kitti/camera_color_left/camera_info /kitti/camera_color_right/image_raw /kitti/camera_color_right/camera_info $(arg lidar_topic)" />
   </include>
 
   <node pkg="listereo" type="listereo_demo_recorder" name="recorder" output="screen" required="true">

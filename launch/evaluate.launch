@@ -10,7 +10,9 @@
   <arg name="params" default="$(find listereo)/config/listereo.yaml" />
   <arg name="device" default="auto" />
   <arg name="depth_gt" default="/kitti/camera_color_left/depth_gt" />
-  <arg name="delay" default="3" doc="[s] before playing: the nodelet loads its model" />
+  <arg name="lidar_input" default="cloud" doc="cloud, or sparse_depth for bags with projected depth only" />
+  <!-- The bag plays once the nodelet and the evaluator listen (the model loads first). -->
+  <arg name="lidar_topic" value="$(eval '/kitti/velo/pointcloud' if lidar_input == 'cloud' else '/kitti/camera_color_left/depth_sparse')" />
   <arg name="evaluator_required" default="true" doc="the launch ends with the evaluator" />
 
   <include file="$(find listereo)/launch/replay.launch">
@@ -20,7 +22,8 @@
     <arg name="params" value="$(arg params)" />
     <arg name="device" value="$(arg device)" />
     <arg name="player_required" value="false" />
-    <arg name="delay" value="$(arg delay)" />
+    <arg name="lidar_input" value="$(arg lidar_input)" />
+    <arg name="play_args" value="--wait-for-subscribers --topics /tf_static /kitti/camera_color_left/image_raw /kitti/camera_color_left/camera_info /kitti/camera_color_right/image_raw /kitti/camera_color_right/camera_info $(arg lidar_topic) $(arg depth_gt)" />
   </include>
 
   <arg name="idle_timeout" default="10.0" doc="[s] without depth after the first frame: the replay is over" />

@@ -10,15 +10,14 @@
   <arg name="lidar_input" default="cloud" doc="cloud, or sparse_depth for bags with projected depth only" />
   <arg name="loop" default="false" />
   <arg name="player_required" default="true" doc="end the launch when the bag ends" />
-  <arg name="delay" default="0" doc="[s] before playing: time for the node to load its model and subscribe" />
+  <arg name="play_args" default=""
+       doc="more rosbag play options, last: e.g. '--wait-for-subscribers --topics /a /b' plays once the node listens" />
 
   <param name="use_sim_time" value="true" />
-  <!-- rosbag's own delay options wait per advertised topic or for every subscriber: a plain sleep. -->
-  <arg name="player_prefix" value="bash -c 'sleep $(arg delay); $0 $@' " />
   <node if="$(arg loop)" pkg="rosbag" type="play" name="player" output="screen" required="$(arg player_required)"
-        launch-prefix="$(arg player_prefix)" args="--clock --rate $(arg rate) --loop $(arg bag)" />
+        args="--clock --rate $(arg rate) --loop --bags=$(arg bag) $(arg play_args)" />
   <node unless="$(arg loop)" pkg="rosbag" type="play" name="player" output="screen" required="$(arg player_required)"
-        launch-prefix="$(arg player_prefix)" args="--clock --rate $(arg rate) $(arg bag)" />
+        args="--clock --rate $(arg rate) --bags=$(arg bag) $(arg play_args)" />
 
   <include file="$(find listereo)/launch/listereo.launch">
     <arg name="model" value="$(arg model)" />
