@@ -19,6 +19,7 @@
     <arg name="lidar_input" value="$(arg lidar_input)" />
     <arg name="rate" value="$(arg rate)" />
     <arg name="rviz" value="$(arg rviz)" />
+    <arg name="approximate_sync" value="false" />  <!-- kitti_to_bag and listereo_sim stamp a frame's topics alike -->
     <arg name="player_required" value="false" />
     <arg name="play_args" value="--wait-for-subscribers --topics /tf_static /kitti/camera_color_left/image_raw /kitti/camera_color_left/camera_info /kitti/camera_color_right/image_raw /kitti/camera_color_right/camera_info $(arg lidar_topic)" />
   </include>

@@ -18,6 +18,8 @@
   <arg name="lidar_input" default="cloud" doc="cloud, or sparse_depth (a 32FC1 image on sparse_depth_in)" />
   <arg name="sparse_depth_in" default="sparse_depth_in" />
   <arg name="image_transport" default="raw" doc="raw, compressed, ... for the image inputs" />
+  <arg name="approximate_sync" default="" doc="true/false overrides the params file; false = ExactTime, for bags whose
+       topics share one stamp per frame (kitti_to_bag, listereo_sim): ApproximateTime holds a bag's last frame back" />
 
   <group ns="$(arg ns)">
     <node pkg="nodelet" type="nodelet" name="dense_depth" output="screen"
@@ -27,6 +29,7 @@
       <param name="device" value="$(arg device)" />
       <param name="lidar_input" value="$(arg lidar_input)" />
       <param name="image_transport" value="$(arg image_transport)" />
+      <param if="$(eval approximate_sync != '')" name="approximate_sync" value="$(arg approximate_sync)" />
       <remap from="left/image_rect_color" to="$(arg left_image)" />
       <remap from="right/image_rect_color" to="$(arg right_image)" />
       <remap from="left/camera_info" to="$(arg left_info)" />

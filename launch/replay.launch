@@ -9,6 +9,7 @@
   <arg name="rviz" default="false" />
   <arg name="lidar_input" default="cloud" doc="cloud, or sparse_depth for bags with projected depth only" />
   <arg name="loop" default="false" />
+  <arg name="approximate_sync" default="" doc="false: ExactTime (see listereo.launch); empty: the params file's" />
   <arg name="player_required" default="true" doc="end the launch when the bag ends" />
   <arg name="play_args" default=""
        doc="more rosbag play options, last: e.g. '--wait-for-subscribers --topics /a /b' plays once the node listens" />
@@ -24,6 +25,7 @@
     <arg name="params" value="$(arg params)" />
     <arg name="device" value="$(arg device)" />
     <arg name="lidar_input" value="$(arg lidar_input)" />
+    <arg name="approximate_sync" value="$(arg approximate_sync)" />
     <arg name="left_image" value="/kitti/camera_color_left/image_raw" />
     <arg name="right_image" value="/kitti/camera_color_right/image_raw" />
     <arg name="left_info" value="/kitti/camera_color_left/camera_info" />
