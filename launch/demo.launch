@@ -6,7 +6,7 @@
   <arg name="out" />
   <arg name="model" default="$(find listereo)/models/listereo_lite.pt" />
   <arg name="lidar_input" default="cloud" doc="cloud, or sparse_depth for bags with projected depth only" />
-  <arg name="rate" default="0.5" doc="slow enough that no frame is dropped on 2 cores" />
+  <arg name="rate" default="0.2" doc="slow enough that no frame is dropped on 2 cores (10 Hz bags: 2 frames/s)" />
   <arg name="rviz" default="false" />
   <!-- The bag plays once the nodelet (and the recorder) listen: a one-frame bag played while the
        model still loads would lose its only frame. -->

@@ -18,9 +18,11 @@ class LiStereoMethod : public DepthMethod {
   std::string description() const override {
     const auto& cfg = engine_.config();
     const auto& meta = engine_.checkpoint().metadata;
+    // The metadata's first line says what it was trained on; the trainer appends its whole config after it.
+    const std::string data = meta.data.substr(0, meta.data.find('\n'));
     return std::string(cfg.stereo ? "LiStereo" : "LiMono") + " checkpoint " + checkpoint_ + " (config " + cfg.name +
-           ", " + std::to_string(meta.steps) + " steps; trained on: " + (meta.data.empty() ? "?" : meta.data) +
-           ") on " + engine_.device().str();
+           ", " + std::to_string(meta.steps) + " steps; trained on: " + (data.empty() ? "?" : data) + ") on " +
+           engine_.device().str();
   }
   cv::Mat complete(const MethodInput& in) override {
     engine_.infer(in.left, in.right, in.sparse, in.camera, out_);
