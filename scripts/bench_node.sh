@@ -133,13 +133,20 @@ elif [ "$mode" = soak ]; then
   timeout "$soak_s" rosbag play --loop --quiet "$bag" >"$out/soak.play.log" 2>&1 || true
   /usr/bin/python3 - "$out/soak.cpu" "$out/soak.json" <<'PY'
 import json, sys
-rows = [l.split() for l in open(sys.argv[1]) if len(l.split()) == 3]
-t0 = float(rows[0][0])
-warm = [r for r in rows if float(r[0]) - t0 >= 60]  # after the first minute: model and buffers allocated
-start, end = int(warm[0][2]), int(rows[-1][2])
-j = dict(duration_s=float(rows[-1][0]) - t0, rss_start_kb=start, rss_end_kb=end, growth_percent=100.0 * (end - start) / start)
+rows = [(float(a), int(c)) for a, _, c in (l.split() for l in open(sys.argv[1]) if len(l.split()) == 3)]
+t0, t1 = rows[0][0], rows[-1][0]
+def mean_kb(a, b):  # mean RSS between a and b seconds after the start
+    v = [r for t, r in rows if a <= t - t0 < b]
+    return sum(v) / len(v)
+# After the first minute (model and buffers allocated): the second minute against the last one, since the heap
+# breathes with how many messages wait in the subscriber queues.
+start, end = mean_kb(60, 120), mean_kb(t1 - t0 - 60, t1 - t0 + 1)
+later = [r for t, r in rows if t - t0 >= 60]
+j = dict(duration_s=t1 - t0, rss_minute2_kb=start, rss_last_minute_kb=end, rss_min_after_1min_kb=min(later),
+         rss_max_after_1min_kb=max(later), growth_percent=100.0 * (end - start) / start)
 json.dump(j, open(sys.argv[2], "w"), indent=2)
-print(f'soak: RSS {start / 1024:.0f} MiB at 1 min, {end / 1024:.0f} MiB at {j["duration_s"]:.0f} s ({j["growth_percent"]:+.1f} %)')
+print(f'soak: RSS {start / 1024:.0f} MiB in minute 2, {end / 1024:.0f} MiB in the last minute of {j["duration_s"]:.0f} s '
+      f'({j["growth_percent"]:+.1f} %); range after 1 min {min(later) / 1024:.0f}-{max(later) / 1024:.0f} MiB')
 PY
   tail -3 "$out/soak.hz"
 else
