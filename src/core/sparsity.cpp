@@ -3,15 +3,10 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "listereo/core/splitmix.h"
+
 namespace listereo {
 namespace {
-
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
 
 void requireSparse(const cv::Mat& m, const char* what) {
   if (m.type() != CV_32FC1) throw std::invalid_argument(std::string(what) + ": expected CV_32FC1 depth [m]");

@@ -5,17 +5,9 @@
 #include <string>
 #include <utility>
 
+#include "listereo/core/splitmix.h"
+
 namespace listereo::data {
-namespace {
-
-std::uint64_t splitmix64(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
-}  // namespace
 
 std::uint64_t mixSeed(std::uint64_t seed, std::uint64_t a, std::uint64_t b) {
   return splitmix64(splitmix64(splitmix64(seed) ^ a) ^ b);
