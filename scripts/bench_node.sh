@@ -52,6 +52,10 @@ plugins stereo_image_proc disparity:DisparityNodelet point_cloud2:PointCloud2Nod
 export ROS_PACKAGE_PATH="$shim:$ROS_PACKAGE_PATH"
 kitti=(left/image_raw:=/kitti/camera_color_left/image_raw left/camera_info:=/kitti/camera_color_left/camera_info
        right/image_raw:=/kitti/camera_color_right/image_raw right/camera_info:=/kitti/camera_color_right/camera_info)
+# The nodelet under test, on the same topics (the bag's kitti2bag names).
+listereo=(roslaunch listereo listereo.launch model:="$model" left_image:=/kitti/camera_color_left/image_raw
+          right_image:=/kitti/camera_color_right/image_raw left_info:=/kitti/camera_color_left/camera_info
+          right_info:=/kitti/camera_color_right/camera_info velodyne_points:=/kitti/velo/pointcloud)
 
 start_roscore "$out/roscore.log"
 pids=()
@@ -108,9 +112,7 @@ PY
 
 if [ "$mode" = latency ]; then
   replay listereo "$bag" 'DenseDepthNodelet' /listereo/depth/image image \
-    roslaunch listereo listereo.launch model:="$model" left_image:=/kitti/camera_color_left/image_raw \
-      right_image:=/kitti/camera_color_right/image_raw left_info:=/kitti/camera_color_left/camera_info \
-      right_info:=/kitti/camera_color_right/camera_info velodyne_points:=/kitti/velo/pointcloud
+    "${listereo[@]}"
   # The peer, as shipped (block matching, 64 disparities) and with SGBM over the 192 px the network covers.
   replay stereo_image_proc_default "$peer_bag" '/stereo_image_proc/stereo_image_proc' /stereo/points2 cloud \
     env ROS_NAMESPACE=stereo rosrun stereo_image_proc stereo_image_proc "${kitti[@]}" _approximate_sync:=true
@@ -120,9 +122,7 @@ if [ "$mode" = latency ]; then
 elif [ "$mode" = soak ]; then
   # Wall-clock replay, looped: stamps repeat, which the nodelet does not mind (static tf).
   rosparam set /use_sim_time false
-  roslaunch listereo listereo.launch model:="$model" left_image:=/kitti/camera_color_left/image_raw \
-    right_image:=/kitti/camera_color_right/image_raw left_info:=/kitti/camera_color_left/camera_info \
-    right_info:=/kitti/camera_color_right/camera_info velodyne_points:=/kitti/velo/pointcloud >"$out/soak.log" 2>&1 &
+  "${listereo[@]}" >"$out/soak.log" 2>&1 &
   pids+=($!)
   pid=$(waitpid 'DenseDepthNodelet')
   rm -f "$out/soak.cpu"
