@@ -4,6 +4,7 @@
 # Network
 device: auto          # cpu, cuda or auto (CUDA when LibTorch has it and a GPU is present)
 threads: 0            # LibTorch intra-op threads; 0 = all cores
+lidar_anchoring: true # correct the network's depth towards the LiDAR returns (core/lidar_anchoring.h)
 
 # Synchronization (message_filters, as image_pipeline)
 approximate_sync: true

@@ -41,6 +41,9 @@ weight_decay: 0.0
 crop_width: 1024           # [px] random crops from the bottom of the image; 0 x 0 = whole images
 crop_height: 256
 los: 1.0                   # level of sparsity at training time: fraction of LiDAR pixels kept
+depth_target: input        # L_depth on: input (the returns given to the network, the paper) or scan (all, also LoS-dropped)
+held_out_fraction: 0       # returns withheld from input and loss (listereo_eval's split: 0.2); 0 = none
+held_out_seed: 20181001    # the split's pixel-hash seed (listereo_eval's)
 alpha: 1.0                 # L_depth
 beta: 0.5                  # L_photometric
 gamma: 0.01                # L_smooth, self-supervised

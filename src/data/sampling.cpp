@@ -31,6 +31,7 @@ TrainingSample cropSample(const TrainingSample& sample, const cv::Rect& window) 
   out.right = sample.right(window);
   out.sparse = sample.sparse(window);
   if (sample.hasGroundTruth()) out.gt = sample.gt(window);
+  if (!sample.sparse_target.empty()) out.sparse_target = sample.sparse_target(window);
   return out;
 }
 
@@ -38,8 +39,16 @@ TrainingSample prepareTrainingInput(const TrainingSample& stored, const Sampling
                                     std::uint64_t seed) {
   if (!(options.los >= 0 && options.los <= 1))
     throw std::invalid_argument("LoS (los) must be in [0, 1], got " + std::to_string(options.los));
-  TrainingSample s = cropSample(stored, randomBottomCrop(stored.size(), options.crop, seed));
-  if (options.los < 1) s.sparse = subsampleSparse(s.sparse, options.los, mixSeed(seed, 0x105));
+  if (!(options.held_out_fraction >= 0 && options.held_out_fraction < 1))
+    throw std::invalid_argument("held_out_fraction must be in [0, 1), got " + std::to_string(options.held_out_fraction));
+  TrainingSample visible = stored;  // shallow: only the sparse map is replaced
+  if (options.held_out_fraction > 0)
+    visible.sparse = holdOutSparse(stored.sparse, options.held_out_fraction, options.held_out_seed).input;
+  TrainingSample s = cropSample(visible, randomBottomCrop(stored.size(), options.crop, seed));
+  if (options.los < 1) {
+    if (options.target_full_scan) s.sparse_target = s.sparse;
+    s.sparse = subsampleSparse(s.sparse, options.los, mixSeed(seed, 0x105));
+  }
   return s;
 }
 

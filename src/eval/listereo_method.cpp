@@ -12,7 +12,9 @@ class LiStereoMethod : public DepthMethod {
   LiStereoMethod(const std::string& checkpoint, const net::EngineOptions& options)
       : engine_(checkpoint, options), checkpoint_(checkpoint) {
     const auto& cfg = engine_.config();
-    name_ = std::string(cfg.stereo ? "listereo" : "limono") + ":" + std::filesystem::path(checkpoint).stem().string();
+    name_ = std::string(cfg.stereo ? "listereo" : "limono") + (options.anchoring.enabled ? "" : "_raw") + ":" +
+            std::filesystem::path(checkpoint).stem().string();
+    anchored_ = options.anchoring.enabled;
   }
   std::string name() const override { return name_; }
   std::string description() const override {
@@ -22,7 +24,7 @@ class LiStereoMethod : public DepthMethod {
     const std::string data = meta.data.substr(0, meta.data.find('\n'));
     return std::string(cfg.stereo ? "LiStereo" : "LiMono") + " checkpoint " + checkpoint_ + " (config " + cfg.name +
            ", " + std::to_string(meta.steps) + " steps; trained on: " + (data.empty() ? "?" : data) + ") on " +
-           engine_.device().str();
+           engine_.device().str() + (anchored_ ? ", anchored to its LiDAR input" : ", network output alone");
   }
   cv::Mat complete(const MethodInput& in) override {
     engine_.infer(in.left, in.right, in.sparse, in.camera, out_);
@@ -33,12 +35,15 @@ class LiStereoMethod : public DepthMethod {
   net::Engine engine_;
   net::EngineOutput out_;
   std::string checkpoint_, name_;
+  bool anchored_ = true;
 };
 
 }  // namespace
 
-std::unique_ptr<DepthMethod> makeLiStereoMethod(const std::string& checkpoint, const std::string& device, int threads) {
+std::unique_ptr<DepthMethod> makeLiStereoMethod(const std::string& checkpoint, const std::string& device, int threads,
+                                                bool anchored) {
   net::EngineOptions o;
+  o.anchoring.enabled = anchored;
   o.device = device;
   o.threads = threads;
   return std::make_unique<LiStereoMethod>(checkpoint, o);

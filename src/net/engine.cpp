@@ -37,6 +37,7 @@ Engine::Engine(LiStereoNet model, const EngineOptions& options) : model_(std::mo
 
 void Engine::setUp(const EngineOptions& options) {
   if (options.threads < 0) throw std::invalid_argument("Engine: threads must be >= 0 (0 = all cores)");
+  anchoring_ = options.anchoring;
   device_ = resolveDevice(options.device);
   threads_ = options.threads > 0 ? options.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   torch::set_num_threads(threads_);
@@ -86,6 +87,11 @@ void Engine::infer(const cv::Mat& left, const cv::Mat& right, const cv::Mat& spa
   tensorToMat(net.depth, out.depth);
   tensorToMat(net.disparity, out.disparity);
   tensorToMat(confidence, out.confidence);
+  if (anchoring_.enabled && !sparse_depth.empty()) {
+    // The anchored depth stays within the network's range (0, d_max]; the disparity follows it.
+    out.depth = cv::min(anchorToLidar(out.depth, sparse_depth, anchoring_), c.d_max);
+    cv::divide(camera.focalBaseline(), out.depth, out.disparity);
+  }
 }
 
 EngineOutput Engine::infer(const cv::Mat& left, const cv::Mat& right, const cv::Mat& sparse_depth,

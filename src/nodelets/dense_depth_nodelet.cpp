@@ -134,6 +134,7 @@ void DenseDepthNodelet::onInit() {
   const std::string model = pnh.param<std::string>("model", "");
   engine_options.device = pnh.param<std::string>("device", "auto");
   engine_options.threads = pnh.param("threads", 0);
+  engine_options.anchoring.enabled = pnh.param("lidar_anchoring", true);
   ProjectionOptions projection;
   projection.min_range = pnh.param("min_range", 2.5);
   projection.max_range = pnh.param("max_range", 120.0);
@@ -144,7 +145,8 @@ void DenseDepthNodelet::onInit() {
     NODELET_FATAL("cannot load the LiStereo model '%s': %s", model.c_str(), e.what());
     throw;  // a node without its model is useless: fail loudly at start-up, not per frame
   }
-  NODELET_INFO("LiStereo model %s on %s", model.c_str(), processor_->engine().device().str().c_str());
+  NODELET_INFO("LiStereo model %s on %s%s", model.c_str(), processor_->engine().device().str().c_str(),
+               engine_options.anchoring.enabled ? ", anchored to the LiDAR returns" : "");
 
   // Inputs and sync
   lidar_is_cloud_ = pnh.param<std::string>("lidar_input", "cloud") != "sparse_depth";

@@ -44,6 +44,8 @@ int usage(const std::string& error = "") {
   if (!error.empty()) std::cerr << "listereo_eval: " << error << "\n";
   std::cerr << "usage: listereo_eval (--bag FILE... | --sim-seed S [--sim-frames N]) [options]\n"
                "  --methods LIST    comma-separated: nearest, ip_basic, ip_basic_noextrap, sgbm, listereo:CHECKPOINT\n"
+               "                    (anchored to the LiDAR input, as the nodelet runs it), listereo_raw:CHECKPOINT\n"
+               "                    (the network's output alone)\n"
                "                    (default nearest,ip_basic,sgbm)\n"
                "  --los LIST        levels of sparsity, fractions of the LiDAR pixels kept (default 1)\n"
                "  --out DIR         report folder (default out/eval)\n"
@@ -88,9 +90,13 @@ bool parse(int argc, char** argv, Args& a, std::string& error) {
 std::vector<std::unique_ptr<eval::DepthMethod>> makeMethods(const Args& a) {
   std::vector<std::unique_ptr<eval::DepthMethod>> m;
   for (const auto& name : a.methods) {
-    const std::string prefix = "listereo:";
-    if (name.rfind(prefix, 0) == 0) m.push_back(eval::makeLiStereoMethod(name.substr(prefix.size()), a.device, a.threads));
-    else m.push_back(eval::makeBaseline(name));
+    const std::string anchored = "listereo:", raw = "listereo_raw:";
+    if (name.rfind(anchored, 0) == 0)
+      m.push_back(eval::makeLiStereoMethod(name.substr(anchored.size()), a.device, a.threads, true));
+    else if (name.rfind(raw, 0) == 0)
+      m.push_back(eval::makeLiStereoMethod(name.substr(raw.size()), a.device, a.threads, false));
+    else
+      m.push_back(eval::makeBaseline(name));
   }
   return m;
 }

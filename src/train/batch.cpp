@@ -58,7 +58,7 @@ Batch makeBatch(const std::vector<data::TrainingSample>& samples, float d_max, b
     fillSlot(batch.left, b, [&](torch::Tensor& t) { net::imageToTensor(s.left, scratch, t); });
     fillSlot(batch.right, b, [&](torch::Tensor& t) { net::imageToTensor(s.right, scratch, t); });
     fillSlot(batch.sparse_inverted, b, [&](torch::Tensor& t) { net::sparseDepthToTensor(s.sparse, d_max, t); });
-    copyDepth(supervised ? s.gt : s.sparse, batch.depth_target[b]);
+    copyDepth(supervised ? s.gt : s.sparse_target.empty() ? s.sparse : s.sparse_target, batch.depth_target[b]);
     fb[b] = s.focalBaseline();
   }
   batch.focal_baseline = batch.focal_baseline.to(torch::kFloat32);

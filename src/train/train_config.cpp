@@ -51,6 +51,9 @@ void forEachField(Config& c, F&& f) {
   f("crop_width", c.crop_width);
   f("crop_height", c.crop_height);
   f("los", c.los);
+  f("depth_target", c.depth_target);
+  f("held_out_fraction", c.held_out_fraction);
+  f("held_out_seed", c.held_out_seed);
   f("alpha", c.alpha);
   f("beta", c.beta);
   f("gamma", c.gamma);
@@ -151,6 +154,8 @@ void TrainConfig::validate() const {
   require(crop_width >= 0 && crop_height >= 0 && (crop_width == 0) == (crop_height == 0),
           "crop_width and crop_height must both be > 0, or both 0 (whole images)");
   require(los > 0 && los <= 1, "los must be in (0, 1]");
+  require(depth_target == "input" || depth_target == "scan", "depth_target must be input or scan, got '" + depth_target + "'");
+  require(held_out_fraction >= 0 && held_out_fraction < 1, "held_out_fraction must be in [0, 1)");
   require(alpha >= 0 && beta >= 0 && gamma >= 0 && gamma_supervised >= 0, "loss weights must be >= 0");
   require(alpha + beta > 0, "alpha and beta are both 0: nothing to learn from");
   require(ssim_weight >= 0 && l1_weight >= 0, "ssim_weight and l1_weight must be >= 0");

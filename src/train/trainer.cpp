@@ -105,7 +105,10 @@ Trainer::Trainer(TrainConfig config, net::ModelConfig model_config, TrainingData
          << "  batch " << config_.batch_size << " x " << config_.world_size << " rank(s)"
          << (parallel_->distributed() ? " (" + parallel_->backend() + ")" : "") << ", " << steps_per_epoch_
          << " steps/epoch, " << config_.epochs << " epochs, crop " << config_.crop_width << "x" << config_.crop_height
-         << ", LoS " << config_.los << ", " << threads << " threads on " << device_ << "\n"
+         << ", LoS " << config_.los << (config_.depth_target == "scan" ? " (L_depth on the whole scan)" : "")
+         << (config_.held_out_fraction > 0 ? ", " + std::to_string(config_.held_out_fraction) + " of the returns held out"
+                                           : std::string())
+         << ", " << threads << " threads on " << device_ << "\n"
          << (config_.init_weights.empty() ? "" : "  weights from " + config_.init_weights + " (fine-tuning)\n")
          << "  loss weights alpha " << config_.alpha << " beta " << config_.beta << " gamma "
          << config_.smoothnessWeight() << "; output " << config_.output_dir << "\n";
@@ -140,6 +143,9 @@ Batch Trainer::loadBatch(int epoch, std::int64_t step_in_epoch) const {
   data::SamplingOptions sampling;
   sampling.crop = {config_.crop_width, config_.crop_height};
   sampling.los = config_.los;
+  sampling.target_full_scan = config_.depth_target == "scan";
+  sampling.held_out_fraction = config_.held_out_fraction;
+  sampling.held_out_seed = config_.held_out_seed;
   std::vector<data::TrainingSample> samples;
   for (std::size_t i : plan.batch(static_cast<std::size_t>(step_in_epoch))) {
     const data::TrainingSample stored = data_.train.read(i);

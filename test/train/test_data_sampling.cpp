@@ -2,6 +2,7 @@
 
 #include <set>
 
+#include "listereo/core/sparsity.h"
 #include "listereo/data/sampling.h"
 #include "listereo/data/training_sample.h"
 
@@ -108,6 +109,43 @@ TEST(Sampling, LevelOfSparsityKeepsTheFractionAndOnlyOriginalValues) {
   EXPECT_EQ(cv::countNonZero(prepareTrainingInput(s, opt, 11).sparse), 256 * 64);
   opt.los = 1.5;
   EXPECT_THROW(prepareTrainingInput(s, opt, 11), std::invalid_argument);
+}
+
+TEST(Sampling, FullScanTargetKeepsTheReturnsLoSDroppedFromTheInput) {
+  const TrainingSample s = codedSample(120, 400);
+  SamplingOptions opt;
+  opt.crop = {256, 64};
+  opt.los = 0.5;
+  EXPECT_TRUE(prepareTrainingInput(s, opt, 11).sparse_target.empty()) << "the paper's target: the input itself";
+  opt.target_full_scan = true;
+  const TrainingSample p = prepareTrainingInput(s, opt, 11);
+  const TrainingSample full = cropSample(s, randomBottomCrop(s.size(), opt.crop, 11));
+  ASSERT_FALSE(p.sparse_target.empty());
+  EXPECT_EQ(cv::countNonZero(p.sparse_target != full.sparse), 0);
+  EXPECT_NEAR(cv::countNonZero(p.sparse) / static_cast<double>(p.sparse.total()), 0.5, 0.03);
+  opt.los = 1;
+  EXPECT_TRUE(prepareTrainingInput(s, opt, 11).sparse_target.empty()) << "nothing dropped: the input is the scan";
+}
+
+TEST(Sampling, HeldOutReturnsNeverReachInputOrTarget) {
+  const TrainingSample s = codedSample(120, 400);
+  const HeldOutSplit split = holdOutSparse(s.sparse, 0.2, 20181001);  // what listereo_eval scores
+  SamplingOptions opt;
+  opt.crop = {256, 64};
+  opt.los = 0.7;
+  opt.target_full_scan = true;
+  opt.held_out_fraction = 0.2;
+  for (std::uint64_t seed : {3u, 4u, 5u}) {
+    const cv::Rect window = randomBottomCrop(s.size(), opt.crop, seed);
+    const TrainingSample p = prepareTrainingInput(s, opt, seed);
+    const cv::Mat scored = split.target(window) > 0;
+    EXPECT_GT(cv::countNonZero(scored), 0);
+    EXPECT_EQ(cv::countNonZero(scored & (p.sparse > 0)), 0) << "a scored pixel in the input";
+    EXPECT_EQ(cv::countNonZero(scored & (p.sparse_target > 0)), 0) << "a scored pixel in the loss";
+    EXPECT_EQ(cv::countNonZero(p.sparse_target != split.input(window)), 0) << "every other return is a target";
+  }
+  opt.held_out_fraction = 1;
+  EXPECT_THROW(prepareTrainingInput(s, opt, 3), std::invalid_argument);
 }
 
 TEST(TrainingSample, ProjectsTheScanWithTheCalibration) {

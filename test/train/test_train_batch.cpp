@@ -32,6 +32,15 @@ TEST(Batch, StacksCropsIntoNetworkInputsAndTargets) {
   EXPECT_TRUE(torch::equal(sup.sparse_inverted, self.sparse_inverted));
 }
 
+TEST(Batch, TheSampleSparseTargetReplacesTheInputAsTarget) {
+  data::TrainingSample a = data::cropSample(test::planeSample(1, 10.0, false), {0, 8, 256, 64});
+  a.sparse_target = a.sparse.clone();
+  a.sparse = cv::Mat::zeros(a.sparse.size(), CV_32FC1);  // everything dropped from the input
+  const Batch b = makeBatch({a}, 100.f, false);
+  EXPECT_EQ(b.sparse_inverted.abs().sum().item<float>(), 0.f);
+  EXPECT_EQ((b.depth_target > 0).sum().item<int64_t>(), cv::countNonZero(a.sparse_target));
+}
+
 TEST(Batch, BadInputsAreClearErrors) {
   const data::TrainingSample a = test::planeSample(1, 10.0, false);
   EXPECT_THROW(makeBatch({}, 100.f, false), std::invalid_argument);

@@ -17,6 +17,7 @@ struct TrainingSample {
   cv::Mat left, right;         ///< rectified CV_8UC3 BGR
   cv::Mat sparse;              ///< CV_32FC1 [m], 0 = no LiDAR return: the projected scan
   cv::Mat gt;                  ///< CV_32FC1 [m], 0 = none; empty when the frame has no ground truth
+  cv::Mat sparse_target;       ///< CV_32FC1 [m]: L_depth's self-supervised target when it is not `sparse` (empty = sparse)
   StereoCamera camera;         ///< the rig, its size and principal point those of these images
 
   /// f*B [px*m]: disparity [px] = focalBaseline() / depth [m].

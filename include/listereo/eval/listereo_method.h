@@ -9,9 +9,10 @@
 namespace listereo::eval {
 
 /// Loads `checkpoint` with the inference Engine. The method's name is "listereo" (or "limono"
-/// for a checkpoint whose config has stereo = false), followed by ":" and the file's stem.
+/// for a checkpoint whose config has stereo = false), "_raw" appended when `anchored` is false (the
+/// network's output without LiDAR anchoring, core/lidar_anchoring.h), then ":" and the file's stem.
 /// @throws std::runtime_error when the checkpoint cannot be loaded (missing, corrupt, ...).
 std::unique_ptr<DepthMethod> makeLiStereoMethod(const std::string& checkpoint, const std::string& device = "auto",
-                                                int threads = 0);
+                                                int threads = 0, bool anchored = true);
 
 }  // namespace listereo::eval

@@ -7,6 +7,7 @@
 #include <opencv2/core.hpp>
 #include <torch/torch.h>
 
+#include "listereo/core/lidar_anchoring.h"
 #include "listereo/core/stereo_camera.h"
 #include "listereo/net/checkpoint.h"
 #include "listereo/net/listereo_net.h"
@@ -16,6 +17,9 @@ namespace listereo::net {
 struct EngineOptions {
   std::string device = "auto";  ///< "cpu", "cuda", "cuda:N", or "auto" (CUDA when LibTorch has it)
   int threads = 0;              ///< intra-op threads (torch::set_num_threads, process-wide); 0 = all cores
+  /// Applied to the network's depth (and the disparity recomputed from it) when the frame has LiDAR
+  /// returns; `enabled = false` gives the network's output alone.
+  LidarAnchoringOptions anchoring;
 };
 
 /// One frame's result; all HxW CV_32FC1 at the input size.
@@ -63,6 +67,7 @@ class Engine {
   CheckpointInfo info_;
   torch::Device device_ = torch::kCPU;
   int threads_ = 1;
+  LidarAnchoringOptions anchoring_;
   // Per-frame buffers, kept while the image size stays the same.
   cv::Mat left_scratch_, right_scratch_;
   torch::Tensor left_, right_, sparse_;              // CPU inputs

@@ -51,6 +51,13 @@ struct TrainConfig {
   double weight_decay = 0;
   int crop_width = 1024, crop_height = 256;  ///< random crops from the bottom [px]; 0 = whole image
   double los = 1.0;                       ///< level of sparsity at training time: fraction of LiDAR pixels kept
+  /// L_depth's target in self-supervised mode: "input" = the returns the network was given (the
+  /// paper), "scan" = every return of the scan, also those LoS dropped (they teach filling in between)
+  std::string depth_target = "input";
+  /// Returns withheld from input and loss alike with core's holdOutSparse (the listereo_eval protocol),
+  /// so a model can be fine-tuned on the frames it is later scored on without seeing the scored pixels.
+  double held_out_fraction = 0;           ///< 0 = none; listereo_eval withholds 0.2
+  std::uint64_t held_out_seed = 20181001; ///< listereo_eval's seed
   double alpha = 1.0, beta = 0.5, gamma = 0.01;  ///< loss weights: depth, photometric, smoothness
   double gamma_supervised = 0.001;        ///< gamma when gt_topic is set
   double ssim_weight = 0.85, l1_weight = 0.2;    ///< lambda1, lambda2 of the photometric term
