@@ -43,6 +43,13 @@ cv::Mat errorMap(const cv::Mat& pred, const cv::Mat& target) {
   return out;
 }
 
+// The target restricted to pixels whose distance [px] to the nearest input return is in `gap`.
+cv::Mat targetWithin(const cv::Mat& target, const cv::Mat& gap_px, const DepthRange& gap) {
+  cv::Mat out = cv::Mat::zeros(target.size(), CV_32FC1);
+  target.copyTo(out, (gap_px >= gap.min) & (gap_px < gap.max));
+  return out;
+}
+
 }  // namespace
 
 const char* protocolName(Protocol p) { return p == Protocol::GroundTruth ? "ground_truth" : "held_out_lidar"; }
@@ -77,6 +84,10 @@ void Evaluator::addFrame(const StereoLidarFrame& frame, const KittiStereoCalib& 
     const double los = options_.los[l];
     const cv::Mat input = los < 1 ? subsampleSparse(available, los, options_.los_seed) : available;
     if (keep_panel && l == 0) panel.input = overlaySparseDepth(frame.left, input);
+    cv::Mat gap_px;  // [px] to the nearest input return (Euclidean, OpenCV's 5x5 mask)
+    cv::distanceTransform(input == 0, gap_px, cv::DIST_L2, cv::DIST_MASK_5);
+    std::vector<cv::Mat> gap_targets;
+    for (const auto& g : options_.gap_bins) gap_targets.push_back(targetWithin(target, gap_px, g));
     for (auto& m : methods_) {
       const auto t0 = std::chrono::steady_clock::now();
       const cv::Mat pred = m->complete({frame.left, frame.right, input, calib.camera});
@@ -86,10 +97,13 @@ void Evaluator::addFrame(const StereoLidarFrame& frame, const KittiStereoCalib& 
 
       auto [it, inserted] = acc_.try_emplace({m->name(), los});
       Accumulators& a = it->second;
-      if (inserted)
+      if (inserted) {
         for (const auto& b : options_.bins) a.bins.emplace_back(b);
+        a.gap_bins.resize(options_.gap_bins.size());
+      }
       a.all.add(pred, target);
       for (auto& b : a.bins) b.add(pred, target);
+      for (std::size_t g = 0; g < gap_targets.size(); ++g) a.gap_bins[g].add(pred, gap_targets[g]);
       a.times_ms.push_back(ms);
       records_.push_back({frames_, frame.stamp_ns, m->name(), los, protocol, computeDepthMetrics(pred, target), ms,
                           static_cast<std::size_t>(cv::countNonZero(input))});
@@ -118,6 +132,7 @@ std::vector<MethodSummary> Evaluator::summary() const {
       s.mean = a.all.mean();
       s.pooled = a.all.pooled();
       for (const auto& b : a.bins) s.bins.push_back(b.mean());
+      for (const auto& b : a.gap_bins) s.gap_bins.push_back(b.mean());
       std::vector<double> t = a.times_ms;
       std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
       s.median_time_ms = t.empty() ? 0 : t[t.size() / 2];

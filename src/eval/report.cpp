@@ -1,5 +1,6 @@
 #include "listereo/eval/report.h"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -29,9 +30,10 @@ nlohmann::json toJson(const DepthMetrics& m) {
           {"coverage", m.coverage}, {"pixels", m.pixels}};
 }
 
-std::string binName(const DepthRange& b) {
+std::string binName(const DepthRange& b, const char* unit) {
   std::ostringstream s;
-  s << b.min << "-" << b.max << " m";
+  if (std::isinf(b.max)) s << ">= " << b.min << " " << unit;
+  else s << b.min << "-" << b.max << " " << unit;
   return s.str();
 }
 
@@ -60,6 +62,12 @@ void writeJson(const std::string& dir, const Evaluator& ev, const std::vector<Me
       bj["max_m"] = ev.options().bins[b].max;
       m["bins"].push_back(bj);
     }
+    for (std::size_t b = 0; b < s.gap_bins.size(); ++b) {
+      nlohmann::json bj = toJson(s.gap_bins[b]);
+      bj["min_px"] = ev.options().gap_bins[b].min;
+      bj["max_px"] = ev.options().gap_bins[b].max;  // infinity is written as null
+      m["gap_bins"].push_back(bj);
+    }
     j["results"].push_back(m);
   }
   openOut(dir + "/summary.json") << j.dump(2) << "\n";
@@ -85,17 +93,23 @@ void writeMarkdown(const std::string& dir, const Evaluator& ev, const std::vecto
     }
   }
   const double los0 = ev.options().los.front();
-  md << "\n## RMSE [mm] per ground-truth distance (LoS " << los0 << ")\n\n| method |";
-  for (const auto& b : ev.options().bins) md << " " << binName(b) << " |";
-  md << "\n|---|";
-  for (std::size_t i = 0; i < ev.options().bins.size(); ++i) md << "---|";
-  md << "\n";
-  for (const auto& s : summary) {
-    if (s.los != los0) continue;
-    md << "| " << s.method << " |";
-    for (const auto& b : s.bins) md << " " << (b.pixels ? fixed(b.rmse_mm, 1) : "–") << " |";
+  // One RMSE table per binning: by ground-truth distance, and by distance to the nearest input return.
+  auto binTable = [&](const std::string& title, const std::vector<DepthRange>& bins, const char* unit,
+                      std::vector<DepthMetrics> MethodSummary::*of) {
+    md << "\n## RMSE [mm] per " << title << " (LoS " << los0 << ")\n\n| method |";
+    for (const auto& b : bins) md << " " << binName(b, unit) << " |";
+    md << "\n|---|";
+    for (std::size_t i = 0; i < bins.size(); ++i) md << "---|";
     md << "\n";
-  }
+    for (const auto& s : summary) {
+      if (s.los != los0) continue;
+      md << "| " << s.method << " |";
+      for (const auto& b : s.*of) md << " " << (b.pixels ? fixed(b.rmse_mm, 1) : "–") << " |";
+      md << "\n";
+    }
+  };
+  binTable("ground-truth distance", ev.options().bins, "m", &MethodSummary::bins);
+  binTable("distance to the nearest LiDAR input pixel", ev.options().gap_bins, "px", &MethodSummary::gap_bins);
   md << "\n## Methods\n\n";
   for (const auto& s : summary)
     if (s.los == los0) md << "- `" << s.method << "`: " << s.description << "\n";

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "listereo/core/ip_basic.h"
 #include "listereo/core/kitti_io.h"
 #include "listereo/eval/evaluator.h"
 #include "listereo/eval/report.h"
@@ -81,6 +82,30 @@ TEST(Evaluator, GroundTruthProtocolScoresTheGroundTruth) {
   EXPECT_EQ(ev.summary()[0].mean.pixels, static_cast<std::size_t>(cv::countNonZero(sparse)));
 }
 
+TEST(Evaluator, GapBinsPartitionTheScoredPixelsByDistanceToTheInput) {
+  // Dense "ground truth" from nearest fill of the scan: every pixel is scored, at every gap.
+  StereoLidarFrame f = realFrame().frame;
+  const cv::Mat sparse = projectToSparseDepth(PointBuffer::fromFloats(f.scan.xyzi.data(), f.scan.size()),
+                                              realFrame().calib.T_cam_velo, realFrame().calib.camera)
+                             .depth;
+  f.depth_gt = ipBasicComplete(sparse);
+  EvalOptions opt;
+  opt.los = {0.3};  // a sparser input makes the far gaps populated
+  Evaluator ev(methods({"nearest"}), opt);
+  ev.addFrame(f, realFrame().calib);
+  const MethodSummary& s = ev.summary()[0];
+  ASSERT_EQ(s.gap_bins.size(), opt.gap_bins.size());
+  std::size_t pixels = 0;
+  for (const auto& g : s.gap_bins) {
+    EXPECT_GT(g.pixels, 0u);
+    pixels += g.pixels;
+  }
+  EXPECT_EQ(pixels, s.mean.pixels) << "each scored pixel is in exactly one gap bin";
+  // Nearest fill copies its input: exact on the input pixels, worse the farther it has to reach.
+  EXPECT_LT(s.gap_bins.front().rmse_mm, 1.0);
+  EXPECT_GT(s.gap_bins.back().rmse_mm, s.gap_bins[1].rmse_mm);
+}
+
 TEST(Evaluator, ReportFilesDecodeAndParse) {
   EvalOptions opt;
   opt.los = {1.0, 0.3};
@@ -96,6 +121,7 @@ TEST(Evaluator, ReportFilesDecodeAndParse) {
   EXPECT_EQ(j["frames"], 2);
   EXPECT_EQ(j["results"].size(), 4u);
   EXPECT_EQ(j["results"][0]["bins"].size(), 4u);
+  EXPECT_EQ(j["results"][0]["gap_bins"].size(), 4u);
   EXPECT_EQ(j["protocols"][0], "held_out_lidar");
   for (const char* png : {"rmse_vs_los.png", "rmse_vs_distance.png", "frame_0000.png"})
     EXPECT_FALSE(cv::imread(dir + "/" + png).empty()) << png;
@@ -108,6 +134,7 @@ TEST(Evaluator, ReportFilesDecodeAndParse) {
   const std::string text((std::istreambuf_iterator<char>(md)), {});
   EXPECT_NE(text.find("| ip_basic |"), std::string::npos);
   EXPECT_NE(text.find("held-out LiDAR"), std::string::npos);
+  EXPECT_NE(text.find("distance to the nearest LiDAR input pixel"), std::string::npos);
 }
 
 TEST(Evaluator, BadInputIsAClearError) {

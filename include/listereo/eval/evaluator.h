@@ -6,6 +6,7 @@
 /// is withheld from the input and scored ("held-out LiDAR"). At each level of sparsity (LoS)
 /// the input is subsampled first, always from the same pixels (pixel hash, fixed seed).
 
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
@@ -27,6 +28,9 @@ struct EvalOptions {
   std::uint64_t held_out_seed = 20181001;
   std::uint64_t los_seed = 4;
   std::vector<DepthRange> bins = {{0, 10}, {10, 20}, {20, 40}, {40, 80}};  ///< [m]
+  /// Pixels by their distance [px] to the nearest LiDAR pixel of the method's input (min/max in px
+  /// here): where a method has to rely on the images rather than on a nearby return.
+  std::vector<DepthRange> gap_bins = {{0, 2}, {2, 5}, {5, 10}, {10, std::numeric_limits<float>::infinity()}};
   int visualize_frames = 3;              ///< frames for which panels are kept (at the first LoS)
   ProjectionOptions projection;          ///< when a frame carries a scan rather than a sparse image
 };
@@ -50,6 +54,7 @@ struct MethodSummary {
   DepthMetrics mean;                 ///< per image, averaged over images (the devkit's figure)
   DepthMetrics pooled;               ///< all pixels together
   std::vector<DepthMetrics> bins;    ///< mean per distance bin (frames without pixels in a bin are skipped)
+  std::vector<DepthMetrics> gap_bins;  ///< mean per bin of distance to the nearest LiDAR input pixel
   double median_time_ms = 0;
 };
 
@@ -80,7 +85,7 @@ class Evaluator {
  private:
   struct Accumulators {
     DepthMetricsAccumulator all;
-    std::vector<DepthMetricsAccumulator> bins;
+    std::vector<DepthMetricsAccumulator> bins, gap_bins;
     std::vector<double> times_ms;
   };
   std::vector<std::unique_ptr<DepthMethod>> methods_;
