@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "listereo/core/sparsity.h"
+#include "listereo/core/statistics.h"
 #include "listereo/core/visualization.h"
 
 namespace listereo::eval {
@@ -133,9 +134,7 @@ std::vector<MethodSummary> Evaluator::summary() const {
       s.pooled = a.all.pooled();
       for (const auto& b : a.bins) s.bins.push_back(b.mean());
       for (const auto& b : a.gap_bins) s.gap_bins.push_back(b.mean());
-      std::vector<double> t = a.times_ms;
-      std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
-      s.median_time_ms = t.empty() ? 0 : t[t.size() / 2];
+      s.median_time_ms = a.times_ms.empty() ? 0 : percentile(a.times_ms, 0.5);
       out.push_back(std::move(s));
     }
   return out;

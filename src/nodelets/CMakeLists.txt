@@ -29,7 +29,7 @@ install(TARGETS listereo_nodelets
 find_package(nlohmann_json 3 REQUIRED)
 add_executable(listereo_latency_probe ${PROJECT_SOURCE_DIR}/src/tools/latency_probe_main.cpp)
 target_include_directories(listereo_latency_probe PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(listereo_latency_probe nlohmann_json::nlohmann_json ${catkin_LIBRARIES})
+target_link_libraries(listereo_latency_probe listereo_core nlohmann_json::nlohmann_json ${catkin_LIBRARIES})
 
 install(TARGETS listereo_node listereo_init_model listereo_demo_recorder listereo_latency_probe RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(FILES ${PROJECT_SOURCE_DIR}/nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

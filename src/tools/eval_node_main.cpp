@@ -19,6 +19,7 @@
 
 #include "listereo/FusionStats.h"
 #include "listereo/core/metrics.h"
+#include "listereo/core/statistics.h"
 #include "listereo/ros/conversions.h"
 
 namespace {
@@ -43,9 +44,7 @@ class OnlineEvaluator {
     std::lock_guard<std::mutex> lock(mutex_);
     std::filesystem::create_directories(out_);
     const listereo::DepthMetrics m = acc_.mean();
-    std::vector<double> lat = latencies_ms_;
-    std::sort(lat.begin(), lat.end());
-    auto pct = [&](double q) { return lat.empty() ? 0.0 : lat[static_cast<std::size_t>(q * (lat.size() - 1))]; };
+    auto pct = [&](double q) { return listereo::percentile(latencies_ms_, q); };  // NaN (JSON null) without frames
     nlohmann::json j = {{"method", method_},
                         {"frames_scored", acc_.images()},
                         {"depth_frames_received", depth_frames_},

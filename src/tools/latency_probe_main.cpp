@@ -22,6 +22,8 @@
 #include <sensor_msgs/PointCloud2.h>
 #include <stereo_msgs/DisparityImage.h>
 
+#include "listereo/core/statistics.h"
+
 namespace {
 
 class LatencyProbe {
@@ -42,13 +44,11 @@ class LatencyProbe {
 
   void write() {
     std::lock_guard<std::mutex> lock(mutex_);
-    std::vector<double> lat = latencies_ms_;
-    std::sort(lat.begin(), lat.end());
-    auto pct = [&](double q) { return lat.empty() ? 0.0 : lat[static_cast<std::size_t>(q * (lat.size() - 1))]; };
+    auto pct = [&](double q) { return listereo::percentile(latencies_ms_, q); };  // NaN (JSON null) without frames
     const double wall = received_ > 0 ? (last_ - first_).toSec() : 0.0;
     const nlohmann::json j = {{"topic", topic_},
                               {"messages", received_},
-                              {"timed", lat.size()},
+                              {"timed", latencies_ms_.size()},
                               {"clock", input_sub_ ? "wall, from the input's arrival" : "ROS time - stamp"},
                               {"inputs", inputs_},
                               {"rate_hz", wall > 0 ? (received_ - 1) / wall : 0.0},

@@ -53,15 +53,6 @@ std::vector<double> timeRuns(int runs, const std::function<void()>& body, int wa
   return ms;
 }
 
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const double pos = q * (v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const auto hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - lo) * (v[hi] - v[lo]);
-}
-
 std::vector<Benchmark>& registry() {
   static std::vector<Benchmark> r;
   return r;

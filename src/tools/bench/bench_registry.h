@@ -7,6 +7,8 @@
 #include <utility>
 #include <vector>
 
+#include "listereo/core/statistics.h"
+
 namespace listereo::bench {
 
 struct Context {
@@ -29,7 +31,7 @@ struct Result {
 /// Calls `body` `warmup` times untimed, then `runs` times, and returns the wall times [ms].
 std::vector<double> timeRuns(int runs, const std::function<void()>& body, int warmup = 3);
 
-double percentile(std::vector<double> v, double q);  ///< q in [0,1], linear interpolation
+using listereo::percentile;  // core/statistics.h
 
 using BenchFn = std::function<Result(const Context&)>;
 
