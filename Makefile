@@ -4,7 +4,7 @@
 SHELL := /bin/bash
 OUT ?= out/demo
 
-.PHONY: all deps build test demo bench bench-node screenshot clean
+.PHONY: all deps build test demo bench bench-node screenshot ablation clean
 
 all: build
 
@@ -38,6 +38,12 @@ bench-node: build
 screenshot: build
 	scripts/install_deps.sh --bench
 	scripts/rviz_screenshot.sh
+
+# [training]'s beta 0.5 vs beta 0 ablation: two 60-minute self-supervised runs side by side, scored
+# on held-out synthetic streets (scripts/train_ablation.sh; BUDGET=seconds per run).
+BUDGET ?= 3600
+ablation: build
+	scripts/train_ablation.sh out/ablation $(BUDGET)
 
 clean:
 	rm -rf .ws

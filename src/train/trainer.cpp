@@ -106,9 +106,8 @@ Trainer::Trainer(TrainConfig config, net::ModelConfig model_config, TrainingData
          << (parallel_->distributed() ? " (" + parallel_->backend() + ")" : "") << ", " << steps_per_epoch_
          << " steps/epoch, " << config_.epochs << " epochs, crop " << config_.crop_width << "x" << config_.crop_height
          << ", LoS " << config_.los << (config_.depth_target == "scan" ? " (L_depth on the whole scan)" : "")
-         << (config_.held_out_fraction > 0 ? ", " + std::to_string(config_.held_out_fraction) + " of the returns held out"
-                                           : std::string())
-         << ", " << threads << " threads on " << device_ << "\n"
+         << ", " << 100 * config_.held_out_fraction << " % of the returns held out (seed " << config_.held_out_seed
+         << "), " << threads << " threads on " << device_ << "\n"
          << (config_.init_weights.empty() ? "" : "  weights from " + config_.init_weights + " (fine-tuning)\n")
          << "  loss weights alpha " << config_.alpha << " beta " << config_.beta << " gamma "
          << config_.smoothnessWeight() << "; output " << config_.output_dir << "\n";
