@@ -88,9 +88,13 @@ void Engine::infer(const cv::Mat& left, const cv::Mat& right, const cv::Mat& spa
   tensorToMat(net.disparity, out.disparity);
   tensorToMat(confidence, out.confidence);
   if (anchoring_.enabled && !sparse_depth.empty()) {
-    // The anchored depth stays within the network's range (0, d_max]; the disparity follows it.
-    out.depth = cv::min(anchorToLidar(out.depth, sparse_depth, anchoring_), c.d_max);
-    cv::divide(camera.focalBaseline(), out.depth, out.disparity);
+    // The anchored depth stays within the network's range, disparity in [f*B / d_max, max disparity],
+    // written into the same output Mats; the disparity follows the depth.
+    const double fb = camera.focalBaseline();
+    const cv::Mat anchored = anchorToLidar(out.depth, sparse_depth, anchoring_);
+    cv::min(anchored, c.d_max, out.depth);
+    cv::max(out.depth, fb / c.maxDisparity(), out.depth);
+    cv::divide(fb, out.depth, out.disparity);
   }
 }
 

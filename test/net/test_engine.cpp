@@ -81,7 +81,9 @@ TEST(Engine, RealKittiFrameGivesMapsInUnits) {
 TEST(Engine, ReusesItsBuffersAndMatchesTheModel) {
   const KittiFrame& f = kittiFrame();
   LiStereoNet model = liteModel();
-  Engine engine(model, EngineOptions{"cpu", 1});
+  EngineOptions network_alone{"cpu", 1};
+  network_alone.anchoring.enabled = false;
+  Engine engine(model, network_alone);
   EngineOutput out;
   engine.infer(f.left, f.right, f.sparse, f.camera, out);
   const void* depth_data = out.depth.data;
@@ -108,6 +110,31 @@ TEST(Engine, ReusesItsBuffersAndMatchesTheModel) {
   // Not bit-equal: oneDNN sums in another order for the differently laid out input tensors.
   EXPECT_TRUE(torch::allclose(direct.disparity, engine_disp, 0.0, 0.01))
       << "max difference " << (direct.disparity - engine_disp).abs().max().item<float>() << " px";
+}
+
+TEST(Engine, AnchoringMovesTheDepthTowardsTheLidarAndKeepsTheBuffers) {
+  const KittiFrame& f = kittiFrame();
+  LiStereoNet model = liteModel();
+  EngineOptions network_alone{"cpu", 1};
+  network_alone.anchoring.enabled = false;
+  const EngineOutput raw = Engine(model, network_alone).infer(f.left, f.right, f.sparse, f.camera);
+  Engine anchored_engine(model, EngineOptions{"cpu", 1});  // anchoring is on by default
+  EngineOutput anchored;
+  anchored_engine.infer(f.left, f.right, f.sparse, f.camera, anchored);
+  const void* depth_data = anchored.depth.data;
+  const void* disparity_data = anchored.disparity.data;
+  anchored_engine.infer(f.left, f.right, f.sparse, f.camera, anchored);
+  EXPECT_EQ(anchored.depth.data, depth_data) << "anchoring must write into the reused output Mats";
+  EXPECT_EQ(anchored.disparity.data, disparity_data);
+  // An untrained network is far off; anchored, it is much closer to the returns it was given.
+  const cv::Mat lidar = f.sparse > 0;
+  const double raw_error = cv::norm(raw.depth, f.sparse, cv::NORM_L1, lidar);
+  const double anchored_error = cv::norm(anchored.depth, f.sparse, cv::NORM_L1, lidar);
+  EXPECT_LT(anchored_error, 0.5 * raw_error);
+  // No LiDAR input: nothing to anchor to, the network's output is returned as it is.
+  const EngineOutput no_lidar = anchored_engine.infer(f.left, f.right, cv::Mat(), f.camera);
+  const EngineOutput no_lidar_raw = Engine(model, network_alone).infer(f.left, f.right, cv::Mat(), f.camera);
+  EXPECT_EQ(cv::norm(no_lidar.depth, no_lidar_raw.depth, cv::NORM_INF), 0.0);
 }
 
 TEST(Engine, LoadsACheckpointAndGivesTheSameMaps) {

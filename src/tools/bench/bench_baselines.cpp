@@ -1,4 +1,5 @@
-// The classical baselines on the real KITTI object frame (1242x375): per-frame time.
+// The classical baselines, and the LiDAR anchoring the Engine applies after the network, on the real
+// KITTI object frame (1242x375): per-frame time.
 #include <algorithm>
 #include <functional>
 
@@ -9,6 +10,7 @@
 #include "listereo/core/ip_basic.h"
 #include "listereo/core/kitti_calib.h"
 #include "listereo/core/kitti_io.h"
+#include "listereo/core/lidar_anchoring.h"
 #include "listereo/core/nearest_fill.h"
 #include "listereo/core/projection.h"
 #include "listereo/core/sgbm_stereo.h"
@@ -61,6 +63,15 @@ const Registrar kSgbm{"baseline_sgbm_1242x375", "OpenCV StereoSGBM (3-way, 192 d
                           sgbmStereo(f.left, f.right, f.calib.camera);
                         });
                       }};
+
+// A dense depth 10 % too far stands in for the network's output: the cost does not depend on its values.
+const Registrar kAnchoring{"core_lidar_anchoring_1242x375", "LiDAR anchoring of a dense depth (Engine post-step), real KITTI frame",
+                           [](const Context& c) {
+                             const cv::Mat dense = ipBasicComplete(loadObjectFrame(c).sparse) * 1.1;
+                             return timeBaseline(c, "core_lidar_anchoring_1242x375", [&](const ObjectFrame& f) {
+                               anchorToLidar(dense, f.sparse);
+                             });
+                           }};
 
 }  // namespace
 }  // namespace listereo::bench
