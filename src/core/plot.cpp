@@ -86,7 +86,10 @@ cv::Mat renderLinePlot(const std::vector<PlotSeries>& series, const PlotOptions&
     cv::line(img, {x, area.y + area.height}, {x, area.y + area.height + 5}, cv::Scalar::all(0), 1);
     cv::putText(img, label(xv), {x - 15, area.y + area.height + 22}, kFont, 0.45, cv::Scalar::all(0), 1, cv::LINE_AA);
   }
-  cv::putText(img, o.title, {kLeft, 25}, kFont, 0.6, cv::Scalar::all(0), 1, cv::LINE_AA);
+  // The title starts right of the y-axis label, which sits in the same band above the plot area.
+  int baseline = 0;
+  const int y_label_end = 8 + cv::getTextSize(o.y_label, kFont, 0.5, 1, &baseline).width;
+  cv::putText(img, o.title, {std::max(kLeft, y_label_end + 16), 25}, kFont, 0.6, cv::Scalar::all(0), 1, cv::LINE_AA);
   cv::putText(img, o.x_label, {area.x + area.width / 2 - 60, o.size.height - 12}, kFont, 0.5, cv::Scalar::all(0), 1,
               cv::LINE_AA);
   cv::putText(img, o.y_label, {8, kTop - 8}, kFont, 0.5, cv::Scalar::all(0), 1, cv::LINE_AA);
