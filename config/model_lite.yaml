@@ -17,6 +17,7 @@ upsampling_blocks: 4          # 1/8 -> 1/4, then three refinements at 1/4
 decoder_channels: [32, 32, 32, 32]
 disparity_bins: 49            # 0..192 px in 4 px steps (1 px steps at 1/4 scale)
 output_stride: 4              # distribution at 1/4 resolution, disparity upsampled bilinearly
+refinement_channels: 32       # not in the paper: residual refinement at 1/4 that sees the LiDAR there
 stereo: true
 lidar_conv: regular
 d_max: 100.0

@@ -10,6 +10,7 @@ set(net_sources
   pyramid_pooling.cpp
   decoder.cpp
   disparity_regression.cpp
+  refinement.cpp
   listereo_net.cpp
   losses.cpp
   checkpoint.cpp

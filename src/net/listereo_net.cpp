@@ -51,8 +51,15 @@ LiStereoNetImpl::LiStereoNetImpl(const ModelConfig& c) : config_(c) {
   register_module("fusion", fusion);
   decoder = register_module("decoder", Decoder(c, width));
   head = register_module("head", ConvLayer(ConvSpec{c.decoder_channels.back(), c.disparity_bins, 3, 1, false, false, s}));
+  if (c.refinement_channels > 0)
+    refinement = register_module("refinement", DisparityRefinement(c.decoder_channels.back(), c.refinement_channels,
+                                                                   c.maxDisparity(), c.binSpacing(), s));
   bins_ = register_buffer("bins", disparityBins(c));
   initialiseWeights(*this);
+  if (refinement) {
+    torch::NoGradGuard no_grad;
+    refinement->correction->conv->weight.zero_();  // starts as the identity on the soft argmax
+  }
 }
 
 NetOutput LiStereoNetImpl::forward(const torch::Tensor& left, const torch::Tensor& right,
@@ -123,7 +130,15 @@ NetOutput LiStereoNetImpl::forward(const torch::Tensor& left, const torch::Tenso
   {
     StageScope scope("soft_argmax");
     out.probabilities = torch::softmax(out.logits, 1);
-    out.disparity_lowres = softArgmax(out.probabilities, bins_);
+    out.regressed = softArgmax(out.probabilities, bins_);
+  }
+  if (refinement) {
+    StageScope scope("refinement");
+    const LidarAtScale lidar_s =
+        lidarAtScale(lidar, focal_baseline, config_.d_max, config_.output_stride, config_.maxDisparity());
+    out.disparity_lowres = refinement->forward(x, out.regressed, lidar_s);
+  } else {
+    out.disparity_lowres = out.regressed;
   }
   StageScope scope("upsample_depth");
   out.disparity = toInputSize(out.disparity_lowres, H, W);

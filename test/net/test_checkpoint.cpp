@@ -133,10 +133,17 @@ TEST(Checkpoint, BadFilesRaiseErrorsThatSayWhich) {
   write(garbage, std::string(5000, 'x'));
   expectError([&] { loadModel(garbage); }, "truncated or corrupt");
 
-  // One flipped byte inside the weights (the largest stored record sits in the middle of the file).
+  // One flipped byte inside the weights: found by the raw bytes of the largest parameter, which the
+  // archive stores as they are in memory.
+  torch::Tensor largest;
+  for (const auto& p : net->parameters())
+    if (!largest.defined() || p.numel() > largest.numel()) largest = p;
+  const std::string record(static_cast<const char*>(largest.contiguous().data_ptr()), 64);
+  const std::size_t at = bytes.find(record);
+  ASSERT_NE(at, std::string::npos);
   const std::string flipped = tempPath("flipped.pt");
   std::string f = bytes;
-  f[f.size() / 2] = static_cast<char>(f[f.size() / 2] ^ 0x40);
+  f[at + 9] = static_cast<char>(f[at + 9] ^ 0x40);
   write(flipped, f);
   expectError([&] { loadModel(flipped); }, "do not match their stored digest");
 

@@ -142,3 +142,44 @@ TEST(LiStereoNet, BadInputsAreRejectedWithTheShape) {
     EXPECT_NE(std::string(e.what()).find("[1,2,32,32]"), std::string::npos) << e.what();
   }
 }
+
+TEST(LidarAtScale, MeanDisparityOfTheReturnsInEachCellAndTheirFraction) {
+  // One 4x4 cell with two returns at 10 m and 20 m, f*B = 400: disparities 40 and 20 px.
+  torch::Tensor depth = torch::zeros({1, 1, 4, 8});
+  depth[0][0][0][1] = 10.0;
+  depth[0][0][3][2] = 20.0;
+  depth[0][0][1][5] = 1.0;  // 400 px, above the ceiling of 192 px
+  const LidarAtScale l = lidarAtScale(invertSparseDepth(depth, 100.0), torch::tensor({400.0}), 100.0, 4, 192.0);
+  ASSERT_EQ(l.disparity.sizes(), (std::vector<int64_t>{1, 1, 1, 2}));
+  EXPECT_NEAR(l.disparity[0][0][0][0].item<float>(), 30.f, 1e-4);
+  EXPECT_NEAR(l.fraction[0][0][0][0].item<float>(), 2.f / 16.f, 1e-6);
+  EXPECT_NEAR(l.disparity[0][0][0][1].item<float>(), 192.f, 1e-4);
+  // No return: disparity and fraction 0.
+  const LidarAtScale none = lidarAtScale(torch::zeros({1, 1, 8, 8}), torch::tensor({400.0}), 100.0, 4, 192.0);
+  EXPECT_EQ(none.disparity.abs().sum().item<float>(), 0.f);
+  EXPECT_EQ(none.fraction.sum().item<float>(), 0.f);
+}
+
+TEST(LiStereoNet, RefinementStartsAsTheIdentityAndSeesTheLidar) {
+  torch::manual_seed(0);
+  ModelConfig c = test::shippedConfig("lite");
+  c.refinement_channels = 8;
+  LiStereoNet net(c);
+  ASSERT_TRUE(net->refinement);
+  torch::NoGradGuard no_grad;
+  net->eval();
+  const torch::Tensor l = torch::rand({1, 3, 64, 128}) * 2 - 1, r = torch::rand({1, 3, 64, 128}) * 2 - 1;
+  torch::Tensor depth = (torch::rand({1, 1, 64, 128}) < 0.05).to(torch::kFloat32) * 20.0;
+  const NetOutput untrained = net->forward(l, r, invertSparseDepth(depth, 100.0), 388.8);
+  expectShapes(untrained, c, 1, 64, 128);
+  EXPECT_TRUE(torch::equal(untrained.disparity_lowres, untrained.regressed));
+
+  // Once its last layer is not zero, other LiDAR depths change the refinement's correction.
+  net->refinement->correction->conv->weight.normal_(0.0, 0.1);
+  const NetOutput a = net->forward(l, r, invertSparseDepth(depth, 100.0), 388.8);
+  const NetOutput b = net->forward(l, r, invertSparseDepth(depth * 0.5, 100.0), 388.8);
+  const torch::Tensor correction_a = a.disparity_lowres - a.regressed, correction_b = b.disparity_lowres - b.regressed;
+  EXPECT_GT((correction_a - correction_b).abs().max().item<float>(), 1e-3f);
+  EXPECT_FALSE(torch::equal(a.disparity_lowres, a.regressed));
+  expectShapes(a, c, 1, 64, 128);
+}

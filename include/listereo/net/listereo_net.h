@@ -10,6 +10,7 @@
 #include "listereo/net/layers.h"
 #include "listereo/net/model_config.h"
 #include "listereo/net/pyramid_pooling.h"
+#include "listereo/net/refinement.h"
 
 namespace listereo::net {
 
@@ -18,7 +19,8 @@ namespace listereo::net {
 struct NetOutput {
   torch::Tensor logits;            ///< [B, K, Hp/s, Wp/s] before the softmax, K = disparity_bins
   torch::Tensor probabilities;     ///< [B, K, Hp/s, Wp/s] softmax over K
-  torch::Tensor disparity_lowres;  ///< [B, 1, Hp/s, Wp/s] soft argmax [px, full-resolution units]
+  torch::Tensor regressed;         ///< [B, 1, Hp/s, Wp/s] soft argmax of the distribution [px, full-resolution units]
+  torch::Tensor disparity_lowres;  ///< [B, 1, Hp/s, Wp/s] the soft argmax after the refinement, if any [px]
   torch::Tensor disparity;         ///< [B, 1, H, W] [px]
   torch::Tensor depth;             ///< [B, 1, H, W] [m] = f*B / disparity, at most d_max
 };
@@ -57,6 +59,7 @@ struct LiStereoNetImpl : torch::nn::Module {
   torch::nn::Sequential fusion;                      ///< the residual blocks after the concatenation
   Decoder decoder{nullptr};
   ConvLayer head{nullptr};  ///< plain convolution to disparity_bins channels
+  DisparityRefinement refinement{nullptr};  ///< refinement_channels > 0
 
  private:
   ModelConfig config_;
