@@ -74,9 +74,17 @@ waitpid() {  # pattern: the pid of the process whose command line matches
   for _ in $(seq 100); do p=$(pgrep -f -n -- "$1") && { echo "$p"; return; }; sleep 0.1; done
   echo "bench_node: no process matches '$1'" >&2; return 1
 }
-# Mean CPU use [% of one core] between the sample `skip` seconds in and the last one.
-cpu_use() {  # file skip
-  awk -v skip="$2" -v hz="$(getconf CLK_TCK)" 'NR == 1 {t0 = $1} $1 - t0 >= skip && !a {a = 1; w0 = $1; c0 = $2}
+# Waits (at most 60 s) until a topic has at least n subscribers.
+inputs_subscribed() {  # topic n
+  for _ in $(seq 120); do
+    [ "$(rostopic info "$1" 2>/dev/null | sed -n '/^Subscribers:/,$p' | grep -c '^ \* ')" -ge "$2" ] && return
+    sleep 0.5
+  done
+  echo "bench_node: fewer than $2 subscribers on $1 after 60 s" >&2; return 1
+}
+# Mean CPU use [% of one core] between the first sample at or after `start` (epoch s) and the last one.
+cpu_use() {  # file start
+  awk -v start="$2" -v hz="$(getconf CLK_TCK)" '$1 >= start && !a {a = 1; w0 = $1; c0 = $2}
     {w = $1; c = $2} END {printf "%.0f", (w > w0 ? 100 * (c - c0) / hz / (w - w0) : 0)}' "$1"
 }
 
@@ -94,12 +102,15 @@ replay() {  # name bag pattern topic type command...
   rosrun listereo listereo_latency_probe topic:="$topic" input:=/kitti/camera_color_left/image_raw _type:="$type" _out:="$out/$name.json" _skip:=5 \
     >"$out/$name.probe.log" 2>&1 &
   local probe=$!
-  sleep 8  # the model loads, subscribers connect
+  # Play once the pipeline listens: its model loaded and, lazy, it subscribed for the probe.
+  inputs_subscribed /kitti/camera_color_left/image_raw 2
+  local playing
+  playing=$(date +%s.%N)
   rosbag play --clock --quiet "$bag" >"$out/$name.play.log" 2>&1
   sleep 2
   kill -INT "$probe"; wait "$probe" || true
   kill -INT "${pids[-1]}" 2>/dev/null; wait "${pids[-1]}" 2>/dev/null || true
-  /usr/bin/python3 - "$out/$name.json" "$frames" "$(cpu_use "$out/$name.cpu" 9)" <<'PY'
+  /usr/bin/python3 - "$out/$name.json" "$frames" "$(cpu_use "$out/$name.cpu" "$playing")" <<'PY'
 import json, sys
 path, frames, cpu = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
 j = json.load(open(path))
@@ -129,7 +140,7 @@ elif [ "$mode" = soak ]; then
   sample "$pid" "$out/soak.cpu" &
   rostopic hz -w 50 /listereo/depth/image >"$out/soak.hz" 2>&1 &  # a subscriber: the nodelet is lazy
   pids+=($!)
-  sleep 8
+  inputs_subscribed /kitti/camera_color_left/image_raw 1
   timeout "$soak_s" rosbag play --loop --quiet "$bag" >"$out/soak.play.log" 2>&1 || true
   /usr/bin/python3 - "$out/soak.cpu" "$out/soak.json" <<'PY'
 import json, sys

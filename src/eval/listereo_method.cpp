@@ -14,7 +14,6 @@ class LiStereoMethod : public DepthMethod {
     const auto& cfg = engine_.config();
     name_ = std::string(cfg.stereo ? "listereo" : "limono") + (options.anchoring.enabled ? "" : "_raw") + ":" +
             std::filesystem::path(checkpoint).stem().string();
-    anchored_ = options.anchoring.enabled;
   }
   std::string name() const override { return name_; }
   std::string description() const override {
@@ -24,7 +23,7 @@ class LiStereoMethod : public DepthMethod {
     const std::string data = meta.data.substr(0, meta.data.find('\n'));
     return std::string(cfg.stereo ? "LiStereo" : "LiMono") + " checkpoint " + checkpoint_ + " (config " + cfg.name +
            ", " + std::to_string(meta.steps) + " steps; trained on: " + (data.empty() ? "?" : data) + ") on " +
-           engine_.device().str() + (anchored_ ? ", anchored to its LiDAR input" : ", network output alone");
+           engine_.device().str() + (engine_.anchored() ? ", anchored to its LiDAR input" : ", network output alone");
   }
   cv::Mat complete(const MethodInput& in) override {
     engine_.infer(in.left, in.right, in.sparse, in.camera, out_);
@@ -35,7 +34,6 @@ class LiStereoMethod : public DepthMethod {
   net::Engine engine_;
   net::EngineOutput out_;
   std::string checkpoint_, name_;
-  bool anchored_ = true;
 };
 
 }  // namespace

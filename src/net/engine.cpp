@@ -83,7 +83,7 @@ void Engine::infer(const cv::Mat& left, const cv::Mat& right, const cv::Mat& spa
   const NetOutput net = model_->forward(onDevice(left_, left_dev_), c.stereo ? onDevice(right_, right_dev_) : torch::Tensor(),
                                         onDevice(sparse_, sparse_dev_), focal_baseline_);
   const torch::Tensor confidence = model_->toInputSize(
-      distributionConfidence(net.probabilities, net.regressed, model_->bins()), size.height, size.width);
+      distributionConfidence(net.probabilities, net.disparity_lowres, model_->bins()), size.height, size.width);
   tensorToMat(net.depth, out.depth);
   tensorToMat(net.disparity, out.disparity);
   tensorToMat(confidence, out.confidence);

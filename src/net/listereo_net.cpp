@@ -130,18 +130,16 @@ NetOutput LiStereoNetImpl::forward(const torch::Tensor& left, const torch::Tenso
   {
     StageScope scope("soft_argmax");
     out.probabilities = torch::softmax(out.logits, 1);
-    out.regressed = softArgmax(out.probabilities, bins_);
+    out.disparity_lowres = softArgmax(out.probabilities, bins_);
   }
   if (refinement) {
     StageScope scope("refinement");
-    const LidarAtScale lidar_s =
-        lidarAtScale(lidar, focal_baseline, config_.d_max, config_.output_stride, config_.maxDisparity());
-    out.disparity_lowres = refinement->forward(x, out.regressed, lidar_s);
+    const LidarDisparity lidar_d = lidarDisparity(lidar, focal_baseline, config_.d_max, config_.maxDisparity());
+    out.disparity = refinement->forward(x, out.disparity_lowres, l, lidar_d).narrow(2, 0, H).narrow(3, 0, W);
   } else {
-    out.disparity_lowres = out.regressed;
+    StageScope scope("upsample_depth");
+    out.disparity = toInputSize(out.disparity_lowres, H, W);
   }
-  StageScope scope("upsample_depth");
-  out.disparity = toInputSize(out.disparity_lowres, H, W);
   out.depth = disparityToDepth(out.disparity, focal_baseline, config_.d_max);
   return out;
 }

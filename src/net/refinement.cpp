@@ -3,38 +3,46 @@
 namespace listereo::net {
 namespace F = torch::nn::functional;
 
-LidarAtScale lidarAtScale(const torch::Tensor& sparse_inverted, const torch::Tensor& focal_baseline, double d_max,
-                          int scale, double max_disparity) {
+namespace {
+torch::Tensor upsampleTo(const torch::Tensor& x, int64_t h, int64_t w) {
+  if (x.size(2) == h && x.size(3) == w) return x;
+  return F::interpolate(x, F::InterpolateFuncOptions()
+                               .size(std::vector<int64_t>{h, w})
+                               .mode(torch::kBilinear)
+                               .align_corners(false));
+}
+}  // namespace
+
+LidarDisparity lidarDisparity(const torch::Tensor& sparse_inverted, const torch::Tensor& focal_baseline, double d_max,
+                              double max_disparity) {
   const torch::Tensor mask = (sparse_inverted > 0).to(sparse_inverted.dtype());
   const torch::Tensor fb = focal_baseline.to(sparse_inverted.options()).view({-1, 1, 1, 1});
   // Where there is no return the depth is set to 1 m only to keep the division finite; the mask zeroes it.
   const torch::Tensor depth = torch::where(mask > 0, d_max - sparse_inverted, torch::ones_like(sparse_inverted));
-  const torch::Tensor disparity = (fb / depth).clamp_max(max_disparity) * mask;
-  if (scale == 1) return {disparity, mask};
-  const auto pool = F::AvgPool2dFuncOptions(scale).stride(scale);
-  const torch::Tensor fraction = F::avg_pool2d(mask, pool);
-  return {F::avg_pool2d(disparity, pool) / fraction.clamp_min(1e-6), fraction};
+  return {(fb / depth).clamp_max(max_disparity) * mask, mask};
 }
 
-DisparityRefinementImpl::DisparityRefinementImpl(int feature_channels, int width, float max_d, float spacing,
+DisparityRefinementImpl::DisparityRefinementImpl(int decoder_channels, int width, float max_d, float spacing,
                                                  float slope)
     : max_disparity(max_d), bin_spacing(spacing) {
-  // Inputs: the features, the soft argmax, the LiDAR disparity, its cell fraction, and the LiDAR
-  // minus the soft argmax where there is a return (the correction a plain copy would make).
-  conv1 = register_module("conv1", ConvLayer(ConvSpec{feature_channels + 4, width, 3, 1, true, true, slope}));
+  context = register_module("context", ConvLayer(ConvSpec{decoder_channels, kContextChannels, 1, 1, true, true, slope}));
+  // Inputs: the projected features, the image, the upsampled soft argmax, the LiDAR disparity, its
+  // mask, and the LiDAR minus the soft argmax where there is a return (what a plain copy would add).
+  conv1 = register_module("conv1", ConvLayer(ConvSpec{kContextChannels + 3 + 4, width, 3, 1, true, true, slope}));
   conv2 = register_module("conv2", ConvLayer(ConvSpec{width, width, 3, 1, true, true, slope}));
   correction = register_module("correction", ConvLayer(ConvSpec{width, 1, 3, 1, false, false, slope}));
 }
 
 torch::Tensor DisparityRefinementImpl::forward(const torch::Tensor& features, const torch::Tensor& disparity,
-                                               const LidarAtScale& lidar) {
-  const torch::Tensor has_return = (lidar.fraction > 0).to(disparity.dtype());
+                                               const torch::Tensor& image, const LidarDisparity& lidar) {
+  const int64_t H = image.size(2), W = image.size(3);
+  const torch::Tensor d = upsampleTo(disparity, H, W);
   const double unit = 1.0 / max_disparity;  // disparities enter in [0, 1]
-  const torch::Tensor x = torch::cat(
-      {features, disparity * unit, lidar.disparity * unit, lidar.fraction, (lidar.disparity - disparity) * has_return * unit},
-      1);
+  const torch::Tensor x = torch::cat({upsampleTo(context->forward(features), H, W), image, d * unit,
+                                      lidar.disparity * unit, lidar.mask, (lidar.disparity - d) * lidar.mask * unit},
+                                     1);
   const torch::Tensor delta = correction->forward(conv2->forward(conv1->forward(x))) * bin_spacing;
-  return (disparity + delta).clamp(0.0, max_disparity);
+  return (d + delta).clamp(0.0, max_disparity);
 }
 
 }  // namespace listereo::net

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "listereo/eval/evaluator.h"
@@ -89,14 +90,16 @@ bool parse(int argc, char** argv, Args& a, std::string& error) {
 
 std::vector<std::unique_ptr<eval::DepthMethod>> makeMethods(const Args& a) {
   std::vector<std::unique_ptr<eval::DepthMethod>> m;
+  // A checkpoint method is "listereo:FILE" (anchored, as the nodelet runs it) or "listereo_raw:FILE".
+  const std::pair<std::string, bool> networks[] = {{"listereo:", true}, {"listereo_raw:", false}};
   for (const auto& name : a.methods) {
-    const std::string anchored = "listereo:", raw = "listereo_raw:";
-    if (name.rfind(anchored, 0) == 0)
-      m.push_back(eval::makeLiStereoMethod(name.substr(anchored.size()), a.device, a.threads, true));
-    else if (name.rfind(raw, 0) == 0)
-      m.push_back(eval::makeLiStereoMethod(name.substr(raw.size()), a.device, a.threads, false));
-    else
-      m.push_back(eval::makeBaseline(name));
+    bool network = false;
+    for (const auto& [prefix, anchored] : networks)
+      if (name.rfind(prefix, 0) == 0) {
+        m.push_back(eval::makeLiStereoMethod(name.substr(prefix.size()), a.device, a.threads, anchored));
+        network = true;
+      }
+    if (!network) m.push_back(eval::makeBaseline(name));
   }
   return m;
 }

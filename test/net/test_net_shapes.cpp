@@ -143,21 +143,16 @@ TEST(LiStereoNet, BadInputsAreRejectedWithTheShape) {
   }
 }
 
-TEST(LidarAtScale, MeanDisparityOfTheReturnsInEachCellAndTheirFraction) {
-  // One 4x4 cell with two returns at 10 m and 20 m, f*B = 400: disparities 40 and 20 px.
+TEST(LidarDisparity, DisparityOfEachReturnClampedToTheCeiling) {
+  // f*B = 400: 10 m -> 40 px, 1 m -> 400 px, above the ceiling of 192 px.
   torch::Tensor depth = torch::zeros({1, 1, 4, 8});
   depth[0][0][0][1] = 10.0;
-  depth[0][0][3][2] = 20.0;
-  depth[0][0][1][5] = 1.0;  // 400 px, above the ceiling of 192 px
-  const LidarAtScale l = lidarAtScale(invertSparseDepth(depth, 100.0), torch::tensor({400.0}), 100.0, 4, 192.0);
-  ASSERT_EQ(l.disparity.sizes(), (std::vector<int64_t>{1, 1, 1, 2}));
-  EXPECT_NEAR(l.disparity[0][0][0][0].item<float>(), 30.f, 1e-4);
-  EXPECT_NEAR(l.fraction[0][0][0][0].item<float>(), 2.f / 16.f, 1e-6);
-  EXPECT_NEAR(l.disparity[0][0][0][1].item<float>(), 192.f, 1e-4);
-  // No return: disparity and fraction 0.
-  const LidarAtScale none = lidarAtScale(torch::zeros({1, 1, 8, 8}), torch::tensor({400.0}), 100.0, 4, 192.0);
-  EXPECT_EQ(none.disparity.abs().sum().item<float>(), 0.f);
-  EXPECT_EQ(none.fraction.sum().item<float>(), 0.f);
+  depth[0][0][1][5] = 1.0;
+  const LidarDisparity l = lidarDisparity(invertSparseDepth(depth, 100.0), torch::tensor({400.0}), 100.0, 192.0);
+  EXPECT_NEAR(l.disparity[0][0][0][1].item<float>(), 40.f, 1e-4);
+  EXPECT_NEAR(l.disparity[0][0][1][5].item<float>(), 192.f, 1e-4);
+  EXPECT_EQ(l.mask.sum().item<float>(), 2.f);
+  EXPECT_EQ((l.disparity * (1 - l.mask)).abs().sum().item<float>(), 0.f);  // 0 where there is no return
 }
 
 TEST(LiStereoNet, RefinementStartsAsTheIdentityAndSeesTheLidar) {
@@ -172,14 +167,16 @@ TEST(LiStereoNet, RefinementStartsAsTheIdentityAndSeesTheLidar) {
   torch::Tensor depth = (torch::rand({1, 1, 64, 128}) < 0.05).to(torch::kFloat32) * 20.0;
   const NetOutput untrained = net->forward(l, r, invertSparseDepth(depth, 100.0), 388.8);
   expectShapes(untrained, c, 1, 64, 128);
-  EXPECT_TRUE(torch::equal(untrained.disparity_lowres, untrained.regressed));
+  EXPECT_TRUE(torch::allclose(untrained.disparity, net->toInputSize(untrained.disparity_lowres, 64, 128)));
 
   // Once its last layer is not zero, other LiDAR depths change the refinement's correction.
   net->refinement->correction->conv->weight.normal_(0.0, 0.1);
-  const NetOutput a = net->forward(l, r, invertSparseDepth(depth, 100.0), 388.8);
-  const NetOutput b = net->forward(l, r, invertSparseDepth(depth * 0.5, 100.0), 388.8);
-  const torch::Tensor correction_a = a.disparity_lowres - a.regressed, correction_b = b.disparity_lowres - b.regressed;
-  EXPECT_GT((correction_a - correction_b).abs().max().item<float>(), 1e-3f);
-  EXPECT_FALSE(torch::equal(a.disparity_lowres, a.regressed));
-  expectShapes(a, c, 1, 64, 128);
+  auto correction = [&](const torch::Tensor& d) {
+    const NetOutput o = net->forward(l, r, invertSparseDepth(d, 100.0), 388.8);
+    expectShapes(o, c, 1, 64, 128);
+    return o.disparity - net->toInputSize(o.disparity_lowres, 64, 128);
+  };
+  const torch::Tensor a = correction(depth), b = correction(depth * 0.5);
+  EXPECT_GT(a.abs().max().item<float>(), 1e-3f);
+  EXPECT_GT((a - b).abs().max().item<float>(), 1e-3f);
 }

@@ -55,6 +55,8 @@ class Engine {
   const ModelConfig& config() const { return model_->config(); }
   const torch::Device& device() const { return device_; }
   int threads() const { return threads_; }
+  /// Whether the depth is anchored to the LiDAR input (EngineOptions::anchoring).
+  bool anchored() const { return anchoring_.enabled; }
   /// Config and metadata of the loaded checkpoint (default-constructed metadata for a given model).
   const CheckpointInfo& checkpoint() const { return info_; }
   LiStereoNet& model() { return model_; }

@@ -19,9 +19,8 @@ namespace listereo::net {
 struct NetOutput {
   torch::Tensor logits;            ///< [B, K, Hp/s, Wp/s] before the softmax, K = disparity_bins
   torch::Tensor probabilities;     ///< [B, K, Hp/s, Wp/s] softmax over K
-  torch::Tensor regressed;         ///< [B, 1, Hp/s, Wp/s] soft argmax of the distribution [px, full-resolution units]
-  torch::Tensor disparity_lowres;  ///< [B, 1, Hp/s, Wp/s] the soft argmax after the refinement, if any [px]
-  torch::Tensor disparity;         ///< [B, 1, H, W] [px]
+  torch::Tensor disparity_lowres;  ///< [B, 1, Hp/s, Wp/s] soft argmax [px, full-resolution units]
+  torch::Tensor disparity;         ///< [B, 1, H, W] [px]: the soft argmax upsampled, then refined if the model refines
   torch::Tensor depth;             ///< [B, 1, H, W] [m] = f*B / disparity, at most d_max
 };
 
