@@ -14,12 +14,16 @@ torch::Tensor upsampleTo(const torch::Tensor& x, int64_t h, int64_t w) {
 }  // namespace
 
 LidarDisparity lidarDisparity(const torch::Tensor& sparse_inverted, const torch::Tensor& focal_baseline, double d_max,
-                              double max_disparity) {
+                              double max_disparity, int scale) {
   const torch::Tensor mask = (sparse_inverted > 0).to(sparse_inverted.dtype());
   const torch::Tensor fb = focal_baseline.to(sparse_inverted.options()).view({-1, 1, 1, 1});
   // Where there is no return the depth is set to 1 m only to keep the division finite; the mask zeroes it.
   const torch::Tensor depth = torch::where(mask > 0, d_max - sparse_inverted, torch::ones_like(sparse_inverted));
-  return {(fb / depth).clamp_max(max_disparity) * mask, mask};
+  const torch::Tensor disparity = (fb / depth).clamp_max(max_disparity) * mask;
+  if (scale == 1) return {disparity, mask};
+  const auto pool = F::AvgPool2dFuncOptions(scale).stride(scale);
+  const torch::Tensor fraction = F::avg_pool2d(mask, pool);
+  return {F::avg_pool2d(disparity, pool) / fraction.clamp_min(1e-6), fraction};
 }
 
 DisparityRefinementImpl::DisparityRefinementImpl(int decoder_channels, int width, float max_d, float spacing,
@@ -27,7 +31,7 @@ DisparityRefinementImpl::DisparityRefinementImpl(int decoder_channels, int width
     : max_disparity(max_d), bin_spacing(spacing) {
   context = register_module("context", ConvLayer(ConvSpec{decoder_channels, kContextChannels, 1, 1, true, true, slope}));
   // Inputs: the projected features, the image, the upsampled soft argmax, the LiDAR disparity, its
-  // mask, and the LiDAR minus the soft argmax where there is a return (what a plain copy would add).
+  // cell fraction, and the LiDAR minus the soft argmax where there is a return (what a copy would add).
   conv1 = register_module("conv1", ConvLayer(ConvSpec{kContextChannels + 3 + 4, width, 3, 1, true, true, slope}));
   conv2 = register_module("conv2", ConvLayer(ConvSpec{width, width, 3, 1, true, true, slope}));
   correction = register_module("correction", ConvLayer(ConvSpec{width, 1, 3, 1, false, false, slope}));
@@ -38,11 +42,11 @@ torch::Tensor DisparityRefinementImpl::forward(const torch::Tensor& features, co
   const int64_t H = image.size(2), W = image.size(3);
   const torch::Tensor d = upsampleTo(disparity, H, W);
   const double unit = 1.0 / max_disparity;  // disparities enter in [0, 1]
+  const torch::Tensor has_return = (lidar.fraction > 0).to(d.dtype());
   const torch::Tensor x = torch::cat({upsampleTo(context->forward(features), H, W), image, d * unit,
-                                      lidar.disparity * unit, lidar.mask, (lidar.disparity - d) * lidar.mask * unit},
+                                      lidar.disparity * unit, lidar.fraction, (lidar.disparity - d) * has_return * unit},
                                      1);
-  const torch::Tensor delta = correction->forward(conv2->forward(conv1->forward(x))) * bin_spacing;
-  return (d + delta).clamp(0.0, max_disparity);
+  return correction->forward(conv2->forward(conv1->forward(x))) * bin_spacing;
 }
 
 }  // namespace listereo::net

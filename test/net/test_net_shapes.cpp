@@ -143,16 +143,24 @@ TEST(LiStereoNet, BadInputsAreRejectedWithTheShape) {
   }
 }
 
-TEST(LidarDisparity, DisparityOfEachReturnClampedToTheCeiling) {
-  // f*B = 400: 10 m -> 40 px, 1 m -> 400 px, above the ceiling of 192 px.
+TEST(LidarDisparity, MeanDisparityOfTheReturnsInEachCellAndTheirFraction) {
+  // One 4x4 cell with returns at 10 m and 20 m, f*B = 400: disparities 40 and 20 px; one at 1 m: 400 px,
+  // above the ceiling of 192 px.
   torch::Tensor depth = torch::zeros({1, 1, 4, 8});
   depth[0][0][0][1] = 10.0;
+  depth[0][0][3][2] = 20.0;
   depth[0][0][1][5] = 1.0;
-  const LidarDisparity l = lidarDisparity(invertSparseDepth(depth, 100.0), torch::tensor({400.0}), 100.0, 192.0);
-  EXPECT_NEAR(l.disparity[0][0][0][1].item<float>(), 40.f, 1e-4);
-  EXPECT_NEAR(l.disparity[0][0][1][5].item<float>(), 192.f, 1e-4);
-  EXPECT_EQ(l.mask.sum().item<float>(), 2.f);
-  EXPECT_EQ((l.disparity * (1 - l.mask)).abs().sum().item<float>(), 0.f);  // 0 where there is no return
+  const torch::Tensor inverted = invertSparseDepth(depth, 100.0), fb = torch::tensor({400.0});
+  const LidarDisparity full = lidarDisparity(inverted, fb, 100.0, 192.0, 1);
+  EXPECT_NEAR(full.disparity[0][0][0][1].item<float>(), 40.f, 1e-4);
+  EXPECT_NEAR(full.disparity[0][0][1][5].item<float>(), 192.f, 1e-4);
+  EXPECT_EQ(full.fraction.sum().item<float>(), 3.f);
+  EXPECT_EQ((full.disparity * (1 - full.fraction)).abs().sum().item<float>(), 0.f);  // 0 where there is no return
+  const LidarDisparity cells = lidarDisparity(inverted, fb, 100.0, 192.0, 4);
+  ASSERT_EQ(cells.disparity.sizes(), (std::vector<int64_t>{1, 1, 1, 2}));
+  EXPECT_NEAR(cells.disparity[0][0][0][0].item<float>(), 30.f, 1e-4);
+  EXPECT_NEAR(cells.fraction[0][0][0][0].item<float>(), 2.f / 16.f, 1e-6);
+  EXPECT_NEAR(cells.disparity[0][0][0][1].item<float>(), 192.f, 1e-4);
 }
 
 TEST(LiStereoNet, RefinementStartsAsTheIdentityAndSeesTheLidar) {

@@ -1,7 +1,7 @@
 #pragma once
-/// @file DisparityRefinement (not in the paper; the lite model's): a residual correction, at full
-/// resolution, of the upsampled soft-argmax disparity, from the left image, the LiDAR at full
-/// resolution and a projection of the decoder's features. Why: in the paper's layout the LiDAR
+/// @file DisparityRefinement (not in the paper; the lite model's): a residual correction, at 1/2
+/// resolution, of the upsampled soft-argmax disparity, from the left image, the LiDAR and a
+/// projection of the decoder's features at that scale. Why: in the paper's layout the LiDAR
 /// reaches the output only through its branch at 1/8, and the lite model predicts at 1/4; a small
 /// network then reproduces neither its own LiDAR input nor depth edges (docs/network.md).
 
@@ -11,25 +11,26 @@
 
 namespace listereo::net {
 
-/// The LiDAR as disparity, at the resolution of its input.
+/// The LiDAR as disparity at 1/scale of its input.
 struct LidarDisparity {
-  torch::Tensor disparity;  ///< [B,1,H,W] f*B/d [px], clamped to the network's ceiling; 0 where no return
-  torch::Tensor mask;       ///< [B,1,H,W] 1 where there is a return
+  torch::Tensor disparity;  ///< [B,1,h,w] mean f*B/d [px] of the returns in each cell (each clamped to the
+                            ///< network's ceiling); 0 where none
+  torch::Tensor fraction;   ///< [B,1,h,w] share of the cell's pixels that hold a return, [0, 1]
 };
 
-/// @param sparse_inverted [B,1,H,W] D_max - d where there is a return, else 0
+/// @param sparse_inverted [B,1,H,W] D_max - d where there is a return, else 0 (H, W multiples of scale)
 /// @param focal_baseline [B] f*B [px*m];  @param max_disparity the network's ceiling [px]
 LidarDisparity lidarDisparity(const torch::Tensor& sparse_inverted, const torch::Tensor& focal_baseline, double d_max,
-                              double max_disparity);
+                              double max_disparity, int scale);
 
-/// A 1x1 projection of the decoder features (upsampled), then conv + BN + LeakyReLU twice at full
-/// resolution and a plain 3x3 convolution to one channel: the correction, in bins. The last
-/// convolution starts at zero, so an untrained refinement returns the upsampled soft argmax.
+/// A 1x1 projection of the decoder features (upsampled), then conv + BN + LeakyReLU twice at the
+/// refinement's scale and a plain 3x3 convolution to one channel: the correction, in bins. The last
+/// convolution starts at zero, so an untrained refinement corrects nothing.
 struct DisparityRefinementImpl : torch::nn::Module {
   DisparityRefinementImpl(int decoder_channels, int width, float max_disparity, float bin_spacing, float slope);
   /// @param features [B,C,h,w] decoder output;  @param disparity [B,1,h,w] soft argmax [px]
-  /// @param image [B,3,H,W] the left image in [-1, 1], H = h*s, W = w*s
-  /// @return [B,1,H,W] upsampled disparity + correction, clamped to [0, max_disparity] [px]
+  /// @param image [B,3,H',W'] the left image in [-1, 1] and @param lidar, both at the refinement's scale
+  /// @return [B,1,H',W'] the correction to add to the soft argmax upsampled to that scale [px]
   torch::Tensor forward(const torch::Tensor& features, const torch::Tensor& disparity, const torch::Tensor& image,
                         const LidarDisparity& lidar);
 
