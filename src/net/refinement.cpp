@@ -41,11 +41,14 @@ torch::Tensor DisparityRefinementImpl::forward(const torch::Tensor& features, co
                                                const torch::Tensor& image, const LidarDisparity& lidar) {
   const int64_t H = image.size(2), W = image.size(3);
   const torch::Tensor d = upsampleTo(disparity, H, W);
-  const double unit = 1.0 / max_disparity;  // disparities enter in [0, 1]
+  // Disparities enter in [0, 1] (/ max_disparity), as the image does; the LiDAR's difference to the soft
+  // argmax in bins, the unit of the correction, so that copying the LiDAR starts as a gain of about 1.
+  const double unit = 1.0 / max_disparity;
   const torch::Tensor has_return = (lidar.fraction > 0).to(d.dtype());
-  const torch::Tensor x = torch::cat({upsampleTo(context->forward(features), H, W), image, d * unit,
-                                      lidar.disparity * unit, lidar.fraction, (lidar.disparity - d) * has_return * unit},
-                                     1);
+  const torch::Tensor x =
+      torch::cat({upsampleTo(context->forward(features), H, W), image, d * unit, lidar.disparity * unit, lidar.fraction,
+                  (lidar.disparity - d) * has_return / bin_spacing},
+                 1);
   return correction->forward(conv2->forward(conv1->forward(x))) * bin_spacing;
 }
 
