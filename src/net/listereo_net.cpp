@@ -1,6 +1,5 @@
 #include "listereo/net/listereo_net.h"
 
-#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -135,13 +134,14 @@ NetOutput LiStereoNetImpl::forward(const torch::Tensor& left, const torch::Tenso
   }
   if (refinement) {
     StageScope scope("refinement");
-    // At 1/2 (at 1/1 where the distribution already is): most of the full-resolution gain for a quarter of its cost.
-    const int scale = std::min(2, config_.output_stride);
-    const torch::Tensor image = scale == 1 ? l : F::avg_pool2d(l, F::AvgPool2dFuncOptions(scale).stride(scale));
-    const LidarDisparity lidar_s = lidarDisparity(lidar, focal_baseline, config_.d_max, config_.maxDisparity(), scale);
+    // At the distribution's scale: finer, it learnt to copy the returns row by row and left stripes
+    // between the scan lines (docs/network.md).
+    const int stride = config_.output_stride;
+    const torch::Tensor image = stride == 1 ? l : F::avg_pool2d(l, F::AvgPool2dFuncOptions(stride).stride(stride));
+    const LidarDisparity lidar_s =
+        lidarDisparity(lidar, focal_baseline, config_.d_max, config_.maxDisparity(), stride);
     const torch::Tensor correction = refinement->forward(x, out.disparity_lowres, image, lidar_s);
-    out.disparity = (toInputSize(out.disparity_lowres, H, W) + cropUpsampled(correction, H, W))
-                        .clamp(0.0, config_.maxDisparity());
+    out.disparity = toInputSize((out.disparity_lowres + correction).clamp(0.0, config_.maxDisparity()), H, W);
   } else {
     StageScope scope("upsample_depth");
     out.disparity = toInputSize(out.disparity_lowres, H, W);
@@ -150,24 +150,19 @@ NetOutput LiStereoNetImpl::forward(const torch::Tensor& left, const torch::Tenso
   return out;
 }
 
-torch::Tensor LiStereoNetImpl::cropUpsampled(const torch::Tensor& map, int64_t H, int64_t W) const {
-  const int64_t Hp = roundUp(H, config_.feature_stride), Wp = roundUp(W, config_.feature_stride);
-  torch::Tensor full = map;
-  if (map.size(2) != Hp || map.size(3) != Wp)
-    full = F::interpolate(map, F::InterpolateFuncOptions()
-                                   .size(std::vector<int64_t>{Hp, Wp})
-                                   .mode(torch::kBilinear)
-                                   .align_corners(false));
-  return full.narrow(2, 0, H).narrow(3, 0, W);
-}
-
 torch::Tensor LiStereoNetImpl::toInputSize(const torch::Tensor& lowres, int64_t H, int64_t W) const {
   const int64_t Hp = roundUp(H, config_.feature_stride), Wp = roundUp(W, config_.feature_stride);
   if (lowres.size(2) * config_.output_stride != Hp || lowres.size(3) * config_.output_stride != Wp)
     throw std::invalid_argument("LiStereoNet::toInputSize: " + shapeOf(lowres) + " is not 1/" +
                                 std::to_string(config_.output_stride) + " of the padded " + std::to_string(H) + "x" +
                                 std::to_string(W) + " input");
-  return cropUpsampled(lowres, H, W);
+  torch::Tensor full = lowres;
+  if (config_.output_stride != 1)
+    full = F::interpolate(lowres, F::InterpolateFuncOptions()
+                                      .size(std::vector<int64_t>{Hp, Wp})
+                                      .mode(torch::kBilinear)
+                                      .align_corners(false));
+  return full.narrow(2, 0, H).narrow(3, 0, W);
 }
 
 int64_t LiStereoNetImpl::parameterCount() const {

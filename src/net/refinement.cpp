@@ -3,15 +3,6 @@
 namespace listereo::net {
 namespace F = torch::nn::functional;
 
-namespace {
-torch::Tensor upsampleTo(const torch::Tensor& x, int64_t h, int64_t w) {
-  if (x.size(2) == h && x.size(3) == w) return x;
-  return F::interpolate(x, F::InterpolateFuncOptions()
-                               .size(std::vector<int64_t>{h, w})
-                               .mode(torch::kBilinear)
-                               .align_corners(false));
-}
-}  // namespace
 
 LidarDisparity lidarDisparity(const torch::Tensor& sparse_inverted, const torch::Tensor& focal_baseline, double d_max,
                               double max_disparity, int scale) {
@@ -29,26 +20,22 @@ LidarDisparity lidarDisparity(const torch::Tensor& sparse_inverted, const torch:
 DisparityRefinementImpl::DisparityRefinementImpl(int decoder_channels, int width, float max_d, float spacing,
                                                  float slope)
     : max_disparity(max_d), bin_spacing(spacing) {
-  context = register_module("context", ConvLayer(ConvSpec{decoder_channels, kContextChannels, 1, 1, true, true, slope}));
-  // Inputs: the projected features, the image, the upsampled soft argmax, the LiDAR disparity, its
-  // cell fraction, and the LiDAR minus the soft argmax where there is a return (what a copy would add).
-  conv1 = register_module("conv1", ConvLayer(ConvSpec{kContextChannels + 3 + 4, width, 3, 1, true, true, slope}));
+  // Inputs: the decoder's features, the image, the soft argmax, the LiDAR disparity, its cell fraction,
+  // and the LiDAR minus the soft argmax where there is a return (what a copy would add).
+  conv1 = register_module("conv1", ConvLayer(ConvSpec{decoder_channels + 3 + 4, width, 3, 1, true, true, slope}));
   conv2 = register_module("conv2", ConvLayer(ConvSpec{width, width, 3, 1, true, true, slope}));
   correction = register_module("correction", ConvLayer(ConvSpec{width, 1, 3, 1, false, false, slope}));
 }
 
 torch::Tensor DisparityRefinementImpl::forward(const torch::Tensor& features, const torch::Tensor& disparity,
                                                const torch::Tensor& image, const LidarDisparity& lidar) {
-  const int64_t H = image.size(2), W = image.size(3);
-  const torch::Tensor d = upsampleTo(disparity, H, W);
   // Disparities enter in [0, 1] (/ max_disparity), as the image does; the LiDAR's difference to the soft
   // argmax in bins, the unit of the correction, so that copying the LiDAR starts as a gain of about 1.
   const double unit = 1.0 / max_disparity;
-  const torch::Tensor has_return = (lidar.fraction > 0).to(d.dtype());
-  const torch::Tensor x =
-      torch::cat({upsampleTo(context->forward(features), H, W), image, d * unit, lidar.disparity * unit, lidar.fraction,
-                  (lidar.disparity - d) * has_return / bin_spacing},
-                 1);
+  const torch::Tensor has_return = (lidar.fraction > 0).to(disparity.dtype());
+  const torch::Tensor x = torch::cat({features, image, disparity * unit, lidar.disparity * unit, lidar.fraction,
+                                      (lidar.disparity - disparity) * has_return / bin_spacing},
+                                     1);
   return correction->forward(conv2->forward(conv1->forward(x))) * bin_spacing;
 }
 

@@ -61,9 +61,6 @@ struct LiStereoNetImpl : torch::nn::Module {
   DisparityRefinement refinement{nullptr};  ///< refinement_channels > 0
 
  private:
-  /// Bilinear upsampling of any map to the padded input size, then the crop to H x W.
-  torch::Tensor cropUpsampled(const torch::Tensor& map, int64_t height, int64_t width) const;
-
   ModelConfig config_;
   torch::Tensor bins_;
 };

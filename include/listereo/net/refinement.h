@@ -1,7 +1,7 @@
 #pragma once
-/// @file DisparityRefinement (not in the paper; the lite model's): a residual correction, at 1/2
-/// resolution, of the upsampled soft-argmax disparity, from the left image, the LiDAR and a
-/// projection of the decoder's features at that scale. Why: in the paper's layout the LiDAR
+/// @file DisparityRefinement (not in the paper; the lite model's): a residual correction of the
+/// soft-argmax disparity at its own scale, from the decoder's features, the left image and the
+/// LiDAR at that scale. Why: in the paper's layout the LiDAR
 /// reaches the output only through its branch at 1/8, and the lite model predicts at 1/4; a small
 /// network then reproduces neither its own LiDAR input nor depth edges (docs/network.md).
 
@@ -23,19 +23,17 @@ struct LidarDisparity {
 LidarDisparity lidarDisparity(const torch::Tensor& sparse_inverted, const torch::Tensor& focal_baseline, double d_max,
                               double max_disparity, int scale);
 
-/// A 1x1 projection of the decoder features (upsampled), then conv + BN + LeakyReLU twice at the
-/// refinement's scale and a plain 3x3 convolution to one channel: the correction, in bins. The last
+/// conv + BN + LeakyReLU twice, then a plain 3x3 convolution to one channel: the correction, in bins. The last
 /// convolution starts at zero, so an untrained refinement corrects nothing.
 struct DisparityRefinementImpl : torch::nn::Module {
   DisparityRefinementImpl(int decoder_channels, int width, float max_disparity, float bin_spacing, float slope);
   /// @param features [B,C,h,w] decoder output;  @param disparity [B,1,h,w] soft argmax [px]
-  /// @param image [B,3,H',W'] the left image in [-1, 1] and @param lidar, both at the refinement's scale
-  /// @return [B,1,H',W'] the correction to add to the soft argmax upsampled to that scale [px]
+  /// @param image [B,3,h,w] the left image in [-1, 1] and @param lidar, both at the same scale
+  /// @return [B,1,h,w] the correction to add to the soft argmax [px]
   torch::Tensor forward(const torch::Tensor& features, const torch::Tensor& disparity, const torch::Tensor& image,
                         const LidarDisparity& lidar);
 
-  static constexpr int kContextChannels = 8;  ///< width of the features' projection
-  ConvLayer context{nullptr}, conv1{nullptr}, conv2{nullptr}, correction{nullptr};
+  ConvLayer conv1{nullptr}, conv2{nullptr}, correction{nullptr};
   float max_disparity, bin_spacing;
 };
 TORCH_MODULE(DisparityRefinement);
