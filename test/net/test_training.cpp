@@ -23,6 +23,12 @@ TEST(Training, GradientsReachEveryParameterOfTheLiteModel) {
     ModelConfig c = test::shippedConfig("lite");
     if (sparse_invariant) c.lidar_conv = LidarConv::sparse_invariant;
     LiStereoNet net(c);
+    // The refinement's last layer starts at zero, so the layers before it get a gradient from the
+    // second step on; as after a first step, it is made non-zero.
+    if (net->refinement) {
+      torch::NoGradGuard no_grad;
+      net->refinement->correction->conv->weight.normal_(0.0, 0.01);
+    }
     net->train();
     const test::SyntheticPair p = test::syntheticPair(64, 256, 8, 0.1);
     step(net, p).total.backward();
