@@ -17,7 +17,8 @@ upsampling_blocks: 4          # 1/8 -> 1/4, then three refinements at 1/4
 decoder_channels: [32, 32, 32, 32]
 disparity_bins: 49            # 0..192 px in 4 px steps (1 px steps at 1/4 scale)
 output_stride: 4              # distribution at 1/4 resolution, disparity upsampled bilinearly
-refinement_channels: 32       # not in the paper: residual refinement at 1/4 that sees the LiDAR there
+refinement_channels: 0        # 32: a residual refinement at 1/4 that sees the LiDAR (not in the paper; docs/network.md):
+                              # a better network alone, a worse one anchored, in a 60-min run (docs/BENCHMARKS.md)
 stereo: true
 lidar_conv: regular
 d_max: 100.0

@@ -4,12 +4,13 @@
 # without (beta 0), side by side with one thread each for the same wall-clock budget (both share
 # the machine alike), then scored with listereo_eval on held-out synthetic streets against the
 # LiDAR-only IP-Basic and stereo-only SGBM baselines.
-#   scripts/train_ablation.sh [OUT] [BUDGET_S]        (default out/ablation, 3600 s)
+#   scripts/train_ablation.sh [OUT] [BUDGET_S] [MODEL_YAML]   (default out/ablation, 3600 s, config/model_lite.yaml)
 # Needs the build (make build). Data: 13 streets of 40 frames (seeds 1-13), validation street 999,
 # held-out test streets 1000 and 1002 (8 frames each): about 3 GB in OUT.
 set -euo pipefail
 out=$(mkdir -p "${1:-$(dirname "$0")/../out/ablation}" && cd "${1:-$(dirname "$0")/../out/ablation}" && pwd)
 budget=${2:-3600}
+model_yaml=$(realpath "${3:-$(dirname "$0")/../config/model_lite.yaml}")
 source "$(dirname "$0")/ros_env.sh" "${LISTEREO_ABLATION_PORT:-11573}"
 
 echo "== data (skipped where the bag exists)"
@@ -22,7 +23,7 @@ street 1002 8
 
 echo "== training, beta 0.5 and beta 0, ${budget} s each, in parallel (SIGINT at the budget writes the checkpoint)"
 for beta in 0.5 0; do
-  timeout -s INT "$budget" rosrun listereo listereo_train --model_config "$root/config/model_lite.yaml" \
+  timeout -s INT "$budget" rosrun listereo listereo_train --model_config "$model_yaml" \
     --output_dir "$out/beta$beta" --cache_dir "$out/cache" --batch_size 4 --crop_width 512 --crop_height 256 \
     --learning_rate 3e-4 --epochs 20 --lr_milestones "[14]" --checkpoint_every 100 \
     --val_bags "$out/data/sim_seed999.bag" --val_max_frames 3 --seed 7 --threads 1 --beta "$beta" \
@@ -31,8 +32,12 @@ done
 wait || true  # timeout's exit status 124 is the budget, not a failure
 
 echo "== evaluation on the held-out streets 1000 and 1002"
+# listereo_eval names a method by its checkpoint's file name: one name per run.
 methods="nearest,ip_basic,sgbm"
-for beta in 0.5 0; do methods="$methods,listereo:$out/beta$beta/checkpoint.pt,listereo_raw:$out/beta$beta/checkpoint.pt"; done
+for beta in 0.5 0; do
+  cp "$out/beta$beta/checkpoint.pt" "$out/beta$beta.pt"
+  methods="$methods,listereo:$out/beta$beta.pt,listereo_raw:$out/beta$beta.pt"
+done
 rosrun listereo listereo_eval --bag "$out/data/sim_seed1000.bag" --bag "$out/data/sim_seed1002.bag" \
   --methods "$methods" --out "$out/eval" --threads 2
 echo "== $out/eval/summary.md"

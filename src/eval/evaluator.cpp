@@ -58,6 +58,13 @@ const char* protocolName(Protocol p) { return p == Protocol::GroundTruth ? "grou
 Evaluator::Evaluator(std::vector<std::unique_ptr<DepthMethod>> methods, EvalOptions options)
     : methods_(std::move(methods)), options_(std::move(options)) {
   if (methods_.empty()) throw std::invalid_argument("Evaluator: no methods to evaluate");
+  // Results are reported by name: two methods of one name (two checkpoints both called checkpoint.pt)
+  // would be indistinguishable in the report.
+  for (std::size_t i = 0; i < methods_.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (methods_[i]->name() == methods_[j]->name())
+        throw std::invalid_argument("Evaluator: two methods are named '" + methods_[i]->name() +
+                                    "' (a checkpoint method is named after its file: give the files distinct names)");
   for (double los : options_.los)
     if (!(los > 0 && los <= 1)) throw std::invalid_argument("Evaluator: LoS must be in (0, 1], got " + std::to_string(los));
 }

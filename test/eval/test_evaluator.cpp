@@ -143,6 +143,7 @@ TEST(Evaluator, BadInputIsAClearError) {
   bad_los.los = {0.0};
   EXPECT_THROW(Evaluator(methods({"nearest"}), bad_los), std::invalid_argument);
   EXPECT_THROW(makeBaseline("psmnet"), std::invalid_argument);
+  EXPECT_THROW(Evaluator(methods({"nearest", "ip_basic", "nearest"}), {}), std::invalid_argument);
   Evaluator ev(methods({"nearest"}), {});
   StereoLidarFrame no_lidar = realFrame().frame;
   no_lidar.scan = {};

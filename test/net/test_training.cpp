@@ -1,6 +1,8 @@
 // The network trains: gradients reach every parameter, and it overfits one synthetic pair.
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include "listereo/net/disparity_regression.h"
 #include "listereo/net/listereo_net.h"
 #include "listereo/net/losses.h"
@@ -19,9 +21,11 @@ LossTerms step(LiStereoNet& net, const test::SyntheticPair& p) {
 
 TEST(Training, GradientsReachEveryParameterOfTheLiteModel) {
   torch::manual_seed(0);
-  for (bool sparse_invariant : {false, true}) {
+  for (const char* variant : {"lite", "sparse_invariant", "refinement"}) {
+    SCOPED_TRACE(variant);
     ModelConfig c = test::shippedConfig("lite");
-    if (sparse_invariant) c.lidar_conv = LidarConv::sparse_invariant;
+    if (std::string(variant) == "sparse_invariant") c.lidar_conv = LidarConv::sparse_invariant;
+    if (std::string(variant) == "refinement") c.refinement_channels = 8;
     LiStereoNet net(c);
     // The refinement's last layer starts at zero, so the layers before it get a gradient from the
     // second step on; as after a first step, it is made non-zero.
