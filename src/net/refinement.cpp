@@ -3,7 +3,6 @@
 namespace listereo::net {
 namespace F = torch::nn::functional;
 
-
 LidarDisparity lidarDisparity(const torch::Tensor& sparse_inverted, const torch::Tensor& focal_baseline, double d_max,
                               double max_disparity, int scale) {
   const torch::Tensor mask = (sparse_inverted > 0).to(sparse_inverted.dtype());

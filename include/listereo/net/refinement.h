@@ -1,9 +1,9 @@
 #pragma once
-/// @file DisparityRefinement (not in the paper; the lite model's): a residual correction of the
-/// soft-argmax disparity at its own scale, from the decoder's features, the left image and the
-/// LiDAR at that scale. Why: in the paper's layout the LiDAR
-/// reaches the output only through its branch at 1/8, and the lite model predicts at 1/4; a small
-/// network then reproduces neither its own LiDAR input nor depth edges (docs/network.md).
+/// @file DisparityRefinement (not in the paper; an option, off in the shipped configs): a residual
+/// correction of the soft-argmax disparity at its own scale, from the decoder's features, the left
+/// image and the LiDAR at that scale. Why: in the paper's layout the LiDAR reaches the output only
+/// through its branch at 1/8, and the lite model, predicting at 1/4, does not reproduce its own
+/// LiDAR input. What it gave in training: docs/network.md.
 
 #include <torch/torch.h>
 
