@@ -20,7 +20,7 @@ struct NetOutput {
   torch::Tensor logits;            ///< [B, K, Hp/s, Wp/s] before the softmax, K = disparity_bins
   torch::Tensor probabilities;     ///< [B, K, Hp/s, Wp/s] softmax over K
   torch::Tensor disparity_lowres;  ///< [B, 1, Hp/s, Wp/s] soft argmax [px, full-resolution units]
-  torch::Tensor disparity;         ///< [B, 1, H, W] [px]: the soft argmax upsampled, then refined if the model refines
+  torch::Tensor disparity;         ///< [B, 1, H, W] [px]: the soft argmax (plus the refinement's correction, if any), upsampled
   torch::Tensor depth;             ///< [B, 1, H, W] [m] = f*B / disparity, at most d_max
 };
 

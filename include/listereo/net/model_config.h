@@ -51,8 +51,8 @@ struct ModelConfig {
   std::vector<int> decoder_channels{256, 128, 64, 32};  ///< one per upsampling block
   int disparity_bins = 193;                 ///< output channels: disparities 0..max_disparity() evenly spaced
   int output_stride = 1;                    ///< 1: distribution at full resolution; 2 or 4: upsampled disparity
-  /// 0: none (the paper). > 0: width of a residual refinement at full resolution of the upsampled
-  /// soft argmax that also sees the image and the LiDAR there (net/refinement.h; not in the paper).
+  /// 0: none (the paper). > 0: width of a residual refinement of the soft argmax at its own scale
+  /// that also sees the image and the LiDAR there (net/refinement.h; not in the paper).
   int refinement_channels = 0;
 
   // --- variants and constants
