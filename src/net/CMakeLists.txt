@@ -11,6 +11,7 @@ set(net_sources
   decoder.cpp
   disparity_regression.cpp
   refinement.cpp
+  convex_upsampling.cpp
   listereo_net.cpp
   losses.cpp
   checkpoint.cpp

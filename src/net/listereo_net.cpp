@@ -54,12 +54,16 @@ LiStereoNetImpl::LiStereoNetImpl(const ModelConfig& c) : config_(c) {
   if (c.refinement_channels > 0)
     refinement = register_module("refinement", DisparityRefinement(c.decoder_channels.back(), c.refinement_channels,
                                                                    c.maxDisparity(), c.binSpacing(), s));
+  if (c.upsampling_channels > 0 && c.output_stride > 1)
+    upsampling = register_module("upsampling", ConvexUpsampling(c.decoder_channels.back(), c.upsampling_channels,
+                                                                c.output_stride, s));
   bins_ = register_buffer("bins", disparityBins(c));
   initialiseWeights(*this);
   if (refinement) {
     torch::NoGradGuard no_grad;
     refinement->correction->conv->weight.zero_();  // starts as the identity on the soft argmax
   }
+  if (upsampling) upsampling->startAsBilinear();
 }
 
 NetOutput LiStereoNetImpl::forward(const torch::Tensor& left, const torch::Tensor& right,
@@ -132,6 +136,7 @@ NetOutput LiStereoNetImpl::forward(const torch::Tensor& left, const torch::Tenso
     out.probabilities = torch::softmax(out.logits, 1);
     out.disparity_lowres = softArgmax(out.probabilities, bins_);
   }
+  torch::Tensor disparity_lowres = out.disparity_lowres;
   if (refinement) {
     StageScope scope("refinement");
     // At the distribution's scale: finer, it learnt to copy the returns row by row and left stripes
@@ -141,10 +146,12 @@ NetOutput LiStereoNetImpl::forward(const torch::Tensor& left, const torch::Tenso
     const LidarDisparity lidar_s =
         lidarDisparity(lidar, focal_baseline, config_.d_max, config_.maxDisparity(), stride);
     const torch::Tensor correction = refinement->forward(x, out.disparity_lowres, image, lidar_s);
-    out.disparity = toInputSize((out.disparity_lowres + correction).clamp(0.0, config_.maxDisparity()), H, W);
-  } else {
+    disparity_lowres = (out.disparity_lowres + correction).clamp(0.0, config_.maxDisparity());
+  }
+  {
     StageScope scope("upsample_depth");
-    out.disparity = toInputSize(out.disparity_lowres, H, W);
+    out.disparity = upsampling ? upsampling->forward(x, l, disparity_lowres).narrow(2, 0, H).narrow(3, 0, W)
+                               : toInputSize(disparity_lowres, H, W);
   }
   out.depth = disparityToDepth(out.disparity, focal_baseline, config_.d_max);
   return out;

@@ -23,7 +23,8 @@ install(TARGETS listereo_sim
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 
-target_sources(listereo_bench PRIVATE ${PROJECT_SOURCE_DIR}/src/tools/bench/bench_sim.cpp)
+target_sources(listereo_bench PRIVATE ${PROJECT_SOURCE_DIR}/src/tools/bench/bench_sim.cpp
+  ${PROJECT_SOURCE_DIR}/src/tools/bench/bench_upsampling.cpp)
 target_link_libraries(listereo_bench listereo_sim)
 
 # The tool writes bags through listereo_ros (src/ros), which is configured after this folder:

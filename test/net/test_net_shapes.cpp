@@ -188,3 +188,36 @@ TEST(LiStereoNet, RefinementStartsAsTheIdentityAndSeesTheLidar) {
   EXPECT_GT(a.abs().max().item<float>(), 1e-3f);
   EXPECT_GT((a - b).abs().max().item<float>(), 1e-3f);
 }
+
+TEST(LiStereoNet, ConvexUpsamplingStartsAsBilinearAndStaysWithinTheCells) {
+  torch::manual_seed(0);
+  ModelConfig c = test::shippedConfig("lite");
+  c.upsampling_channels = 8;
+  LiStereoNet net(c);
+  ASSERT_TRUE(net->upsampling);
+  torch::NoGradGuard no_grad;
+  net->eval();
+  const NetOutput untrained = run(net, 2, 60, 125);  // padded to 64x128 inside
+  expectShapes(untrained, c, 2, 60, 125);
+  // Bilinear up to the 0.1 % leak to the cells bilinear does not use.
+  const float range = (untrained.disparity_lowres.max() - untrained.disparity_lowres.min()).item<float>();
+  EXPECT_LT((untrained.disparity - net->toInputSize(untrained.disparity_lowres, 60, 125)).abs().max().item<float>(),
+            0.01f * range + 1e-3f);
+
+  // With other weights, still a convex combination: each pixel within the range of the 3x3 cells around its own.
+  net->upsampling->weights->conv->weight.normal_(0.0, 1.0);
+  const torch::Tensor features = torch::randn({1, c.decoder_channels.back(), 8, 16});
+  const torch::Tensor image = torch::rand({1, 3, 32, 64}) * 2 - 1, coarse = torch::rand({1, 1, 8, 16}) * 192;
+  const torch::Tensor up = net->upsampling->forward(features, image, coarse);
+  ASSERT_EQ(up.sizes(), (std::vector<int64_t>{1, 1, 32, 64}));
+  namespace F = torch::nn::functional;
+  const torch::Tensor padded = F::pad(coarse, F::PadFuncOptions({1, 1, 1, 1}).mode(torch::kReplicate));
+  const auto pool = F::MaxPool2dFuncOptions(3).stride(1);
+  auto toPixels = [](const torch::Tensor& t) { return t.repeat_interleave(4, 2).repeat_interleave(4, 3); };
+  const torch::Tensor hi = toPixels(F::max_pool2d(padded, pool)), lo = toPixels(-F::max_pool2d(-padded, pool));
+  EXPECT_TRUE((up >= lo - 1e-3).all().item<bool>());
+  EXPECT_TRUE((up <= hi + 1e-3).all().item<bool>());
+  // and no longer bilinear: the weights depend on the image.
+  const torch::Tensor other = net->upsampling->forward(features, torch::rand({1, 3, 32, 64}) * 2 - 1, coarse);
+  EXPECT_GT((up - other).abs().max().item<float>(), 1e-2f);
+}

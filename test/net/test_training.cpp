@@ -21,17 +21,19 @@ LossTerms step(LiStereoNet& net, const test::SyntheticPair& p) {
 
 TEST(Training, GradientsReachEveryParameterOfTheLiteModel) {
   torch::manual_seed(0);
-  for (const char* variant : {"lite", "sparse_invariant", "refinement"}) {
+  for (const char* variant : {"lite", "sparse_invariant", "refinement", "convex_upsampling"}) {
     SCOPED_TRACE(variant);
     ModelConfig c = test::shippedConfig("lite");
     if (std::string(variant) == "sparse_invariant") c.lidar_conv = LidarConv::sparse_invariant;
     if (std::string(variant) == "refinement") c.refinement_channels = 8;
+    if (std::string(variant) == "convex_upsampling") c.upsampling_channels = 8;
     LiStereoNet net(c);
-    // The refinement's last layer starts at zero, so the layers before it get a gradient from the
-    // second step on; as after a first step, it is made non-zero.
-    if (net->refinement) {
+    // The last layers of the refinement and of the convex upsampling start at zero, so the layers before
+    // them get a gradient from the second step on; as after a first step, they are made non-zero.
+    {
       torch::NoGradGuard no_grad;
-      net->refinement->correction->conv->weight.normal_(0.0, 0.01);
+      if (net->refinement) net->refinement->correction->conv->weight.normal_(0.0, 0.01);
+      if (net->upsampling) net->upsampling->weights->conv->weight.normal_(0.0, 0.01);
     }
     net->train();
     const test::SyntheticPair p = test::syntheticPair(64, 256, 8, 0.1);

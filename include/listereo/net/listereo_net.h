@@ -4,6 +4,7 @@
 
 #include <torch/torch.h>
 
+#include "listereo/net/convex_upsampling.h"
 #include "listereo/net/correlation.h"
 #include "listereo/net/decoder.h"
 #include "listereo/net/feature_branch.h"
@@ -20,7 +21,8 @@ struct NetOutput {
   torch::Tensor logits;            ///< [B, K, Hp/s, Wp/s] before the softmax, K = disparity_bins
   torch::Tensor probabilities;     ///< [B, K, Hp/s, Wp/s] softmax over K
   torch::Tensor disparity_lowres;  ///< [B, 1, Hp/s, Wp/s] soft argmax [px, full-resolution units]
-  torch::Tensor disparity;         ///< [B, 1, H, W] [px]: the soft argmax (plus the refinement's correction, if any), upsampled
+  torch::Tensor disparity;         ///< [B, 1, H, W] [px]: the soft argmax (plus the refinement's correction, if any),
+                                   ///< upsampled (bilinearly, or by the learned convex weights)
   torch::Tensor depth;             ///< [B, 1, H, W] [m] = f*B / disparity, at most d_max
 };
 
@@ -59,6 +61,7 @@ struct LiStereoNetImpl : torch::nn::Module {
   Decoder decoder{nullptr};
   ConvLayer head{nullptr};  ///< plain convolution to disparity_bins channels
   DisparityRefinement refinement{nullptr};  ///< refinement_channels > 0
+  ConvexUpsampling upsampling{nullptr};     ///< upsampling_channels > 0 and output_stride > 1
 
  private:
   ModelConfig config_;

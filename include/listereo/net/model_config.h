@@ -54,6 +54,9 @@ struct ModelConfig {
   /// 0: none (the paper). > 0: width of a residual refinement of the soft argmax at its own scale
   /// that also sees the image and the LiDAR there (net/refinement.h; not in the paper).
   int refinement_channels = 0;
+  /// 0: bilinear upsampling of the disparity from 1/output_stride (the paper has no upsampling). > 0: width of
+  /// a learned convex upsampling from the 3x3 cells around each pixel (net/convex_upsampling.h; not in the paper).
+  int upsampling_channels = 0;
 
   // --- variants and constants
   bool stereo = true;                       ///< false: LiMono (no right branch, no correlation)

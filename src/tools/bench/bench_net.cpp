@@ -1,6 +1,6 @@
 // The LiStereo network: forward latency, GFLOPs (counted from the layers' shapes), parameters,
 // peak RSS and time per module, for the paper and lite configs; the Engine on the real KITTI
-// frame; one training step; and what predicting the disparity at 1/2 or 1/4 resolution costs.
+// frame; one training step. (What predicting at 1/s costs: bench_upsampling.cpp.)
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -165,43 +165,6 @@ Result trainStep(const Context& ctx) {
   return r;
 }
 
-// A lower bound on what a distribution at 1/s costs: even a perfect 1/s disparity map (the dense
-// full-resolution map area-averaged to 1/s), upsampled bilinearly as the network does, differs
-// from the full-resolution map at edges. Reference: SGBM on the real KITTI pair, scored on its
-// valid pixels (holes nearest-filled before the downsampling so they do not bleed in as zeros).
-Result lowresCost(const Context& ctx) {
-  const std::string dir = ctx.data_dir + "/kitti_object/";
-  const cv::Mat left = cv::imread(dir + "left.png"), right = cv::imread(dir + "right.png");
-  if (left.empty() || right.empty()) throw std::runtime_error("cannot read the images in " + dir);
-  const KittiStereoCalib calib = loadKittiObjectCalib(dir + "calib.txt", left.size());
-  const StereoResult sgbm = sgbmStereo(left, right, calib.camera);
-  const cv::Mat dense = nearestFill(sgbm.disparity);
-  Result r;
-  r.name = "net_lowres_cost_kitti_object";
-  r.threads = 1;
-  std::map<int, cv::Mat> up;
-  r.times_ms = timeRuns(std::min(ctx.runs, 5), [&] {
-    for (int s : {2, 4, 8}) {
-      cv::Mat low;
-      cv::resize(dense, low, cv::Size(), 1.0 / s, 1.0 / s, cv::INTER_AREA);
-      cv::resize(low, up[s], dense.size(), 0, 0, cv::INTER_LINEAR);
-    }
-  }, 0);
-  const double fb = calib.camera.focalBaseline();
-  for (int s : {2, 4, 8}) {
-    const DisparityMetrics m = computeDisparityMetrics(up[s], sgbm.disparity);
-    cv::Mat depth_gt = sgbm.depth, depth_up = fb / cv::max(up[s], 1e-3);
-    const DepthMetrics d = computeDepthMetrics(depth_up, depth_gt, DepthRange{0.f, 80.f});
-    const std::string k = "s" + std::to_string(s) + "_";
-    r.add(k + "epe_px", m.epe);
-    r.add(k + "d1_all", m.d1_all);
-    r.add(k + "rmse_mm", d.rmse_mm);
-    r.add(k + "mae_mm", d.mae_mm);
-    if (s == 2) r.add("pixels", static_cast<double>(m.pixels));
-  }
-  return r;
-}
-
 const bool kRegistered = [] {
   for (const std::string config : {"lite", "paper"})
     for (auto [w, h] : {std::pair<int, int>{1242, 375}, {1024, 256}})
@@ -218,9 +181,6 @@ const bool kRegistered = [] {
   Registrar("net_train_step_lite_256x1024_b2_t2",
             "lite forward + self-supervised loss + backward + Adam, batch 2 of 256x1024, 2 threads (at most 10 runs)",
             trainStep);
-  Registrar("net_lowres_cost_kitti_object",
-            "error of a perfect 1/2, 1/4, 1/8 disparity map upsampled bilinearly, vs SGBM on the real KITTI pair",
-            lowresCost);
   return true;
 }();
 
