@@ -4,13 +4,15 @@
 # without (beta 0), side by side with one thread each for the same wall-clock budget (both share
 # the machine alike), then scored with listereo_eval on held-out synthetic streets against the
 # LiDAR-only IP-Basic and stereo-only SGBM baselines.
-#   scripts/train_ablation.sh [OUT] [BUDGET_S] [MODEL_YAML]   (default out/ablation, 3600 s, config/model_lite.yaml)
+#   scripts/train_ablation.sh [OUT] [BUDGET_S] [MODEL_YAML] [CROP]
+#   (default out/ablation, 3600 s, config/model_lite.yaml, 512x256 bottom crops: WIDTHxHEIGHT)
 # Needs the build (make build). Data: 13 streets of 40 frames (seeds 1-13), validation street 999,
 # held-out test streets 1000 and 1002 (8 frames each): about 3 GB in OUT.
 set -euo pipefail
 out=$(mkdir -p "${1:-$(dirname "$0")/../out/ablation}" && cd "${1:-$(dirname "$0")/../out/ablation}" && pwd)
 budget=${2:-3600}
 model_yaml=$(realpath "${3:-$(dirname "$0")/../config/model_lite.yaml}")
+crop=${4:-512x256}
 source "$(dirname "$0")/ros_env.sh" "${LISTEREO_ABLATION_PORT:-11573}"
 
 echo "== data (skipped where the bag exists)"
@@ -24,7 +26,7 @@ street 1002 8
 echo "== training, beta 0.5 and beta 0, ${budget} s each, in parallel (SIGINT at the budget writes the checkpoint)"
 for beta in 0.5 0; do
   timeout -s INT "$budget" rosrun listereo listereo_train --model_config "$model_yaml" \
-    --output_dir "$out/beta$beta" --cache_dir "$out/cache" --batch_size 4 --crop_width 512 --crop_height 256 \
+    --output_dir "$out/beta$beta" --cache_dir "$out/cache" --batch_size 4 --crop_width "${crop%x*}" --crop_height "${crop#*x}" \
     --learning_rate 3e-4 --epochs 20 --lr_milestones "[14]" --checkpoint_every 100 \
     --val_bags "$out/data/sim_seed999.bag" --val_max_frames 3 --seed 7 --threads 1 --beta "$beta" \
     $(for s in $(seq 1 13); do echo "$out/data/sim_seed$s.bag"; done) > "$out/beta$beta.log" 2>&1 &

@@ -37,6 +37,7 @@ DepthMetricsAccumulator::Sums DepthMetricsAccumulator::sums(const cv::Mat& pred,
       const double ierr = (ok ? 1000.0 / pm : 0.0) - 1000.0 / gm;
       s.sq += err_mm * err_mm;
       s.abs += std::abs(err_mm);
+      s.sum += err_mm;
       s.isq += ierr * ierr;
       s.iabs += std::abs(ierr);
       s.rel += std::abs(pm - gm) / gm;
@@ -54,6 +55,7 @@ DepthMetrics DepthMetricsAccumulator::fromSums(const Sums& s) {
   if (s.n == 0) return m;
   m.rmse_mm = std::sqrt(s.sq / s.n);
   m.mae_mm = s.abs / s.n;
+  m.bias_mm = s.sum / s.n;
   m.irmse_km = std::sqrt(s.isq / s.n);
   m.imae_km = s.iabs / s.n;
   m.abs_rel = s.rel / s.n;
@@ -72,13 +74,14 @@ bool DepthMetricsAccumulator::add(const cv::Mat& pred, const cv::Mat& gt) {
   const DepthMetrics m = fromSums(s);
   per_image_sum_.rmse_mm += m.rmse_mm;
   per_image_sum_.mae_mm += m.mae_mm;
+  per_image_sum_.bias_mm += m.bias_mm;
   per_image_sum_.irmse_km += m.irmse_km;
   per_image_sum_.imae_km += m.imae_km;
   per_image_sum_.abs_rel += m.abs_rel;
   per_image_sum_.delta1 += m.delta1;
   per_image_sum_.coverage += m.coverage;
   per_image_sum_.pixels += m.pixels;
-  pooled_.sq += s.sq, pooled_.abs += s.abs, pooled_.isq += s.isq, pooled_.iabs += s.iabs;
+  pooled_.sq += s.sq, pooled_.abs += s.abs, pooled_.sum += s.sum, pooled_.isq += s.isq, pooled_.iabs += s.iabs;
   pooled_.rel += s.rel, pooled_.delta1 += s.delta1, pooled_.valid += s.valid, pooled_.n += s.n;
   ++images_;
   return true;
@@ -88,7 +91,7 @@ DepthMetrics DepthMetricsAccumulator::mean() const {
   DepthMetrics m = per_image_sum_;
   if (images_ == 0) return m;
   const double k = 1.0 / images_;
-  m.rmse_mm *= k, m.mae_mm *= k, m.irmse_km *= k, m.imae_km *= k;
+  m.rmse_mm *= k, m.mae_mm *= k, m.bias_mm *= k, m.irmse_km *= k, m.imae_km *= k;
   m.abs_rel *= k, m.delta1 *= k, m.coverage *= k;
   return m;  // pixels stays the total
 }

@@ -1,10 +1,13 @@
 #include "listereo/eval/report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iomanip>
 #include <sstream>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -25,7 +28,7 @@ std::ofstream openOut(const std::string& path) {
 }
 
 nlohmann::json toJson(const DepthMetrics& m) {
-  return {{"rmse_mm", m.rmse_mm}, {"mae_mm", m.mae_mm},   {"irmse_1_per_km", m.irmse_km},
+  return {{"rmse_mm", m.rmse_mm}, {"mae_mm", m.mae_mm}, {"bias_mm", m.bias_mm}, {"irmse_1_per_km", m.irmse_km},
           {"imae_1_per_km", m.imae_km}, {"abs_rel", m.abs_rel}, {"delta1", m.delta1},
           {"coverage", m.coverage}, {"pixels", m.pixels}};
 }
@@ -93,10 +96,12 @@ void writeMarkdown(const std::string& dir, const Evaluator& ev, const std::vecto
     }
   }
   const double los0 = ev.options().los.front();
-  // One RMSE table per binning: by ground-truth distance, and by distance to the nearest input return.
-  auto binTable = [&](const std::string& title, const std::vector<DepthRange>& bins, const char* unit,
-                      std::vector<DepthMetrics> MethodSummary::*of) {
-    md << "\n## RMSE [mm] per " << title << " (LoS " << los0 << ")\n\n| method |";
+  // Tables per binning (by ground-truth distance, and by distance to the nearest input return): the RMSE, the
+  // mean signed error (which way a method is wrong there), and how many of the scored pixels the bin holds.
+  auto binTable = [&](const std::string& quantity, const std::string& title, const std::vector<DepthRange>& bins,
+                      const char* unit, std::vector<DepthMetrics> MethodSummary::*of,
+                      const std::function<std::string(const DepthMetrics& bin, const DepthMetrics& all)>& cell) {
+    md << "\n## " << quantity << " per " << title << " (LoS " << los0 << ")\n\n| method |";
     for (const auto& b : bins) md << " " << binName(b, unit) << " |";
     md << "\n|---|";
     for (std::size_t i = 0; i < bins.size(); ++i) md << "---|";
@@ -104,12 +109,23 @@ void writeMarkdown(const std::string& dir, const Evaluator& ev, const std::vecto
     for (const auto& s : summary) {
       if (s.los != los0) continue;
       md << "| " << s.method << " |";
-      for (const auto& b : s.*of) md << " " << (b.pixels ? fixed(b.rmse_mm, 1) : "–") << " |";
+      for (const auto& b : s.*of) md << " " << (b.pixels ? cell(b, s.mean) : "–") << " |";
       md << "\n";
     }
   };
-  binTable("ground-truth distance", ev.options().bins, "m", &MethodSummary::bins);
-  binTable("distance to the nearest LiDAR input pixel", ev.options().gap_bins, "px", &MethodSummary::gap_bins);
+  const auto rmse = [](const DepthMetrics& b, const DepthMetrics&) { return fixed(b.rmse_mm, 1); };
+  const auto bias = [](const DepthMetrics& b, const DepthMetrics&) { return fixed(b.bias_mm, 1); };
+  const auto share = [](const DepthMetrics& b, const DepthMetrics& all) {
+    return fixed(100.0 * static_cast<double>(b.pixels) / static_cast<double>(std::max<std::size_t>(all.pixels, 1)), 1);
+  };
+  for (const auto& [title, bins, unit, of] :
+       {std::make_tuple(std::string("ground-truth distance"), ev.options().bins, "m", &MethodSummary::bins),
+        std::make_tuple(std::string("distance to the nearest LiDAR input pixel"), ev.options().gap_bins, "px",
+                        &MethodSummary::gap_bins)}) {
+    binTable("RMSE [mm]", title, bins, unit, of, rmse);
+    binTable("Mean signed error [mm] (prediction - ground truth)", title, bins, unit, of, bias);
+    binTable("Share of the scored pixels [%]", title, bins, unit, of, share);
+  }
   md << "\n## Methods\n\n";
   for (const auto& s : summary)
     if (s.los == los0) md << "- `" << s.method << "`: " << s.description << "\n";

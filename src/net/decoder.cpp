@@ -21,7 +21,7 @@ torch::Tensor UpsamplingBlockImpl::forward(const torch::Tensor& x, const torch::
 }
 
 DecoderImpl::DecoderImpl(const ModelConfig& c, int in_channels) {
-  const int skip_width[3] = {c.stage_channels[0], c.stem_channels, 3};  // scales 4, 2, 1
+  const int skip_width[3] = {c.stage_channels[0] * (c.lidar_skip ? 2 : 1), c.stem_channels, 3};  // scales 4, 2, 1
   int scale = c.feature_stride, width = in_channels;
   bool used[3] = {false, false, false};
   for (int i = 0; i < c.upsampling_blocks; ++i) {
@@ -42,7 +42,8 @@ torch::Tensor DecoderImpl::forward(const torch::Tensor& x, const DecoderSkips& s
   torch::Tensor y = x;
   for (std::size_t i = 0; i < blocks.size(); ++i) {
     const int s = skip_scale[i];
-    const torch::Tensor& skip = s == 4 ? skips.quarter : s == 2 ? skips.half : s == 1 ? skips.image : torch::Tensor();
+    torch::Tensor skip = s == 4 ? skips.quarter : s == 2 ? skips.half : s == 1 ? skips.image : torch::Tensor();
+    if (s == 4 && skips.lidar_quarter.defined()) skip = torch::cat({skip, skips.lidar_quarter}, 1);
     y = blocks[i]->forward(y, skip);
   }
   return y;

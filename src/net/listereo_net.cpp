@@ -113,9 +113,11 @@ NetOutput LiStereoNetImpl::forward(const torch::Tensor& left, const torch::Tenso
     StageScope scope("transform");
     fused.push_back(transform->forward(lf.features));
   }
+  BranchFeatures lidar_features;
   {
     StageScope scope("lidar_branch");
-    fused.push_back(lidar_branch ? lidar_branch->forward(lidar).features : sparse_lidar_branch->forward(lidar));
+    if (lidar_branch) lidar_features = lidar_branch->forward(lidar);
+    fused.push_back(lidar_branch ? lidar_features.features : sparse_lidar_branch->forward(lidar));
   }
   torch::Tensor x;
   {
@@ -124,7 +126,8 @@ NetOutput LiStereoNetImpl::forward(const torch::Tensor& left, const torch::Tenso
   }
   {
     StageScope scope("decoder");
-    x = decoder->forward(x, DecoderSkips{lf.quarter, lf.half, l});
+    x = decoder->forward(x, DecoderSkips{lf.quarter, lf.half, l,
+                                         config_.lidar_skip ? lidar_features.quarter : torch::Tensor()});
   }
   NetOutput out;
   {

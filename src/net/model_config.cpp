@@ -32,6 +32,7 @@ void forEachField(Config& c, F&& f) {
   f("output_stride", c.output_stride);
   f("refinement_channels", c.refinement_channels);
   f("upsampling_channels", c.upsampling_channels);
+  f("lidar_skip", c.lidar_skip);
   f("stereo", c.stereo);
   f("lidar_conv", c.lidar_conv);
   f("d_max", c.d_max);
@@ -105,6 +106,7 @@ void ModelConfig::validate() const {
   require(disparity_bins >= 2, "disparity_bins must be >= 2");
   require(refinement_channels >= 0, "refinement_channels must be >= 0 (0: no refinement)");
   require(upsampling_channels >= 0, "upsampling_channels must be >= 0 (0: bilinear)");
+  require(!lidar_skip || lidar_conv == LidarConv::regular, "lidar_skip needs lidar_conv: regular");
   require(d_max > 0.f, "d_max must be > 0 [m]");
   require(leaky_relu_slope >= 0.f && leaky_relu_slope < 1.f, "leaky_relu_slope must be in [0, 1)");
 }

@@ -19,6 +19,7 @@ TEST(Metrics, HandComputedSmallImage) {
   EXPECT_EQ(m.pixels, 3u);
   EXPECT_NEAR(m.rmse_mm, std::sqrt((1e6 + 4e6) / 3), 1e-6);  // 1290.994 mm
   EXPECT_NEAR(m.mae_mm, 1000.0, 1e-9);
+  EXPECT_NEAR(m.bias_mm, (1000.0 - 2000.0) / 3, 1e-9);  // too near on balance
   // inverse depth [1/km]: 1000/11 - 100 = -9.0909, 1000/18 - 50 = 5.5556, 0
   const double i1 = 1000.0 / 11 - 100, i2 = 1000.0 / 18 - 50;
   EXPECT_NEAR(m.irmse_km, std::sqrt((i1 * i1 + i2 * i2) / 3), 1e-9);  // 6.151

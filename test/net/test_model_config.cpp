@@ -46,6 +46,7 @@ TEST(ModelConfig, YamlRoundTripIsExact) {
   c.stereo = false;
   c.lidar_conv = LidarConv::sparse_invariant;
   c.leaky_relu_slope = 0.1f;
+  c.upsampling_channels = 16;
   const ModelConfig back = ModelConfig::fromYaml(c.toYaml());
   EXPECT_TRUE(back.differences(c).empty()) << back.differences(c);
   EXPECT_EQ(back.name, c.name);
@@ -88,6 +89,8 @@ TEST(ModelConfig, BadFilesAreRejectedWithTheField) {
   expectRejected("decoder_channels: [8, 8]", "decoder_channels");
   expectRejected("stage_channels: [30, 64]", "multiples of 4");
   expectRejected("d_max: -1", "d_max");
+  expectRejected("upsampling_channels: -1", "upsampling_channels");
+  expectRejected("lidar_conv: sparse_invariant\nlidar_skip: true", "lidar_skip needs lidar_conv: regular");
   expectRejected("[1, 2]", "expected a map");
   expectRejected("name: [unclosed", "not valid YAML");
 }

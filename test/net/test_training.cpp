@@ -21,12 +21,13 @@ LossTerms step(LiStereoNet& net, const test::SyntheticPair& p) {
 
 TEST(Training, GradientsReachEveryParameterOfTheLiteModel) {
   torch::manual_seed(0);
-  for (const char* variant : {"lite", "sparse_invariant", "refinement", "convex_upsampling"}) {
+  for (const char* variant : {"lite", "sparse_invariant", "refinement", "convex_upsampling", "lidar_skip"}) {
     SCOPED_TRACE(variant);
     ModelConfig c = test::shippedConfig("lite");
     if (std::string(variant) == "sparse_invariant") c.lidar_conv = LidarConv::sparse_invariant;
     if (std::string(variant) == "refinement") c.refinement_channels = 8;
     if (std::string(variant) == "convex_upsampling") c.upsampling_channels = 8;
+    if (std::string(variant) == "lidar_skip") c.lidar_skip = true;
     LiStereoNet net(c);
     // The last layers of the refinement and of the convex upsampling start at zero, so the layers before
     // them get a gradient from the second step on; as after a first step, they are made non-zero.

@@ -16,6 +16,7 @@ namespace listereo {
 struct DepthMetrics {
   double rmse_mm = 0;    ///< root mean squared error [mm]
   double mae_mm = 0;     ///< mean absolute error [mm]
+  double bias_mm = 0;    ///< mean signed error, prediction - ground truth [mm]: < 0 too near, > 0 too far
   double irmse_km = 0;   ///< RMSE of inverse depth [1/km]
   double imae_km = 0;    ///< MAE of inverse depth [1/km]
   double abs_rel = 0;    ///< mean |pred - gt| / gt
@@ -47,7 +48,7 @@ class DepthMetricsAccumulator {
 
  private:
   struct Sums {
-    double sq = 0, abs = 0, isq = 0, iabs = 0, rel = 0, delta1 = 0, valid = 0, n = 0;
+    double sq = 0, abs = 0, sum = 0, isq = 0, iabs = 0, rel = 0, delta1 = 0, valid = 0, n = 0;
   };
   static Sums sums(const cv::Mat& pred, const cv::Mat& gt, DepthRange range);
   static DepthMetrics fromSums(const Sums& s);

@@ -11,11 +11,12 @@
 
 namespace listereo::net {
 
-/// Skip inputs of the decoder, from the left image branch.
+/// Skip inputs of the decoder, from the left image branch (and the LiDAR branch, with lidar_skip).
 struct DecoderSkips {
   torch::Tensor quarter;  ///< 1/4 scale: stage 1 output
   torch::Tensor half;     ///< 1/2 scale: conv1 output
   torch::Tensor image;    ///< full scale: the normalised left image
+  torch::Tensor lidar_quarter;  ///< 1/4 scale: the LiDAR branch's stage 1 output; undefined without lidar_skip
 };
 
 /// Optional x2 bilinear upsampling, concatenation of a skip, then conv + BN + LeakyReLU.

@@ -57,6 +57,9 @@ struct ModelConfig {
   /// 0: bilinear upsampling of the disparity from 1/output_stride (the paper has no upsampling). > 0: width of
   /// a learned convex upsampling from the 3x3 cells around each pixel (net/convex_upsampling.h; not in the paper).
   int upsampling_channels = 0;
+  /// false: the decoder's skips come from the left image branch (the paper). true: the LiDAR branch's 1/4
+  /// features join them at 1/4 (lidar_conv regular only; not in the paper; docs/network.md).
+  bool lidar_skip = false;
 
   // --- variants and constants
   bool stereo = true;                       ///< false: LiMono (no right branch, no correlation)
