@@ -5,14 +5,15 @@
 # the machine alike), then scored with listereo_eval on held-out synthetic streets against the
 # LiDAR-only IP-Basic and stereo-only SGBM baselines.
 #   scripts/train_ablation.sh [OUT] [BUDGET_S] [MODEL_YAML] [CROP]
-#   (default out/ablation, 3600 s, config/model_lite.yaml, 512x256 bottom crops: WIDTHxHEIGHT)
+#   (default out/ablation, 3600 s, config/model_lite.yaml, 352x368 bottom crops: WIDTHxHEIGHT; the 512x256
+#   crops of the first runs never showed the network the image above the far band, docs/BENCHMARKS.md)
 # Needs the build (make build). Data: 13 streets of 40 frames (seeds 1-13), validation street 999,
 # held-out test streets 1000 and 1002 (8 frames each): about 3 GB in OUT.
 set -euo pipefail
 out=$(mkdir -p "${1:-$(dirname "$0")/../out/ablation}" && cd "${1:-$(dirname "$0")/../out/ablation}" && pwd)
 budget=${2:-3600}
 model_yaml=$(realpath "${3:-$(dirname "$0")/../config/model_lite.yaml}")
-crop=${4:-512x256}
+crop=${4:-352x368}
 source "$(dirname "$0")/ros_env.sh" "${LISTEREO_ABLATION_PORT:-11573}"
 
 echo "== data (skipped where the bag exists)"
