@@ -34,7 +34,7 @@ cv::Mat bestConvex(const cv::Mat& coarse, const cv::Mat& gt_disparity) {
 /// Upsamples one frame both ways at each scale into `collected`. @param dense the disparity to downsample
 /// [px]; @param ref_disparity [px] and @param ref_depth [m] what it is scored against (0 = not scored).
 void upsampleFrame(const cv::Mat& dense, const cv::Mat& ref_disparity, const cv::Mat& ref_depth,
-                 double focal_baseline, std::map<std::string, std::vector<cv::Mat>>& collected) {
+                   double focal_baseline, std::map<std::string, std::vector<cv::Mat>>& collected) {
   for (int s : kScales) {
     cv::Mat coarse, bilinear;
     cv::resize(dense, coarse, cv::Size(dense.cols / s, dense.rows / s), 0, 0, cv::INTER_AREA);
@@ -97,7 +97,7 @@ Result kittiObject(const Context& ctx) {
 }
 
 // Reference: the 8 frames of held-out street 1000 (listereo_sim --seed 1000 --frames 8, as in the
-// evaluation), the dense ground truth downsampled, scored on the semi-dense ground truth as listereo_eval does.
+// evaluation), the dense ground truth downsampled, scored on the semi-dense ground truth (all frames pooled).
 Result syntheticStreet(const Context& ctx) {
   sim::SimConfig config;
   config.seed = 1000;
