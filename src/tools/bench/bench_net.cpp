@@ -7,16 +7,12 @@
 #include <string>
 
 #include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 #include <torch/torch.h>
 
 #include "bench_registry.h"
 #include "listereo/core/kitti_calib.h"
 #include "listereo/core/kitti_io.h"
-#include "listereo/core/metrics.h"
-#include "listereo/core/nearest_fill.h"
 #include "listereo/core/projection.h"
-#include "listereo/core/sgbm_stereo.h"
 #include "listereo/net/disparity_regression.h"
 #include "listereo/net/engine.h"
 #include "listereo/net/losses.h"
