@@ -21,7 +21,8 @@ refinement_channels: 0        # 32: a residual refinement at 1/4 that sees the L
                               # a better network alone, a worse one anchored, in a 60-min run (docs/BENCHMARKS.md)
 upsampling_channels: 0        # 32: learned convex upsampling from 1/4 instead of bilinear (not in the paper;
                               # docs/network.md): better at 10-40 m, worse at 40-80 m in a 60-min run
-lidar_skip: false             # true: the LiDAR branch's 1/4 features join the decoder's 1/4 skip (not in the paper)
+lidar_skip: false             # true: the LiDAR branch's 1/4 features join the decoder's 1/4 skip (not in the paper):
+                              # a slightly better network alone, a worse one anchored, in a 60-min run
 stereo: true
 lidar_conv: regular
 d_max: 100.0

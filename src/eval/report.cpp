@@ -95,19 +95,19 @@ void writeMarkdown(const std::string& dir, const Evaluator& ev, const std::vecto
          << fixed(s.mean.coverage, 3) << " | " << fixed(s.median_time_ms, 1) << " |\n";
     }
   }
-  const double los0 = ev.options().los.front();
-  // Tables per binning (by ground-truth distance, and by distance to the nearest input return): the RMSE, the
-  // mean signed error (which way a method is wrong there), and how many of the scored pixels the bin holds.
-  auto binTable = [&](const std::string& quantity, const std::string& title, const std::vector<DepthRange>& bins,
-                      const char* unit, std::vector<DepthMetrics> MethodSummary::*of,
+  // Tables per LoS and binning (by ground-truth distance, and by distance to the nearest input return): the
+  // RMSE, the mean signed error (which way a method is wrong there), and how many of the scored pixels the bin
+  // holds (a sparser input moves pixels into the far bins, where a method has to rely on the images).
+  auto binTable = [&](double los, const std::string& quantity, const std::string& title,
+                      const std::vector<DepthRange>& bins, const char* unit, std::vector<DepthMetrics> MethodSummary::*of,
                       const std::function<std::string(const DepthMetrics& bin, const DepthMetrics& all)>& cell) {
-    md << "\n## " << quantity << " per " << title << " (LoS " << los0 << ")\n\n| method |";
+    md << "\n## " << quantity << " per " << title << " (LoS " << los << ")\n\n| method |";
     for (const auto& b : bins) md << " " << binName(b, unit) << " |";
     md << "\n|---|";
     for (std::size_t i = 0; i < bins.size(); ++i) md << "---|";
     md << "\n";
     for (const auto& s : summary) {
-      if (s.los != los0) continue;
+      if (s.los != los) continue;
       md << "| " << s.method << " |";
       for (const auto& b : s.*of) md << " " << (b.pixels ? cell(b, s.mean) : "–") << " |";
       md << "\n";
@@ -118,17 +118,18 @@ void writeMarkdown(const std::string& dir, const Evaluator& ev, const std::vecto
   const auto share = [](const DepthMetrics& b, const DepthMetrics& all) {
     return fixed(100.0 * static_cast<double>(b.pixels) / static_cast<double>(std::max<std::size_t>(all.pixels, 1)), 1);
   };
-  for (const auto& [title, bins, unit, of] :
-       {std::make_tuple(std::string("ground-truth distance"), ev.options().bins, "m", &MethodSummary::bins),
-        std::make_tuple(std::string("distance to the nearest LiDAR input pixel"), ev.options().gap_bins, "px",
-                        &MethodSummary::gap_bins)}) {
-    binTable("RMSE [mm]", title, bins, unit, of, rmse);
-    binTable("Mean signed error [mm] (prediction - ground truth)", title, bins, unit, of, bias);
-    binTable("Share of the scored pixels [%]", title, bins, unit, of, share);
-  }
+  for (double los : ev.options().los)
+    for (const auto& [title, bins, unit, of] :
+         {std::make_tuple(std::string("ground-truth distance"), ev.options().bins, "m", &MethodSummary::bins),
+          std::make_tuple(std::string("distance to the nearest LiDAR input pixel"), ev.options().gap_bins, "px",
+                          &MethodSummary::gap_bins)}) {
+      binTable(los, "RMSE [mm]", title, bins, unit, of, rmse);
+      binTable(los, "Mean signed error [mm] (prediction - ground truth)", title, bins, unit, of, bias);
+      binTable(los, "Share of the scored pixels [%]", title, bins, unit, of, share);
+    }
   md << "\n## Methods\n\n";
   for (const auto& s : summary)
-    if (s.los == los0) md << "- `" << s.method << "`: " << s.description << "\n";
+    if (s.los == ev.options().los.front()) md << "- `" << s.method << "`: " << s.description << "\n";
 }
 
 void writeCsv(const std::string& dir, const Evaluator& ev) {

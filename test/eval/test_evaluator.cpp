@@ -137,8 +137,9 @@ TEST(Evaluator, ReportFilesDecodeAndParse) {
   EXPECT_NE(text.find("distance to the nearest LiDAR input pixel"), std::string::npos);
   EXPECT_NE(text.find("## Mean signed error [mm] (prediction - ground truth) per ground-truth distance"),
             std::string::npos);
-  EXPECT_NE(text.find("## Share of the scored pixels [%] per distance to the nearest LiDAR input pixel"),
+  EXPECT_NE(text.find("## Share of the scored pixels [%] per distance to the nearest LiDAR input pixel (LoS 1)"),
             std::string::npos);
+  EXPECT_NE(text.find("## RMSE [mm] per distance to the nearest LiDAR input pixel (LoS 0.3)"), std::string::npos);
   EXPECT_TRUE(j["results"][0]["mean"].contains("bias_mm")) << j["results"][0].dump();
 }
 
