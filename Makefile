@@ -40,10 +40,13 @@ screenshot: build
 	scripts/rviz_screenshot.sh
 
 # [training]'s beta 0.5 vs beta 0 ablation: two 60-minute self-supervised runs side by side, scored
-# on held-out synthetic streets (scripts/train_ablation.sh; BUDGET=seconds per run).
+# on held-out synthetic streets (scripts/train_ablation.sh; BUDGET=seconds per run; LIDAR=vlp16 for a
+# 16-beam sensor, in out/ablation_vlp16).
 BUDGET ?= 3600
+LIDAR ?= hdl64
+ABLATION_OUT = out/ablation$(if $(filter-out hdl64,$(LIDAR)),_$(LIDAR))
 ablation: build
-	scripts/train_ablation.sh out/ablation $(BUDGET)
+	LIDAR=$(LIDAR) scripts/train_ablation.sh $(ABLATION_OUT) $(BUDGET)
 
 clean:
 	rm -rf .ws

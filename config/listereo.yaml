@@ -22,5 +22,7 @@ max_range: 120.0      # [m] LiDAR returns farther than this are dropped (HDL-64E
 # Outputs
 points_decimation: 2  # every n-th pixel in each direction goes into `points`
 points_max_range: 80.0  # [m] deeper pixels become NaN points
+mask_above_scan: true   # NaN depth/disparity/points above the LiDAR's top ring, where nothing constrains the network
+mask_above_scan_margin: 2  # [px] rows kept above the highest return, besides half the ring spacing
 diagnostic_min_rate: 1.0   # [Hz] below: the depth rate diagnostic warns
 diagnostic_max_rate: 20.0  # [Hz]

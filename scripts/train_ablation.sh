@@ -7,17 +7,20 @@
 #   scripts/train_ablation.sh [OUT] [BUDGET_S] [MODEL_YAML] [CROP]
 #   (default out/ablation, 3600 s, config/model_lite.yaml, 352x368 bottom crops: WIDTHxHEIGHT; the 512x256
 #   crops of the first runs never showed the network the image above the far band, docs/BENCHMARKS.md)
+# LIDAR=vlp16 (or hdl32) renders the streets with that sensor instead of the HDL-64 (the cheap-LiDAR case: wide
+# gaps between the rings, where only the photometric term supervises).
 # Needs the build (make build). Data: 13 streets of 40 frames (seeds 1-13), validation street 999,
-# held-out test streets 1000 and 1002 (8 frames each): about 3 GB in OUT.
+# held-out test streets 1000 and 1002 (8 frames each): about 6 GB in OUT.
 set -euo pipefail
 out=$(mkdir -p "${1:-$(dirname "$0")/../out/ablation}" && cd "${1:-$(dirname "$0")/../out/ablation}" && pwd)
 budget=${2:-3600}
 model_yaml=$(realpath "${3:-$(dirname "$0")/../config/model_lite.yaml}")
 crop=${4:-352x368}
+lidar=${LIDAR:-hdl64}
 source "$(dirname "$0")/ros_env.sh" "${LISTEREO_ABLATION_PORT:-11573}"
 
-echo "== data (skipped where the bag exists)"
-street() { [ -f "$out/data/sim_seed$1.bag" ] || rosrun listereo listereo_sim --out "$out/data/sim_seed$1.bag" --frames "$2" --seed "$1"; }
+echo "== data, $lidar (skipped where the bag exists)"
+street() { [ -f "$out/data/sim_seed$1.bag" ] || rosrun listereo listereo_sim --out "$out/data/sim_seed$1.bag" --frames "$2" --seed "$1" --lidar "$lidar"; }
 mkdir -p "$out/data"
 for s in $(seq 1 13); do street "$s" 40; done
 street 999 10

@@ -13,6 +13,7 @@ add_library(listereo_core
   nearest_fill.cpp
   sparsity.cpp
   lidar_anchoring.cpp
+  scan_coverage.cpp
   statistics.cpp
   plot.cpp
   ply_io.cpp)
@@ -25,7 +26,7 @@ install(TARGETS listereo_core
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  set(core_tests stereo_camera projection depth_conversions kitti_calib kitti_io metrics real_geometry baselines sparsity plot latest_slot ply_io lidar_anchoring statistics)
+  set(core_tests stereo_camera projection depth_conversions kitti_calib kitti_io metrics real_geometry baselines sparsity plot latest_slot ply_io lidar_anchoring scan_coverage statistics)
   foreach(t ${core_tests})
     catkin_add_gtest(test_core_${t} ${PROJECT_SOURCE_DIR}/test/core/test_${t}.cpp)
     target_link_libraries(test_core_${t} listereo_core gtest_main pthread)

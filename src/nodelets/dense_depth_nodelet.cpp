@@ -138,9 +138,12 @@ void DenseDepthNodelet::onInit() {
   ProjectionOptions projection;
   projection.min_range = pnh.param("min_range", 2.5);
   projection.max_range = pnh.param("max_range", 120.0);
+  AboveScanMaskOptions above_scan;
+  above_scan.enabled = pnh.param("mask_above_scan", true);
+  above_scan.margin = std::max(0, pnh.param("mask_above_scan_margin", above_scan.margin));
   try {
     processor_ = std::make_unique<nodelets::DenseDepthProcessor>(
-        std::make_unique<net::Engine>(model, engine_options), projection);
+        std::make_unique<net::Engine>(model, engine_options), projection, above_scan);
   } catch (const std::exception& e) {
     NODELET_FATAL("cannot load the LiStereo model '%s': %s", model.c_str(), e.what());
     throw;  // a node without its model is useless: fail loudly at start-up, not per frame
@@ -391,6 +394,7 @@ void DenseDepthNodelet::publish(const InputSet& in, const cv::Mat& left_bgr, con
   stats.publishing_ms = static_cast<float>(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
   stats.lidar_points_in_image = static_cast<std::uint32_t>(r.counts.in_image);
   stats.sparse_density = static_cast<float>(cv::countNonZero(r.sparse) / static_cast<double>(r.sparse.total()));
+  stats.above_scan_fraction = static_cast<float>(r.above_scan_fraction);
   stats.frames_dropped = slot_.dropped();
   stats.device = processor_->engine().device().str();
   pub_stats_.publish(stats);

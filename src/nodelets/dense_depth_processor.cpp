@@ -3,6 +3,7 @@
 #include "listereo/net/profiler.h"
 
 #include <chrono>
+#include <limits>
 #include <stdexcept>
 
 namespace listereo::nodelets {
@@ -13,8 +14,9 @@ double msSince(Clock::time_point t0) { return std::chrono::duration<double, std:
 
 }  // namespace
 
-DenseDepthProcessor::DenseDepthProcessor(std::unique_ptr<net::Engine> engine, ProjectionOptions projection)
-    : engine_(std::move(engine)), projection_(projection) {
+DenseDepthProcessor::DenseDepthProcessor(std::unique_ptr<net::Engine> engine, ProjectionOptions projection,
+                                         AboveScanMaskOptions above_scan)
+    : engine_(std::move(engine)), projection_(projection), above_scan_(above_scan) {
   if (!engine_) throw std::invalid_argument("DenseDepthProcessor: no engine");
 }
 
@@ -56,6 +58,13 @@ void DenseDepthProcessor::infer(const cv::Mat& left, const cv::Mat& right, const
   result_.depth = out.depth;
   result_.disparity = out.disparity;
   result_.confidence = out.confidence;
+  // Nothing constrains the network above the top ring: publish "no depth" (REP 118's NaN) there.
+  const cv::Mat above = aboveScanMask(result_.sparse, above_scan_);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  result_.depth.setTo(nan, above);
+  result_.disparity.setTo(nan, above);
+  result_.confidence.setTo(0.f, above);
+  result_.above_scan_fraction = cv::countNonZero(above) / static_cast<double>(above.total());
 }
 
 }  // namespace listereo::nodelets

@@ -9,6 +9,7 @@
 #include <opencv2/core.hpp>
 
 #include "listereo/core/projection.h"
+#include "listereo/core/scan_coverage.h"
 #include "listereo/core/stereo_camera.h"
 #include "listereo/net/engine.h"
 
@@ -20,16 +21,19 @@ struct ProcessorTimings {
 
 struct DenseDepthResult {
   cv::Mat sparse;      ///< CV_32FC1 [m], 0 = none: the projected scan (or the given sparse image)
-  cv::Mat depth;       ///< CV_32FC1 [m]
-  cv::Mat disparity;   ///< CV_32FC1 [px]
-  cv::Mat confidence;  ///< CV_32FC1 [0,1]
+  cv::Mat depth;       ///< CV_32FC1 [m], NaN above the scan (when masked)
+  cv::Mat disparity;   ///< CV_32FC1 [px], NaN above the scan
+  cv::Mat confidence;  ///< CV_32FC1 [0,1], 0 above the scan
+  double above_scan_fraction = 0;  ///< [0,1] share of the pixels blanked above the scan
   ProjectionCounts counts;
   ProcessorTimings timings;
 };
 
 class DenseDepthProcessor {
  public:
-  DenseDepthProcessor(std::unique_ptr<net::Engine> engine, ProjectionOptions projection);
+  /// @param above_scan which pixels above the LiDAR's top ring to blank in the outputs (core/scan_coverage.h)
+  DenseDepthProcessor(std::unique_ptr<net::Engine> engine, ProjectionOptions projection,
+                      AboveScanMaskOptions above_scan = {});
 
   /// Projects `points` (p_cam = T_cam_lidar * p_lidar) into the left camera, then infers.
   /// @throws std::invalid_argument for images that do not match the camera size.
@@ -48,6 +52,7 @@ class DenseDepthProcessor {
 
   std::unique_ptr<net::Engine> engine_;
   ProjectionOptions projection_;
+  AboveScanMaskOptions above_scan_;
   SparseDepth sparse_buffer_;       // reused per frame
   net::EngineOutput engine_output_;  // reused per frame
   DenseDepthResult result_;

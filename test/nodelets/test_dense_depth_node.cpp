@@ -21,6 +21,7 @@
 
 #include "listereo/FusionStats.h"
 #include "listereo/core/kitti_io.h"
+#include "listereo/core/scan_coverage.h"
 #include "listereo/ros/conversions.h"
 #include "listereo/ros/kitti_bag.h"
 
@@ -257,6 +258,20 @@ TEST_F(DenseDepthNodeTest, ReplayedFrameGivesConsistentOutputs) {
   EXPECT_GT(cv::countNonZero(sm), 15000);  // ~17.8k returns of this scan fall into the image
   EXPECT_EQ(stats.get()->lidar_points_in_image, static_cast<std::uint32_t>(cv::countNonZero(sm)));
   EXPECT_GT(stats.get()->network_ms, 0.f);
+
+  // mask_above_scan (on in config/listereo.yaml, margin as the core default): no depth and no disparity
+  // exactly above the scan's top ring, the network's depth everywhere else.
+  const cv::Mat above = aboveScanMask(sm);
+  const int masked = cv::countNonZero(above);
+  EXPECT_GT(masked, W * H / 10);  // the sky and tree tops of this frame: about the top third
+  int mismatched = 0;
+  for (int r = 0; r < H; ++r)
+    for (int c = 0; c < W; ++c) {
+      const bool hidden = above.at<std::uint8_t>(r, c) != 0;
+      mismatched += hidden != (zm.at<float>(r, c) == 0) || (hidden && dm.at<float>(r, c) > 0);
+    }
+  EXPECT_EQ(mismatched, 0);
+  EXPECT_NEAR(stats.get()->above_scan_fraction, masked / static_cast<double>(W * H), 1e-6);
 }
 
 // Each bad input: a report that names the problem, the node stays alive, the next good frame is processed.

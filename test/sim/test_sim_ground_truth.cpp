@@ -6,10 +6,12 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <string>
 
 #include <opencv2/imgproc.hpp>
 
 #include "listereo/core/projection.h"
+#include "listereo/core/scan_coverage.h"
 #include "listereo/sim/generator.h"
 
 using namespace listereo;
@@ -203,4 +205,38 @@ TEST(SimGroundTruth, SemiDenseIsTheDenseDepthInsideTheLidarFieldOfView) {
   EXPECT_LT(kept, dense_n);
   // The default puts the semi-dense one on depth_gt.
   EXPECT_EQ(f.frame.depth_gt.data, semi.data);
+}
+
+TEST(SimGroundTruth, TheMaskAboveTheScanHidesNoGroundTruthButTheRowsAboveIt) {
+  // The nodelet's mask (core/scan_coverage.h, default options) against the generator's semi-dense
+  // ground truth, which covers the LiDAR's field of view plus half a ring step. The VLP-16's +15 deg
+  // reaches above the image: nothing is beyond its scan there, only the ground truth is checked.
+  for (const char* name : {"hdl64", "vlp16"}) {
+    const bool scan_below_image_top = std::string(name) == "hdl64";
+    SimConfig c;
+    c.seed = 5;
+    c.frames = 1;
+    c.lidar = LidarModel::preset(name);
+    const SimFrame f = Generator(c).frame(0);
+    const cv::Mat mask = aboveScanMask(f.frame.depth_sparse);
+    int truth = 0, truth_hidden = 0, beyond = 0, beyond_hidden = 0;
+    for (int r = 0; r < mask.rows; ++r)
+      for (int col = 0; col < mask.cols; ++col) {
+        const bool hidden = mask.at<std::uint8_t>(r, col) != 0;
+        if (f.depth_semi_dense.at<float>(r, col) > 0) {
+          ++truth;
+          truth_hidden += hidden;
+        } else if (f.depth_dense.at<float>(r, col) > 0 && r < 40) {  // surfaces well above the highest beam
+          ++beyond;
+          beyond_hidden += hidden;
+        }
+      }
+    EXPECT_LE(truth_hidden, 0.001 * truth) << name << ": " << truth_hidden << " of " << truth;
+    if (scan_below_image_top) {
+      ASSERT_GT(beyond, 1000) << name;
+      EXPECT_GE(beyond_hidden, 0.95 * beyond) << name << ": " << beyond_hidden << " of " << beyond;
+    }
+    std::cout << name << ": mask hides " << truth_hidden << " of " << truth << " ground-truth pixels, " << beyond_hidden
+              << " of " << beyond << " surface pixels in rows 0-39\n";
+  }
 }
