@@ -1,5 +1,5 @@
-// The classical baselines, and the LiDAR anchoring the Engine applies after the network, on the real
-// KITTI object frame (1242x375): per-frame time.
+// The classical baselines, the LiDAR anchoring the Engine applies after the network, and the nodelet's
+// mask above the scan, on the real KITTI object frame (1242x375): per-frame time.
 #include <algorithm>
 #include <functional>
 
@@ -13,6 +13,7 @@
 #include "listereo/core/lidar_anchoring.h"
 #include "listereo/core/nearest_fill.h"
 #include "listereo/core/projection.h"
+#include "listereo/core/scan_coverage.h"
 #include "listereo/core/sgbm_stereo.h"
 
 namespace listereo::bench {
@@ -71,6 +72,12 @@ const Registrar kAnchoring{"core_lidar_anchoring_1242x375", "LiDAR anchoring of 
                              return timeBaseline(c, "core_lidar_anchoring_1242x375", [&](const ObjectFrame& f) {
                                anchorToLidar(dense, f.sparse);
                              });
+                           }};
+
+const Registrar kAboveScan{"core_above_scan_mask_1242x375", "mask above the scan's top ring (nodelet post-step), real KITTI frame",
+                           [](const Context& c) {
+                             return timeBaseline(c, "core_above_scan_mask_1242x375",
+                                                 [](const ObjectFrame& f) { aboveScanMask(f.sparse); });
                            }};
 
 }  // namespace
