@@ -25,7 +25,7 @@ struct AboveScanMaskOptions {
 };
 
 struct ScanTop {
-  std::vector<int> rows;  ///< per column, the row of the highest return; empty when there is no return at all
+  std::vector<int> rows;  ///< per column, the top of the scan (see above); empty when there is no return at all
   int ring_spacing = 0;   ///< [px] lower quartile over columns of the rows between a column's two highest returns
 };
 
