@@ -52,9 +52,10 @@ ScanTop scanTop(const cv::Mat& sparse, int window) {
 
 cv::Mat aboveScanMask(const cv::Mat& sparse, const AboveScanMaskOptions& options) {
   if (options.margin < 0) throw std::invalid_argument("aboveScanMask: margin must be >= 0 px");
-  const ScanTop top = scanTop(sparse, options.window);
   cv::Mat mask = cv::Mat::zeros(sparse.size(), CV_8UC1);
-  if (!options.enabled || top.rows.empty()) return mask;
+  if (!options.enabled) return mask;
+  const ScanTop top = scanTop(sparse, options.window);
+  if (top.rows.empty()) return mask;
   const int kept = top.ring_spacing / 2 + options.margin;  // [px] rows above the highest return still covered
   for (int c = 0; c < sparse.cols; ++c)
     for (int r = 0; r < std::min(sparse.rows, top.rows[c] - kept); ++r) mask.at<std::uint8_t>(r, c) = 255;

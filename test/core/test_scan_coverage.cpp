@@ -1,6 +1,6 @@
 // The mask above the scan: it covers exactly the rows above the highest return (less half a ring
-// spacing and the margin),
-// bridges columns where the top ring finds nothing, and never hides a return of a real KITTI scan.
+// spacing and the margin), bridges columns where the top ring finds nothing, and never hides a
+// return of a real KITTI scan.
 #include <gtest/gtest.h>
 
 #include <stdexcept>
