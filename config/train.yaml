@@ -14,12 +14,7 @@ sparse_depth_topic: /kitti/camera_color_left/depth_sparse # 32FC1 [m]: bags of p
 lidar_input: auto          # auto (cloud when the bag has it) | cloud | sparse_depth
 gt_topic: ""               # ground truth 32FC1 [m] for training: set it to train supervised
 val_gt_topic: /kitti/camera_color_left/depth_gt           # validation scores it where a frame has it
-approximate_sync: true     # message_filters ApproximateTime (false: ExactTime), as the nodelet
-queue_size: 10
-max_interval: 0.05         # [s] largest stamp spread of one synced set
-min_range: 2.5             # [m] projection of the scan, as config/listereo.yaml
-max_range: 120.0           # [m]
-min_depth: 0.1             # [m]
+pipeline: pipeline.yaml    # projection ranges and sync, as the node runs them (its keys can be overridden here)
 max_frames: 0              # frames per bag, 0 = all
 cache_dir: ""              # decoded samples; "" = <output_dir>/cache
 

@@ -6,6 +6,8 @@
   <arg name="ns" default="listereo" />
   <arg name="model" default="$(find listereo)/models/listereo_lite.pt" doc="LiStereo checkpoint" />
   <arg name="params" default="$(find listereo)/config/listereo.yaml" doc="node parameters (README table)" />
+  <arg name="pipeline" default="$(find listereo)/config/pipeline.yaml"
+       doc="projection, sync, anchoring, mask: the settings listereo_train and listereo_eval read too" />
   <arg name="device" default="auto" doc="cpu, cuda or auto" />
   <arg name="manager" default="" doc="nodelet manager to load into; empty: a standalone nodelet process" />
   <arg name="left" default="/stereo/left" doc="namespace of the left rectified image and camera_info" />
@@ -24,6 +26,7 @@
   <group ns="$(arg ns)">
     <node pkg="nodelet" type="nodelet" name="dense_depth" output="screen"
           args="$(eval ('standalone listereo/DenseDepthNodelet' if manager == '' else 'load listereo/DenseDepthNodelet ' + manager))">
+      <rosparam file="$(arg pipeline)" command="load" />
       <rosparam file="$(arg params)" command="load" />
       <param name="model" value="$(arg model)" />
       <param name="device" value="$(arg device)" />

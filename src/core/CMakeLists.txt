@@ -1,4 +1,4 @@
-# listereo_core: ROS-free and LibTorch-free (Eigen + OpenCV only).
+# listereo_core: ROS-free and LibTorch-free (Eigen + OpenCV; yaml-cpp privately, for config/pipeline.yaml).
 add_library(listereo_core
   stereo_camera.cpp
   projection.cpp
@@ -7,6 +7,10 @@ add_library(listereo_core
   kitti_io.cpp
   kitti_folder.cpp
   metrics.cpp
+  interpolate_background.cpp
+  pipeline_options.cpp
+  scan_rings.cpp
+  holdout.cpp
   visualization.cpp
   ip_basic.cpp
   sgbm_stereo.cpp
@@ -19,17 +23,18 @@ add_library(listereo_core
   ply_io.cpp)
 target_include_directories(listereo_core PUBLIC
   ${PROJECT_SOURCE_DIR}/include ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(listereo_core PUBLIC ${OpenCV_LIBS})
+target_link_libraries(listereo_core PUBLIC ${OpenCV_LIBS} PRIVATE yaml-cpp)
 target_compile_options(listereo_core PRIVATE -Wall -Wextra)
 install(TARGETS listereo_core
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  set(core_tests stereo_camera projection depth_conversions kitti_calib kitti_io metrics real_geometry baselines sparsity plot latest_slot ply_io lidar_anchoring scan_coverage statistics)
+  set(core_tests stereo_camera projection depth_conversions kitti_calib kitti_io metrics interpolate_background pipeline_options holdout real_geometry baselines sparsity plot latest_slot ply_io lidar_anchoring scan_coverage statistics)
   foreach(t ${core_tests})
     catkin_add_gtest(test_core_${t} ${PROJECT_SOURCE_DIR}/test/core/test_${t}.cpp)
     target_link_libraries(test_core_${t} listereo_core gtest_main pthread)
-    target_compile_definitions(test_core_${t} PRIVATE LISTEREO_TEST_DATA="${LISTEREO_DATA_DIR}")
+    target_compile_definitions(test_core_${t} PRIVATE LISTEREO_TEST_DATA="${LISTEREO_DATA_DIR}"
+                               LISTEREO_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
   endforeach()
 endif()

@@ -1,5 +1,7 @@
 #include "listereo/core/metrics.h"
 
+#include "listereo/core/interpolate_background.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -21,12 +23,17 @@ inline bool valid(float v) { return std::isfinite(v) && v > 0; }
 
 }  // namespace
 
-DepthMetricsAccumulator::Sums DepthMetricsAccumulator::sums(const cv::Mat& pred, const cv::Mat& gt, DepthRange range) {
+const char* missPolicyName(MissPolicy p) { return p == MissPolicy::kDevkitFill ? "devkit_fill" : "miss_as_error"; }
+
+DepthMetricsAccumulator::Sums DepthMetricsAccumulator::sums(const cv::Mat& pred, const cv::Mat& scored,
+                                                            const cv::Mat& gt, DepthRange range) {
   requirePair(pred, gt, "depth metrics");
+  requirePair(scored, gt, "depth metrics");
   Sums s;
   for (int r = 0; r < gt.rows; ++r) {
     const float* g = gt.ptr<float>(r);
-    const float* p = pred.ptr<float>(r);
+    const float* p = scored.ptr<float>(r);
+    const float* raw = pred.ptr<float>(r);
     for (int c = 0; c < gt.cols; ++c) {
       if (!valid(g[c]) || g[c] < range.min || g[c] >= range.max) continue;
       const double gm = g[c];
@@ -42,7 +49,7 @@ DepthMetricsAccumulator::Sums DepthMetricsAccumulator::sums(const cv::Mat& pred,
       s.iabs += std::abs(ierr);
       s.rel += std::abs(pm - gm) / gm;
       if (ok && std::max(pm / gm, gm / pm) < 1.25) s.delta1 += 1;
-      if (ok) s.valid += 1;
+      if (valid(raw[c])) s.valid += 1;
       s.n += 1;
     }
   }
@@ -64,14 +71,20 @@ DepthMetrics DepthMetricsAccumulator::fromSums(const Sums& s) {
   return m;
 }
 
-DepthMetrics computeDepthMetrics(const cv::Mat& pred, const cv::Mat& gt, DepthRange range) {
-  return DepthMetricsAccumulator::fromSums(DepthMetricsAccumulator::sums(pred, gt, range));
+DepthMetrics computeDepthMetrics(const cv::Mat& pred, const cv::Mat& gt, DepthRange range, MissPolicy policy) {
+  requirePair(pred, gt, "depth metrics");
+  const cv::Mat scored = policy == MissPolicy::kDevkitFill ? interpolateBackground(pred) : pred;
+  return DepthMetricsAccumulator::fromSums(DepthMetricsAccumulator::sums(pred, scored, gt, range));
 }
 
-bool DepthMetricsAccumulator::add(const cv::Mat& pred, const cv::Mat& gt) {
-  const Sums s = sums(pred, gt, range_);
+bool DepthMetricsAccumulator::add(const cv::Mat& pred, const cv::Mat& gt, const cv::Mat& filled) {
+  requirePair(pred, gt, "depth metrics");
+  cv::Mat scored = pred;
+  if (policy_ == MissPolicy::kDevkitFill) scored = filled.empty() ? interpolateBackground(pred) : filled;
+  const Sums s = sums(pred, scored, gt, range_);
+  last_ = fromSums(s);
   if (s.n == 0) return false;
-  const DepthMetrics m = fromSums(s);
+  const DepthMetrics& m = last_;
   per_image_sum_.rmse_mm += m.rmse_mm;
   per_image_sum_.mae_mm += m.mae_mm;
   per_image_sum_.bias_mm += m.bias_mm;

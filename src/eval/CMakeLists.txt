@@ -20,6 +20,7 @@ if(TARGET listereo_net AND TARGET listereo_ros AND TARGET listereo_sim)
 
   add_executable(listereo_eval_tool ${PROJECT_SOURCE_DIR}/src/tools/eval_main.cpp)
   set_target_properties(listereo_eval_tool PROPERTIES OUTPUT_NAME listereo_eval)
+  target_compile_definitions(listereo_eval_tool PRIVATE LISTEREO_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
   target_include_directories(listereo_eval_tool PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(listereo_eval_tool listereo_eval listereo_ros listereo_sim)
 
@@ -51,6 +52,7 @@ if(CATKIN_ENABLE_TESTING AND TARGET listereo_sim_tool)
 
   catkin_add_executable_with_gtest(test_eval_online ${PROJECT_SOURCE_DIR}/test/eval/test_eval_online.cpp)
   target_include_directories(test_eval_online PRIVATE ${catkin_INCLUDE_DIRS})
+  target_compile_definitions(test_eval_online PRIVATE LISTEREO_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
   target_link_libraries(test_eval_online listereo_eval listereo_ros nlohmann_json::nlohmann_json ${catkin_LIBRARIES} gtest)
   add_dependencies(test_eval_online listereo_test_bag listereo_eval_node listereo_nodelets)
   add_dependencies(tests test_eval_online)  # a rostest's node is not part of `make tests` by itself

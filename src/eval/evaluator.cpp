@@ -7,7 +7,7 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "listereo/core/sparsity.h"
+#include "listereo/core/interpolate_background.h"
 #include "listereo/core/statistics.h"
 #include "listereo/core/visualization.h"
 
@@ -21,6 +21,16 @@ cv::Mat sparseOf(const StereoLidarFrame& f, const KittiStereoCalib& calib, const
         .depth;
   if (!f.depth_sparse.empty()) return f.depth_sparse;
   throw std::invalid_argument("frame has neither a LiDAR scan nor a sparse depth image");
+}
+
+// The input a method gets and the withheld returns, by the frame's hold-out.
+HeldOutSplit splitOf(const StereoLidarFrame& f, const KittiStereoCalib& calib, const HoldoutSpec& spec,
+                     const ProjectionOptions& projection, RingSplitInfo& rings) {
+  if (!spec.needsScan()) return holdOut(sparseOf(f, calib, projection), spec);
+  if (f.scan.xyzi.empty())
+    throw std::invalid_argument("hold-out " + spec.str() + " withholds laser rings, but the frame has no scan, only a " +
+                                "sparse depth image: use rows:K or pixels:F for such data");
+  return holdOutRings(f.scan, spec, calib.T_cam_velo, calib.camera, projection, &rings);
 }
 
 // |pred - target| [m] at the target pixels, coloured (0 m blue ... >= 5 m red), dilated to be visible.
@@ -69,21 +79,28 @@ Evaluator::Evaluator(std::vector<std::unique_ptr<DepthMethod>> methods, EvalOpti
     if (!(los > 0 && los <= 1)) throw std::invalid_argument("Evaluator: LoS must be in (0, 1], got " + std::to_string(los));
 }
 
-void Evaluator::addFrame(const StereoLidarFrame& frame, const KittiStereoCalib& calib) {
+void Evaluator::addFrame(const StereoLidarFrame& frame, const KittiStereoCalib& calib, const FrameSource& source) {
   const cv::Size size = calib.camera.size;
   if (frame.left.size() != size || frame.right.size() != size)
     throw std::invalid_argument("frame images are not the calibrated size " + std::to_string(size.width) + "x" +
                                 std::to_string(size.height));
-  const cv::Mat sparse = sparseOf(frame, calib, options_.projection);
   const bool has_gt = !frame.depth_gt.empty();
   if (has_gt && frame.depth_gt.size() != size) throw std::invalid_argument("ground truth is not the image size");
   const Protocol protocol = has_gt ? Protocol::GroundTruth : Protocol::HeldOutLidar;
-  cv::Mat available = sparse, target = frame.depth_gt;
-  if (!has_gt) {
-    HeldOutSplit split = holdOutSparse(sparse, options_.held_out_fraction, options_.held_out_seed);
-    available = split.input;
-    target = split.target;
-  }
+  FrameInfo info;
+  info.source = source;
+  info.stamp_ns = frame.stamp_ns;
+  info.protocol = protocol;
+  info.holdout = options_.holdout ? *options_.holdout : has_gt ? HoldoutSpec::parse("none") : options_.held_out;
+  info.seen_in_training = std::find(options_.seen_in_training.begin(), options_.seen_in_training.end(), source.name) !=
+                          options_.seen_in_training.end();
+  const HeldOutSplit split = splitOf(frame, calib, info.holdout, options_.pipeline.projection, info.rings);
+  const cv::Mat available = split.input, target = has_gt ? frame.depth_gt : split.target;
+  info.target_pixels = static_cast<std::size_t>(cv::countNonZero(target > 0));
+  if (info.target_pixels == 0)
+    throw std::invalid_argument("frame " + std::to_string(frames_) + " has nothing to score: no ground truth, and the " +
+                                "hold-out " + info.holdout.str() + " withheld no return");
+  frame_infos_.push_back(info);  // before the methods run: their records refer to it
   const bool keep_panel = static_cast<int>(panels_.size()) < options_.visualize_frames;
   FramePanel panel;
   panel.frame = frames_;
@@ -109,11 +126,13 @@ void Evaluator::addFrame(const StereoLidarFrame& frame, const KittiStereoCalib& 
         for (const auto& b : options_.bins) a.bins.emplace_back(b);
         a.gap_bins.resize(options_.gap_bins.size());
       }
-      a.all.add(pred, target);
-      for (auto& b : a.bins) b.add(pred, target);
-      for (std::size_t g = 0; g < gap_targets.size(); ++g) a.gap_bins[g].add(pred, gap_targets[g]);
+      const cv::Mat filled = interpolateBackground(pred);  // the devkit's fill, once for every accumulator
+      a.all.add(pred, target, filled);
+      a.all_strict.add(pred, target);
+      for (auto& b : a.bins) b.add(pred, target, filled);
+      for (std::size_t g = 0; g < gap_targets.size(); ++g) a.gap_bins[g].add(pred, gap_targets[g], filled);
       a.times_ms.push_back(ms);
-      records_.push_back({frames_, frame.stamp_ns, m->name(), los, protocol, computeDepthMetrics(pred, target), ms,
+      records_.push_back({frames_, frame.stamp_ns, m->name(), los, protocol, a.all.last(), a.all_strict.last(), ms,
                           static_cast<std::size_t>(cv::countNonZero(input))});
       if (keep_panel && l == 0) {
         panel.depth[m->name()] = colorizeDepth(pred);
@@ -138,6 +157,7 @@ std::vector<MethodSummary> Evaluator::summary() const {
       s.los = los;
       s.frames = a.all.images();
       s.mean = a.all.mean();
+      s.mean_strict = a.all_strict.mean();
       s.pooled = a.all.pooled();
       for (const auto& b : a.bins) s.bins.push_back(b.mean());
       for (const auto& b : a.gap_bins) s.gap_bins.push_back(b.mean());

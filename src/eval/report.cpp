@@ -52,12 +52,17 @@ void writeJson(const std::string& dir, const Evaluator& ev, const std::vector<Me
   j["source"] = source;
   j["frames"] = ev.frames();
   for (Protocol p : ev.protocols()) j["protocols"].push_back(protocolName(p));
-  j["held_out_fraction"] = ev.options().held_out_fraction;
-  j["held_out_seed"] = ev.options().held_out_seed;
+  j["scoring"] = "KITTI devkit: invalid predictions filled by interpolateBackground; mean_strict: a miss is an error";
+  j["pipeline"] = describe(ev.options().pipeline);
   j["los"] = ev.options().los;
+  for (const auto& f : ev.frameInfos())
+    j["frame_list"].push_back({{"source", f.source.name}, {"index", f.source.index}, {"stamp_ns", f.stamp_ns},
+                                  {"protocol", protocolName(f.protocol)}, {"holdout", f.holdout.str()},
+                                  {"target_pixels", f.target_pixels}, {"seen_in_training", f.seen_in_training}});
   for (const auto& s : summary) {
     nlohmann::json m = {{"method", s.method},       {"description", s.description}, {"los", s.los},
-                        {"frames", s.frames},       {"mean", toJson(s.mean)},       {"pooled", toJson(s.pooled)},
+                        {"frames", s.frames},       {"mean", toJson(s.mean)},       {"mean_strict", toJson(s.mean_strict)},
+                        {"pooled", toJson(s.pooled)},
                         {"median_time_ms", s.median_time_ms}};
     for (std::size_t b = 0; b < s.bins.size(); ++b) {
       nlohmann::json bj = toJson(s.bins[b]);
@@ -79,20 +84,32 @@ void writeJson(const std::string& dir, const Evaluator& ev, const std::vector<Me
 void writeMarkdown(const std::string& dir, const Evaluator& ev, const std::vector<MethodSummary>& summary,
                    const std::string& source) {
   std::ofstream md = openOut(dir + "/summary.md");
-  md << "# Evaluation\n\nSource: `" << source << "`, " << ev.frames() << " frames. Protocol: ";
-  for (Protocol p : ev.protocols())
-    md << (p == Protocol::GroundTruth ? "ground truth " : "held-out LiDAR (" + fixed(100 * ev.options().held_out_fraction, 0) +
-                                                              " % of the sparse pixels withheld, seed " +
-                                                              std::to_string(ev.options().held_out_seed) + ") ");
-  md << "\nMetrics: KITTI devkit, per image then averaged over images; a missing prediction is a miss.\n";
+  md << "# Evaluation\n\nSource: `" << source << "`, " << ev.frames() << " frames.\n"
+     << "Scoring: KITTI devkit, per image then averaged over images; a method's invalid pixels are filled as the devkit "
+        "fills them (interpolateBackground) and every pixel with a target is scored. `coverage` is the share of those "
+        "pixels the method predicted itself; `RMSE, miss = error` scores each missing prediction as 0 m instead.\n"
+     << "Pipeline: `" << describe(ev.options().pipeline) << "` (projection of scans; the networks' anchoring and mask).\n";
+  md << "\n## Frames\n\nTarget: `ground_truth` = the frame's ground truth; `held_out_lidar` = the withheld returns. "
+        "Hold-out: what was withheld from every method's input (core/holdout.h).\n\n"
+        "| # | source | frame | stamp [ns] | target | hold-out | target pixels | rings | seen in training |\n"
+        "|---|---|---|---|---|---|---|---|---|\n";
+  for (std::size_t i = 0; i < ev.frameInfos().size(); ++i) {
+    const FrameInfo& f = ev.frameInfos()[i];
+    md << "| " << i << " | " << f.source.name << " | " << f.source.index << " | " << f.stamp_ns << " | "
+       << protocolName(f.protocol) << " | " << f.holdout.str() << " | " << f.target_pixels << " | "
+       << (f.holdout.needsScan() ? std::to_string(f.rings.rings) + " (" + ringSourceName(f.rings.source) + ")" : "–")
+       << " | " << (ev.options().seen_in_training.empty() ? "not stated" : f.seen_in_training ? "**yes**" : "no") << " |\n";
+  }
   for (double los : ev.options().los) {
-    md << "\n## LoS " << los << "\n\n| method | RMSE mm | MAE mm | iRMSE 1/km | iMAE 1/km | δ<1.25 | coverage | ms/frame |\n"
-       << "|---|---|---|---|---|---|---|---|\n";
+    md << "\n## LoS " << los << "\n\n| method | RMSE mm | MAE mm | iRMSE 1/km | iMAE 1/km | δ<1.25 | coverage | "
+          "RMSE mm, miss = error | ms/frame |\n"
+       << "|---|---|---|---|---|---|---|---|---|\n";
     for (const auto& s : summary) {
       if (s.los != los) continue;
       md << "| " << s.method << " | " << fixed(s.mean.rmse_mm, 1) << " | " << fixed(s.mean.mae_mm, 1) << " | "
          << fixed(s.mean.irmse_km, 2) << " | " << fixed(s.mean.imae_km, 2) << " | " << fixed(s.mean.delta1, 3) << " | "
-         << fixed(s.mean.coverage, 3) << " | " << fixed(s.median_time_ms, 1) << " |\n";
+         << fixed(s.mean.coverage, 3) << " | " << fixed(s.mean_strict.rmse_mm, 1) << " | " << fixed(s.median_time_ms, 1)
+         << " |\n";
     }
   }
   // Tables per LoS and binning (by ground-truth distance, and by distance to the nearest input return): the
@@ -134,13 +151,16 @@ void writeMarkdown(const std::string& dir, const Evaluator& ev, const std::vecto
 
 void writeCsv(const std::string& dir, const Evaluator& ev) {
   std::ofstream csv = openOut(dir + "/frames.csv");
-  csv << "frame,stamp_ns,method,los,protocol,rmse_mm,mae_mm,irmse_1_per_km,imae_1_per_km,delta1,coverage,pixels,"
-         "input_pixels,time_ms\n";
-  for (const auto& r : ev.records())
-    csv << r.frame << "," << r.stamp_ns << "," << r.method << "," << r.los << "," << protocolName(r.protocol) << ","
+  csv << "frame,source,stamp_ns,method,los,protocol,holdout,seen_in_training,rmse_mm,mae_mm,irmse_1_per_km,"
+         "imae_1_per_km,delta1,coverage,rmse_miss_as_error_mm,pixels,input_pixels,time_ms\n";
+  for (const auto& r : ev.records()) {
+    const FrameInfo& f = ev.frameInfos().at(r.frame);
+    csv << r.frame << "," << f.source.name << "," << r.stamp_ns << "," << r.method << "," << r.los << ","
+        << protocolName(r.protocol) << "," << f.holdout.str() << "," << f.seen_in_training << ","
         << r.metrics.rmse_mm << "," << r.metrics.mae_mm << "," << r.metrics.irmse_km << "," << r.metrics.imae_km << ","
-        << r.metrics.delta1 << "," << r.metrics.coverage << "," << r.metrics.pixels << "," << r.input_pixels << ","
-        << r.time_ms << "\n";
+        << r.metrics.delta1 << "," << r.metrics.coverage << "," << r.metrics_strict.rmse_mm << "," << r.metrics.pixels
+        << "," << r.input_pixels << "," << r.time_ms << "\n";
+  }
 }
 
 void writePlots(const std::string& dir, const Evaluator& ev, const std::vector<MethodSummary>& summary) {

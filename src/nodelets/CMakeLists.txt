@@ -55,8 +55,9 @@ if(CATKIN_ENABLE_TESTING)
     DEPENDENCIES test_dense_depth_node listereo_nodelets listereo_test_model)
   target_include_directories(test_dense_depth_node PRIVATE ${catkin_INCLUDE_DIRS}
     ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
-  target_link_libraries(test_dense_depth_node listereo_ros ${catkin_LIBRARIES} gtest)
-  target_compile_definitions(test_dense_depth_node PRIVATE LISTEREO_TEST_DATA="${LISTEREO_DATA_DIR}")
+  target_link_libraries(test_dense_depth_node listereo_ros listereo_eval ${catkin_LIBRARIES} gtest)
+  target_compile_definitions(test_dense_depth_node PRIVATE LISTEREO_TEST_DATA="${LISTEREO_DATA_DIR}"
+                             LISTEREO_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
   add_dependencies(test_dense_depth_node listereo_nodelets listereo_test_model ${PROJECT_NAME}_generate_messages_cpp)
   # `make tests` must build the rostest's node too (a fresh workspace otherwise lacks it).
   add_dependencies(tests test_dense_depth_node)

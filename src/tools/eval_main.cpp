@@ -2,8 +2,10 @@
 // of bags, or of a generated synthetic sequence, and writes a report folder.
 //
 //   listereo_eval --bag drive.bag [--bag more.bag] --methods ip_basic,sgbm,listereo:models/listereo_lite.pt
-//                 [--los 0.01,0.1,0.3,0.6,0.8,1] [--out out/eval] [--max-frames N] [--visualize 3]
+//                 [--holdout rings:4] [--los 0.01,0.1,0.3,0.6,0.8,1] [--out out/eval] [--max-frames N]
 //   listereo_eval --sim-seed 7 --sim-frames 20 ...       (synthetic street, ground truth)
+// Every run uses config/pipeline.yaml (or --pipeline FILE): the projection, anchoring and mask the node runs.
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 #include <string>
@@ -31,6 +33,8 @@ struct Args {
   std::string device = "auto";
   int threads = 0;
   std::string lidar = "auto";
+  std::string pipeline = std::string(LISTEREO_CONFIG_DIR) + "/pipeline.yaml";
+  bool skip_bad_frames = false;
 };
 
 std::vector<std::string> splitList(const std::string& s) {
@@ -52,7 +56,17 @@ int usage(const std::string& error = "") {
                "  --out DIR         report folder (default out/eval)\n"
                "  --max-frames N    per bag (default all)\n"
                "  --visualize N     frames with image panels (default 3)\n"
-               "  --held-out F      fraction of LiDAR pixels withheld where there is no ground truth (default 0.2)\n"
+               "  --holdout SPEC    what is withheld from every method's input, on every frame (core/holdout.h):\n"
+               "                    rings:K (every K-th laser ring), input-rings:K (only every K-th ring kept: a\n"
+               "                    sparser sensor), rows:K (every K-th occupied row of a sparse depth image),\n"
+               "                    pixels:F (a fraction of the pixels), none. The target is the frame's ground\n"
+               "                    truth where it has one, else the withheld returns. Default: none on frames\n"
+               "                    with ground truth, pixels:0.2 (--held-out) on the others\n"
+               "  --held-out F      the default pixel fraction withheld where there is no ground truth (0.2)\n"
+               "  --pipeline FILE   projection / anchoring / mask settings (default: the package's config/pipeline.yaml)\n"
+               "  --seen-in-training LIST   bag file names whose frames the networks saw in training: the report\n"
+               "                    marks every frame seen or unseen (models/MODEL.md says what the shipped model saw)\n"
+               "  --skip-bad-frames  report a frame that cannot be scored and go on (default: stop with the error)\n"
                "  --lidar auto|cloud|sparse_depth   the bag's LiDAR input (default auto)\n"
                "  --device auto|cpu|cuda, --threads N   for LiStereo checkpoints\n";
   return 2;
@@ -62,6 +76,11 @@ bool parse(int argc, char** argv, Args& a, std::string& error) {
   for (int i = 1; i < argc; ++i) {
     const std::string k = argv[i];
     if (k.rfind("__", 0) == 0) continue;  // roslaunch's __name:= etc.
+    if (k == "--help" || k == "-h") return error = "", false;
+    if (k == "--skip-bad-frames") {
+      a.skip_bad_frames = true;
+      continue;
+    }
     if (i + 1 >= argc) return error = "missing value after " + k, false;
     const std::string v = argv[++i];
     try {
@@ -75,11 +94,16 @@ bool parse(int argc, char** argv, Args& a, std::string& error) {
       } else if (k == "--out") a.out = v;
       else if (k == "--max-frames") a.max_frames = std::stoul(v);
       else if (k == "--visualize") a.options.visualize_frames = std::stoi(v);
-      else if (k == "--held-out") a.options.held_out_fraction = std::stod(v);
+      else if (k == "--held-out") a.options.held_out = HoldoutSpec::parse("pixels:" + v);
+      else if (k == "--holdout") a.options.holdout = HoldoutSpec::parse(v);
+      else if (k == "--pipeline") a.pipeline = v;
+      else if (k == "--seen-in-training") a.options.seen_in_training = splitList(v);
       else if (k == "--lidar") a.lidar = v;
       else if (k == "--device") a.device = v;
       else if (k == "--threads") a.threads = std::stoi(v);
       else return error = "unknown option " + k, false;
+    } catch (const std::invalid_argument& e) {
+      return error = "bad value '" + v + "' for " + k + (std::string(e.what()).find(' ') != std::string::npos ? std::string(": ") + e.what() : ""), false;
     } catch (const std::exception&) {
       return error = "bad value '" + v + "' for " + k, false;
     }
@@ -96,7 +120,9 @@ std::vector<std::unique_ptr<eval::DepthMethod>> makeMethods(const Args& a) {
     bool network = false;
     for (const auto& [prefix, anchored] : networks)
       if (name.rfind(prefix, 0) == 0) {
-        m.push_back(eval::makeLiStereoMethod(name.substr(prefix.size()), a.device, a.threads, anchored));
+        m.push_back(eval::makeLiStereoMethod(name.substr(prefix.size()), a.device, a.threads,
+                                             anchored && a.options.pipeline.anchoring.enabled,
+                                             a.options.pipeline.mask_above_scan));
         network = true;
       }
     if (!network) m.push_back(eval::makeBaseline(name));
@@ -111,7 +137,22 @@ int main(int argc, char** argv) {
   std::string error;
   if (!parse(argc, argv, args, error)) return usage(error);
   try {
+    args.options.pipeline = loadPipelineOptions(args.pipeline);
     eval::Evaluator evaluator(makeMethods(args), args.options);
+    std::size_t skipped = 0;
+    // One frame that cannot be scored (a malformed message, a frame without a target) stops the run,
+    // or, with --skip-bad-frames, is reported and left out.
+    auto add = [&](const StereoLidarFrame& f, const KittiStereoCalib& calib, const eval::FrameSource& src) {
+      try {
+        evaluator.addFrame(f, calib, src);
+      } catch (const std::invalid_argument& e) {
+        if (!args.skip_bad_frames)
+          throw std::runtime_error(src.name + " frame " + std::to_string(src.index) + ": " + e.what() +
+                                   " (--skip-bad-frames leaves such frames out)");
+        std::cerr << "\nlistereo_eval: skipped " << src.name << " frame " << src.index << ": " << e.what() << "\n";
+        ++skipped;
+      }
+    };
     std::string source;
     auto progress = [&](std::size_t n, const std::string& what) {
       std::cerr << "\r" << what << ": frame " << n << std::flush;
@@ -121,29 +162,42 @@ int main(int argc, char** argv) {
       cfg.seed = static_cast<std::uint64_t>(args.sim_seed);
       cfg.frames = args.sim_frames;
       const sim::Generator gen(cfg);
+      const std::string name = "synthetic seed " + std::to_string(cfg.seed);
       for (int i = 0; i < gen.frameCount(); ++i) {
-        evaluator.addFrame(gen.frame(i).frame, gen.calib());
-        progress(i + 1, "synthetic seed " + std::to_string(cfg.seed));
+        add(gen.frame(i).frame, gen.calib(), {name, static_cast<std::size_t>(i)});
+        progress(i + 1, name);
       }
       source = "synthetic street, seed " + std::to_string(cfg.seed) + ", " + std::to_string(cfg.frames) + " frames";
     }
     if (!args.bags.empty()) {
       listereo::ros::BagReaderOptions ro;
       ro.max_frames = args.max_frames;
+      ro.sync = listereo::ros::SyncPolicy::from(args.options.pipeline.sync);
       ro.lidar = args.lidar == "cloud"          ? listereo::ros::LidarInput::kCloud
                  : args.lidar == "sparse_depth" ? listereo::ros::LidarInput::kSparseDepth
                                                 : listereo::ros::LidarInput::kAuto;
       const listereo::ros::BagFrameReader reader(ro);
       for (const auto& bag : args.bags) {
         std::size_t n = 0;
-        reader.read(bag, [&](const StereoLidarFrame& f, const KittiStereoCalib& calib) {
-          evaluator.addFrame(f, calib);
-          progress(++n, bag);
-        });
+        const std::string name = std::filesystem::path(bag).filename().string();
+        try {
+          reader.read(bag, [&](const StereoLidarFrame& f, const KittiStereoCalib& calib) {
+            add(f, calib, {name, n});
+            progress(++n, bag);
+          });
+        } catch (const std::exception& e) {
+          // rosbag's own words for a bag whose recorder was killed; say what fixes it.
+          const std::string what = e.what();
+          if (what.find("unindexed") != std::string::npos || what.find("ndex") != std::string::npos)
+            throw std::runtime_error(what + " (a truncated or unindexed bag: `rosbag reindex " + bag + "` repairs it)");
+          throw;
+        }
         source += (source.empty() ? "" : ", ") + bag;
       }
     }
     std::cerr << "\n";
+    if (evaluator.frames() == 0) throw std::runtime_error("no frame could be scored");
+    if (skipped) std::cerr << "listereo_eval: " << skipped << " frames skipped (see above)\n";
     eval::writeReport(args.out, evaluator, source);
     std::cout << "wrote " << args.out << "/summary.md (" << evaluator.frames() << " frames)\n";
   } catch (const std::exception& e) {

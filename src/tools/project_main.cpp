@@ -6,10 +6,10 @@
 #include <string>
 
 #include <opencv2/imgcodecs.hpp>
-#include <yaml-cpp/yaml.h>
 
 #include "listereo/core/kitti_calib.h"
 #include "listereo/core/kitti_io.h"
+#include "listereo/core/pipeline_options.h"
 #include "listereo/core/projection.h"
 #include "listereo/core/visualization.h"
 
@@ -22,7 +22,7 @@ int usage() {
   std::cerr << "usage: listereo_project [--frame DIR] [--out DIR] [--config FILE]\n"
                "  DIR holds calib.txt, left.png, lidar.bin (KITTI object format); default: the bundled frame\n"
                "  --out     where to write sparse_depth.png, sparse_depth_color.png, sparse_overlay.png (default: out/demo)\n"
-               "  --config  YAML with min_range/max_range [m] (default: config/listereo.yaml)\n";
+               "  --config  pipeline YAML (min_range/max_range [m], ...; default: config/pipeline.yaml)\n";
   return 2;
 }
 
@@ -31,7 +31,7 @@ int usage() {
 int main(int argc, char** argv) {
   std::string frame = std::string(LISTEREO_DATA_DIR) + "/kitti_object";
   std::string out_dir = "out/demo";
-  std::string config = std::string(LISTEREO_CONFIG_DIR) + "/listereo.yaml";
+  std::string config = std::string(LISTEREO_CONFIG_DIR) + "/pipeline.yaml";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a.rfind("__", 0) == 0) continue;  // roslaunch's __name:= and __log:=
@@ -42,10 +42,7 @@ int main(int argc, char** argv) {
     else return usage();
   }
   try {
-    ProjectionOptions options;
-    const YAML::Node yaml = YAML::LoadFile(config);
-    options.min_range = yaml["min_range"].as<double>(options.min_range);
-    options.max_range = yaml["max_range"].as<double>(options.max_range);
+    const ProjectionOptions options = loadPipelineOptions(config).projection;
 
     const cv::Mat left = cv::imread(frame + "/left.png", cv::IMREAD_COLOR);
     if (left.empty()) throw std::runtime_error("cannot read " + frame + "/left.png");

@@ -30,20 +30,12 @@ ros::BagReaderOptions readerOptions(const TrainConfig& c, BagRole role) {
   o.lidar = c.lidar_input == "cloud"          ? ros::LidarInput::kCloud
             : c.lidar_input == "sparse_depth" ? ros::LidarInput::kSparseDepth
                                               : ros::LidarInput::kAuto;
-  o.sync.approximate = c.approximate_sync;
-  o.sync.queue_size = static_cast<std::uint32_t>(c.queue_size);
-  o.sync.max_interval = c.max_interval;
+  o.sync = ros::SyncPolicy::from(c.pipeline_options.sync);
   o.max_frames = static_cast<std::size_t>(c.max_frames);
   return o;
 }
 
-ProjectionOptions projectionOptions(const TrainConfig& c) {
-  ProjectionOptions p;
-  p.min_range = c.min_range;
-  p.max_range = c.max_range;
-  p.min_depth = c.min_depth;
-  return p;
-}
+ProjectionOptions projectionOptions(const TrainConfig& c) { return c.pipeline_options.projection; }
 
 std::string cacheDir(const TrainConfig& c) { return c.cache_dir.empty() ? c.output_dir + "/cache" : c.cache_dir; }
 

@@ -28,12 +28,8 @@ void forEachField(Config& c, F&& f) {
   f("lidar_input", c.lidar_input);
   f("gt_topic", c.gt_topic);
   f("val_gt_topic", c.val_gt_topic);
-  f("approximate_sync", c.approximate_sync);
-  f("queue_size", c.queue_size);
-  f("max_interval", c.max_interval);
-  f("min_range", c.min_range);
-  f("max_range", c.max_range);
-  f("min_depth", c.min_depth);
+  f("pipeline", c.pipeline);
+  forEachPipelineKey(c.pipeline_options, [&](const char* key, auto& field, const char*) { f(key, field); });
   f("max_frames", c.max_frames);
   f("cache_dir", c.cache_dir);
   f("model_config", c.model_config);
@@ -141,9 +137,11 @@ double TrainConfig::learningRateAt(int epoch) const {
 void TrainConfig::validate() const {
   require(lidar_input == "auto" || lidar_input == "cloud" || lidar_input == "sparse_depth",
           "lidar_input must be auto, cloud or sparse_depth, got '" + lidar_input + "'");
-  require(queue_size >= 1, "queue_size must be >= 1");
-  require(min_range >= 0 && max_range > min_range, "need 0 <= min_range < max_range [m]");
-  require(min_depth > 0, "min_depth must be > 0 [m]");
+  try {
+    pipeline_options.validate();
+  } catch (const std::invalid_argument& e) {
+    require(false, e.what());
+  }
   require(max_frames >= 0, "max_frames must be >= 0 (0 = all)");
   require(epochs >= 1, "epochs must be >= 1");
   require(batch_size >= 1, "batch_size must be >= 1");
@@ -254,6 +252,24 @@ TrainConfig loadTrainConfig(const std::string& path) {
   text << in.rdbuf();
   TrainConfig c = TrainConfig::fromYaml(text.str(), "train config " + path);
   const fs::path dir = fs::path(path).parent_path();
+  if (!c.pipeline.empty()) {
+    // The pipeline file gives every pipeline key the train YAML itself does not set.
+    c.pipeline = resolve(dir, c.pipeline);
+    PipelineOptions file;
+    try {
+      file = loadPipelineOptions(c.pipeline);
+    } catch (const std::runtime_error& e) {
+      throw std::invalid_argument("train config " + path + ": " + e.what());
+    }
+    const YAML::Node root = YAML::Load(text.str());
+    forEachPipelineKey(file, [&](const char* key, const auto& value, const char*) {
+      if (root[key]) return;
+      forEachPipelineKey(c.pipeline_options, [&](const char* k, auto& field, const char*) {
+        if constexpr (std::is_same_v<std::decay_t<decltype(field)>, std::decay_t<decltype(value)>>)
+          if (std::string(k) == key) field = value;
+      });
+    });
+  }
   c.model_config = resolve(dir, c.model_config);
   if (!c.init_weights.empty()) c.init_weights = resolve(dir, c.init_weights);
   for (auto& b : c.train_bags) b = resolve(dir, b);

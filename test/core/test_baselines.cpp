@@ -149,6 +149,11 @@ TEST(Baselines, RealKittiFrameWithHeldOutLidar) {
   EXPECT_LT(nn.rmse_mm, 5000.0);
   EXPECT_LT(ip.rmse_mm, nn.rmse_mm);  // IP-Basic beats the nearest-neighbour floor
   EXPECT_GT(sgbm.coverage, 0.6);
+  // SGBM leaves pixels invalid: the devkit's fill scores them from their row, below the full-miss figure.
+  const DepthMetrics sgbm_strict =
+      computeDepthMetrics(sgbmStereo(left, right, calib.camera).depth, held, {}, MissPolicy::kAsError);
+  EXPECT_LT(sgbm.rmse_mm, 0.9 * sgbm_strict.rmse_mm);
+  EXPECT_DOUBLE_EQ(sgbm.coverage, sgbm_strict.coverage);
   std::cout << "held-out RMSE [mm]: nn " << nn.rmse_mm << ", ip-basic " << ip.rmse_mm << ", sgbm " << sgbm.rmse_mm
-            << " (coverage " << sgbm.coverage << ")" << std::endl;
+            << " (coverage " << sgbm.coverage << "; " << sgbm_strict.rmse_mm << " with a miss as an error)" << std::endl;
 }

@@ -45,14 +45,20 @@ TEST(Metrics, PerImageAveragingDiffersFromPooling) {
   EXPECT_EQ(acc.mean().pixels, 3u);
 }
 
-TEST(Metrics, MissingPredictionIsAMiss) {
+TEST(Metrics, MissingPredictionIsAMissAsError) {
   cv::Mat gt = (cv::Mat_<float>(1, 2) << 10.f, 20.f);
   cv::Mat pred = (cv::Mat_<float>(1, 2) << kNaN, 20.f);
-  const DepthMetrics m = computeDepthMetrics(pred, gt);
+  const DepthMetrics m = computeDepthMetrics(pred, gt, {}, MissPolicy::kAsError);
   EXPECT_NEAR(m.rmse_mm, std::sqrt(1e8 / 2), 1e-6);  // the miss costs the full 10 m
   EXPECT_NEAR(m.imae_km, 100.0 / 2, 1e-9);           // and the full 1/gt = 100 1/km
   EXPECT_DOUBLE_EQ(m.coverage, 0.5);
   EXPECT_DOUBLE_EQ(m.delta1, 0.5);
+  // The devkit's default fills the miss from its row (the leading gap takes 20 m): 10 m off.
+  const DepthMetrics devkit = computeDepthMetrics(pred, gt);
+  EXPECT_NEAR(devkit.rmse_mm, std::sqrt(1e8 / 2), 1e-6);
+  EXPECT_DOUBLE_EQ(devkit.delta1, 0.5);
+  EXPECT_DOUBLE_EQ(devkit.coverage, 0.5);
+  EXPECT_NEAR(devkit.imae_km, (100.0 - 50.0) / 2, 1e-9);  // 1/20 m instead of "infinitely far"
 }
 
 TEST(Metrics, RejectsMismatchedImages) {

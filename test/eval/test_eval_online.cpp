@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <ros/ros.h>
 
+#include "listereo/core/pipeline_options.h"
 #include "listereo/eval/evaluator.h"
 #include "listereo/eval/listereo_method.h"
 #include "listereo/ros/bag_frame_reader.h"
@@ -38,9 +39,13 @@ TEST(EvalOnline, OfflineAndOnlineAgreeWithinOnePercent) {
   std::ifstream in(summary);
   const nlohmann::json online = nlohmann::json::parse(in);
 
+  // Offline as listereo_eval runs it: the node's pipeline file, its anchoring and its mask.
+  eval::EvalOptions options;
+  options.pipeline = loadPipelineOptions(std::string(LISTEREO_CONFIG_DIR) + "/pipeline.yaml");
   std::vector<std::unique_ptr<eval::DepthMethod>> methods;
-  methods.push_back(eval::makeLiStereoMethod(model, "cpu", 0));
-  eval::Evaluator offline(std::move(methods), {});
+  methods.push_back(eval::makeLiStereoMethod(model, "cpu", 0, options.pipeline.anchoring.enabled,
+                                             options.pipeline.mask_above_scan));
+  eval::Evaluator offline(std::move(methods), options);
   const listereo::ros::BagFrameReader reader;
   reader.read(bag, [&](const StereoLidarFrame& f, const KittiStereoCalib& calib) { offline.addFrame(f, calib); });
   ASSERT_EQ(offline.protocols(), std::vector<eval::Protocol>{eval::Protocol::GroundTruth});

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -123,6 +124,8 @@ TEST(Evaluator, ReportFilesDecodeAndParse) {
   EXPECT_EQ(j["results"][0]["bins"].size(), 4u);
   EXPECT_EQ(j["results"][0]["gap_bins"].size(), 4u);
   EXPECT_EQ(j["protocols"][0], "held_out_lidar");
+  EXPECT_EQ(j["frame_list"].size(), 2u);
+  EXPECT_TRUE(j["results"][0].contains("mean_strict"));
   for (const char* png : {"rmse_vs_los.png", "rmse_vs_distance.png", "frame_0000.png"})
     EXPECT_FALSE(cv::imread(dir + "/" + png).empty()) << png;
   EXPECT_FALSE(fs::exists(dir + "/frame_0001.png"));  // only the first N frames get panels
@@ -133,7 +136,9 @@ TEST(Evaluator, ReportFilesDecodeAndParse) {
   std::ifstream md(dir + "/summary.md");
   const std::string text((std::istreambuf_iterator<char>(md)), {});
   EXPECT_NE(text.find("| ip_basic |"), std::string::npos);
-  EXPECT_NE(text.find("held-out LiDAR"), std::string::npos);
+  EXPECT_NE(text.find("| held_out_lidar | pixels:0.2 |"), std::string::npos);
+  EXPECT_NE(text.find("RMSE mm, miss = error"), std::string::npos);
+  EXPECT_NE(text.find("interpolateBackground"), std::string::npos);
   EXPECT_NE(text.find("distance to the nearest LiDAR input pixel"), std::string::npos);
   EXPECT_NE(text.find("## Mean signed error [mm] (prediction - ground truth) per ground-truth distance"),
             std::string::npos);
@@ -141,6 +146,67 @@ TEST(Evaluator, ReportFilesDecodeAndParse) {
             std::string::npos);
   EXPECT_NE(text.find("## RMSE [mm] per distance to the nearest LiDAR input pixel (LoS 0.3)"), std::string::npos);
   EXPECT_TRUE(j["results"][0]["mean"].contains("bias_mm")) << j["results"][0].dump();
+}
+
+TEST(Evaluator, RingHoldOutOnTheRealScanScoresTheWithheldRings) {
+  // rings:4 and input-rings:4 on the real HDL-64 scan: the target is the withheld rings, the input the others;
+  // nearest fill has to reach across a ring now, so it does worse than with pixels withheld at random.
+  double nearest_rmse[3] = {};
+  const char* specs[3] = {"pixels:0.2", "rings:4", "input-rings:4"};
+  for (int i = 0; i < 3; ++i) {
+    EvalOptions opt;
+    opt.holdout = HoldoutSpec::parse(specs[i]);
+    opt.seen_in_training = {"kitti_object.bag"};
+    Evaluator ev(methods({"nearest", "sgbm"}), opt);
+    ev.addFrame(realFrame().frame, realFrame().calib, {"kitti_object.bag", 0});
+    ASSERT_EQ(ev.frameInfos().size(), 1u);
+    const FrameInfo& f = ev.frameInfos()[0];
+    EXPECT_EQ(f.holdout.str(), specs[i]);
+    EXPECT_TRUE(f.seen_in_training);
+    EXPECT_EQ(f.protocol, Protocol::HeldOutLidar);
+    if (f.holdout.needsScan()) {
+      EXPECT_GE(f.rings.rings, 60);
+      EXPECT_EQ(f.rings.source, RingSource::kScanOrder);
+    }
+    const auto s = ev.summary();
+    nearest_rmse[i] = find(s, "nearest", 1.0).mean.rmse_mm;
+    // Devkit scoring fills SGBM's holes; the miss-as-error figure is kept beside it.
+    const MethodSummary& sgbm = find(s, "sgbm", 1.0);
+    EXPECT_LT(sgbm.mean.rmse_mm, sgbm.mean_strict.rmse_mm);
+    EXPECT_LT(sgbm.mean.coverage, 1.0);
+    EXPECT_EQ(sgbm.mean.coverage, sgbm.mean_strict.coverage);
+  }
+  // Between the rings, and from a 16-beam input, is harder than beside a return on the same ring.
+  EXPECT_GT(nearest_rmse[1], 1.1 * nearest_rmse[0]);
+  EXPECT_GT(nearest_rmse[2], 1.1 * nearest_rmse[0]);
+  std::cout << "nearest fill RMSE [mm]: pixels:0.2 " << nearest_rmse[0] << ", rings:4 " << nearest_rmse[1]
+            << ", input-rings:4 " << nearest_rmse[2] << std::endl;
+}
+
+TEST(Evaluator, HoldOutOnFramesWithGroundTruthThinsTheInputAndScoresTheGroundTruth) {
+  StereoLidarFrame f = realFrame().frame;
+  const cv::Mat sparse = projectToSparseDepth(PointBuffer::fromFloats(f.scan.xyzi.data(), f.scan.size()),
+                                              realFrame().calib.T_cam_velo, realFrame().calib.camera)
+                             .depth;
+  f.depth_gt = sparse.clone();
+  EvalOptions opt;
+  opt.holdout = HoldoutSpec::parse("rings:2");
+  Evaluator ev(methods({"nearest"}), opt);
+  ev.addFrame(f, realFrame().calib);
+  EXPECT_EQ(ev.frameInfos()[0].protocol, Protocol::GroundTruth);
+  EXPECT_EQ(ev.frameInfos()[0].target_pixels, static_cast<std::size_t>(cv::countNonZero(sparse)));
+  EXPECT_GT(ev.summary()[0].mean.rmse_mm, 100.0);  // no longer exact: half of the rings are not in the input
+  // rows:K needs no scan; ring hold-outs do.
+  StereoLidarFrame image_only = f;
+  image_only.scan = {};
+  image_only.depth_sparse = sparse;
+  EXPECT_THROW(ev.addFrame(image_only, realFrame().calib), std::invalid_argument);
+  EvalOptions rows;
+  rows.holdout = HoldoutSpec::parse("rows:4");
+  image_only.depth_gt = cv::Mat();
+  Evaluator ev_rows(methods({"nearest"}), rows);
+  ev_rows.addFrame(image_only, realFrame().calib);
+  EXPECT_GT(ev_rows.frameInfos()[0].target_pixels, 2000u);
 }
 
 TEST(Evaluator, BadInputIsAClearError) {

@@ -20,8 +20,12 @@
 #include <tf2_ros/static_transform_broadcaster.h>
 
 #include "listereo/FusionStats.h"
+#include "listereo/core/holdout.h"
 #include "listereo/core/kitti_io.h"
+#include "listereo/core/pipeline_options.h"
 #include "listereo/core/scan_coverage.h"
+#include "listereo/eval/evaluator.h"
+#include "listereo/ros/bag_frame_reader.h"
 #include "listereo/ros/conversions.h"
 #include "listereo/ros/kitti_bag.h"
 
@@ -272,6 +276,47 @@ TEST_F(DenseDepthNodeTest, ReplayedFrameGivesConsistentOutputs) {
     }
   EXPECT_EQ(mismatched, 0);
   EXPECT_NEAR(stats.get()->above_scan_fraction, masked / static_cast<double>(W * H), 1e-6);
+}
+
+// listereo_eval runs the method as the node runs it: the bag read back by the evaluator's reader, projected
+// with config/pipeline.yaml, gives every method exactly the sparse depth the node publishes for that frame.
+TEST_F(DenseDepthNodeTest, OfflineEvaluatorSeesTheNodesSparseDepth) {
+  Latest<sensor_msgs::Image> sparse;
+  auto sub = nh_->subscribe("/listereo/sparse_depth/image", 1, &Latest<sensor_msgs::Image>::cb, &sparse);
+  ASSERT_TRUE(waitFor([] { return pub_left_.getNumSubscribers() > 0 && pub_cloud_.getNumSubscribers() > 0; }, 10.0));
+  broadcastTf();
+  ::ros::WallDuration(0.5).sleep();
+  const ::ros::Time t = nextStamp();
+  publish(good_, t);
+  ASSERT_TRUE(waitFor([&] { return sparse.get() && sparse.get()->header.stamp == t; }));
+  const cv::Mat node = listereo::ros::depthImageFromMsg(*sparse.get());
+
+  // What a method sees in listereo_eval (default protocol on a frame without ground truth: pixels:0.2).
+  struct Recorder : eval::DepthMethod {
+    cv::Mat input;
+    std::string name() const override { return "recorder"; }
+    std::string description() const override { return "keeps its input"; }
+    cv::Mat complete(const eval::MethodInput& in) override {
+      input = in.sparse.clone();
+      return cv::Mat::zeros(in.sparse.size(), CV_32FC1);
+    }
+  };
+  auto recorder = std::make_unique<Recorder>();
+  Recorder* seen = recorder.get();
+  std::vector<std::unique_ptr<eval::DepthMethod>> methods;
+  methods.push_back(std::move(recorder));
+  eval::EvalOptions options;
+  options.pipeline = loadPipelineOptions(std::string(LISTEREO_CONFIG_DIR) + "/pipeline.yaml");
+  eval::Evaluator evaluator(std::move(methods), options);
+  listereo::ros::BagFrameReader(listereo::ros::BagReaderOptions{})
+      .read(::testing::TempDir() + "nodelet_replay.bag",
+            [&](const StereoLidarFrame& f, const KittiStereoCalib& calib) { evaluator.addFrame(f, calib); });
+  ASSERT_EQ(evaluator.frames(), 1u);
+  const cv::Mat expected = holdOut(node, options.held_out).input;
+  ASSERT_EQ(seen->input.size(), expected.size());
+  EXPECT_GT(cv::countNonZero(expected), 10000);
+  EXPECT_EQ(cv::countNonZero(cv::abs(seen->input - expected) > 1e-4f), 0)
+      << "listereo_eval projects the frame differently from the node (" << describe(options.pipeline) << ")";
 }
 
 // Each bad input: a report that names the problem, the node stays alive, the next good frame is processed.

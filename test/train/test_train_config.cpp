@@ -2,9 +2,11 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include "listereo/train/train_config.h"
 
+using namespace listereo;
 using namespace listereo::train;
 namespace fs = std::filesystem;
 
@@ -27,11 +29,17 @@ TEST(TrainConfig, ShippedFileHoldsThePapersSettings) {
   EXPECT_DOUBLE_EQ(c.learningRateAt(6), 5e-5);
   EXPECT_DOUBLE_EQ(c.learningRateAt(11), 5e-5);
   EXPECT_TRUE(fs::exists(c.model_config)) << "resolved against the YAML's folder: " << c.model_config;
-  // The file sets every key, and to the struct's defaults: one source of truth for both.
-  EXPECT_EQ(c.differences(TrainConfig{}), "model_config: \"model_paper.yaml\" -> \"" + c.model_config + "\"");
+  // The file sets every key, and to the struct's defaults: one source of truth for both. The pipeline's
+  // keys come from config/pipeline.yaml (test_core_pipeline_options: also the struct's defaults).
+  EXPECT_EQ(c.differences(TrainConfig{}), "pipeline: \"\" -> \"" + c.pipeline + "\", model_config: \"model_paper.yaml\" -> \"" +
+                                              c.model_config + "\"");
   std::ifstream in(std::string(LISTEREO_CONFIG_DIR) + "/train.yaml");
   std::string text((std::istreambuf_iterator<char>(in)), {});
-  for (const auto& key : TrainConfig::keys()) EXPECT_NE(text.find("\n" + key + ":"), std::string::npos) << key;
+  std::set<std::string> pipeline_keys;
+  PipelineOptions p;
+  forEachPipelineKey(p, [&](const char* key, auto&, const char*) { pipeline_keys.insert(key); });
+  for (const auto& key : TrainConfig::keys())
+    EXPECT_EQ(text.find("\n" + key + ":") != std::string::npos, pipeline_keys.count(key) == 0) << key;
   c.validate();
 }
 
@@ -54,7 +62,7 @@ TEST(TrainConfig, EveryKeyCanBeSetFromText) {
   c.set("left_image_topic", "/cam: left");  // strings are taken verbatim, not parsed as YAML
   EXPECT_EQ(c.epochs, 3);
   EXPECT_DOUBLE_EQ(c.learning_rate, 2e-4);
-  EXPECT_FALSE(c.approximate_sync);
+  EXPECT_FALSE(c.pipeline_options.sync.approximate);  // a pipeline key is a train key too
   EXPECT_EQ(c.train_bags, (std::vector<std::string>{"a.bag", "b.bag"}));
   EXPECT_EQ(c.val_bags, (std::vector<std::string>{"c.bag", "d.bag"}));
   EXPECT_EQ(c.lr_milestones, (std::vector<int>{2, 4}));
@@ -71,6 +79,27 @@ TEST(TrainConfig, EveryKeyCanBeSetFromText) {
   }
   EXPECT_THROW(c.set("epochs", "three"), std::invalid_argument);
   EXPECT_THROW(c.set("approximate_sync", "maybe"), std::invalid_argument);
+}
+
+TEST(TrainConfig, ThePipelineFileGivesTheNodesProjectionAndTheTrainYamlOverridesIt) {
+  // config/train.yaml names config/pipeline.yaml: training projects scans as the node does.
+  const TrainConfig shipped = loadTrainConfig(std::string(LISTEREO_CONFIG_DIR) + "/train.yaml");
+  const PipelineOptions node = loadPipelineOptions(std::string(LISTEREO_CONFIG_DIR) + "/pipeline.yaml");
+  EXPECT_EQ(describe(shipped.pipeline_options), describe(node));
+  EXPECT_EQ(shipped.pipeline, std::string(LISTEREO_CONFIG_DIR) + "/pipeline.yaml");
+
+  const std::string dir = ::testing::TempDir() + "/train_pipeline";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/pipe.yaml") << "min_range: 4.0\nmax_range: 60\nqueue_size: 7\n";
+  std::ofstream(dir + "/train.yaml") << "pipeline: pipe.yaml\nmax_range: 50\n";
+  const TrainConfig c = loadTrainConfig(dir + "/train.yaml");
+  EXPECT_DOUBLE_EQ(c.pipeline_options.projection.min_range, 4.0);   // from the pipeline file
+  EXPECT_DOUBLE_EQ(c.pipeline_options.projection.max_range, 50.0);  // the train YAML's own key wins
+  EXPECT_EQ(c.pipeline_options.sync.queue_size, 7);
+  std::ofstream(dir + "/bad.yaml") << "pipeline: pipe.yaml\nmin_range: 70\n";  // 70 > the file's max_range 60
+  EXPECT_THROW(loadTrainConfig(dir + "/bad.yaml").validate(), std::invalid_argument);
+  std::ofstream(dir + "/missing.yaml") << "pipeline: nowhere.yaml\n";
+  EXPECT_THROW(loadTrainConfig(dir + "/missing.yaml"), std::invalid_argument);
 }
 
 TEST(TrainConfig, YamlRoundTripIsExact) {

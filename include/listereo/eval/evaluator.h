@@ -1,20 +1,25 @@
 #pragma once
 /// @file Scores depth-completion methods frame by frame with the KITTI metrics.
 ///
-/// Protocol per frame: with ground truth (frame.depth_gt) every method gets the whole sparse
-/// input and is scored on the ground truth; without it, a fixed fraction of the LiDAR pixels
-/// is withheld from the input and scored ("held-out LiDAR"). At each level of sparsity (LoS)
-/// the input is subsampled first, always from the same pixels (pixel hash, fixed seed).
+/// Protocol per frame: the hold-out (core/holdout.h) decides which LiDAR returns a method gets;
+/// the target is the frame's ground truth (frame.depth_gt) where it has one, else the withheld
+/// returns ("held-out LiDAR"). By default a frame with ground truth gets every return and one
+/// without gets pixels:0.2; EvalOptions::holdout applies one protocol to every frame. At each
+/// level of sparsity (LoS) the input is then subsampled, always from the same pixels (pixel hash,
+/// fixed seed). Scores are the KITTI devkit's (its interpolateBackground fill of a prediction's
+/// gaps, core/metrics.h) with the miss-as-error figure and the coverage beside them.
 
 #include <limits>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "listereo/core/frame.h"
+#include "listereo/core/holdout.h"
 #include "listereo/core/metrics.h"
-#include "listereo/core/projection.h"
+#include "listereo/core/pipeline_options.h"
 #include "listereo/eval/depth_method.h"
 
 namespace listereo::eval {
@@ -24,15 +29,38 @@ const char* protocolName(Protocol p);
 
 struct EvalOptions {
   std::vector<double> los = {1.0};       ///< fractions of the sparse pixels kept as input
-  double held_out_fraction = 0.2;        ///< withheld when there is no ground truth
-  std::uint64_t held_out_seed = 20181001;
+  /// One protocol for every frame; unset: none where a frame has ground truth, `held_out` elsewhere.
+  std::optional<HoldoutSpec> holdout;
+  HoldoutSpec held_out;                  ///< frames without ground truth, by default (pixels:0.2)
   std::uint64_t los_seed = 4;
   std::vector<DepthRange> bins = {{0, 10}, {10, 20}, {20, 40}, {40, 80}};  ///< [m]
   /// Pixels by their distance [px] to the nearest LiDAR pixel of the method's input (min/max in px
   /// here): where a method has to rely on the images rather than on a nearby return.
   std::vector<DepthRange> gap_bins = {{0, 2}, {2, 5}, {5, 10}, {10, std::numeric_limits<float>::infinity()}};
   int visualize_frames = 3;              ///< frames for which panels are kept (at the first LoS)
-  ProjectionOptions projection;          ///< when a frame carries a scan rather than a sparse image
+  /// Projection of a frame's scan (the node's: config/pipeline.yaml); the methods built by
+  /// listereo_eval take its anchoring and mask too.
+  PipelineOptions pipeline;
+  /// Names of frame sources (bag file names) whose frames the evaluated networks saw in training:
+  /// the report marks each frame seen or unseen.
+  std::vector<std::string> seen_in_training;
+};
+
+/// Where a frame came from, for the report.
+struct FrameSource {
+  std::string name;        ///< e.g. the bag's file name, or "synthetic seed 1000"
+  std::size_t index = 0;   ///< frame within it
+};
+
+/// One frame as it was scored.
+struct FrameInfo {
+  FrameSource source;
+  std::int64_t stamp_ns = 0;
+  Protocol protocol = Protocol::GroundTruth;
+  HoldoutSpec holdout;
+  bool seen_in_training = false;  ///< its source is in EvalOptions::seen_in_training
+  std::size_t target_pixels = 0;
+  RingSplitInfo rings;            ///< ring hold-outs only
 };
 
 /// One method on one frame at one LoS.
@@ -42,7 +70,8 @@ struct FrameRecord {
   std::string method;
   double los = 1;
   Protocol protocol = Protocol::GroundTruth;
-  DepthMetrics metrics;
+  DepthMetrics metrics;         ///< devkit scoring
+  DepthMetrics metrics_strict;  ///< a miss as an error
   double time_ms = 0;  ///< the method's complete() call
   std::size_t input_pixels = 0;
 };
@@ -52,6 +81,7 @@ struct MethodSummary {
   double los = 1;
   std::size_t frames = 0;
   DepthMetrics mean;                 ///< per image, averaged over images (the devkit's figure)
+  DepthMetrics mean_strict;          ///< the same with a miss as an error (no devkit fill)
   DepthMetrics pooled;               ///< all pixels together
   std::vector<DepthMetrics> bins;    ///< mean per distance bin (frames without pixels in a bin are skipped)
   std::vector<DepthMetrics> gap_bins;  ///< mean per bin of distance to the nearest LiDAR input pixel
@@ -71,11 +101,13 @@ class Evaluator {
 
   /// Scores every method at every LoS on one frame.
   /// @throws std::invalid_argument when the frame has neither a scan nor a sparse depth image,
-  ///         or its images do not match the calibration's size.
-  void addFrame(const StereoLidarFrame& frame, const KittiStereoCalib& calib);
+  ///         its images do not match the calibration's size, the hold-out needs a scan it does not
+  ///         have, or it has no ground truth and the hold-out withholds nothing.
+  void addFrame(const StereoLidarFrame& frame, const KittiStereoCalib& calib, const FrameSource& source = {});
 
   std::vector<MethodSummary> summary() const;
   const std::vector<FrameRecord>& records() const { return records_; }
+  const std::vector<FrameInfo>& frameInfos() const { return frame_infos_; }
   const std::vector<FramePanel>& panels() const { return panels_; }
   const EvalOptions& options() const { return options_; }
   std::size_t frames() const { return frames_; }
@@ -84,7 +116,7 @@ class Evaluator {
 
  private:
   struct Accumulators {
-    DepthMetricsAccumulator all;
+    DepthMetricsAccumulator all, all_strict{{}, MissPolicy::kAsError};
     std::vector<DepthMetricsAccumulator> bins, gap_bins;
     std::vector<double> times_ms;
   };
@@ -92,6 +124,7 @@ class Evaluator {
   EvalOptions options_;
   std::map<std::pair<std::string, double>, Accumulators> acc_;
   std::vector<FrameRecord> records_;
+  std::vector<FrameInfo> frame_infos_;
   std::vector<FramePanel> panels_;
   std::size_t frames_ = 0;
 };

@@ -18,6 +18,8 @@
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/PointCloud2.h>
 
+#include "listereo/core/pipeline_options.h"
+
 namespace listereo::ros {
 
 /// How the five inputs are matched (the nodelet's parameters `approximate_sync`, `queue_size`,
@@ -28,6 +30,11 @@ struct SyncPolicy {
   /// ApproximateTime only: largest spread of the five stamps within one set [s]; <= 0: unbounded.
   /// KITTI stamps cameras and scanner within a few ms; its frames are 0.1 s apart.
   double max_interval = 0.05;
+
+  /// The pipeline's sync settings (config/pipeline.yaml, core/pipeline_options.h).
+  static SyncPolicy from(const SyncOptions& o) {
+    return {o.approximate, static_cast<std::uint32_t>(o.queue_size), o.max_interval};
+  }
 };
 
 /// A message_filters::Synchronizer of the chosen policy over (left image, left info, right

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "listereo/core/pipeline_options.h"
+
 namespace listereo::train {
 
 struct TrainConfig {
@@ -24,12 +26,11 @@ struct TrainConfig {
   /// gamma_supervised). Frames without it are skipped.
   std::string gt_topic;
   std::string val_gt_topic = "/kitti/camera_color_left/depth_gt";  ///< scored when a val frame has it
-  bool approximate_sync = true;
-  int queue_size = 10;
-  double max_interval = 0.05;  ///< [s] ApproximateTime spread of one set
-  double min_range = 2.5;      ///< [m] projection, as config/listereo.yaml
-  double max_range = 120.0;    ///< [m]
-  double min_depth = 0.1;      ///< [m]
+  /// The node's projection and sync (config/pipeline.yaml, core/pipeline_options.h), so that the
+  /// network trains on the sparse depth the node gives it. Its keys are train keys too (min_range,
+  /// approximate_sync, ...): a value in the train YAML or on the command line overrides the file.
+  std::string pipeline;        ///< the pipeline YAML (relative: to the train YAML's folder); "" = the defaults
+  PipelineOptions pipeline_options;
   int max_frames = 0;          ///< per bag, 0 = all
   std::string cache_dir;       ///< decoded-sample cache; empty = <output_dir>/cache
 

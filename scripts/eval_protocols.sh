@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# The evaluation tables of README, docs/BENCHMARKS.md and models/MODEL.md, reproducible: the bundled
+# real KITTI frames and held-out synthetic streets, every hold-out protocol of listereo_eval
+# (core/holdout.h), nearest fill, IP-Basic, SGBM and a LiStereo checkpoint (anchored, as the node
+# runs it, and the network alone) in one listereo_eval run per table, scored as the KITTI devkit does.
+#   scripts/eval_protocols.sh [OUT] [CHECKPOINT]     (default out/eval_protocols, models/listereo_lite.pt)
+# SEEN="kitti_object.bag,kitti_0023.bag" names the bags the checkpoint saw in training (models/MODEL.md:
+# the shipped model saw both); the reports mark each frame seen or unseen. Needs the build (make build).
+set -euo pipefail
+out=$(mkdir -p "${1:-$(dirname "$0")/../out/eval_protocols}" && cd "${1:-$(dirname "$0")/../out/eval_protocols}" && pwd)
+source "$(dirname "$0")/ros_env.sh" "${LISTEREO_EVAL_PORT:-11575}"
+model=$(realpath "${2:-$root/models/listereo_lite.pt}")
+seen=${SEEN-kitti_object.bag,kitti_0023.bag}
+data="$root/test/data"
+methods="nearest,ip_basic,sgbm,listereo:$model,listereo_raw:$model"
+
+echo "== bags (skipped where they exist)"
+[ -f "$out/kitti_object.bag" ] || rosrun listereo kitti_to_bag object "$data/kitti_object" -o "$out/kitti_object.bag"
+[ -f "$out/kitti_0023.bag" ] ||
+  rosrun listereo kitti_to_bag raw "$data/kitti_raw/2011_09_26/2011_09_26_drive_0023_sync" -o "$out/kitti_0023.bag"
+for s in 1000 1002; do
+  [ -f "$out/sim_seed$s.bag" ] || rosrun listereo listereo_sim --out "$out/sim_seed$s.bag" --frames 8 --seed "$s"
+done
+
+run() {  # name, listereo_eval arguments...
+  local name=$1
+  shift
+  echo "== $name"
+  rosrun listereo listereo_eval --methods "$methods" --seen-in-training "$seen" --visualize 1 --out "$out/$name" "$@"
+}
+# The object frame has the real HDL-64 scan: whole rings withheld, and a 16-beam sensor emulated.
+run object_rings4 --bag "$out/kitti_object.bag" --holdout rings:4
+run object_rings2 --bag "$out/kitti_object.bag" --holdout rings:2
+run object_input_rings4 --bag "$out/kitti_object.bag" --holdout input-rings:4
+run object_pixels --bag "$out/kitti_object.bag" --holdout pixels:0.2
+# Drive 0023 carries only the projected scan (velodyne_raw): scan lines of the image withheld.
+run raw0023_rows4 --bag "$out/kitti_0023.bag" --holdout rows:4
+run raw0023_pixels --bag "$out/kitti_0023.bag" --holdout pixels:0.2
+# Held-out synthetic streets, scored on their ground truth: the whole HDL-64 scan as input, then thinned.
+run sim_all --bag "$out/sim_seed1000.bag" --bag "$out/sim_seed1002.bag"
+run sim_input_rings2 --bag "$out/sim_seed1000.bag" --bag "$out/sim_seed1002.bag" --holdout input-rings:2
+run sim_input_rings4 --bag "$out/sim_seed1000.bag" --bag "$out/sim_seed1002.bag" --holdout input-rings:4
+
+echo "== done: $out/*/summary.md"
+for d in "$out"/*/; do
+  echo "### $(basename "$d")"
+  sed -n '/^## LoS 1$/,/^## RMSE/p' "$d/summary.md" | grep '^|'
+done
