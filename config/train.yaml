@@ -13,6 +13,7 @@ cloud_topic: /kitti/velo/pointcloud
 sparse_depth_topic: /kitti/camera_color_left/depth_sparse # 32FC1 [m]: bags of projected scans
 lidar_input: auto          # auto (cloud when the bag has it) | cloud | sparse_depth
 gt_topic: ""               # ground truth 32FC1 [m] for training: set it to train supervised
+self_supervised_bags: []   # with gt_topic: more training bags read WITHOUT ground truth (self-supervised), mixed in
 val_gt_topic: /kitti/camera_color_left/depth_gt           # validation scores it where a frame has it
 approximate_sync: true     # message_filters ApproximateTime (false: ExactTime), as the nodelet
 queue_size: 10
@@ -50,7 +51,22 @@ gamma: 0.01                # L_smooth, self-supervised
 gamma_supervised: 0.001    # L_smooth when gt_topic is set
 ssim_weight: 0.85          # lambda1 of L_photometric
 l1_weight: 0.2             # lambda2
-seed: 1                    # initial weights, data order, crops, LoS pixels
+seed: 1                    # initial weights, data order, crops, LoS pixels, augmentation draws
+
+# --- augmentation (per sample, after crop and LoS; every one off by default; docs/network.md) --------
+aug_flip: 0.0              # probability of a stereo flip: both images mirrored AND swapped, depth moved to the new left
+aug_ring_keep: [1]         # ring subsampling factors, one drawn per sample: [1, 2, 4] = 64-, 32-, 16-beam patterns
+aug_los_min: 1.0           # per-sample LoS uniform in [aug_los_min, 1] (on top of los); 1 = off
+aug_extrinsic_deg: 0.0     # LiDAR-camera rotation jitter, uniform +-deg per axis (input only; the target stays)
+aug_extrinsic_m: 0.0       # LiDAR-camera translation jitter, uniform +-m per axis (input only)
+aug_ring_spacing_deg: 0.42 # rings from elevation bins of this size where a sample has none (projected-depth bags)
+aug_brightness: 0.0        # added offset, uniform +-this, on [0, 1] intensities
+aug_contrast: 0.0          # factor about mid-grey in [1 - this, 1 + this]
+aug_gamma: 0.0             # exponent in [1 - this, 1 + this]
+aug_colour: 0.0            # per-channel gain in [1 - this, 1 + this]
+aug_noise: 0.0             # Gaussian noise, standard deviation up to this ([0, 1] intensities)
+aug_blur: 0.0              # Gaussian blur, sigma up to this [px]
+aug_stereo_difference: 0.0 # right image's change: (1 - this) x the left's + this x its own draw (0 = identical)
 
 # --- run -----------------------------------------------------------------------------------------
 output_dir: train_out      # checkpoint.pt, model.pt, train_log.csv, val_log.csv, curves.png, cache/

@@ -1,11 +1,16 @@
-# listereo_data: training samples, random bottom crops, LoS subsampling, the decoded-sample cache
-# and the per-epoch order and rank shards. ROS-free and LibTorch-free (OpenCV + core only).
+# listereo_data: training samples, random bottom crops, LoS subsampling, augmentation (stereo flip,
+# LiDAR pattern, images), the decoded-sample cache and the per-epoch order and rank shards. ROS-free and LibTorch-free (OpenCV + core only).
 add_library(listereo_data
   training_sample.cpp
   sampling.cpp
   epoch_order.cpp
   sample_cache.cpp
-  sample_set.cpp)
+  sample_set.cpp
+  scan_rings.cpp
+  lidar_augmentation.cpp
+  image_augmentation.cpp
+  stereo_flip.cpp
+  augmentation.cpp)
 target_include_directories(listereo_data PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(listereo_data PUBLIC listereo_core)
 target_compile_options(listereo_data PRIVATE -Wall -Wextra)
@@ -15,8 +20,9 @@ install(TARGETS listereo_data
 
 if(CATKIN_ENABLE_TESTING)
   # The data layer's tests live with the trainer's in test/train (test/data holds fixtures).
-  foreach(t sampling epoch_order sample_cache)
+  foreach(t sampling epoch_order sample_cache augmentation)
     catkin_add_gtest(test_data_${t} ${PROJECT_SOURCE_DIR}/test/train/test_data_${t}.cpp)
     target_link_libraries(test_data_${t} listereo_data gtest_main)
+    target_compile_definitions(test_data_${t} PRIVATE LISTEREO_TEST_DATA="${LISTEREO_DATA_DIR}")
   endforeach()
 endif()

@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 
 constexpr char kMagic[8] = {'L', 'S', 'T', 'C', 'A', 'C', 'H', 'E'};
 constexpr char kEndMagic[8] = {'L', 'S', 'T', 'C', '-', 'E', 'N', 'D'};
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;  // 2: the rings map
 constexpr std::uint32_t kByteOrder = 0x01020304;  // a cache is read on the machine that wrote it
 constexpr std::uint64_t kFooterBytes = 8 + 8 + sizeof kEndMagic;
 
@@ -198,7 +198,8 @@ SampleCache SampleCache::openOrBuild(const std::string& file, const std::string&
     producer([&](const TrainingSample& s) {
       if (s.left.type() != CV_8UC3 || s.right.type() != CV_8UC3 || s.right.size() != s.left.size() ||
           s.sparse.type() != CV_32FC1 || s.sparse.size() != s.left.size() ||
-          (s.hasGroundTruth() && (s.gt.type() != CV_32FC1 || s.gt.size() != s.left.size())))
+          (s.hasGroundTruth() && (s.gt.type() != CV_32FC1 || s.gt.size() != s.left.size())) ||
+          (!s.rings.empty() && (s.rings.type() != CV_16UC1 || s.rings.size() != s.left.size())))
         throw std::invalid_argument("sample cache " + file + ": sample at stamp " + std::to_string(s.stamp_ns) +
                                     " has images of mixed sizes or types");
       offsets.push_back(w.offset());
@@ -210,6 +211,9 @@ SampleCache SampleCache::openOrBuild(const std::string& file, const std::string&
       w.image(s.right);
       w.depthMap(s.sparse);
       w.depthMap(s.gt);
+      cv::Mat rings;  // small integers, exact as float: stored like a sparse depth map
+      if (!s.rings.empty()) s.rings.convertTo(rings, CV_32FC1);
+      w.depthMap(rings);
     });
     const std::uint64_t index_offset = w.offset();
     w.bytes(offsets.data(), offsets.size() * sizeof(std::uint64_t));
@@ -278,6 +282,9 @@ TrainingSample SampleCache::read(std::size_t i) const {
   depthMap(s.sparse);
   if (s.sparse.empty()) f.corrupt("sample " + std::to_string(i) + " has no sparse depth");
   depthMap(s.gt);
+  cv::Mat rings;
+  depthMap(rings);
+  if (!rings.empty()) rings.convertTo(s.rings, CV_16UC1);
   if (at != f.offsets[i + 1]) f.corrupt("sample " + std::to_string(i) + " has the wrong length");
   return s;
 }

@@ -32,6 +32,7 @@ TrainingSample cropSample(const TrainingSample& sample, const cv::Rect& window) 
   out.sparse = sample.sparse(window);
   if (sample.hasGroundTruth()) out.gt = sample.gt(window);
   if (!sample.sparse_target.empty()) out.sparse_target = sample.sparse_target(window);
+  if (!sample.rings.empty()) out.rings = sample.rings(window);
   return out;
 }
 

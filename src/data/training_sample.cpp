@@ -2,6 +2,9 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
+
+#include "listereo/data/scan_rings.h"
 
 namespace listereo::data {
 namespace {
@@ -40,8 +43,17 @@ TrainingSample makeTrainingSample(const StereoLidarFrame& frame, const KittiSter
     throw std::invalid_argument("training sample at stamp " + std::to_string(frame.stamp_ns) +
                                 ": f*B must be positive (check the right camera_info P(0,3))");
   if (frame.scan.size() > 0) {
-    const PointBuffer points = PointBuffer::fromFloats(frame.scan.xyzi.data(), frame.scan.size());
-    s.sparse = projectToSparseDepth(points, calib.T_cam_velo, calib.camera, projection).depth;
+    // One projection gives depth and ring: the ring rides in the intensity slot of each point.
+    std::vector<float> xyzr = frame.scan.xyzi;
+    const std::vector<std::uint16_t> rings = scanRings(frame.scan);
+    for (std::size_t i = 0; i < rings.size(); ++i) xyzr[4 * i + 3] = static_cast<float>(rings[i] + 1);
+    ProjectionOptions with_ring = projection;
+    with_ring.with_intensity = true;
+    const SparseDepth projected =
+        projectToSparseDepth(PointBuffer::fromFloats(xyzr.data(), frame.scan.size()), calib.T_cam_velo, calib.camera,
+                             with_ring);
+    s.sparse = projected.depth;
+    projected.intensity.convertTo(s.rings, CV_16UC1);
   } else if (!frame.depth_sparse.empty()) {
     requireDepth(frame.depth_sparse, size, "depth_sparse", frame.stamp_ns);
     s.sparse = frame.depth_sparse;

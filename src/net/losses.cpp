@@ -66,9 +66,14 @@ torch::Tensor photometricLoss(const torch::Tensor& left, const torch::Tensor& ri
   requireMap(left, "left image");
   if (left.sizes() != right.sizes()) throw std::invalid_argument("photometricLoss: left and right differ in shape");
   torch::Tensor valid;
-  const torch::Tensor warped = warpRightToLeft(right, disparity, &valid);
-  const torch::Tensor dissimilarity = ((1 - ssim(left, warped)) / 2).clamp(0.0, 1.0);
-  const torch::Tensor error = (w.ssim * dissimilarity + w.l1 * (left - warped).abs()).mean(1, /*keepdim=*/true);
+  // Both terms on [0, 1] intensities (L = 1), as the paper's loss: SSIM's luminance term is not
+  // shift-invariant, and on [-1, 1] images mid-grey sits at 0, where a small exposure difference
+  // between the cameras gives a large dissimilarity (and mu_x mu_y < 0 flips its sign).
+  const torch::Tensor left01 = (left + 1) / 2;
+  const torch::Tensor warped01 = (warpRightToLeft(right, disparity, &valid) + 1) / 2;
+  const torch::Tensor dissimilarity = ((1 - ssim(left01, warped01)) / 2).clamp(0.0, 1.0);
+  const torch::Tensor error =
+      (w.ssim * dissimilarity + w.l1 * (left01 - warped01).abs()).mean(1, /*keepdim=*/true);
   // Erode by the SSIM window: a pixel counts only if all its 3x3 neighbours sampled inside.
   const torch::Tensor inside = 1 - F::max_pool2d(1 - valid, F::MaxPool2dFuncOptions(3).stride(1).padding(1));
   return (error * inside).sum() / inside.sum().clamp_min(1.0);

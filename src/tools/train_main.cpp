@@ -153,6 +153,7 @@ int main(int argc, char** argv) {
     std::ostream& out = config.rank == 0 ? std::cout : quiet;
     const auto stop = [] { return StopSignal::requested(); };
     BagSamples train = loadBagSamples(config.train_bags, config, BagRole::kTraining, out, stop);
+    addBagSamples(train, config.self_supervised_bags, config, BagRole::kSelfSupervisedTraining, out, stop);
     // Rank 0 alone validates.
     BagSamples val = config.rank == 0 ? loadBagSamples(config.val_bags, config, BagRole::kValidation, out, stop)
                                       : BagSamples{};

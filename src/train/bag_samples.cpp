@@ -16,7 +16,7 @@ namespace {
 namespace fs = std::filesystem;
 
 // Bump when the way a frame becomes a sample changes: old caches are then rebuilt.
-constexpr const char* kSampleFormat = "listereo-training-samples 1";
+constexpr const char* kSampleFormat = "listereo-training-samples 2";  // 2: rings
 
 ros::BagReaderOptions readerOptions(const TrainConfig& c, BagRole role) {
   ros::BagReaderOptions o;
@@ -26,7 +26,9 @@ ros::BagReaderOptions readerOptions(const TrainConfig& c, BagRole role) {
   o.topics.right_info = c.right_info_topic;
   o.topics.cloud = c.cloud_topic;
   o.topics.depth_sparse = c.sparse_depth_topic;
-  o.topics.depth_gt = role == BagRole::kValidation ? c.val_gt_topic : c.gt_topic;  // "" = none
+  o.topics.depth_gt = role == BagRole::kValidation ? c.val_gt_topic
+                     : role == BagRole::kTraining   ? c.gt_topic
+                                                    : "";  // "" = none
   o.lidar = c.lidar_input == "cloud"          ? ros::LidarInput::kCloud
             : c.lidar_input == "sparse_depth" ? ros::LidarInput::kSparseDepth
                                               : ros::LidarInput::kAuto;
@@ -63,17 +65,24 @@ std::string bagCacheKey(const std::string& bag, const TrainConfig& c, BagRole ro
       << "sync approximate=" << o.sync.approximate << " queue=" << o.sync.queue_size
       << " max_interval=" << o.sync.max_interval << " attach=" << o.attach_tolerance << "\n"
       << "projection min_range=" << p.min_range << " max_range=" << p.max_range << " min_depth=" << p.min_depth << "\n"
-      << "max_frames " << o.max_frames << " role " << (role == BagRole::kValidation ? "validation" : "training")
+      << "max_frames " << o.max_frames << " role "
+      << (role == BagRole::kValidation ? "validation" : role == BagRole::kTraining ? "training" : "self-supervised training")
       << "\n";
   return key.str();
 }
 
 BagSamples loadBagSamples(const std::vector<std::string>& bags, const TrainConfig& config, BagRole role,
                           std::ostream& out, const std::function<bool()>& stop_requested) {
+  BagSamples result;
+  addBagSamples(result, bags, config, role, out, stop_requested);
+  return result;
+}
+
+void addBagSamples(BagSamples& result, const std::vector<std::string>& bags, const TrainConfig& config, BagRole role,
+                   std::ostream& out, const std::function<bool()>& stop_requested) {
   const ros::BagFrameReader reader(readerOptions(config, role));
   const ProjectionOptions projection = projectionOptions(config);
   const bool need_gt = role == BagRole::kTraining && config.supervised();
-  BagSamples result;
   for (const std::string& bag : bags) {
     if (!fs::is_regular_file(bag)) throw std::runtime_error("bag " + bag + " does not exist");
     const std::string file = cacheDir(config) + "/" + data::cacheFileName(bag);
@@ -104,11 +113,11 @@ BagSamples loadBagSamples(const std::vector<std::string>& bags, const TrainConfi
     } else {
       out << "using the cache of " << bag << " (" << cache.size() << " samples)\n";
     }
-    result.description += (result.description.empty() ? "" : ", ") + fs::path(bag).filename().string() + " (" +
+    result.description += (result.description.empty() ? "" : ", ") + fs::path(bag).filename().string() +
+                          (role == BagRole::kSelfSupervisedTraining ? " self-supervised" : "") + " (" +
                           std::to_string(cache.size()) + " frames)";
     result.samples.add(std::move(cache));
   }
-  return result;
 }
 
 }  // namespace listereo::train

@@ -33,7 +33,7 @@ Batch Batch::to(const torch::Device& device) const {
           focal_baseline.to(device)};
 }
 
-Batch makeBatch(const std::vector<data::TrainingSample>& samples, float d_max, bool supervised) {
+Batch makeBatch(const std::vector<data::TrainingSample>& samples, float d_max, Supervision supervision) {
   if (samples.empty()) throw std::invalid_argument("makeBatch: no samples");
   const cv::Size size = samples.front().size();
   const auto B = static_cast<std::int64_t>(samples.size());
@@ -52,15 +52,19 @@ Batch makeBatch(const std::vector<data::TrainingSample>& samples, float d_max, b
                                   "x" + std::to_string(s.size().height) + ", the first is " +
                                   std::to_string(size.width) + "x" + std::to_string(size.height) +
                                   " (crop, or use images of one size)");
-    if (supervised && !s.hasGroundTruth())
+    if (supervision == Supervision::kGroundTruth && !s.hasGroundTruth())
       throw std::invalid_argument("makeBatch: supervised training, but the sample at stamp " +
                                   std::to_string(s.stamp_ns) + " has no ground truth");
     fillSlot(batch.left, b, [&](torch::Tensor& t) { net::imageToTensor(s.left, scratch, t); });
     fillSlot(batch.right, b, [&](torch::Tensor& t) { net::imageToTensor(s.right, scratch, t); });
     fillSlot(batch.sparse_inverted, b, [&](torch::Tensor& t) { net::sparseDepthToTensor(s.sparse, d_max, t); });
-    copyDepth(supervised ? s.gt : s.sparse_target.empty() ? s.sparse : s.sparse_target, batch.depth_target[b]);
+    const bool use_gt = supervision != Supervision::kSelf && s.hasGroundTruth();
+    copyDepth(use_gt ? s.gt : s.sparse_target.empty() ? s.sparse : s.sparse_target, batch.depth_target[b]);
     fb[b] = s.focalBaseline();
   }
+  // Returns between D_max and the projection's max_range (100 and 120 m by default) are not in the
+  // input (sparseDepthToTensor drops them) and beyond the network's depth range: no target either.
+  batch.depth_target.masked_fill_(batch.depth_target > d_max, 0.f);
   batch.focal_baseline = batch.focal_baseline.to(torch::kFloat32);
   return batch;
 }

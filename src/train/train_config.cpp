@@ -27,6 +27,7 @@ void forEachField(Config& c, F&& f) {
   f("sparse_depth_topic", c.sparse_depth_topic);
   f("lidar_input", c.lidar_input);
   f("gt_topic", c.gt_topic);
+  f("self_supervised_bags", c.self_supervised_bags);
   f("val_gt_topic", c.val_gt_topic);
   f("approximate_sync", c.approximate_sync);
   f("queue_size", c.queue_size);
@@ -61,6 +62,19 @@ void forEachField(Config& c, F&& f) {
   f("ssim_weight", c.ssim_weight);
   f("l1_weight", c.l1_weight);
   f("seed", c.seed);
+  f("aug_flip", c.aug_flip);
+  f("aug_ring_keep", c.aug_ring_keep);
+  f("aug_los_min", c.aug_los_min);
+  f("aug_extrinsic_deg", c.aug_extrinsic_deg);
+  f("aug_extrinsic_m", c.aug_extrinsic_m);
+  f("aug_ring_spacing_deg", c.aug_ring_spacing_deg);
+  f("aug_brightness", c.aug_brightness);
+  f("aug_contrast", c.aug_contrast);
+  f("aug_gamma", c.aug_gamma);
+  f("aug_colour", c.aug_colour);
+  f("aug_noise", c.aug_noise);
+  f("aug_blur", c.aug_blur);
+  f("aug_stereo_difference", c.aug_stereo_difference);
   f("output_dir", c.output_dir);
   f("checkpoint_every", c.checkpoint_every);
   f("log_every", c.log_every);
@@ -131,6 +145,24 @@ std::string resolve(const fs::path& dir, const std::string& p) {
 
 }  // namespace
 
+data::Augmentation TrainConfig::augmentation() const {
+  data::Augmentation a;
+  a.flip = aug_flip;
+  a.lidar.ring_keep_every = aug_ring_keep;
+  a.lidar.los_min = aug_los_min;
+  a.lidar.extrinsic_deg = aug_extrinsic_deg;
+  a.lidar.extrinsic_m = aug_extrinsic_m;
+  a.lidar.ring_spacing_deg = aug_ring_spacing_deg;
+  a.image.brightness = aug_brightness;
+  a.image.contrast = aug_contrast;
+  a.image.gamma = aug_gamma;
+  a.image.colour = aug_colour;
+  a.image.noise = aug_noise;
+  a.image.blur = aug_blur;
+  a.image.stereo_difference = aug_stereo_difference;
+  return a;
+}
+
 double TrainConfig::learningRateAt(int epoch) const {
   double lr = learning_rate;
   for (int m : lr_milestones)
@@ -141,6 +173,9 @@ double TrainConfig::learningRateAt(int epoch) const {
 void TrainConfig::validate() const {
   require(lidar_input == "auto" || lidar_input == "cloud" || lidar_input == "sparse_depth",
           "lidar_input must be auto, cloud or sparse_depth, got '" + lidar_input + "'");
+  require(self_supervised_bags.empty() || supervised(),
+          "self_supervised_bags mix self-supervised bags into supervised training: set gt_topic too "
+          "(without it every bag is self-supervised: add them to train_bags)");
   require(queue_size >= 1, "queue_size must be >= 1");
   require(min_range >= 0 && max_range > min_range, "need 0 <= min_range < max_range [m]");
   require(min_depth > 0, "min_depth must be > 0 [m]");
@@ -156,6 +191,11 @@ void TrainConfig::validate() const {
   require(los > 0 && los <= 1, "los must be in (0, 1]");
   require(depth_target == "input" || depth_target == "scan", "depth_target must be input or scan, got '" + depth_target + "'");
   require(held_out_fraction >= 0 && held_out_fraction < 1, "held_out_fraction must be in [0, 1)");
+  try {
+    augmentation().validate();
+  } catch (const std::invalid_argument& e) {
+    require(false, e.what());
+  }
   require(alpha >= 0 && beta >= 0 && gamma >= 0 && gamma_supervised >= 0, "loss weights must be >= 0");
   require(alpha + beta > 0, "alpha and beta are both 0: nothing to learn from");
   require(ssim_weight >= 0 && l1_weight >= 0, "ssim_weight and l1_weight must be >= 0");

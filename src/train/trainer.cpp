@@ -8,6 +8,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "listereo/data/augmentation.h"
 #include "listereo/data/epoch_order.h"
 #include "listereo/data/sampling.h"
 #include "listereo/eval/depth_method.h"
@@ -36,6 +37,10 @@ std::string trainingState(const TrainConfig& config, const std::string& descript
   e << YAML::Key << "train_config" << YAML::Value << YAML::Literal << config.toYaml();
   e << YAML::EndMap;
   return e.c_str();
+}
+
+Supervision supervision(const TrainConfig& c) {
+  return c.mixedSupervision() ? Supervision::kMixed : c.supervised() ? Supervision::kGroundTruth : Supervision::kSelf;
 }
 
 }  // namespace
@@ -100,7 +105,10 @@ Trainer::Trainer(TrainConfig config, net::ModelConfig model_config, TrainingData
   if (leader()) {
     out_ << "listereo_train: model " << model_config.name << " (" << model->parameterCount() << " parameters, "
          << (model_config.stereo ? "stereo" : "LiMono") << "), "
-         << (config_.supervised() ? "supervised on " + config_.gt_topic : std::string("self-supervised")) << ", "
+         << (config_.mixedSupervision() ? "supervised on " + config_.gt_topic + " mixed with self-supervised bags"
+             : config_.supervised()     ? "supervised on " + config_.gt_topic
+                                        : std::string("self-supervised"))
+         << ", "
          << data_.train.size() << " training samples, " << data_.val.size() << " validation frames\n"
          << "  batch " << config_.batch_size << " x " << config_.world_size << " rank(s)"
          << (parallel_->distributed() ? " (" + parallel_->backend() + ")" : "") << ", " << steps_per_epoch_
@@ -109,6 +117,7 @@ Trainer::Trainer(TrainConfig config, net::ModelConfig model_config, TrainingData
          << ", " << 100 * config_.held_out_fraction << " % of the returns held out (seed " << config_.held_out_seed
          << "), " << threads << " threads on " << device_ << "\n"
          << (config_.init_weights.empty() ? "" : "  weights from " + config_.init_weights + " (fine-tuning)\n")
+         << (config_.augmentation().enabled() ? "  augmentation on (aug_* keys, train_config.yaml)\n" : "")
          << "  loss weights alpha " << config_.alpha << " beta " << config_.beta << " gamma "
          << config_.smoothnessWeight() << "; output " << config_.output_dir << "\n";
   }
@@ -145,13 +154,16 @@ Batch Trainer::loadBatch(int epoch, std::int64_t step_in_epoch) const {
   sampling.target_full_scan = config_.depth_target == "scan";
   sampling.held_out_fraction = config_.held_out_fraction;
   sampling.held_out_seed = config_.held_out_seed;
+  const data::Augmentation augmentation = config_.augmentation();
   std::vector<data::TrainingSample> samples;
   for (std::size_t i : plan.batch(static_cast<std::size_t>(step_in_epoch))) {
     const data::TrainingSample stored = data_.train.read(i);
-    // Randomness from (seed, epoch, sample): the same crop and LoS pixels on resume and on any rank.
-    samples.push_back(data::prepareTrainingInput(stored, sampling, data::mixSeed(config_.seed, epoch, i)));
+    // Randomness from (seed, epoch, sample): the same crop, LoS pixels and augmentation on resume and on any rank.
+    const std::uint64_t seed = data::mixSeed(config_.seed, epoch, i);
+    samples.push_back(data::augmentSample(data::prepareTrainingInput(stored, sampling, seed), augmentation,
+                                          data::mixSeed(seed, 0xa06), sampling.target_full_scan));
   }
-  return makeBatch(samples, step_->model()->config().d_max, config_.supervised()).to(device_);
+  return makeBatch(samples, step_->model()->config().d_max, supervision(config_)).to(device_);
 }
 
 void Trainer::save(const std::string& path, bool with_optimizer) {

@@ -1,4 +1,6 @@
+#include <algorithm>
 #include <iostream>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -7,12 +9,84 @@
 
 using namespace listereo::net;
 
+namespace {
+
+// SSIM of one channel written out from its definition, pixel by pixel (no tensor ops): 3x3 window
+// with edges replicated, population (co)variances, L = 1.
+double directSsim(const std::vector<double>& x, const std::vector<double>& y, int h, int w, int r, int c) {
+  double mx = 0, my = 0, xx = 0, yy = 0, xy = 0;
+  for (int dr = -1; dr <= 1; ++dr)
+    for (int dc = -1; dc <= 1; ++dc) {
+      const int rr = std::clamp(r + dr, 0, h - 1), cc = std::clamp(c + dc, 0, w - 1);
+      const double a = x[rr * w + cc], b = y[rr * w + cc];
+      mx += a / 9, my += b / 9, xx += a * a / 9, yy += b * b / 9, xy += a * b / 9;
+    }
+  const double c1 = 0.01 * 0.01, c2 = 0.03 * 0.03;
+  const double sxx = xx - mx * mx, syy = yy - my * my, sxy = xy - mx * my;
+  return (2 * mx * my + c1) * (2 * sxy + c2) / ((mx * mx + my * my + c1) * (sxx + syy + c2));
+}
+
+std::vector<double> channel(const torch::Tensor& image, int k) {
+  const torch::Tensor t = image[0][k].to(torch::kFloat64).contiguous();
+  return {t.data_ptr<double>(), t.data_ptr<double>() + t.numel()};
+}
+
+}  // namespace
+
 TEST(Ssim, IdenticalImagesGiveOne) {
   torch::manual_seed(0);
-  const torch::Tensor x = test::texture(20, 30);
+  const torch::Tensor x = (test::texture(20, 30) + 1) / 2;
   EXPECT_TRUE(torch::allclose(ssim(x, x), torch::ones_like(x), 1e-5, 1e-5));
-  const torch::Tensor noisy = (x + 0.3 * torch::randn_like(x)).clamp(-1, 1);
+  const torch::Tensor noisy = (x + 0.15 * torch::randn_like(x)).clamp(0, 1);
   EXPECT_LT(ssim(x, noisy).mean().item<float>(), 0.9f);
+}
+
+TEST(Ssim, MatchesTheDirectFormulaOnAOnePixelShift) {
+  torch::manual_seed(3);
+  const int h = 12, w = 17;
+  const torch::Tensor wide = (test::texture(h, w + 1) + 1) / 2;
+  const torch::Tensor x = wide.narrow(3, 1, w).contiguous(), y = wide.narrow(3, 0, w).contiguous();
+  const torch::Tensor s = ssim(x, y);
+  for (int k = 0; k < 3; ++k) {
+    const std::vector<double> xs = channel(x, k), ys = channel(y, k);
+    for (int r = 0; r < h; ++r)
+      for (int c = 0; c < w; ++c)
+        ASSERT_NEAR(s[0][k][r][c].item<double>(), directSsim(xs, ys, h, w, r, c), 1e-4) << k << " " << r << " " << c;
+  }
+}
+
+// The photometric loss feeds SSIM [0, 1] intensities: a +0.02 exposure offset at mid-grey is
+// nearly free (it cost (1 - SSIM)/2 = 0.40 when SSIM saw the [-1, 1] inputs).
+TEST(PhotometricLoss, SmallExposureOffsetAtMidGreyIsNearlyFree) {
+  torch::manual_seed(0);
+  const torch::Tensor left = 0.05 * test::texture(24, 40);  // mid-grey (0 in [-1, 1]) with faint texture
+  const torch::Tensor right = left + 2 * 0.02;               // +0.02 in [0, 1] intensity
+  const torch::Tensor zero = torch::zeros({1, 1, 24, 40});
+  const double dissimilarity = photometricLoss(left, right, zero, {1.0, 0.0}).item<double>();
+  EXPECT_LT(dissimilarity, 0.01);
+  EXPECT_NEAR(photometricLoss(left, right, zero, {0.0, 1.0}).item<double>(), 0.02, 1e-5);  // L1 on [0, 1] too
+}
+
+// The SSIM term of the loss on a textured pair one pixel apart equals the direct formula on
+// (I + 1) / 2, averaged over the pixels the loss keeps (x - 1 and its window inside: columns >= 2).
+TEST(PhotometricLoss, SsimTermOfAOnePixelShiftMatchesTheDirectFormula) {
+  torch::manual_seed(1);
+  const int h = 10, w = 16;
+  const torch::Tensor image = test::texture(h, w);
+  const torch::Tensor one = torch::ones({1, 1, h, w});
+  const double loss = photometricLoss(image, image, one, {1.0, 0.0}).item<double>();
+  // I_L' (x) = image(x - 1): the warped image is the left one shifted right by a pixel.
+  const torch::Tensor x01 = (image + 1) / 2;
+  const torch::Tensor y01 = torch::cat({x01.narrow(3, 0, 1), x01.narrow(3, 0, w - 1)}, 3);
+  double sum = 0;
+  int n = 0;
+  for (int k = 0; k < 3; ++k) {
+    const std::vector<double> xs = channel(x01, k), ys = channel(y01, k);
+    for (int r = 0; r < h; ++r)
+      for (int c = 2; c < w; ++c, ++n) sum += std::clamp((1 - directSsim(xs, ys, h, w, r, c)) / 2, 0.0, 1.0);
+  }
+  EXPECT_GT(sum / n, 0.01) << "a one-pixel shift of a texture must cost something";
+  EXPECT_NEAR(loss, sum / n, 1e-5);
 }
 
 TEST(PhotometricLoss, NearZeroAtTheTrueDisparityAndLargerTwoPixelsOff) {

@@ -45,6 +45,12 @@ TrainingSample randomSample(int seed, bool with_gt, int rows = 24, int cols = 40
     s.gt.create(rows, cols, CV_32FC1);  // dense: stored dense
     rng.fill(s.gt, cv::RNG::UNIFORM, 1.f, 80.f);
   }
+  if (seed % 2) {  // rings where the sparse map has returns (samples from a scan), none for the others
+    s.rings = cv::Mat::zeros(rows, cols, CV_16UC1);
+    for (int r = 0; r < rows; ++r)
+      for (int c = 0; c < cols; ++c)
+        if (s.sparse.at<float>(r, c) > 0) s.rings.at<std::uint16_t>(r, c) = static_cast<std::uint16_t>(1 + (r + 60 * c) % 64);
+  }
   return s;
 }
 
@@ -62,6 +68,11 @@ void expectSame(const TrainingSample& a, const TrainingSample& b) {
   EXPECT_EQ(cv::norm(a.sparse, b.sparse, cv::NORM_INF), 0);
   ASSERT_EQ(a.hasGroundTruth(), b.hasGroundTruth());
   if (a.hasGroundTruth()) EXPECT_EQ(cv::norm(a.gt, b.gt, cv::NORM_INF), 0);
+  ASSERT_EQ(a.rings.empty(), b.rings.empty());
+  if (!a.rings.empty()) {
+    EXPECT_EQ(b.rings.type(), CV_16UC1);
+    EXPECT_EQ(cv::norm(a.rings, b.rings, cv::NORM_INF), 0);
+  }
 }
 
 SampleCache::Producer producerOf(const std::vector<TrainingSample>& samples, int* calls) {

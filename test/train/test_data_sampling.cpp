@@ -166,6 +166,16 @@ TEST(TrainingSample, ProjectsTheScanWithTheCalibration) {
   EXPECT_FLOAT_EQ(s.sparse.at<float>(20, 70), 5.f);
   EXPECT_EQ(cv::countNonZero(s.sparse), 2);
   EXPECT_FALSE(s.hasGroundTruth());
+  // Each return carries its ring + 1: with no ring field and one sweep, from the elevation.
+  ASSERT_EQ(s.rings.type(), CV_16UC1);
+  EXPECT_EQ(cv::countNonZero(s.rings), 2);
+  EXPECT_EQ(cv::countNonZero((s.rings > 0) & (s.sparse == 0)), 0);
+  StereoLidarFrame with_rings = frame;
+  with_rings.scan.ring = {7, 3};
+  const TrainingSample r = makeTrainingSample(with_rings, calib, ProjectionOptions{});
+  EXPECT_EQ(r.rings.at<std::uint16_t>(20, 50), 8);
+  EXPECT_EQ(r.rings.at<std::uint16_t>(20, 70), 4);
+  EXPECT_EQ(cv::countNonZero(cropSample(r, {40, 10, 40, 20}).rings), 2) << "a crop keeps the rings";
 
   ProjectionOptions near_only;
   near_only.max_range = 8;
@@ -176,6 +186,7 @@ TEST(TrainingSample, ProjectsTheScanWithTheCalibration) {
   EXPECT_THROW(makeTrainingSample(no_lidar, calib, {}), std::invalid_argument);
   no_lidar.depth_sparse = cv::Mat(40, 100, CV_32FC1, cv::Scalar(3.f));
   EXPECT_EQ(cv::countNonZero(makeTrainingSample(no_lidar, calib, {}).sparse), 4000);
+  EXPECT_TRUE(makeTrainingSample(no_lidar, calib, {}).rings.empty()) << "no scan: rings unknown";
   no_lidar.depth_gt = cv::Mat(10, 10, CV_32FC1, cv::Scalar(3.f));
   EXPECT_THROW(makeTrainingSample(no_lidar, calib, {}), std::invalid_argument);
   StereoLidarFrame small = frame;

@@ -10,7 +10,7 @@ using namespace listereo::train;
 TEST(Batch, StacksCropsIntoNetworkInputsAndTargets) {
   const data::TrainingSample a = test::planeSample(1, 10.0, true), b = test::planeSample(2, 20.0, true);
   const std::vector<data::TrainingSample> crops{data::cropSample(a, {16, 8, 256, 64}), data::cropSample(b, {0, 8, 256, 64})};
-  const Batch self = makeBatch(crops, 100.f, false);
+  const Batch self = makeBatch(crops, 100.f, Supervision::kSelf);
   ASSERT_EQ(self.size(), 2u);
   EXPECT_EQ(self.left.sizes(), (std::vector<int64_t>{2, 3, 64, 256}));
   EXPECT_EQ(self.sparse_inverted.sizes(), (std::vector<int64_t>{2, 1, 64, 256}));
@@ -27,7 +27,7 @@ TEST(Batch, StacksCropsIntoNetworkInputsAndTargets) {
   EXPECT_EQ(self.sparse_inverted.masked_select(valid.logical_not()).abs().sum().item<float>(), 0.f);
   EXPECT_FLOAT_EQ(self.depth_target[1].max().item<float>(), 20.f);
   // Supervised: the ground truth (dense here) is the target; the input stays the scan.
-  const Batch sup = makeBatch(crops, 100.f, true);
+  const Batch sup = makeBatch(crops, 100.f, Supervision::kGroundTruth);
   EXPECT_EQ((sup.depth_target > 0).sum().item<int64_t>(), 2 * 64 * 256);
   EXPECT_TRUE(torch::equal(sup.sparse_inverted, self.sparse_inverted));
 }
@@ -36,19 +36,39 @@ TEST(Batch, TheSampleSparseTargetReplacesTheInputAsTarget) {
   data::TrainingSample a = data::cropSample(test::planeSample(1, 10.0, false), {0, 8, 256, 64});
   a.sparse_target = a.sparse.clone();
   a.sparse = cv::Mat::zeros(a.sparse.size(), CV_32FC1);  // everything dropped from the input
-  const Batch b = makeBatch({a}, 100.f, false);
+  const Batch b = makeBatch({a}, 100.f, Supervision::kSelf);
   EXPECT_EQ(b.sparse_inverted.abs().sum().item<float>(), 0.f);
   EXPECT_EQ((b.depth_target > 0).sum().item<int64_t>(), cv::countNonZero(a.sparse_target));
 }
 
 TEST(Batch, BadInputsAreClearErrors) {
   const data::TrainingSample a = test::planeSample(1, 10.0, false);
-  EXPECT_THROW(makeBatch({}, 100.f, false), std::invalid_argument);
+  EXPECT_THROW(makeBatch({}, 100.f, Supervision::kSelf), std::invalid_argument);
   try {
-    makeBatch({a}, 100.f, true);
+    makeBatch({a}, 100.f, Supervision::kGroundTruth);
     FAIL() << "no exception";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("ground truth"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(makeBatch({a, data::cropSample(a, {0, 0, 64, 32})}, 100.f, false), std::invalid_argument);
+  EXPECT_THROW(makeBatch({a, data::cropSample(a, {0, 0, 64, 32})}, 100.f, Supervision::kSelf), std::invalid_argument);
+}
+
+TEST(Batch, TargetsBeyondDMaxAreMasked) {
+  // Returns at 110 m (inside max_range 120, beyond D_max 100) are not in the input: no target either.
+  data::TrainingSample a = data::cropSample(test::planeSample(1, 110.0, true), {0, 8, 256, 64});
+  a.sparse.at<float>(40, 3) = 50.f;
+  const Batch self = makeBatch({a}, 100.f, Supervision::kSelf);
+  EXPECT_EQ((self.sparse_inverted > 0).sum().item<int64_t>(), 1);
+  EXPECT_EQ((self.depth_target > 0).sum().item<int64_t>(), 1);
+  EXPECT_FLOAT_EQ(self.depth_target.max().item<float>(), 50.f);
+  EXPECT_EQ((makeBatch({a}, 100.f, Supervision::kGroundTruth).depth_target > 0).sum().item<int64_t>(), 0);
+}
+
+TEST(Batch, MixedSupervisionUsesTheGroundTruthWhereASampleHasOne) {
+  const data::TrainingSample with_gt = data::cropSample(test::planeSample(1, 10.0, true), {0, 8, 256, 64});
+  const data::TrainingSample without = data::cropSample(test::planeSample(2, 20.0, false), {0, 8, 256, 64});
+  const Batch b = makeBatch({with_gt, without}, 100.f, Supervision::kMixed);
+  EXPECT_EQ((b.depth_target[0] > 0).sum().item<int64_t>(), 64 * 256);                      // dense ground truth
+  EXPECT_EQ((b.depth_target[1] > 0).sum().item<int64_t>(), cv::countNonZero(without.sparse));  // its returns
+  EXPECT_THROW(makeBatch({with_gt, without}, 100.f, Supervision::kGroundTruth), std::invalid_argument);
 }

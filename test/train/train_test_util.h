@@ -71,8 +71,8 @@ inline data::TrainingSample planeSample(int seed, double depth, bool with_gt, in
   cv::Mat noise(rows / 4 + 1, (cols + d) / 4 + 1, CV_8UC3);
   rng.fill(noise, cv::RNG::UNIFORM, 0, 256);
   cv::resize(noise, wide, wide.size(), 0, 0, cv::INTER_LINEAR);
-  s.left = wide(cv::Rect(d, 0, cols, rows)).clone();  // x_right = x_left - d
-  s.right = wide(cv::Rect(0, 0, cols, rows)).clone();
+  s.left = wide(cv::Rect(0, 0, cols, rows)).clone();  // x_right = x_left - d: right(x - d) = left(x)
+  s.right = wide(cv::Rect(d, 0, cols, rows)).clone();
   s.sparse = cv::Mat::zeros(rows, cols, CV_32FC1);
   for (int r = rows / 3; r < rows; r += 4)
     for (int c = (r / 4) % 3; c < cols; c += 3) s.sparse.at<float>(r, c) = static_cast<float>(depth);

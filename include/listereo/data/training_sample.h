@@ -18,6 +18,7 @@ struct TrainingSample {
   cv::Mat sparse;              ///< CV_32FC1 [m], 0 = no LiDAR return: the projected scan
   cv::Mat gt;                  ///< CV_32FC1 [m], 0 = none; empty when the frame has no ground truth
   cv::Mat sparse_target;       ///< CV_32FC1 [m]: L_depth's self-supervised target when it is not `sparse` (empty = sparse)
+  cv::Mat rings;               ///< CV_16UC1: laser ring + 1 of each return of `sparse` (0 = none); empty = unknown
   StereoCamera camera;         ///< the rig, its size and principal point those of these images
 
   /// f*B [px*m]: disparity [px] = focalBaseline() / depth [m].
@@ -27,8 +28,9 @@ struct TrainingSample {
 };
 
 /// Builds a sample from a synced frame. The sparse depth is the frame's scan projected with
-/// core's projectToSparseDepth (the nodelet's code); a frame without a scan must carry
-/// depth_sparse (bags made from KITTI's projected velodyne_raw).
+/// core's projectToSparseDepth (the nodelet's code), with the ring of each return (scanRings); a
+/// frame without a scan must carry depth_sparse (bags made from KITTI's projected velodyne_raw),
+/// and its sample has no rings.
 /// @throws std::invalid_argument when images are not CV_8UC3 of calib.camera.size, there is
 ///         neither a scan nor a sparse depth image, or a depth image is not CV_32FC1 of that size.
 TrainingSample makeTrainingSample(const StereoLidarFrame& frame, const KittiStereoCalib& calib,

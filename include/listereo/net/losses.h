@@ -14,9 +14,10 @@ namespace listereo::net {
 torch::Tensor sparseDepthLoss(const torch::Tensor& pred, const torch::Tensor& target);
 
 /// SSIM on 3x3 windows (mean filters, edges replicated), per pixel and channel.
-/// @param dynamic_range L of the images (2 for [-1, 1]); C1 = (0.01 L)^2, C2 = (0.03 L)^2
+/// @param x, y images in [0, L]: SSIM is not shift-invariant, so pass intensities, not [-1, 1] inputs
+/// @param dynamic_range L of the images; C1 = (0.01 L)^2, C2 = (0.03 L)^2
 /// @return [B, C, H, W], 1 where x and y agree
-torch::Tensor ssim(const torch::Tensor& x, const torch::Tensor& y, double dynamic_range = 2.0);
+torch::Tensor ssim(const torch::Tensor& x, const torch::Tensor& y, double dynamic_range = 1.0);
 
 /// I_L' = F(I_R, D_L): samples the right image at x - d for each left pixel (bilinear grid_sample).
 /// @param right [B, C, H, W];  @param disparity [B, 1, H, W] [px]
@@ -31,7 +32,8 @@ struct PhotometricWeights {
 
 /// L_photometric: mean over valid pixels (x - d inside the right image for the pixel and its 3x3
 /// SSIM window) and channels of
-/// lambda1 * (1 - SSIM(I_L, I_L')) / 2 + lambda2 * |I_L - I_L'|, with I_L' = warpRightToLeft.
+/// lambda1 * (1 - SSIM(I_L, I_L')) / 2 + lambda2 * |I_L - I_L'|, with I_L' = warpRightToLeft,
+/// both terms on the [0, 1] intensities (I + 1) / 2 of the inputs, with L = 1.
 /// @param left, right [B, 3, H, W] in [-1, 1];  @param disparity [B, 1, H, W] [px]
 torch::Tensor photometricLoss(const torch::Tensor& left, const torch::Tensor& right, const torch::Tensor& disparity,
                               const PhotometricWeights& weights = {});

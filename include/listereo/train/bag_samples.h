@@ -17,6 +17,7 @@ namespace listereo::train {
 enum class BagRole {
   kTraining,    ///< ground truth kept only in supervised mode (gt_topic); frames without it then skipped
   kValidation,  ///< ground truth from val_gt_topic kept where present
+  kSelfSupervisedTraining,  ///< self_supervised_bags: no ground truth read, every frame kept
 };
 
 struct BagSamples {
@@ -35,5 +36,9 @@ std::string bagCacheKey(const std::string& bag, const TrainConfig& config, BagRo
 ///         or yields no synchronized frames (or none with ground truth in supervised mode)
 BagSamples loadBagSamples(const std::vector<std::string>& bags, const TrainConfig& config, BagRole role,
                           std::ostream& out, const std::function<bool()>& stop_requested);
+
+/// The same, appending to `into` (its samples and description).
+void addBagSamples(BagSamples& into, const std::vector<std::string>& bags, const TrainConfig& config, BagRole role,
+                   std::ostream& out, const std::function<bool()>& stop_requested);
 
 }  // namespace listereo::train

@@ -14,17 +14,26 @@ namespace listereo::train {
 struct Batch {
   torch::Tensor left, right;       ///< [B, 3, H, W] RGB in [-1, 1]
   torch::Tensor sparse_inverted;   ///< [B, 1, H, W] D_max - d where the LiDAR input has a return, else 0
-  torch::Tensor depth_target;      ///< [B, 1, H, W] [m], 0 = none: L_depth's target
+  torch::Tensor depth_target;      ///< [B, 1, H, W] [m] in (0, D_max], 0 = none: L_depth's target
   torch::Tensor focal_baseline;    ///< [B] f*B [px*m]
   std::size_t size() const { return left.defined() ? static_cast<std::size_t>(left.size(0)) : 0; }
   /// The same batch on `device` (a no-op copy on the CPU).
   Batch to(const torch::Device& device) const;
 };
 
-/// Stacks prepared samples (same size, e.g. crops) into one batch.
+/// L_depth's target per sample.
+enum class Supervision {
+  kSelf,         ///< the sample's sparse_target, else its LiDAR input (self-supervised, the paper)
+  kGroundTruth,  ///< the ground truth; each sample must have one (supervised)
+  kMixed,        ///< the ground truth where a sample has one, else as kSelf (synthetic + real batches)
+};
+
+/// Stacks prepared samples (same size, e.g. crops) into one batch. Targets beyond d_max are
+/// dropped: the input inversion drops such returns and the network's depth is at most d_max, so
+/// they would be errors it can never reduce.
 /// @param d_max [m] the model's inversion constant
-/// @param supervised L_depth on the ground truth (each sample must have one) instead of the sparse input
-/// @throws std::invalid_argument for an empty list, samples of different sizes, or a missing ground truth
-Batch makeBatch(const std::vector<data::TrainingSample>& samples, float d_max, bool supervised);
+/// @throws std::invalid_argument for an empty list, samples of different sizes, or a ground truth
+///         missing under Supervision::kGroundTruth
+Batch makeBatch(const std::vector<data::TrainingSample>& samples, float d_max, Supervision supervision);
 
 }  // namespace listereo::train

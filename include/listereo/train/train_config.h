@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "listereo/data/augmentation.h"
+
 namespace listereo::train {
 
 struct TrainConfig {
@@ -23,6 +25,10 @@ struct TrainConfig {
   /// Ground truth 32FC1 [m] for training; non-empty = supervised (L_depth on the ground truth,
   /// gamma_supervised). Frames without it are skipped.
   std::string gt_topic;
+  /// Training bags read without their ground truth (L_depth on their own returns, self-supervised),
+  /// mixed with the supervised train_bags: e.g. synthetic streets supervised on gt_topic plus real
+  /// recordings self-supervised. Needs gt_topic. Batches then mix the two in proportion to their samples.
+  std::vector<std::string> self_supervised_bags;
   std::string val_gt_topic = "/kitti/camera_color_left/depth_gt";  ///< scored when a val frame has it
   bool approximate_sync = true;
   int queue_size = 10;
@@ -61,7 +67,19 @@ struct TrainConfig {
   double alpha = 1.0, beta = 0.5, gamma = 0.01;  ///< loss weights: depth, photometric, smoothness
   double gamma_supervised = 0.001;        ///< gamma when gt_topic is set
   double ssim_weight = 0.85, l1_weight = 0.2;    ///< lambda1, lambda2 of the photometric term
-  std::uint64_t seed = 1;                 ///< weights, data order, crops, LoS pixels
+  std::uint64_t seed = 1;                 ///< weights, data order, crops, LoS pixels, augmentation draws
+
+  // --- augmentation (data/augmentation.h), every one off by default
+  double aug_flip = 0;                    ///< probability of the stereo flip (mirror and swap) per sample
+  std::vector<int> aug_ring_keep{1};      ///< ring subsampling factors drawn per sample: {1, 2, 4} = 64/32/16 beams
+  double aug_los_min = 1.0;               ///< per-sample LoS uniform in [aug_los_min, 1], after los
+  double aug_extrinsic_deg = 0;           ///< LiDAR rotation jitter, +-deg per axis (input only)
+  double aug_extrinsic_m = 0;             ///< LiDAR translation jitter, +-m per axis (input only)
+  double aug_ring_spacing_deg = data::kDefaultRingSpacingDeg;  ///< ring bins for samples without rings
+  double aug_brightness = 0, aug_contrast = 0, aug_gamma = 0, aug_colour = 0;  ///< on [0, 1] intensities
+  double aug_noise = 0;                   ///< largest noise standard deviation, [0, 1] intensities
+  double aug_blur = 0;                    ///< largest Gaussian blur sigma [px]
+  double aug_stereo_difference = 0;       ///< 0 = the same image change on left and right, 1 = independent
 
   // --- run
   std::string output_dir = "train_out";  ///< checkpoints, train_log.csv, val_log.csv, curves.png, cache
@@ -82,8 +100,13 @@ struct TrainConfig {
   double dist_timeout = 1800;    ///< [s] how long a rank waits for the others (rendezvous, each step)
 
   bool supervised() const { return !gt_topic.empty(); }
-  /// gamma of the current mode.
-  double smoothnessWeight() const { return supervised() ? gamma_supervised : gamma; }
+  /// Supervised train_bags mixed with self_supervised_bags.
+  bool mixedSupervision() const { return supervised() && !self_supervised_bags.empty(); }
+  /// gamma of the current mode; a mix uses the self-supervised gamma: its samples without ground
+  /// truth need the stronger smoothness prior between their returns.
+  double smoothnessWeight() const { return supervised() && !mixedSupervision() ? gamma_supervised : gamma; }
+  /// The aug_* keys as the data layer's options.
+  data::Augmentation augmentation() const;
   /// Learning rate during epoch `epoch` (0-based).
   double learningRateAt(int epoch) const;
 
