@@ -46,12 +46,12 @@ TEST(Ssim, MatchesTheDirectFormulaOnAOnePixelShift) {
   const int h = 12, w = 17;
   const torch::Tensor wide = (test::texture(h, w + 1) + 1) / 2;
   const torch::Tensor x = wide.narrow(3, 1, w).contiguous(), y = wide.narrow(3, 0, w).contiguous();
-  const torch::Tensor s = ssim(x, y);
+  const torch::Tensor s = ssim(x.to(torch::kFloat64), y.to(torch::kFloat64));  // float32 rounds its variances
   for (int k = 0; k < 3; ++k) {
     const std::vector<double> xs = channel(x, k), ys = channel(y, k);
     for (int r = 0; r < h; ++r)
       for (int c = 0; c < w; ++c)
-        ASSERT_NEAR(s[0][k][r][c].item<double>(), directSsim(xs, ys, h, w, r, c), 1e-4) << k << " " << r << " " << c;
+        ASSERT_NEAR(s[0][k][r][c].item<double>(), directSsim(xs, ys, h, w, r, c), 1e-9) << k << " " << r << " " << c;
   }
 }
 
@@ -86,7 +86,7 @@ TEST(PhotometricLoss, SsimTermOfAOnePixelShiftMatchesTheDirectFormula) {
       for (int c = 2; c < w; ++c, ++n) sum += std::clamp((1 - directSsim(xs, ys, h, w, r, c)) / 2, 0.0, 1.0);
   }
   EXPECT_GT(sum / n, 0.01) << "a one-pixel shift of a texture must cost something";
-  EXPECT_NEAR(loss, sum / n, 1e-5);
+  EXPECT_NEAR(loss, sum / n, 1e-4);  // float32 variances in the loss
 }
 
 TEST(PhotometricLoss, NearZeroAtTheTrueDisparityAndLargerTwoPixelsOff) {

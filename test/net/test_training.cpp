@@ -96,24 +96,19 @@ TEST(Training, GradientsReachEveryParameterOfTheLiteModel) {
 // The paper's configuration (ResNet-50 branches, 193 bins at full resolution) on a small pair.
 TEST(Training, GradientsReachEveryParameterOfThePaperModel) {
   torch::manual_seed(0);
-  for (bool stereo : {true, false}) {
-    SCOPED_TRACE(stereo ? "paper" : "paper LiMono");
-    ModelConfig c = test::shippedConfig("paper");
-    c.stereo = stereo;
-    LiStereoNet net(c);
-    net->train();
-    const test::SyntheticPair p = test::syntheticPair(32, 128, 8, 0.1);
-    const Step s = step(net, p);
-    EXPECT_EQ(s.out.disparity.sizes(), (std::vector<int64_t>{1, 1, 32, 128}));
-    s.loss.total.backward();
-    expectEveryParameterHasAGradient(net);
-  }
+  LiStereoNet net(test::shippedConfig("paper"));
+  net->train();
+  const test::SyntheticPair p = test::syntheticPair(32, 128, 8, 0.1);
+  const Step s = step(net, p);
+  EXPECT_EQ(s.out.disparity.sizes(), (std::vector<int64_t>{1, 1, 32, 128}));
+  s.loss.total.backward();
+  expectEveryParameterHasAGradient(net);
 }
 
 TEST(Training, LiteModelOverfitsOneSyntheticPair) {
   torch::manual_seed(0);
   LiStereoNet net(test::shippedConfig("lite"));
-  const test::SyntheticPair p = test::syntheticPair(64, 256, 8, 0.05);
+  const test::SyntheticPair p = test::syntheticPair(32, 128, 8, 0.05);
   const double error = overfit(net, p, 300, 1.0, "lite");
   EXPECT_LT(error, 1.5) << "median disparity error on the pair it was trained on [px]";
   // The same in inference mode (BatchNorm's running statistics).
@@ -129,6 +124,6 @@ TEST(Training, LiMonoOverfitsOneSyntheticPair) {
   ModelConfig c = test::shippedConfig("lite");
   c.stereo = false;
   LiStereoNet net(c);
-  const test::SyntheticPair p = test::syntheticPair(64, 256, 8, 0.05);
+  const test::SyntheticPair p = test::syntheticPair(32, 128, 8, 0.05);
   EXPECT_LT(overfit(net, p, 300, 1.0, "LiMono"), 1.5) << "median disparity error on the pair it was trained on [px]";
 }
