@@ -42,6 +42,44 @@ TEST(TrainConfig, SupervisedModeUsesItsOwnSmoothnessWeight) {
   EXPECT_DOUBLE_EQ(c.smoothnessWeight(), 0.001);
 }
 
+TEST(TrainConfig, MixedSupervisionNeedsAGroundTruthTopicAndUsesTheSelfSupervisedGamma) {
+  TrainConfig c;
+  c.set("self_supervised_bags", "real.bag");
+  EXPECT_THROW(c.validate(), std::invalid_argument) << "a mix without gt_topic";
+  c.set("gt_topic", "/kitti/camera_color_left/depth_gt");
+  c.validate();
+  EXPECT_TRUE(c.mixedSupervision());
+  EXPECT_DOUBLE_EQ(c.smoothnessWeight(), 0.01);
+  c.self_supervised_bags.clear();
+  EXPECT_FALSE(c.mixedSupervision());
+  EXPECT_DOUBLE_EQ(c.smoothnessWeight(), 0.001);
+}
+
+TEST(TrainConfig, AugmentationKeysAreOffByDefaultAndChecked) {
+  TrainConfig c;
+  EXPECT_FALSE(c.augmentation().enabled());
+  c.set("aug_ring_keep", "1,2,4");
+  c.set("aug_flip", "0.5");
+  c.set("aug_stereo_difference", "0.1");
+  const listereo::data::Augmentation a = c.augmentation();
+  EXPECT_EQ(a.lidar.ring_keep_every, (std::vector<int>{1, 2, 4}));
+  EXPECT_DOUBLE_EQ(a.flip, 0.5);
+  EXPECT_DOUBLE_EQ(a.image.stereo_difference, 0.1);
+  EXPECT_TRUE(a.enabled());
+  c.validate();
+  for (const auto& [key, bad] : std::vector<std::pair<std::string, std::string>>{
+           {"aug_flip", "1.5"}, {"aug_ring_keep", "0"}, {"aug_los_min", "0"}, {"aug_gamma", "-0.1"}, {"aug_blur", "20"}}) {
+    TrainConfig d = c;
+    d.set(key, bad);
+    try {
+      d.validate();
+      ADD_FAILURE() << key << " = " << bad << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(TrainConfig, EveryKeyCanBeSetFromText) {
   TrainConfig c;
   c.set("epochs", "3");

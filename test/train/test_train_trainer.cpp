@@ -251,3 +251,25 @@ TEST(Trainer, InitWeightsStartsAFreshRunFromACheckpointsWeights) {
   fine.init_weights = dir / "missing.pt";
   EXPECT_THROW(Trainer(fine, test::tinyModel(), planes(dir), out), net::CheckpointError);
 }
+
+TEST(Trainer, AugmentationIsAppliedWhereSamplesBecomeBatches) {
+  test::TempDir dir("trainer_augmentation");
+  std::ostringstream out;
+  const TrainConfig plain = tinyRun(dir / "plain");
+  const Trainer off(plain, test::tinyModel(), planes(dir), out);
+  TrainConfig flipped = plain;
+  flipped.aug_flip = 1;
+  const Trainer on(flipped, test::tinyModel(), planes(dir), out);
+  const Batch a = off.loadBatch(0, 1), b = on.loadBatch(0, 1);
+  // Every sample flipped: the new left image is the old right one, mirrored.
+  EXPECT_TRUE(torch::equal(b.left, torch::flip(a.right, {3})));
+  EXPECT_TRUE(torch::equal(b.right, torch::flip(a.left, {3})));
+  EXPECT_TRUE(torch::equal(on.loadBatch(0, 1).left, b.left)) << "a function of (seed, epoch, sample)";
+  EXPECT_NE(out.str().find("augmentation on"), std::string::npos) << out.str();
+  TrainConfig bright = plain;
+  bright.aug_brightness = 0.2;
+  bright.aug_stereo_difference = 0.1;
+  const Batch c = Trainer(bright, test::tinyModel(), planes(dir), out).loadBatch(0, 1);
+  EXPECT_FALSE(torch::equal(c.left, a.left));
+  EXPECT_TRUE(torch::equal(c.sparse_inverted, a.sparse_inverted)) << "image changes leave the LiDAR alone";
+}
