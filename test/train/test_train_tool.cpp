@@ -209,6 +209,14 @@ TEST_F(TrainTool, CacheFollowsTheSettingsAndTheModesWork) {
   ASSERT_EQ(sup.exit_code, 0) << sup.output;
   EXPECT_NE(sup.output.find("supervised on " + std::string(names::kDepthGt)), std::string::npos) << sup.output;
   EXPECT_NE(sup.output.find("gamma 0.001"), std::string::npos) << sup.output;
+  // Supervised val.bag (it has a ground truth) mixed with train.bag self-supervised (it has none).
+  const ToolRun mix = runTool({path("val.bag"), "gt_topic=" + std::string(names::kDepthGt), "--self_supervised_bags",
+                               path("train.bag"), "--model_config", path("tiny.yaml"), "--batch_size", "2", "--crop_width",
+                               "256", "--crop_height", "64", "--max_steps", "1", "--threads", "1", "--output_dir",
+                               path("mix"), "--cache_dir", path("cache")});
+  ASSERT_EQ(mix.exit_code, 0) << mix.output;
+  EXPECT_NE(mix.output.find("mixed with self-supervised bags, 8 training samples"), std::string::npos) << mix.output;
+  EXPECT_NE(mix.output.find("gamma 0.01;"), std::string::npos) << mix.output;
   const ToolRun limono = runTool(with(smallRun("limono"), {"--limono", "true", "--max_steps", "1"}));
   ASSERT_EQ(limono.exit_code, 0) << limono.output;
   EXPECT_NE(limono.output.find("LiMono"), std::string::npos) << limono.output;
