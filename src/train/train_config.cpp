@@ -62,19 +62,19 @@ void forEachField(Config& c, F&& f) {
   f("ssim_weight", c.ssim_weight);
   f("l1_weight", c.l1_weight);
   f("seed", c.seed);
-  f("aug_flip", c.aug_flip);
-  f("aug_ring_keep", c.aug_ring_keep);
-  f("aug_los_min", c.aug_los_min);
-  f("aug_extrinsic_deg", c.aug_extrinsic_deg);
-  f("aug_extrinsic_m", c.aug_extrinsic_m);
-  f("aug_ring_spacing_deg", c.aug_ring_spacing_deg);
-  f("aug_brightness", c.aug_brightness);
-  f("aug_contrast", c.aug_contrast);
-  f("aug_gamma", c.aug_gamma);
-  f("aug_colour", c.aug_colour);
-  f("aug_noise", c.aug_noise);
-  f("aug_blur", c.aug_blur);
-  f("aug_stereo_difference", c.aug_stereo_difference);
+  f("aug_flip", c.augmentation.flip);
+  f("aug_ring_keep", c.augmentation.lidar.ring_keep_every);
+  f("aug_los_min", c.augmentation.lidar.los_min);
+  f("aug_extrinsic_deg", c.augmentation.lidar.extrinsic_deg);
+  f("aug_extrinsic_m", c.augmentation.lidar.extrinsic_m);
+  f("aug_ring_spacing_deg", c.augmentation.lidar.ring_spacing_deg);
+  f("aug_brightness", c.augmentation.image.brightness);
+  f("aug_contrast", c.augmentation.image.contrast);
+  f("aug_gamma", c.augmentation.image.gamma);
+  f("aug_colour", c.augmentation.image.colour);
+  f("aug_noise", c.augmentation.image.noise);
+  f("aug_blur", c.augmentation.image.blur);
+  f("aug_stereo_difference", c.augmentation.image.stereo_difference);
   f("output_dir", c.output_dir);
   f("checkpoint_every", c.checkpoint_every);
   f("log_every", c.log_every);
@@ -145,24 +145,6 @@ std::string resolve(const fs::path& dir, const std::string& p) {
 
 }  // namespace
 
-data::Augmentation TrainConfig::augmentation() const {
-  data::Augmentation a;
-  a.flip = aug_flip;
-  a.lidar.ring_keep_every = aug_ring_keep;
-  a.lidar.los_min = aug_los_min;
-  a.lidar.extrinsic_deg = aug_extrinsic_deg;
-  a.lidar.extrinsic_m = aug_extrinsic_m;
-  a.lidar.ring_spacing_deg = aug_ring_spacing_deg;
-  a.image.brightness = aug_brightness;
-  a.image.contrast = aug_contrast;
-  a.image.gamma = aug_gamma;
-  a.image.colour = aug_colour;
-  a.image.noise = aug_noise;
-  a.image.blur = aug_blur;
-  a.image.stereo_difference = aug_stereo_difference;
-  return a;
-}
-
 double TrainConfig::learningRateAt(int epoch) const {
   double lr = learning_rate;
   for (int m : lr_milestones)
@@ -192,7 +174,7 @@ void TrainConfig::validate() const {
   require(depth_target == "input" || depth_target == "scan", "depth_target must be input or scan, got '" + depth_target + "'");
   require(held_out_fraction >= 0 && held_out_fraction < 1, "held_out_fraction must be in [0, 1)");
   try {
-    augmentation().validate();
+    augmentation.validate();
   } catch (const std::invalid_argument& e) {
     require(false, e.what());
   }

@@ -117,7 +117,7 @@ Trainer::Trainer(TrainConfig config, net::ModelConfig model_config, TrainingData
          << ", " << 100 * config_.held_out_fraction << " % of the returns held out (seed " << config_.held_out_seed
          << "), " << threads << " threads on " << device_ << "\n"
          << (config_.init_weights.empty() ? "" : "  weights from " + config_.init_weights + " (fine-tuning)\n")
-         << (config_.augmentation().enabled() ? "  augmentation on (aug_* keys, train_config.yaml)\n" : "")
+         << (config_.augmentation.enabled() ? "  augmentation on (aug_* keys, train_config.yaml)\n" : "")
          << "  loss weights alpha " << config_.alpha << " beta " << config_.beta << " gamma "
          << config_.smoothnessWeight() << "; output " << config_.output_dir << "\n";
   }
@@ -154,13 +154,12 @@ Batch Trainer::loadBatch(int epoch, std::int64_t step_in_epoch) const {
   sampling.target_full_scan = config_.depth_target == "scan";
   sampling.held_out_fraction = config_.held_out_fraction;
   sampling.held_out_seed = config_.held_out_seed;
-  const data::Augmentation augmentation = config_.augmentation();
   std::vector<data::TrainingSample> samples;
   for (std::size_t i : plan.batch(static_cast<std::size_t>(step_in_epoch))) {
     const data::TrainingSample stored = data_.train.read(i);
     // Randomness from (seed, epoch, sample): the same crop, LoS pixels and augmentation on resume and on any rank.
     const std::uint64_t seed = data::mixSeed(config_.seed, epoch, i);
-    samples.push_back(data::augmentSample(data::prepareTrainingInput(stored, sampling, seed), augmentation,
+    samples.push_back(data::augmentSample(data::prepareTrainingInput(stored, sampling, seed), config_.augmentation,
                                           data::mixSeed(seed, 0xa06), sampling.target_full_scan));
   }
   return makeBatch(samples, step_->model()->config().d_max, supervision(config_)).to(device_);

@@ -57,27 +57,16 @@ TEST(TrainConfig, MixedSupervisionNeedsAGroundTruthTopicAndUsesTheSelfSupervised
 
 TEST(TrainConfig, AugmentationKeysAreOffByDefaultAndChecked) {
   TrainConfig c;
-  EXPECT_FALSE(c.augmentation().enabled());
+  EXPECT_FALSE(c.augmentation.enabled());
   c.set("aug_ring_keep", "1,2,4");
   c.set("aug_flip", "0.5");
   c.set("aug_stereo_difference", "0.1");
-  const listereo::data::Augmentation a = c.augmentation();
+  const listereo::data::Augmentation& a = c.augmentation;
   EXPECT_EQ(a.lidar.ring_keep_every, (std::vector<int>{1, 2, 4}));
   EXPECT_DOUBLE_EQ(a.flip, 0.5);
   EXPECT_DOUBLE_EQ(a.image.stereo_difference, 0.1);
   EXPECT_TRUE(a.enabled());
-  c.validate();
-  for (const auto& [key, bad] : std::vector<std::pair<std::string, std::string>>{
-           {"aug_flip", "1.5"}, {"aug_ring_keep", "0"}, {"aug_los_min", "0"}, {"aug_gamma", "-0.1"}, {"aug_blur", "20"}}) {
-    TrainConfig d = c;
-    d.set(key, bad);
-    try {
-      d.validate();
-      ADD_FAILURE() << key << " = " << bad << " accepted";
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
-    }
-  }
+  c.validate();  // bad values: ValidationNamesTheKey
 }
 
 TEST(TrainConfig, EveryKeyCanBeSetFromText) {
@@ -146,6 +135,12 @@ TEST(TrainConfig, ValidationNamesTheKey) {
   expectBad("rank", "1");
   expectBad("backend", "mpi");
   expectBad("device", "tpu");
+  expectBad("aug_flip", "1.5");
+  expectBad("aug_ring_keep", "0");
+  expectBad("aug_los_min", "0");
+  expectBad("aug_gamma", "-0.1");
+  expectBad("aug_blur", "20");
+  expectBad("aug_stereo_difference", "2");
   TrainConfig ok;
   ok.validate();
 }

@@ -258,7 +258,7 @@ TEST(Trainer, AugmentationIsAppliedWhereSamplesBecomeBatches) {
   const TrainConfig plain = tinyRun(dir / "plain");
   const Trainer off(plain, test::tinyModel(), planes(dir), out);
   TrainConfig flipped = plain;
-  flipped.aug_flip = 1;
+  flipped.augmentation.flip = 1;
   const Trainer on(flipped, test::tinyModel(), planes(dir), out);
   const Batch a = off.loadBatch(0, 1), b = on.loadBatch(0, 1);
   // Every sample flipped: the new left image is the old right one, mirrored.
@@ -267,8 +267,8 @@ TEST(Trainer, AugmentationIsAppliedWhereSamplesBecomeBatches) {
   EXPECT_TRUE(torch::equal(on.loadBatch(0, 1).left, b.left)) << "a function of (seed, epoch, sample)";
   EXPECT_NE(out.str().find("augmentation on"), std::string::npos) << out.str();
   TrainConfig bright = plain;
-  bright.aug_brightness = 0.2;
-  bright.aug_stereo_difference = 0.1;
+  bright.augmentation.image.brightness = 0.2;
+  bright.augmentation.image.stereo_difference = 0.1;
   const Batch c = Trainer(bright, test::tinyModel(), planes(dir), out).loadBatch(0, 1);
   EXPECT_FALSE(torch::equal(c.left, a.left));
   EXPECT_TRUE(torch::equal(c.sparse_inverted, a.sparse_inverted)) << "image changes leave the LiDAR alone";

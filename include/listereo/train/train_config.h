@@ -69,17 +69,10 @@ struct TrainConfig {
   double ssim_weight = 0.85, l1_weight = 0.2;    ///< lambda1, lambda2 of the photometric term
   std::uint64_t seed = 1;                 ///< weights, data order, crops, LoS pixels, augmentation draws
 
-  // --- augmentation (data/augmentation.h), every one off by default
-  double aug_flip = 0;                    ///< probability of the stereo flip (mirror and swap) per sample
-  std::vector<int> aug_ring_keep{1};      ///< ring subsampling factors drawn per sample: {1, 2, 4} = 64/32/16 beams
-  double aug_los_min = 1.0;               ///< per-sample LoS uniform in [aug_los_min, 1], after los
-  double aug_extrinsic_deg = 0;           ///< LiDAR rotation jitter, +-deg per axis (input only)
-  double aug_extrinsic_m = 0;             ///< LiDAR translation jitter, +-m per axis (input only)
-  double aug_ring_spacing_deg = data::kDefaultRingSpacingDeg;  ///< ring bins for samples without rings
-  double aug_brightness = 0, aug_contrast = 0, aug_gamma = 0, aug_colour = 0;  ///< on [0, 1] intensities
-  double aug_noise = 0;                   ///< largest noise standard deviation, [0, 1] intensities
-  double aug_blur = 0;                    ///< largest Gaussian blur sigma [px]
-  double aug_stereo_difference = 0;       ///< 0 = the same image change on left and right, 1 = independent
+  /// Keys aug_flip, aug_ring_keep, aug_los_min, aug_extrinsic_deg/_m, aug_ring_spacing_deg,
+  /// aug_brightness/contrast/gamma/colour/noise/blur, aug_stereo_difference (data/augmentation.h);
+  /// every change off by default.
+  data::Augmentation augmentation;
 
   // --- run
   std::string output_dir = "train_out";  ///< checkpoints, train_log.csv, val_log.csv, curves.png, cache
@@ -105,8 +98,6 @@ struct TrainConfig {
   /// gamma of the current mode; a mix uses the self-supervised gamma: its samples without ground
   /// truth need the stronger smoothness prior between their returns.
   double smoothnessWeight() const { return supervised() && !mixedSupervision() ? gamma_supervised : gamma; }
-  /// The aug_* keys as the data layer's options.
-  data::Augmentation augmentation() const;
   /// Learning rate during epoch `epoch` (0-based).
   double learningRateAt(int epoch) const;
 
