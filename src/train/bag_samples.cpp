@@ -85,7 +85,9 @@ void addBagSamples(BagSamples& result, const std::vector<std::string>& bags, con
   const bool need_gt = role == BagRole::kTraining && config.supervised();
   for (const std::string& bag : bags) {
     if (!fs::is_regular_file(bag)) throw std::runtime_error("bag " + bag + " does not exist");
-    const std::string file = cacheDir(config) + "/" + data::cacheFileName(bag);
+    // A bag read in another role (without its ground truth) keeps its own cache: both stay valid.
+    const std::string file = cacheDir(config) + "/" + (role == BagRole::kSelfSupervisedTraining ? "self_" : "") +
+                             data::cacheFileName(bag);
     std::size_t frames = 0, skipped = 0;
     const auto t0 = std::chrono::steady_clock::now();
     bool rebuilt = false;

@@ -94,16 +94,26 @@ Result throughput(const Context& ctx, const std::string& model, int batch, int m
   return r;
 }
 
-// Reading a batch of 10 frames from the (page-cached) sample cache, cropping, LoS 0.5, tensors.
-Result prepareBatch(const Context& ctx) {
+// Reading a batch of 10 frames from the (page-cached) sample cache, cropping, LoS 0.5, tensors;
+// optionally with every augmentation on.
+Result prepareBatch(const Context& ctx, bool augmented) {
   Scratch scratch;
   train::TrainConfig config = benchRun(scratch.dir, 10, 1);
   config.los = 0.5;
+  if (augmented) {
+    data::Augmentation& a = config.augmentation;
+    a.flip = 0.5;
+    a.lidar.ring_keep_every = {1, 2, 4};  // these frames have no rings: elevation bins
+    a.lidar.los_min = 0.3;
+    a.lidar.extrinsic_deg = 0.5;
+    a.lidar.extrinsic_m = 0.02;
+    a.image = {0.05, 0.2, 0.2, 0.1, 0.02, 1.0, 0.1};
+  }
   std::ostringstream quiet;
   train::Trainer trainer(config, net::loadModelConfig(std::string(LISTEREO_CONFIG_DIR) + "/model_lite.yaml"),
                          syntheticData(scratch.dir, 20), quiet);
   Result r;
-  r.name = "train_prepare_batch_b10_kitti";
+  r.name = augmented ? "train_prepare_batch_b10_kitti_augmented" : "train_prepare_batch_b10_kitti";
   r.threads = 1;  // the trainer prepares the next batch on one background thread
   std::int64_t step = 0;
   r.times_ms = timeRuns(std::min(ctx.runs, 20), [&] { trainer.loadBatch(0, step++ % trainer.stepsPerEpoch()); }, 2);
@@ -119,7 +129,10 @@ const Registrar kPaper{"train_step_paper_256x1024_b1",
                        [](const Context& ctx) { return throughput(ctx, "paper", 1, 3); }};
 const Registrar kPrepare{"train_prepare_batch_b10_kitti",
                          "one batch of 10 from the sample cache: 1242x375 frames, crop, LoS 0.5, tensors",
-                         prepareBatch};
+                         [](const Context& ctx) { return prepareBatch(ctx, false); }};
+const Registrar kPrepareAugmented{"train_prepare_batch_b10_kitti_augmented",
+                                  "the same with every augmentation on (flip, rings, LoS, extrinsics, images)",
+                                  [](const Context& ctx) { return prepareBatch(ctx, true); }};
 
 }  // namespace
 }  // namespace listereo::bench
