@@ -27,6 +27,7 @@ void forEachField(Config& c, F&& f) {
   f("sparse_depth_topic", c.sparse_depth_topic);
   f("lidar_input", c.lidar_input);
   f("gt_topic", c.gt_topic);
+  f("self_supervised_bags", c.self_supervised_bags);
   f("val_gt_topic", c.val_gt_topic);
   f("pipeline", c.pipeline);
   forEachPipelineKey(c.pipeline_options, [&](const char* key, auto& field, const char*) { f(key, field); });
@@ -57,6 +58,19 @@ void forEachField(Config& c, F&& f) {
   f("ssim_weight", c.ssim_weight);
   f("l1_weight", c.l1_weight);
   f("seed", c.seed);
+  f("aug_flip", c.augmentation.flip);
+  f("aug_ring_keep", c.augmentation.lidar.ring_keep_every);
+  f("aug_los_min", c.augmentation.lidar.los_min);
+  f("aug_extrinsic_deg", c.augmentation.lidar.extrinsic_deg);
+  f("aug_extrinsic_m", c.augmentation.lidar.extrinsic_m);
+  f("aug_ring_spacing_deg", c.augmentation.lidar.ring_spacing_deg);
+  f("aug_brightness", c.augmentation.image.brightness);
+  f("aug_contrast", c.augmentation.image.contrast);
+  f("aug_gamma", c.augmentation.image.gamma);
+  f("aug_colour", c.augmentation.image.colour);
+  f("aug_noise", c.augmentation.image.noise);
+  f("aug_blur", c.augmentation.image.blur);
+  f("aug_stereo_difference", c.augmentation.image.stereo_difference);
   f("output_dir", c.output_dir);
   f("checkpoint_every", c.checkpoint_every);
   f("log_every", c.log_every);
@@ -137,6 +151,9 @@ double TrainConfig::learningRateAt(int epoch) const {
 void TrainConfig::validate() const {
   require(lidar_input == "auto" || lidar_input == "cloud" || lidar_input == "sparse_depth",
           "lidar_input must be auto, cloud or sparse_depth, got '" + lidar_input + "'");
+  require(self_supervised_bags.empty() || supervised(),
+          "self_supervised_bags mix self-supervised bags into supervised training: set gt_topic too "
+          "(without it every bag is self-supervised: add them to train_bags)");
   try {
     pipeline_options.validate();
   } catch (const std::invalid_argument& e) {
@@ -154,6 +171,11 @@ void TrainConfig::validate() const {
   require(los > 0 && los <= 1, "los must be in (0, 1]");
   require(depth_target == "input" || depth_target == "scan", "depth_target must be input or scan, got '" + depth_target + "'");
   require(held_out_fraction >= 0 && held_out_fraction < 1, "held_out_fraction must be in [0, 1)");
+  try {
+    augmentation.validate();
+  } catch (const std::invalid_argument& e) {
+    require(false, e.what());
+  }
   require(alpha >= 0 && beta >= 0 && gamma >= 0 && gamma_supervised >= 0, "loss weights must be >= 0");
   require(alpha + beta > 0, "alpha and beta are both 0: nothing to learn from");
   require(ssim_weight >= 0 && l1_weight >= 0, "ssim_weight and l1_weight must be >= 0");

@@ -50,6 +50,33 @@ TEST(TrainConfig, SupervisedModeUsesItsOwnSmoothnessWeight) {
   EXPECT_DOUBLE_EQ(c.smoothnessWeight(), 0.001);
 }
 
+TEST(TrainConfig, MixedSupervisionNeedsAGroundTruthTopicAndUsesTheSelfSupervisedGamma) {
+  TrainConfig c;
+  c.set("self_supervised_bags", "real.bag");
+  EXPECT_THROW(c.validate(), std::invalid_argument) << "a mix without gt_topic";
+  c.set("gt_topic", "/kitti/camera_color_left/depth_gt");
+  c.validate();
+  EXPECT_TRUE(c.mixedSupervision());
+  EXPECT_DOUBLE_EQ(c.smoothnessWeight(), 0.01);
+  c.self_supervised_bags.clear();
+  EXPECT_FALSE(c.mixedSupervision());
+  EXPECT_DOUBLE_EQ(c.smoothnessWeight(), 0.001);
+}
+
+TEST(TrainConfig, AugmentationKeysAreOffByDefaultAndChecked) {
+  TrainConfig c;
+  EXPECT_FALSE(c.augmentation.enabled());
+  c.set("aug_ring_keep", "1,2,4");
+  c.set("aug_flip", "0.5");
+  c.set("aug_stereo_difference", "0.1");
+  const listereo::data::Augmentation& a = c.augmentation;
+  EXPECT_EQ(a.lidar.ring_keep_every, (std::vector<int>{1, 2, 4}));
+  EXPECT_DOUBLE_EQ(a.flip, 0.5);
+  EXPECT_DOUBLE_EQ(a.image.stereo_difference, 0.1);
+  EXPECT_TRUE(a.enabled());
+  c.validate();  // bad values: ValidationNamesTheKey
+}
+
 TEST(TrainConfig, EveryKeyCanBeSetFromText) {
   TrainConfig c;
   c.set("epochs", "3");
@@ -137,6 +164,12 @@ TEST(TrainConfig, ValidationNamesTheKey) {
   expectBad("rank", "1");
   expectBad("backend", "mpi");
   expectBad("device", "tpu");
+  expectBad("aug_flip", "1.5");
+  expectBad("aug_ring_keep", "0");
+  expectBad("aug_los_min", "0");
+  expectBad("aug_gamma", "-0.1");
+  expectBad("aug_blur", "20");
+  expectBad("aug_stereo_difference", "2");
   TrainConfig ok;
   ok.validate();
 }

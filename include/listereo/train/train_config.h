@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "listereo/core/pipeline_options.h"
+#include "listereo/data/augmentation.h"
 
 namespace listereo::train {
 
@@ -25,6 +26,10 @@ struct TrainConfig {
   /// Ground truth 32FC1 [m] for training; non-empty = supervised (L_depth on the ground truth,
   /// gamma_supervised). Frames without it are skipped.
   std::string gt_topic;
+  /// Training bags read without their ground truth (L_depth on their own returns, self-supervised),
+  /// mixed with the supervised train_bags: e.g. synthetic streets supervised on gt_topic plus real
+  /// recordings self-supervised. Needs gt_topic. Batches then mix the two in proportion to their samples.
+  std::vector<std::string> self_supervised_bags;
   std::string val_gt_topic = "/kitti/camera_color_left/depth_gt";  ///< scored when a val frame has it
   /// The node's projection and sync (config/pipeline.yaml, core/pipeline_options.h), so that the
   /// network trains on the sparse depth the node gives it. Its keys are train keys too (min_range,
@@ -62,7 +67,12 @@ struct TrainConfig {
   double alpha = 1.0, beta = 0.5, gamma = 0.01;  ///< loss weights: depth, photometric, smoothness
   double gamma_supervised = 0.001;        ///< gamma when gt_topic is set
   double ssim_weight = 0.85, l1_weight = 0.2;    ///< lambda1, lambda2 of the photometric term
-  std::uint64_t seed = 1;                 ///< weights, data order, crops, LoS pixels
+  std::uint64_t seed = 1;                 ///< weights, data order, crops, LoS pixels, augmentation draws
+
+  /// Keys aug_flip, aug_ring_keep, aug_los_min, aug_extrinsic_deg/_m, aug_ring_spacing_deg,
+  /// aug_brightness/contrast/gamma/colour/noise/blur, aug_stereo_difference (data/augmentation.h);
+  /// every change off by default.
+  data::Augmentation augmentation;
 
   // --- run
   std::string output_dir = "train_out";  ///< checkpoints, train_log.csv, val_log.csv, curves.png, cache
@@ -83,8 +93,11 @@ struct TrainConfig {
   double dist_timeout = 1800;    ///< [s] how long a rank waits for the others (rendezvous, each step)
 
   bool supervised() const { return !gt_topic.empty(); }
-  /// gamma of the current mode.
-  double smoothnessWeight() const { return supervised() ? gamma_supervised : gamma; }
+  /// Supervised train_bags mixed with self_supervised_bags.
+  bool mixedSupervision() const { return supervised() && !self_supervised_bags.empty(); }
+  /// gamma of the current mode; a mix uses the self-supervised gamma: its samples without ground
+  /// truth need the stronger smoothness prior between their returns.
+  double smoothnessWeight() const { return supervised() && !mixedSupervision() ? gamma_supervised : gamma; }
   /// Learning rate during epoch `epoch` (0-based).
   double learningRateAt(int epoch) const;
 
