@@ -33,6 +33,8 @@ run object_rings4 --bag "$out/kitti_object.bag" --holdout rings:4
 run object_rings2 --bag "$out/kitti_object.bag" --holdout rings:2
 run object_input_rings4 --bag "$out/kitti_object.bag" --holdout input-rings:4
 run object_pixels --bag "$out/kitti_object.bag" --holdout pixels:0.2
+# Both real bags together, the table of models/MODEL.md.
+run real_pixels --bag "$out/kitti_object.bag" --bag "$out/kitti_0023.bag" --holdout pixels:0.2
 # Drive 0023 carries only the projected scan (velodyne_raw): scan lines of the image withheld.
 run raw0023_rows4 --bag "$out/kitti_0023.bag" --holdout rows:4
 run raw0023_pixels --bag "$out/kitti_0023.bag" --holdout pixels:0.2

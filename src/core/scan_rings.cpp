@@ -77,8 +77,9 @@ bool fromScanOrder(const LidarScan& scan, ScanRings& r) {
   }
   r.count = finite ? ring + 1 : 0;
   if (r.count < 4 || r.count > 256) return false;
-  // Along a ring the azimuth moves in small steps (0.1-0.4 deg for a Velodyne); points in no order
-  // can still wrap often enough to look like rings.
+  // Along a ring the azimuth moves in small steps (0.1-0.4 deg for a Velodyne: a turn over the
+  // returns of a ring); points in no order can still wrap often enough to look like rings.
+  const double step = 8 * 2 * kPi * r.count / static_cast<double>(finite);
   std::size_t steps = 0, small = 0;
   int prev_ring = -1;
   for (std::size_t i = 0; i < n; ++i) {
@@ -86,7 +87,7 @@ bool fromScanOrder(const LidarScan& scan, ScanRings& r) {
     const double az = std::atan2(scan.xyzi[4 * i + 1], scan.xyzi[4 * i]);
     if (r.ring[i] == prev_ring) {
       ++steps;
-      small += std::abs(az - prev) < 2 * kPi / 180;
+      small += std::abs(az - prev) < step;
     }
     prev_ring = r.ring[i];
     prev = az;

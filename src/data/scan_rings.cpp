@@ -1,8 +1,9 @@
 #include "listereo/data/scan_rings.h"
 
+#include "listereo/core/scan_rings.h"
+
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <stdexcept>
 
 namespace listereo::data {
@@ -21,31 +22,11 @@ void requireSpacing(double spacing_deg) {
 
 }  // namespace
 
-std::vector<std::uint16_t> scanRings(const LidarScan& scan, double spacing_deg) {
-  requireSpacing(spacing_deg);
-  const std::size_t n = scan.size();
-  if (scan.ring.size() == n && n > 0) return scan.ring;
-  std::vector<std::uint16_t> ring(n, 0);
-  const float* p = scan.xyzi.data();
-  // From the order: count the azimuth wraps (sweeps), then number the sweeps from the last (lowest).
-  std::size_t sweep = 0;
-  double previous = std::numeric_limits<double>::quiet_NaN();
-  for (std::size_t i = 0; i < n; ++i) {
-    const double azimuth = std::atan2(p[4 * i + 1], p[4 * i]);
-    if (azimuth - previous < -kPi) ++sweep;
-    if (std::isfinite(azimuth)) previous = azimuth;
-    ring[i] = static_cast<std::uint16_t>(std::min<std::size_t>(sweep, std::numeric_limits<std::uint16_t>::max()));
-  }
-  const std::size_t sweeps = sweep + 1;
-  if (sweeps >= 2 && sweeps <= 256) {
-    for (auto& r : ring) r = static_cast<std::uint16_t>(sweeps - 1 - r);
-    return ring;
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    const double x = p[4 * i], y = p[4 * i + 1], z = p[4 * i + 2];
-    ring[i] = std::isfinite(x + y + z) ? elevationBin(std::atan2(z, std::hypot(x, y)), spacing_deg) : 0;
-  }
-  return ring;
+std::vector<std::uint16_t> scanRings(const LidarScan& scan) {
+  const ScanRings rings = assignRings(scan);
+  std::vector<std::uint16_t> out(rings.ring.size());
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = static_cast<std::uint16_t>(std::max(0, rings.ring[i]));
+  return out;
 }
 
 cv::Mat ringsFromElevation(const cv::Mat& sparse, const StereoCamera& camera, double spacing_deg) {

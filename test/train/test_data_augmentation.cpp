@@ -72,12 +72,12 @@ TEST(ScanRings, RingFieldThenPointOrderThenElevation) {
   EXPECT_EQ(from_order.back(), 0);
   scan.ring.assign(720, 42);
   EXPECT_EQ(scanRings(scan), scan.ring) << "the driver's ring field wins";
-  // One sweep only (a cropped scan): the elevation decides, higher beams in higher bins.
+  // One sweep only (a cropped scan): the elevation decides, the higher beam in the higher ring.
   LidarScan one;
   one.xyzi = {10.f, 0.f, 0.f, 0.f, 10.f, 1.f, 1.f, 0.f};
-  const std::vector<std::uint16_t> from_elevation = scanRings(one, 1.0);
-  EXPECT_EQ(from_elevation[0], 90);  // elevation 0 = 90 deg above -90
-  EXPECT_EQ(from_elevation[1], 95);  // atan(1 / hypot(10, 1)) = 5.7 deg
+  const std::vector<std::uint16_t> from_elevation = scanRings(one);
+  EXPECT_EQ(from_elevation[0], 0);  // elevation 0
+  EXPECT_EQ(from_elevation[1], 1);  // atan(1 / hypot(10, 1)) = 5.7 deg
 }
 
 TEST(ScanRings, TheBundledKittiScanSweepsOncePerRing) {

@@ -1,8 +1,7 @@
 #pragma once
 /// @file Which laser ring (beam) each LiDAR return belongs to, for the training-time LiDAR pattern
 /// augmentation (data/lidar_augmentation.h): keeping every 2nd or 4th ring of a 64-beam scan
-/// emulates a 32- or 16-beam sensor. Training-side only; evaluation's ring hold-out may assign
-/// rings its own way (the two can be unified later).
+/// emulates a 32- or 16-beam sensor. A scan's rings are the ones the evaluation withholds.
 
 #include <cstdint>
 #include <vector>
@@ -18,11 +17,10 @@ namespace listereo::data {
 /// (26.9 deg over 64 beams).
 constexpr double kDefaultRingSpacingDeg = 0.42;
 
-/// The ring of each point, 0 = lowest: the scan's ring field where present; else from the order of
-/// the points (a Velodyne driver or KITTI .bin stores a scan ring after ring, each ring sweeping
-/// the azimuth once: a new ring starts where the azimuth jumps back by more than pi); else, when
-/// that order gives no plausible count (2..256 rings), from the elevation in bins of `spacing_deg`.
-std::vector<std::uint16_t> scanRings(const LidarScan& scan, double spacing_deg = kDefaultRingSpacingDeg);
+/// The ring of each point, 0 = lowest, as evaluation's ring hold-out assigns it (core's
+/// assignRings: the ring field, else the scan order, else elevation clusters); 0 for a point
+/// without coordinates (it projects nowhere).
+std::vector<std::uint16_t> scanRings(const LidarScan& scan);
 
 /// Ring estimate for a projected sparse depth without a scan: the elevation of each return's ray
 /// in the left camera frame in bins of `spacing_deg`. Approximate: it ignores the LiDAR-camera
