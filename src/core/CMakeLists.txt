@@ -16,7 +16,8 @@ add_library(listereo_core
   scan_coverage.cpp
   statistics.cpp
   plot.cpp
-  ply_io.cpp)
+  ply_io.cpp
+  atomic_file.cpp)
 target_include_directories(listereo_core PUBLIC
   ${PROJECT_SOURCE_DIR}/include ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(listereo_core PUBLIC ${OpenCV_LIBS})

@@ -23,7 +23,7 @@ target_sources(listereo_bench PRIVATE ${PROJECT_SOURCE_DIR}/src/tools/bench/benc
 target_link_libraries(listereo_bench listereo_ros)
 
 if(CATKIN_ENABLE_TESTING)
-  set(ros_tests kitti_bag_writer bag_frame_reader conversions)
+  set(ros_tests kitti_bag_writer bag_frame_reader conversions message_fuzz)
   foreach(t ${ros_tests})
     catkin_add_gtest(test_ros_${t} ${PROJECT_SOURCE_DIR}/test/ros/test_${t}.cpp)
     target_link_libraries(test_ros_${t} listereo_ros gtest_main)

@@ -23,17 +23,22 @@ std::string imageName(const sensor_msgs::Image& msg) {
   return "image (frame " + (msg.header.frame_id.empty() ? std::string("?") : msg.header.frame_id) + ")";
 }
 
-/// A Mat header over the message bytes after checking that step and data hold the image.
+/// A Mat header over the message bytes after checking that step and data hold the image. Every
+/// size is computed in 64 bits from 32-bit fields, so no product can wrap around.
 cv::Mat viewOf(const sensor_msgs::Image& msg, int cv_type) {
-  const std::size_t row_bytes = static_cast<std::size_t>(msg.width) * CV_ELEM_SIZE(cv_type);
+  constexpr std::uint64_t kMaxSide = std::numeric_limits<int>::max();  // cv::Mat's rows and cols are int
+  const std::uint64_t row_bytes = std::uint64_t{msg.width} * CV_ELEM_SIZE(cv_type);
+  const std::uint64_t image_bytes = std::uint64_t{msg.step} * msg.height;
   require(msg.width > 0 && msg.height > 0, imageName(msg) + ": empty (width or height is 0)");
+  require(msg.width <= kMaxSide && msg.height <= kMaxSide,
+          imageName(msg) + ": " + std::to_string(msg.width) + "x" + std::to_string(msg.height) +
+              " is larger than an image can be (at most " + std::to_string(kMaxSide) + " per side)");
   require(msg.step >= row_bytes, imageName(msg) + ": step " + std::to_string(msg.step) + " is less than width*" +
                                      std::to_string(CV_ELEM_SIZE(cv_type)) + " bytes for " + msg.encoding);
   require(msg.step % CV_ELEM_SIZE1(cv_type) == 0,
           imageName(msg) + ": step " + std::to_string(msg.step) + " is not a multiple of the channel size");
-  require(msg.data.size() >= static_cast<std::size_t>(msg.step) * msg.height,
-          imageName(msg) + ": data has " + std::to_string(msg.data.size()) + " bytes, expected step*height = " +
-              std::to_string(static_cast<std::size_t>(msg.step) * msg.height));
+  require(msg.data.size() >= image_bytes, imageName(msg) + ": data has " + std::to_string(msg.data.size()) +
+                                              " bytes, expected step*height = " + std::to_string(image_bytes));
   return cv::Mat(static_cast<int>(msg.height), static_cast<int>(msg.width), cv_type,
                  const_cast<std::uint8_t*>(msg.data.data()), msg.step);
 }
@@ -58,7 +63,7 @@ std::size_t floatFieldOffset(const sensor_msgs::PointCloud2& cloud, const std::s
   require(f->datatype == sensor_msgs::PointField::FLOAT32 && f->count == 1,
           "PointCloud2 (frame " + cloud.header.frame_id + "): field \"" + name + "\" must be one FLOAT32, got datatype " +
               std::to_string(f->datatype) + " count " + std::to_string(f->count));
-  require(f->offset + 4 <= cloud.point_step, "PointCloud2: field \"" + name + "\" at offset " +
+  require(std::uint64_t{f->offset} + 4 <= cloud.point_step, "PointCloud2: field \"" + name + "\" at offset " +
                                                  std::to_string(f->offset) + " does not fit point_step " +
                                                  std::to_string(cloud.point_step));
   return f->offset;
@@ -83,9 +88,15 @@ ProjectionMatrix projectionFromCameraInfo(const sensor_msgs::CameraInfo& info) {
 }
 
 StereoCamera stereoCameraFromInfos(const sensor_msgs::CameraInfo& left, const sensor_msgs::CameraInfo& right) {
-  require(left.width > 0 && left.height > 0, "left camera_info (frame " + left.header.frame_id + ") has no image size");
-  require(right.width > 0 && right.height > 0,
-          "right camera_info (frame " + right.header.frame_id + ") has no image size");
+  for (const auto* info : {&left, &right}) {
+    const std::string which = std::string(info == &left ? "left" : "right") + " camera_info (frame " +
+                              info->header.frame_id + ")";
+    require(info->width > 0 && info->height > 0, which + " has no image size");
+    constexpr std::uint32_t kMaxSide = std::numeric_limits<int>::max();  // cv::Size holds int
+    require(info->width <= kMaxSide && info->height <= kMaxSide,
+            which + ": image size " + std::to_string(info->width) + "x" + std::to_string(info->height) +
+                " is larger than an image can be");
+  }
   const cv::Size ls(static_cast<int>(left.width), static_cast<int>(left.height));
   const cv::Size rs(static_cast<int>(right.width), static_cast<int>(right.height));
   try {
@@ -178,19 +189,26 @@ PointBuffer pointBufferFromCloud(const sensor_msgs::PointCloud2& cloud) {
   const std::string name = "PointCloud2 (frame " + cloud.header.frame_id + ")";
   require(!cloud.is_bigendian || hostIsBigEndian(), name + ": big-endian data is not supported");
   PointBuffer b;
-  b.count = static_cast<std::size_t>(cloud.width) * cloud.height;
+  // width*height and width*point_step of two 32-bit fields fit in 64 bits; the data check divides
+  // instead of multiplying, so a crafted header cannot wrap any product around.
+  const std::uint64_t count = std::uint64_t{cloud.width} * cloud.height;
   b.stride = cloud.point_step;
-  b.x_offset = floatFieldOffset(cloud, "x");
+  b.x_offset = floatFieldOffset(cloud, "x");  // also ensures point_step >= 4
   b.y_offset = floatFieldOffset(cloud, "y");
   b.z_offset = floatFieldOffset(cloud, "z");
-  require(cloud.height <= 1 || cloud.row_step == cloud.width * cloud.point_step,
-          name + ": rows are padded (row_step " + std::to_string(cloud.row_step) + " != width*point_step)");
-  require(cloud.data.size() >= b.count * b.stride, name + ": data has " + std::to_string(cloud.data.size()) +
-                                                       " bytes, expected width*height*point_step = " +
-                                                       std::to_string(b.count * b.stride));
+  const std::uint64_t row_bytes = std::uint64_t{cloud.width} * cloud.point_step;
+  require(cloud.height <= 1 || cloud.row_step == row_bytes,
+          name + ": rows are padded: row_step " + std::to_string(cloud.row_step) + " != width*point_step = " +
+              std::to_string(row_bytes) + ", not supported");
+  const std::uint64_t held = cloud.data.size() / cloud.point_step;
+  require(count <= held, name + ": data has " + std::to_string(cloud.data.size()) + " bytes, " + std::to_string(held) +
+                             " points of point_step " + std::to_string(cloud.point_step) + ", but width*height = " +
+                             std::to_string(cloud.width) + "*" + std::to_string(cloud.height) + " = " +
+                             std::to_string(count) + " points");
+  b.count = static_cast<std::size_t>(count);
   for (const char* intensity : {"intensity", "i"}) {
     const sensor_msgs::PointField* f = findField(cloud, intensity);
-    if (f && f->datatype == sensor_msgs::PointField::FLOAT32 && f->offset + 4 <= cloud.point_step) {
+    if (f && f->datatype == sensor_msgs::PointField::FLOAT32 && std::uint64_t{f->offset} + 4 <= cloud.point_step) {
       b.intensity_offset = static_cast<int>(f->offset);
       break;
     }
@@ -202,7 +220,8 @@ PointBuffer pointBufferFromCloud(const sensor_msgs::PointCloud2& cloud) {
 LidarScan lidarScanFromCloud(const sensor_msgs::PointCloud2& cloud) {
   const PointBuffer b = pointBufferFromCloud(cloud);
   const sensor_msgs::PointField* ring = findField(cloud, "ring");
-  const bool has_ring = ring && ring->datatype == sensor_msgs::PointField::UINT16 && ring->offset + 2 <= b.stride;
+  const bool has_ring = ring && ring->datatype == sensor_msgs::PointField::UINT16 &&
+                        std::uint64_t{ring->offset} + 2 <= b.stride;
   LidarScan scan;
   scan.xyzi.resize(4 * b.count);
   if (has_ring) scan.ring.resize(b.count);

@@ -241,8 +241,16 @@ TrainOutcome Trainer::run(const std::function<bool()>& stop_requested) {
       return {TrainOutcome::Status::kStopped, steps_, checkpointPath()};
     }
     if (config_.checkpoint_every > 0 && steps_ % config_.checkpoint_every == 0 && steps_ < last) {
-      save(checkpointPath(), true);
-      if (leader()) out_ << "checkpoint " << checkpointPath() << " at step " << steps_ << "\n";
+      // A periodic save that fails (full disk) costs progress, not the run: say so and train on; the
+      // next save tries again. Saves at a stop or at the end still throw (nothing would keep the state).
+      try {
+        save(checkpointPath(), true);
+        if (leader()) out_ << "checkpoint " << checkpointPath() << " at step " << steps_ << "\n";
+      } catch (const net::CheckpointError& e) {
+        if (leader())
+          out_ << "checkpoint at step " << steps_ << " FAILED: " << e.what() << "; training continues, the next "
+               << "save is at step " << steps_ + config_.checkpoint_every << "\n" << std::flush;
+      }
     }
   }
   save(checkpointPath(), true);

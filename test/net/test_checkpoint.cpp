@@ -2,6 +2,8 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <csignal>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
@@ -178,6 +180,117 @@ TEST(Checkpoint, OverwritingReplacesTheFileWhole) {
   const CheckpointInfo info = readCheckpointInfo(path);
   EXPECT_FALSE(info.config.stereo);
   EXPECT_EQ(info.metadata.steps, 5);
-  EXPECT_THROW(saveCheckpoint("/nonexistent/dir/model.pt", a, {}), CheckpointError);
+  expectError([&] { saveCheckpoint("/nonexistent/dir/model.pt", a, {}); }, "cannot create /nonexistent/dir/model.pt.tmp.");
   std::remove(path.c_str());
+}
+
+namespace {
+
+std::string readAll(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+void writeAll(const std::string& path, const std::string& content) { std::ofstream(path, std::ios::binary) << content; }
+
+// Files in the folder of `path` whose name starts with its name + ".tmp.".
+int temporariesOf(const std::string& path) {
+  const std::string prefix = fs::path(path).filename().string() + ".tmp.";
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(path).parent_path()))
+    n += e.path().filename().string().rfind(prefix, 0) == 0;
+  return n;
+}
+
+}  // namespace
+
+// A write that fails part-way (here a file-size limit: EFBIG from the second write; a full disk
+// gives ENOSPC the same way) is a CheckpointError, the temporary is gone, the old file intact.
+TEST(Checkpoint, AWriteFailingMidStreamKeepsThePreviousCheckpoint) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");  // the child re-executes this test: no fork of torch's threads
+  torch::manual_seed(0);
+  LiStereoNet net(tinyConfig());
+  torch::optim::Adam adam(net->parameters(), torch::optim::AdamOptions(1e-3));
+  train(net, adam, 1);
+  const std::string path = tempPath("limited.pt");
+  CheckpointMetadata first;
+  first.steps = 1;
+  saveCheckpoint(path, net, first, &adam);
+  const std::string before = readAll(path);
+  train(net, adam, 1);
+  CheckpointMetadata second;
+  second.steps = 2;
+  EXPECT_EXIT(
+      {
+        std::signal(SIGXFSZ, SIG_IGN);  // a write past the limit then fails with EFBIG instead of killing
+        const rlim_t limit = before.size() / 2;
+        const rlimit lim{limit, limit};
+        ::setrlimit(RLIMIT_FSIZE, &lim);
+        try {
+          saveCheckpoint(path, net, second, &adam);
+        } catch (const CheckpointError& e) {
+          std::cerr << e.what() << "\n";
+          std::exit(temporariesOf(path) == 0 ? 0 : 2);
+        }
+        std::exit(1);
+      },
+      ::testing::ExitedWithCode(0),
+      "checkpoint not saved: cannot write .*limited\\.pt: writing .*limited\\.pt\\.tmp\\.[0-9]+ failed after "
+      "[0-9]+ of [0-9]+ bytes: File too large; .*limited\\.pt is unchanged");
+  EXPECT_EQ(temporariesOf(path), 0);
+  LiStereoNet resumed(tinyConfig());
+  torch::optim::Adam adam2(resumed->parameters(), torch::optim::AdamOptions(1e-3));
+  EXPECT_EQ(loadCheckpoint(path, resumed, &adam2).metadata.steps, 1) << "the previous checkpoint was damaged";
+  std::remove(path.c_str());
+}
+
+// The digest covers the optimizer state: one flipped byte in an Adam moment is refused on resume
+// (the run would silently diverge otherwise), while the weights still load for inference.
+TEST(Checkpoint, CorruptedOptimizerStateIsRefusedOnResume) {
+  torch::manual_seed(0);
+  LiStereoNet net(tinyConfig());
+  torch::optim::Adam adam(net->parameters(), torch::optim::AdamOptions(1e-3));
+  train(net, adam, 2);
+  const std::string path = tempPath("optimizer.pt");
+  saveCheckpoint(path, net, {}, &adam);
+  torch::Tensor largest;
+  for (const auto& p : net->parameters())
+    if (!largest.defined() || p.numel() > largest.numel()) largest = p;
+  const auto& state = static_cast<const torch::optim::AdamParamState&>(
+      *adam.state().at(c10::guts::to_string(largest.unsafeGetTensorImpl())));
+  const torch::Tensor moment = state.exp_avg_sq().contiguous();
+  std::string bytes = readAll(path);
+  const std::size_t at = bytes.find(std::string(static_cast<const char*>(moment.data_ptr()), 64));
+  ASSERT_NE(at, std::string::npos) << "the Adam moment is not stored as raw bytes";
+  bytes[at + 13] = static_cast<char>(bytes[at + 13] ^ 0x08);
+  const std::string flipped = tempPath("optimizer_flipped.pt");
+  writeAll(flipped, bytes);
+
+  LiStereoNet resumed(tinyConfig());
+  torch::optim::Adam adam2(resumed->parameters(), torch::optim::AdamOptions(1e-3));
+  expectError([&] { loadCheckpoint(flipped, resumed, &adam2); },
+              "is corrupt: its optimizer state does not match its stored digest; resuming from it would not continue "
+              "the same run");
+  EXPECT_NO_THROW(loadModel(flipped));
+  EXPECT_NO_THROW(loadCheckpoint(path, resumed, &adam2));
+  for (const auto& p : {path, flipped}) std::remove(p.c_str());
+}
+
+// ... and the metadata resume reads (steps, epoch, training state): an edited step count is refused.
+TEST(Checkpoint, EditedMetadataIsRefused) {
+  torch::manual_seed(0);
+  LiStereoNet net(tinyConfig());
+  CheckpointMetadata meta;
+  meta.data = "training state: samples 123456";
+  const std::string path = tempPath("metadata.pt");
+  saveCheckpoint(path, net, meta);
+  std::string bytes = readAll(path);
+  const std::size_t at = bytes.find("samples 123456");
+  ASSERT_NE(at, std::string::npos);
+  bytes[at + 13] = '7';
+  const std::string edited = tempPath("metadata_edited.pt");
+  writeAll(edited, bytes);
+  ASSERT_EQ(readCheckpointInfo(edited).metadata.data, "training state: samples 123457");
+  expectError([&] { loadModel(edited); }, "is corrupt: its weights or metadata do not match their stored digest");
+  for (const auto& p : {path, edited}) std::remove(p.c_str());
 }

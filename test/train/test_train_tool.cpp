@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -30,8 +31,11 @@ struct ToolRun {
   std::string output;  ///< stdout and stderr
 };
 
-/// Runs the tool; with `interrupt_at` set, sends SIGINT once a line containing it was printed.
-ToolRun runTool(const std::vector<std::string>& args, const std::string& interrupt_at = "") {
+/// Runs the tool; with `interrupt_at` set, sends SIGINT once a line containing it was printed;
+/// with `file_size_limit` [bytes], no file it writes may grow beyond that (RLIMIT_FSIZE: a write
+/// past it fails with EFBIG, as on a full disk).
+ToolRun runTool(const std::vector<std::string>& args, const std::string& interrupt_at = "",
+                rlim_t file_size_limit = 0) {
   int fds[2];
   if (::pipe(fds) != 0) throw std::runtime_error("pipe");
   const pid_t pid = ::fork();
@@ -39,6 +43,11 @@ ToolRun runTool(const std::vector<std::string>& args, const std::string& interru
     ::dup2(fds[1], 1);
     ::dup2(fds[1], 2);
     ::close(fds[0]);
+    if (file_size_limit > 0) {
+      ::signal(SIGXFSZ, SIG_IGN);  // inherited through exec
+      const rlimit lim{file_size_limit, file_size_limit};
+      ::setrlimit(RLIMIT_FSIZE, &lim);
+    }
     std::vector<char*> argv{const_cast<char*>(LISTEREO_TRAIN_TOOL)};
     for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
@@ -250,7 +259,44 @@ TEST_F(TrainTool, BadBagsAndOptionsAreClearErrors) {
   EXPECT_EQ(few.exit_code, 2);
   EXPECT_NE(few.output.find("6 training samples are fewer than batch 7"), std::string::npos) << few.output;
 
-  const ToolRun corrupt_resume = runTool({"--resume", path("train.bag.ckpt")});
-  EXPECT_EQ(corrupt_resume.exit_code, 1);
-  EXPECT_NE(corrupt_resume.output.find("does not exist"), std::string::npos) << corrupt_resume.output;
+  const ToolRun missing_resume = runTool({"--resume", path("train.bag.ckpt")});
+  EXPECT_EQ(missing_resume.exit_code, 1);
+  EXPECT_NE(missing_resume.output.find("does not exist"), std::string::npos) << missing_resume.output;
+}
+
+// A save that fails part-way (a file-size limit of half a checkpoint) is reported and training
+// goes on; the final save, which nothing could replace, ends the run with the error; no
+// temporary is left. A truncated checkpoint is refused on resume.
+TEST_F(TrainTool, FailedSavesAreReportedAndCorruptCheckpointsRefused) {
+  const ToolRun first = runTool(with(smallRun("saves"), {"--max_steps", "1"}));  // also fills the cache
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  const std::string checkpoint = path("saves/checkpoint.pt");
+  const auto size = fs::file_size(checkpoint);
+
+  const ToolRun full = runTool(with(smallRun("full"), {"--max_steps", "3", "--checkpoint_every", "1"}), "", size / 2);
+  EXPECT_EQ(full.exit_code, 1) << full.output;
+  EXPECT_NE(full.output.find("checkpoint at step 1 FAILED: checkpoint not saved: cannot write " +
+                             path("full/checkpoint.pt") + ": writing " + path("full/checkpoint.pt.tmp.")),
+            std::string::npos)
+      << full.output;
+  EXPECT_NE(full.output.find("File too large; " + path("full/checkpoint.pt") + " is unchanged; training continues"),
+            std::string::npos)
+      << full.output;
+  EXPECT_NE(full.output.find("checkpoint at step 2 FAILED"), std::string::npos) << full.output;
+  EXPECT_NE(full.output.find("listereo_train: checkpoint not saved"), std::string::npos) << full.output;
+  EXPECT_EQ(train::TrainingLog::readSteps(path("full/train_log.csv")).size(), 3u) << "training stopped at the failure";
+  for (const auto& e : fs::directory_iterator(path("full")))
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << "left behind: " << e.path();
+
+  std::string bytes;
+  {
+    std::ifstream in(checkpoint, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  std::ofstream(path("truncated.pt"), std::ios::binary) << bytes.substr(0, bytes.size() * 2 / 3);
+  const ToolRun corrupt_resume = runTool({"--resume", path("truncated.pt"), "--threads", "1"});
+  EXPECT_EQ(corrupt_resume.exit_code, 1) << corrupt_resume.output;
+  EXPECT_NE(corrupt_resume.output.find("checkpoint " + path("truncated.pt") + " is truncated or corrupt"),
+            std::string::npos)
+      << corrupt_resume.output;
 }

@@ -1,7 +1,9 @@
 #pragma once
 /// @file Checkpoint files: weights (and BatchNorm statistics), optional optimizer state, the
 /// ModelConfig the network was built from, and metadata. One torch::serialize archive per file,
-/// written atomically (temporary file + rename), so a crash never leaves a half-written checkpoint.
+/// serialised in memory and then written atomically (checked writes, fsync, rename), so a crash or
+/// a full disk never leaves a half-written checkpoint. A digest covers every tensor (the optimizer
+/// state included) and the metadata; a file that does not match it is refused.
 
 #include <cstdint>
 #include <stdexcept>
@@ -36,7 +38,8 @@ struct CheckpointInfo {
 };
 
 /// Writes `model` (and `optimizer`, when given) with its config and `metadata` to `path`.
-/// @throws CheckpointError when the file cannot be written (the old file, if any, stays intact)
+/// @throws CheckpointError when the file cannot be written (disk full, file-size limit, no
+///         permission): the temporary is removed and the old file, if any, stays intact
 void saveCheckpoint(const std::string& path, LiStereoNet& model, const CheckpointMetadata& metadata,
                     const torch::optim::Optimizer* optimizer = nullptr);
 
@@ -52,6 +55,7 @@ LiStereoNet loadModel(const std::string& path, CheckpointInfo* info = nullptr);
 /// Loads weights (and optimizer state, when `optimizer` is given) into an existing network.
 /// @throws CheckpointError as loadModel, when the checkpoint's config differs from model's
 ///         (the message lists the differing fields), or when optimizer state is asked for but absent
+///         or does not match its digest
 CheckpointInfo loadCheckpoint(const std::string& path, LiStereoNet& model, torch::optim::Optimizer* optimizer = nullptr);
 
 }  // namespace listereo::net
