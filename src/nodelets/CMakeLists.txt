@@ -3,7 +3,8 @@ if(NOT TARGET listereo_net OR NOT TARGET listereo_ros)
   return()
 endif()
 
-add_library(listereo_nodelets dense_depth_nodelet.cpp dense_depth_processor.cpp output_messages.cpp)
+add_library(listereo_nodelets dense_depth_nodelet.cpp dense_depth_processor.cpp output_messages.cpp
+  node_parameters.cpp parameter_server.cpp)
 target_include_directories(listereo_nodelets PRIVATE ${catkin_INCLUDE_DIRS}
   ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 target_link_libraries(listereo_nodelets listereo_ros listereo_net ${catkin_LIBRARIES})
@@ -38,6 +39,10 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_nodelets_output_messages ${PROJECT_SOURCE_DIR}/test/nodelets/test_output_messages.cpp)
   target_include_directories(test_nodelets_output_messages PRIVATE ${PROJECT_SOURCE_DIR}/src/nodelets ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_nodelets_output_messages listereo_nodelets gtest_main)
+  catkin_add_gtest(test_nodelets_node_parameters ${PROJECT_SOURCE_DIR}/test/nodelets/test_node_parameters.cpp
+    node_parameters.cpp)
+  target_include_directories(test_nodelets_node_parameters PRIVATE ${PROJECT_SOURCE_DIR}/src/nodelets)
+  target_link_libraries(test_nodelets_node_parameters gtest_main)
 
   # The rostest needs a network of the lite shape; its weights are the initialisation (the
   # test checks plumbing and conventions, not accuracy).

@@ -28,6 +28,7 @@
 #include "listereo/ros/conversions.h"
 #include "listereo/ros/stereo_lidar_sync.h"
 #include "output_messages.h"
+#include "parameter_server.h"
 
 namespace listereo {
 
@@ -129,18 +130,32 @@ void DenseDepthNodelet::onInit() {
   in_nh_ = nh;
   it_ = std::make_unique<image_transport::ImageTransport>(nh);
 
+  // Parameters: every value checked before anything starts (node_parameters.h).
+  const nodelets::ParameterReport checked =
+      nodelets::checkNodeParameters(nodelets::privateParameters(pnh), std::thread::hardware_concurrency());
+  for (const std::string& w : checked.warnings) NODELET_WARN("%s", w.c_str());
+  if (!checked.ok()) {
+    std::string all;
+    for (const std::string& e : checked.errors) {
+      NODELET_FATAL("invalid parameter %s", e.c_str());
+      all += (all.empty() ? "" : "; ") + e;
+    }
+    throw std::invalid_argument("invalid parameters: " + all);  // refused at start-up, not run with defaults
+  }
+  const nodelets::NodeParameters& param = checked.values;
+
   // Network
   net::EngineOptions engine_options;
-  const std::string model = pnh.param<std::string>("model", "");
-  engine_options.device = pnh.param<std::string>("device", "auto");
-  engine_options.threads = pnh.param("threads", 0);
-  engine_options.anchoring.enabled = pnh.param("lidar_anchoring", true);
+  const std::string& model = param.model;
+  engine_options.device = param.device;
+  engine_options.threads = param.threads;
+  engine_options.anchoring.enabled = param.lidar_anchoring;
   ProjectionOptions projection;
-  projection.min_range = pnh.param("min_range", 2.5);
-  projection.max_range = pnh.param("max_range", 120.0);
+  projection.min_range = param.min_range;
+  projection.max_range = param.max_range;
   AboveScanMaskOptions above_scan;
-  above_scan.enabled = pnh.param("mask_above_scan", true);
-  above_scan.margin = std::max(0, pnh.param("mask_above_scan_margin", above_scan.margin));
+  above_scan.enabled = param.mask_above_scan;
+  above_scan.margin = param.mask_above_scan_margin;
   try {
     processor_ = std::make_unique<nodelets::DenseDepthProcessor>(
         std::make_unique<net::Engine>(model, engine_options), projection, above_scan);
@@ -152,15 +167,15 @@ void DenseDepthNodelet::onInit() {
                engine_options.anchoring.enabled ? ", anchored to the LiDAR returns" : "");
 
   // Inputs and sync
-  lidar_is_cloud_ = pnh.param<std::string>("lidar_input", "cloud") != "sparse_depth";
-  sync_policy_.approximate = pnh.param("approximate_sync", true);
-  sync_policy_.queue_size = static_cast<std::uint32_t>(std::max(1, pnh.param("queue_size", 10)));
-  sync_policy_.max_interval = pnh.param("max_interval", 0.05);
-  transport_ = pnh.param<std::string>("image_transport", "raw");
-  tf_timeout_ = ::ros::Duration(pnh.param("tf_timeout", 0.1));
-  extrinsic_static_ = pnh.param("static_extrinsic", true);
-  decimation_ = std::max(1, pnh.param("points_decimation", 2));
-  points_max_range_ = pnh.param("points_max_range", 80.0);
+  lidar_is_cloud_ = param.lidar_input == "cloud";
+  sync_policy_.approximate = param.approximate_sync;
+  sync_policy_.queue_size = static_cast<std::uint32_t>(param.queue_size);
+  sync_policy_.max_interval = param.max_interval;
+  transport_ = param.image_transport;
+  tf_timeout_ = ::ros::Duration(param.tf_timeout);
+  extrinsic_static_ = param.static_extrinsic;
+  decimation_ = param.points_decimation;
+  points_max_range_ = param.points_max_range;
 
   connectSync();
   tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
@@ -180,8 +195,8 @@ void DenseDepthNodelet::onInit() {
   diagnostics_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
   diagnostics_->setHardwareID(processor_->engine().device().str());
   diagnostics_->add("LiStereo pipeline", this, &DenseDepthNodelet::diagnose);
-  min_rate_ = pnh.param("diagnostic_min_rate", min_rate_);
-  max_rate_ = pnh.param("diagnostic_max_rate", max_rate_);
+  min_rate_ = param.diagnostic_min_rate;
+  max_rate_ = param.diagnostic_max_rate;
   depth_rate_ = std::make_unique<diagnostic_updater::TopicDiagnostic>(
       "depth/image", *diagnostics_, diagnostic_updater::FrequencyStatusParam(&min_rate_, &max_rate_, 0.1, 10),
       diagnostic_updater::TimeStampStatusParam(-1, 5));

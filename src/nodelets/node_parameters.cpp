@@ -1,0 +1,186 @@
+#include "node_parameters.h"
+
+#include <cmath>
+#include <limits>
+#include <set>
+#include <sstream>
+
+namespace listereo::nodelets {
+namespace {
+
+std::string number(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+std::string joined(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& i : items) out += (out.empty() ? "" : ", ") + i;
+  return out;
+}
+
+// Reads one key at a time into the report; an invalid value leaves the default and adds an error.
+class Reader {
+ public:
+  Reader(const ParamValues& given, ParameterReport& report) : given_(given), report_(report) {}
+
+  void boolean(const std::string& name, bool& out) {
+    if (const ParamValue* v = find(name)) {
+      if (v->type == ParamValue::Type::kBool) out = v->b;
+      else error(name, *v, "must be true or false");
+    }
+  }
+  void integer(const std::string& name, int& out, int min, const std::string& note = "") {
+    if (const ParamValue* v = find(name)) {
+      if (v->type == ParamValue::Type::kInt && v->i >= min) out = v->i;
+      else if (min == std::numeric_limits<int>::min()) error(name, *v, "must be an integer");
+      else error(name, *v, "must be an integer >= " + std::to_string(min) + note);
+    }
+  }
+  /// `positive`: > 0, otherwise any finite value (range checks of the pipeline keys come later).
+  void real(const std::string& name, double& out, bool positive, const std::string& unit) {
+    if (const ParamValue* v = find(name)) {
+      const bool numeric = v->type == ParamValue::Type::kInt || v->type == ParamValue::Type::kDouble;
+      const double x = v->type == ParamValue::Type::kInt ? v->i : v->d;
+      if (numeric && std::isfinite(x) && (!positive || x > 0)) out = x;
+      else error(name, *v, std::string(positive ? "must be a number > 0" : "must be a finite number") + unit);
+    }
+  }
+  void text(const std::string& name, std::string& out) {
+    if (const ParamValue* v = find(name)) {
+      if (v->type == ParamValue::Type::kString) out = v->s;
+      else error(name, *v, "must be a string");
+    }
+  }
+  void choice(const std::string& name, std::string& out, const std::vector<std::string>& allowed) {
+    if (const ParamValue* v = find(name)) {
+      bool ok = false;
+      for (const auto& a : allowed) ok = ok || (v->type == ParamValue::Type::kString && v->s == a);
+      if (ok) out = v->s;
+      else error(name, *v, "must be one of " + joined(allowed));
+    }
+  }
+  const std::set<std::string>& known() const { return known_; }
+
+ private:
+  const ParamValue* find(const std::string& name) {
+    known_.insert(name);
+    const auto it = given_.find(name);
+    return it == given_.end() ? nullptr : &it->second;
+  }
+  void error(const std::string& name, const ParamValue& v, const std::string& allowed) {
+    report_.errors.push_back("~" + name + " = " + v.describe() + ": " + allowed);
+  }
+
+  const ParamValues& given_;
+  ParameterReport& report_;
+  std::set<std::string> known_;
+};
+
+}  // namespace
+
+ParamValue ParamValue::of(bool v) {
+  ParamValue p;
+  p.type = Type::kBool;
+  p.b = v;
+  return p;
+}
+ParamValue ParamValue::of(int v) {
+  ParamValue p;
+  p.type = Type::kInt;
+  p.i = v;
+  return p;
+}
+ParamValue ParamValue::of(double v) {
+  ParamValue p;
+  p.type = Type::kDouble;
+  p.d = v;
+  return p;
+}
+ParamValue ParamValue::of(const std::string& v) {
+  ParamValue p;
+  p.type = Type::kString;
+  p.s = v;
+  return p;
+}
+
+std::string ParamValue::describe() const {
+  switch (type) {
+    case Type::kBool: return b ? "true" : "false";
+    case Type::kInt: return std::to_string(i);
+    case Type::kDouble: return number(d);
+    case Type::kString: return "\"" + s + "\" (a string)";
+    case Type::kOther: break;
+  }
+  return s.empty() ? "a value of another type" : s;
+}
+
+std::vector<std::string> pipelineRangeErrors(const PipelineRanges& r) {
+  std::vector<std::string> errors;
+  if (!(r.min_range >= 0) || !std::isfinite(r.min_range))
+    errors.push_back("min_range = " + number(r.min_range) + " [m]: must be >= 0");
+  if (!std::isfinite(r.max_range) || !(r.max_range > r.min_range))
+    errors.push_back("min_range = " + number(r.min_range) + " and max_range = " + number(r.max_range) +
+                     " [m]: min_range must be less than max_range (every LiDAR return would be dropped)");
+  if (r.queue_size < 1) errors.push_back("queue_size = " + std::to_string(r.queue_size) + ": must be >= 1");
+  if (!(r.max_interval >= 0) || !std::isfinite(r.max_interval))
+    errors.push_back("max_interval = " + number(r.max_interval) + " [s]: must be >= 0 (0 = unbounded)");
+  if (r.mask_above_scan_margin < 0)
+    errors.push_back("mask_above_scan_margin = " + std::to_string(r.mask_above_scan_margin) + " [px]: must be >= 0");
+  return errors;
+}
+
+ParameterReport checkNodeParameters(const ParamValues& given, unsigned cores) {
+  ParameterReport report;
+  NodeParameters& p = report.values;
+  Reader r(given, report);
+  constexpr int kAnyInt = std::numeric_limits<int>::min();
+  r.text("model", p.model);
+  r.text("device", p.device);
+  r.integer("threads", p.threads, 0, " (0 = all cores)");
+  r.boolean("lidar_anchoring", p.lidar_anchoring);
+  r.real("min_range", p.min_range, false, " [m]");
+  r.real("max_range", p.max_range, false, " [m]");
+  r.boolean("mask_above_scan", p.mask_above_scan);
+  r.integer("mask_above_scan_margin", p.mask_above_scan_margin, kAnyInt);
+  r.choice("lidar_input", p.lidar_input, {"cloud", "sparse_depth"});
+  r.boolean("approximate_sync", p.approximate_sync);
+  r.integer("queue_size", p.queue_size, kAnyInt);
+  r.real("max_interval", p.max_interval, false, " [s]");
+  r.text("image_transport", p.image_transport);
+  r.real("tf_timeout", p.tf_timeout, false, " [s]");
+  r.boolean("static_extrinsic", p.static_extrinsic);
+  r.integer("points_decimation", p.points_decimation, 1, " (1 = every pixel)");
+  r.real("points_max_range", p.points_max_range, true, " [m]");
+  r.real("diagnostic_min_rate", p.diagnostic_min_rate, true, " [Hz]");
+  r.real("diagnostic_max_rate", p.diagnostic_max_rate, true, " [Hz]");
+
+  for (const std::string& e : pipelineRangeErrors(
+           {p.min_range, p.max_range, p.queue_size, p.max_interval, p.mask_above_scan_margin}))
+    report.errors.push_back("~" + e);
+  if (p.tf_timeout < 0) report.errors.push_back("~tf_timeout = " + number(p.tf_timeout) + " [s]: must be >= 0");
+  if (p.diagnostic_min_rate > p.diagnostic_max_rate)
+    report.errors.push_back("~diagnostic_min_rate = " + number(p.diagnostic_min_rate) + " and ~diagnostic_max_rate = " +
+                            number(p.diagnostic_max_rate) + " [Hz]: the minimum must not exceed the maximum");
+
+  // More threads than cores only adds contention; tens of thousands hang the start-up.
+  const int available = static_cast<int>(std::max(1u, cores));
+  if (p.threads > available) {
+    report.warnings.push_back("~threads = " + std::to_string(p.threads) + " is more than the " +
+                              std::to_string(available) + " cores present: using " + std::to_string(available));
+    p.threads = available;
+  }
+
+  // Keys of other components in the private namespace: diagnostic_updater's period, and nested
+  // names (image_transport plugins' own parameters).
+  for (const auto& [name, value] : given) {
+    if (r.known().count(name) || name == "diagnostic_period" || name.find('/') != std::string::npos) continue;
+    report.warnings.push_back("unknown parameter ~" + name + " = " + value.describe() +
+                              " is ignored (a typo? known: " +
+                              joined(std::vector<std::string>(r.known().begin(), r.known().end())) + ")");
+  }
+  return report;
+}
+
+}  // namespace listereo::nodelets

@@ -1,0 +1,109 @@
+// The node's parameter schema (src/nodelets/node_parameters.h), without ROS: each bad value of the
+// fault-injection report is refused naming the parameter, its value and what is allowed.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "node_parameters.h"
+
+using namespace listereo::nodelets;
+
+namespace {
+
+// The one error (or warning) that mentions `name`, or "" when none does.
+std::string about(const std::vector<std::string>& messages, const std::string& name) {
+  std::string found;
+  for (const auto& m : messages)
+    if (m.find(name) != std::string::npos) {
+      EXPECT_TRUE(found.empty()) << "two messages about " << name << ": " << found << " | " << m;
+      found = m;
+    }
+  return found;
+}
+
+}  // namespace
+
+TEST(NodeParameters, DefaultsAndTheShippedConfigPass) {
+  const ParameterReport none = checkNodeParameters({}, 8);
+  EXPECT_TRUE(none.ok());
+  EXPECT_TRUE(none.warnings.empty());
+  EXPECT_EQ(none.values.queue_size, 10);
+  // config/listereo.yaml's values, as rosparam types them.
+  const ParamValues shipped = {{"device", ParamValue::of("auto")},      {"threads", ParamValue::of(0)},
+                               {"lidar_anchoring", ParamValue::of(true)}, {"approximate_sync", ParamValue::of(true)},
+                               {"queue_size", ParamValue::of(10)},       {"max_interval", ParamValue::of(0.05)},
+                               {"lidar_input", ParamValue::of("cloud")}, {"image_transport", ParamValue::of("raw")},
+                               {"tf_timeout", ParamValue::of(0.1)},      {"static_extrinsic", ParamValue::of(true)},
+                               {"min_range", ParamValue::of(2.5)},       {"max_range", ParamValue::of(120.0)},
+                               {"points_decimation", ParamValue::of(2)}, {"points_max_range", ParamValue::of(80.0)},
+                               {"mask_above_scan", ParamValue::of(true)}, {"mask_above_scan_margin", ParamValue::of(2)},
+                               {"diagnostic_min_rate", ParamValue::of(1.0)}, {"diagnostic_max_rate", ParamValue::of(20.0)},
+                               {"model", ParamValue::of("/m.pt")},       {"diagnostic_period", ParamValue::of(1.0)},
+                               {"compressed/mode", ParamValue::of("unchanged")}};
+  const ParameterReport r = checkNodeParameters(shipped, 8);
+  EXPECT_TRUE(r.ok()) << r.errors.front();
+  EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
+  EXPECT_EQ(r.values.model, "/m.pt");
+  // An integer where a number is expected is that number.
+  EXPECT_EQ(checkNodeParameters({{"max_range", ParamValue::of(90)}}, 8).values.max_range, 90.0);
+}
+
+TEST(NodeParameters, WrongTypesAreRefusedByName) {
+  const ParameterReport r = checkNodeParameters({{"threads", ParamValue::of("abc")},
+                                                 {"queue_size", ParamValue::of("ten")},
+                                                 {"approximate_sync", ParamValue::of("yes")},
+                                                 {"points_decimation", ParamValue::of(2.5)}},
+                                                8);
+  ASSERT_EQ(r.errors.size(), 4u);
+  EXPECT_EQ(about(r.errors, "threads"), "~threads = \"abc\" (a string): must be an integer >= 0 (0 = all cores)");
+  EXPECT_EQ(about(r.errors, "queue_size"), "~queue_size = \"ten\" (a string): must be an integer");
+  EXPECT_EQ(about(r.errors, "approximate_sync"), "~approximate_sync = \"yes\" (a string): must be true or false");
+  EXPECT_EQ(about(r.errors, "points_decimation"), "~points_decimation = 2.5: must be an integer >= 1 (1 = every pixel)");
+}
+
+TEST(NodeParameters, UnknownEnumValuesAndBadRangesAreRefused) {
+  const ParameterReport r = checkNodeParameters({{"lidar_input", ParamValue::of("velodyne")},
+                                                 {"min_range", ParamValue::of(50)},
+                                                 {"max_range", ParamValue::of(10)},
+                                                 {"points_decimation", ParamValue::of(0)},
+                                                 {"queue_size", ParamValue::of(-5)},
+                                                 {"max_interval", ParamValue::of(-0.1)},
+                                                 {"mask_above_scan_margin", ParamValue::of(-1)}},
+                                                8);
+  EXPECT_EQ(about(r.errors, "lidar_input"), "~lidar_input = \"velodyne\" (a string): must be one of cloud, sparse_depth");
+  EXPECT_EQ(about(r.errors, "max_range"), "~min_range = 50 and max_range = 10 [m]: min_range must be less than "
+                                          "max_range (every LiDAR return would be dropped)");
+  EXPECT_EQ(about(r.errors, "points_decimation"), "~points_decimation = 0: must be an integer >= 1 (1 = every pixel)");
+  EXPECT_EQ(about(r.errors, "queue_size"), "~queue_size = -5: must be >= 1");
+  EXPECT_EQ(about(r.errors, "max_interval"), "~max_interval = -0.1 [s]: must be >= 0 (0 = unbounded)");
+  EXPECT_EQ(about(r.errors, "mask_above_scan_margin"), "~mask_above_scan_margin = -1 [px]: must be >= 0");
+  EXPECT_EQ(r.errors.size(), 6u);
+  EXPECT_FALSE(checkNodeParameters({{"tf_timeout", ParamValue::of(-1.0)}}, 8).ok());
+  EXPECT_FALSE(checkNodeParameters({{"diagnostic_min_rate", ParamValue::of(30.0)}}, 8).ok());
+}
+
+TEST(NodeParameters, PipelineRangesInOnePlace) {
+  EXPECT_TRUE(pipelineRangeErrors({}).empty());
+  EXPECT_TRUE(pipelineRangeErrors({0.0, 1.0, 1, 0.0, 0}).empty());  // max_interval 0 = unbounded
+  EXPECT_EQ(pipelineRangeErrors({-1.0, 10.0, 1, 0.05, 2}).size(), 1u);
+  EXPECT_EQ(pipelineRangeErrors({5.0, 5.0, 1, 0.05, 2}).size(), 1u);  // an empty range
+  EXPECT_EQ(pipelineRangeErrors({2.5, 120.0, 0, 0.05, 2}).size(), 1u);
+  EXPECT_EQ(pipelineRangeErrors({2.5, 120.0, 1, std::nan(""), 2}).size(), 1u);
+}
+
+TEST(NodeParameters, ThreadsAreBoundedByTheCores) {
+  const ParameterReport r = checkNodeParameters({{"threads", ParamValue::of(100000)}}, 16);
+  EXPECT_TRUE(r.ok());
+  EXPECT_EQ(r.values.threads, 16);
+  EXPECT_EQ(about(r.warnings, "threads"), "~threads = 100000 is more than the 16 cores present: using 16");
+  EXPECT_EQ(checkNodeParameters({{"threads", ParamValue::of(4)}}, 16).values.threads, 4);
+  EXPECT_EQ(checkNodeParameters({{"threads", ParamValue::of(4)}}, 0).values.threads, 1);  // cores unknown: 1
+  EXPECT_FALSE(checkNodeParameters({{"threads", ParamValue::of(-2)}}, 16).ok());
+}
+
+TEST(NodeParameters, UnknownKeysAreWarnedAbout) {
+  const ParameterReport r = checkNodeParameters({{"queue_sise", ParamValue::of(5)}, {"queue_size", ParamValue::of(5)}}, 8);
+  EXPECT_TRUE(r.ok());
+  ASSERT_EQ(r.warnings.size(), 1u);
+  EXPECT_EQ(r.warnings[0].rfind("unknown parameter ~queue_sise = 5 is ignored (a typo? known: ", 0), 0u) << r.warnings[0];
+}
