@@ -4,7 +4,7 @@ if(NOT TARGET listereo_net OR NOT TARGET listereo_ros)
 endif()
 
 add_library(listereo_nodelets dense_depth_nodelet.cpp dense_depth_processor.cpp output_messages.cpp
-  node_parameters.cpp parameter_server.cpp)
+  node_parameters.cpp parameter_server.cpp input_checks.cpp input_watchdog.cpp sky_fallback.cpp)
 target_include_directories(listereo_nodelets PRIVATE ${catkin_INCLUDE_DIRS}
   ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 target_link_libraries(listereo_nodelets listereo_ros listereo_net ${catkin_LIBRARIES})
@@ -43,6 +43,10 @@ if(CATKIN_ENABLE_TESTING)
     node_parameters.cpp)
   target_include_directories(test_nodelets_node_parameters PRIVATE ${PROJECT_SOURCE_DIR}/src/nodelets)
   target_link_libraries(test_nodelets_node_parameters gtest_main)
+  catkin_add_gtest(test_nodelets_input_checks ${PROJECT_SOURCE_DIR}/test/nodelets/test_input_checks.cpp
+    input_checks.cpp input_watchdog.cpp sky_fallback.cpp)
+  target_include_directories(test_nodelets_input_checks PRIVATE ${PROJECT_SOURCE_DIR}/src/nodelets)
+  target_link_libraries(test_nodelets_input_checks listereo_core gtest_main)
 
   # The rostest needs a network of the lite shape; its weights are the initialisation (the
   # test checks plumbing and conventions, not accuracy).

@@ -27,6 +27,8 @@
 #include "listereo/core/latest_slot.h"
 #include "listereo/ros/conversions.h"
 #include "listereo/ros/stereo_lidar_sync.h"
+#include "input_checks.h"
+#include "input_watchdog.h"
 #include "output_messages.h"
 #include "parameter_server.h"
 
@@ -115,9 +117,9 @@ class DenseDepthNodelet : public nodelet::Nodelet {
   std::map<std::string, ::ros::WallTime> last_report_;
 
   // Input watchdog: when inputs arrive but never synchronize, say which one is missing.
-  std::array<std::atomic<double>, 5> last_input_{};  // wall time [s] of the last message per input, 0 = never
-  std::atomic<double> last_synced_{0};
+  std::unique_ptr<nodelets::InputWatchdog> watchdog_;
   ::ros::Timer watchdog_timer_;
+  nodelets::RepeatFilter repeats_;  // worker thread only
 
   // Cached per (lidar frame, camera frame) when the transform is static (a rigid LiDAR-camera mount)
   bool extrinsic_static_ = true;
@@ -176,6 +178,9 @@ void DenseDepthNodelet::onInit() {
   extrinsic_static_ = param.static_extrinsic;
   decimation_ = param.points_decimation;
   points_max_range_ = param.points_max_range;
+  watchdog_ = std::make_unique<nodelets::InputWatchdog>(
+      std::vector<std::string>{"left image", "left camera_info", "right image", "right camera_info", "LiDAR input"},
+      sync_policy_.queue_size, 3.0);
 
   connectSync();
   tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
@@ -218,11 +223,11 @@ void DenseDepthNodelet::connectCb() {
 void DenseDepthNodelet::connectSync() {
   auto enqueue = [this](InputSet s) {
     s.received = ::ros::Time::now();
-    last_synced_ = ::ros::WallTime::now().toSec();
+    watchdog_->synchronized(::ros::WallTime::now().toSec());
     slot_.put(std::move(s));
   };
   // Arrival times per input, for the watchdog that names a missing input.
-  auto stamp_input = [this](int i) { last_input_[i] = ::ros::WallTime::now().toSec(); };
+  auto stamp_input = [this](int i) { watchdog_->received(static_cast<std::size_t>(i), ::ros::WallTime::now().toSec()); };
   sub_left_.registerCallback(boost::function<void(const ImageConstPtr&)>([=](const ImageConstPtr&) { stamp_input(0); }));
   sub_left_info_.registerCallback(
       boost::function<void(const CameraInfoConstPtr&)>([=](const CameraInfoConstPtr&) { stamp_input(1); }));
@@ -311,19 +316,8 @@ void DenseDepthNodelet::workerLoop() {
 }
 
 void DenseDepthNodelet::watchInputs(const ::ros::TimerEvent&) {
-  static const char* names[5] = {"left image", "left camera_info", "right image", "right camera_info", "LiDAR input"};
-  const double now = ::ros::WallTime::now().toSec(), window = 3.0;
-  bool any_recent = false;
-  std::string missing;
-  for (int i = 0; i < 5; ++i) {
-    const double t = last_input_[i];
-    if (t > 0 && now - t < window) any_recent = true;
-    else missing += std::string(missing.empty() ? "" : ", ") + names[i] + (t > 0 ? " (stale)" : " (never received)");
-  }
-  if (any_recent && now - last_synced_ > window && throttle("sync", 10.0))
-    NODELET_WARN("inputs arrive but no synchronized set in the last %.0f s; missing: %s (check the remappings, "
-                 "approximate_sync and max_interval)",
-                 window, missing.empty() ? "none: stamps too far apart?" : missing.c_str());
+  const std::string problem = watchdog_->check(::ros::WallTime::now().toSec());
+  if (!problem.empty() && throttle("sync", 10.0)) NODELET_WARN("%s", problem.c_str());
 }
 
 bool DenseDepthNodelet::lookupExtrinsic(const std::string& lidar_frame, const std::string& camera_frame,
@@ -353,6 +347,12 @@ void DenseDepthNodelet::processSet(const InputSet& in) {
   FusionStats stats;
   stats.header = in.left->header;
   stats.sync_wait_ms = static_cast<float>((in.received.toSec() - in.left->header.stamp.toSec()) * 1e3);
+  const ::ros::Time& lidar_stamp = in.cloud ? in.cloud->header.stamp : in.sparse->header.stamp;
+  if (repeats_.repeated(listereo::ros::nsFromRosTime(in.left->header.stamp), listereo::ros::nsFromRosTime(lidar_stamp))) {
+    if (throttle("repeat"))
+      NODELET_WARN("the set at %.3f was processed already: skipping its repeat (same stamps)", lidar_stamp.toSec());
+    return;
+  }
 
   const cv::Mat left = stage("left image", [&] { return listereo::ros::colorImageFromMsg(*in.left); });
   const cv::Mat right = stage("right image", [&] { return listereo::ros::colorImageFromMsg(*in.right); });
@@ -370,6 +370,13 @@ void DenseDepthNodelet::processSet(const InputSet& in) {
   const nodelets::DenseDepthResult* result = nullptr;
   if (in.cloud) {
     const PointBuffer points = stage("cloud", [&] { return listereo::ros::pointBufferFromCloud(*in.cloud); });
+    // Before any tf lookup: tf2 would print an error on every poll of a lookup with a bad id.
+    stage("frame_id", [&] {
+      for (const auto& [what, id] : {std::make_pair("cloud", in.cloud->header.frame_id),
+                                     std::make_pair("left image", in.left->header.frame_id)})
+        if (const std::string problem = nodelets::frameIdProblem(what, id); !problem.empty())
+          throw std::invalid_argument(problem);
+    });
     Eigen::Isometry3d T_cam_lidar;
     if (!lookupExtrinsic(in.cloud->header.frame_id, in.left->header.frame_id, in.cloud->header.stamp, T_cam_lidar))
       return;
@@ -383,8 +390,13 @@ void DenseDepthNodelet::processSet(const InputSet& in) {
                    c.total, c.non_finite, c.out_of_range, c.behind, c.outside_image);
   } else {
     const cv::Mat sparse = stage("sparse depth", [&] { return listereo::ros::depthImageFromMsg(*in.sparse); });
-    result = &processor_->processSparse(left, right, sparse, camera);
+    result = stage("sparse depth", [&] { return &processor_->processSparse(left, right, sparse, camera); });
+    if (const std::string problem = nodelets::sparseDepthProblem(sparse); !problem.empty() && throttle("empty sparse"))
+      NODELET_WARN("%s", problem.c_str());
   }
+  if (!result->sky_fallback.empty() && throttle("sky fallback"))
+    NODELET_WARN("no LiDAR return in this frame: depth is blanked above %s instead of the scan's top ring",
+                 result->sky_fallback.c_str());
   publish(in, left, camera, *result, stats);
 }
 

@@ -1,5 +1,6 @@
 #include "dense_depth_processor.h"
 
+#include "input_checks.h"
 #include "listereo/net/profiler.h"
 
 #include <chrono>
@@ -28,23 +29,25 @@ const DenseDepthResult& DenseDepthProcessor::process(const cv::Mat& left, const 
   result_.timings.projection_ms = msSince(t0);
   result_.counts = sparse_buffer_.counts;
   result_.sparse = sparse_buffer_.depth;
-  infer(left, right, camera);
+  infer(left, right, camera, horizonRow(camera, T_cam_lidar));
   return result_;
 }
 
 const DenseDepthResult& DenseDepthProcessor::processSparse(const cv::Mat& left, const cv::Mat& right,
                                                            const cv::Mat& sparse, const StereoCamera& camera) {
-  if (sparse.type() != CV_32FC1 || sparse.size() != camera.size)
-    throw std::invalid_argument("sparse depth must be CV_32FC1 of the camera size");
+  if (sparse.type() != CV_32FC1) throw std::invalid_argument("sparse depth must be CV_32FC1 [m]");
+  if (const std::string size = sparseSizeProblem(sparse.size(), camera.size); !size.empty())
+    throw std::invalid_argument(size);
   result_.timings.projection_ms = 0;
   result_.sparse = sparse;
   result_.counts = ProjectionCounts{};
   result_.counts.total = result_.counts.in_image = static_cast<std::size_t>(cv::countNonZero(sparse > 0));
-  infer(left, right, camera);
+  infer(left, right, camera, camera.cy);  // no extrinsic here: the horizon of a level camera
   return result_;
 }
 
-void DenseDepthProcessor::infer(const cv::Mat& left, const cv::Mat& right, const StereoCamera& camera) {
+void DenseDepthProcessor::infer(const cv::Mat& left, const cv::Mat& right, const StereoCamera& camera,
+                                double horizon_row) {
   net::EngineOutput& out = engine_output_;
   // The profiler times the network's stages; the rest of Engine::infer is the conversion of the
   // images and the sparse depth to tensors and of the outputs back ("preprocessing").
@@ -59,7 +62,15 @@ void DenseDepthProcessor::infer(const cv::Mat& left, const cv::Mat& right, const
   result_.disparity = out.disparity;
   result_.confidence = out.confidence;
   // Nothing constrains the network above the top ring: publish "no depth" (REP 118's NaN) there.
-  const cv::Mat above = aboveScanMask(result_.sparse, above_scan_);
+  cv::Mat above;
+  result_.sky_fallback.clear();
+  if (above_scan_.enabled && cv::countNonZero(result_.sparse) == 0) {
+    // No return at all: no top ring to bound the network's guess; fall back (sky_fallback.h).
+    above = sky_.maskWithoutReturns(result_.sparse.size(), horizon_row, &result_.sky_fallback);
+  } else {
+    above = aboveScanMask(result_.sparse, above_scan_);
+    if (above_scan_.enabled) sky_.remember(above);
+  }
   const float nan = std::numeric_limits<float>::quiet_NaN();
   result_.depth.setTo(nan, above);
   result_.disparity.setTo(nan, above);

@@ -12,6 +12,7 @@
 #include "listereo/core/scan_coverage.h"
 #include "listereo/core/stereo_camera.h"
 #include "listereo/net/engine.h"
+#include "sky_fallback.h"
 
 namespace listereo::nodelets {
 
@@ -25,6 +26,7 @@ struct DenseDepthResult {
   cv::Mat disparity;   ///< CV_32FC1 [px], NaN above the scan
   cv::Mat confidence;  ///< CV_32FC1 [0,1], 0 above the scan
   double above_scan_fraction = 0;  ///< [0,1] share of the pixels blanked above the scan
+  std::string sky_fallback;  ///< empty, or what bounded the mask of a frame without returns (sky_fallback.h)
   ProjectionCounts counts;
   ProcessorTimings timings;
 };
@@ -48,7 +50,8 @@ class DenseDepthProcessor {
   const ProjectionOptions& projection() const { return projection_; }
 
  private:
-  void infer(const cv::Mat& left, const cv::Mat& right, const StereoCamera& camera);
+  /// @param horizon_row [px] for the mask of a frame without returns (sky_fallback.h)
+  void infer(const cv::Mat& left, const cv::Mat& right, const StereoCamera& camera, double horizon_row);
 
   std::unique_ptr<net::Engine> engine_;
   ProjectionOptions projection_;
@@ -56,6 +59,7 @@ class DenseDepthProcessor {
   SparseDepth sparse_buffer_;       // reused per frame
   net::EngineOutput engine_output_;  // reused per frame
   DenseDepthResult result_;
+  SkyFallback sky_;
 };
 
 }  // namespace listereo::nodelets

@@ -3,11 +3,17 @@
 // the bad-input matrix is published to the live node, and /rosout is read for its reports.
 #include <gtest/gtest.h>
 
+#include <signal.h>
+
+#include <atomic>
 #include <cmath>
 #include <deque>
 #include <mutex>
 
 #include <opencv2/imgcodecs.hpp>
+#include <nodelet/loader.h>
+#include <ros/console.h>
+#include <ros/network.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <ros/ros.h>
@@ -18,6 +24,7 @@
 #include <stereo_msgs/DisparityImage.h>
 #include <tf2_msgs/TFMessage.h>
 #include <tf2_ros/static_transform_broadcaster.h>
+#include <xmlrpcpp/XmlRpcClient.h>
 
 #include "listereo/FusionStats.h"
 #include "listereo/core/kitti_io.h"
@@ -138,6 +145,27 @@ class DenseDepthNodeTest : public ::testing::Test {
     }
     return false;
   }
+
+  // The pid of a node, asked of the node itself (getPid on its XML-RPC server): the master keeps
+  // crashed nodes listed, so only the process answers whether it is alive. 0 when it does not answer.
+  static int pidOf(const std::string& node) {
+    XmlRpc::XmlRpcValue args, result, payload;
+    args[0] = ::ros::this_node::getName();
+    args[1] = node;
+    if (!::ros::master::execute("lookupNode", args, result, payload, false)) return 0;
+    std::string host;
+    std::uint32_t port = 0;
+    if (!::ros::network::splitURI(static_cast<std::string>(payload), host, port)) return 0;
+    XmlRpc::XmlRpcClient client(host.c_str(), static_cast<int>(port), "/");
+    XmlRpc::XmlRpcValue req, res;
+    req[0] = ::ros::this_node::getName();
+    if (!client.execute("getPid", req, res) || res.getType() != XmlRpc::XmlRpcValue::TypeArray || res.size() < 3 ||
+        static_cast<int>(res[0]) != 1)
+      return 0;
+    return static_cast<int>(res[2]);
+  }
+
+  static bool alive(int pid) { return pid > 0 && ::kill(pid, 0) == 0; }
 
   // The node's report (WARN or worse) containing `text`, since `since` (wall clock of the log).
   static bool reported(const std::string& text, const ::ros::Time& after_stamp) {
@@ -282,26 +310,53 @@ TEST_F(DenseDepthNodeTest, BadInputMatrix) {
   broadcastTf();
   ::ros::WallDuration(0.5).sleep();
 
+  const int pid = pidOf("/listereo/dense_depth");
+  ASSERT_TRUE(alive(pid)) << "no process answers for /listereo/dense_depth";
+  const std::string W = std::to_string(camera_.size.width), H = std::to_string(camera_.size.height);
   struct Case {
     const char* name;
     std::function<void(InputMsgs&)> spoil;
-    const char* report;
+    std::string report;
     bool skip_right_info = false;
+    std::string also = "";     // a second report, when the case has two
+    std::string never = "";    // a report that must not come (since the bad set)
   };
   const std::vector<Case> cases = {
-      {"wrong image encoding", [](InputMsgs& m) { m.left.encoding = "16UC1"; }, "left image"},
+      {"wrong image encoding", [](InputMsgs& m) { m.left.encoding = "16UC1"; },
+       "left image: image (frame " + std::string(names::kLeftFrame) +
+           "): encoding \"16UC1\" is not supported for colour images"},
       {"left/right size mismatch",
        [](InputMsgs& m) {
          m.right.width /= 2;
          m.right.step /= 2;
          m.right.data.resize(m.right.step * m.right.height);
        },
-       "image size"},
+       "image size: left " + W + "x" + H + " and right " + std::to_string(camera_.size.width / 2) + "x" + H +
+           " images do not both match camera_info's " + W + "x" + H},
       {"cloud without x/y/z",
        [](InputMsgs& m) {
          for (auto& f : m.cloud.fields) f.name = "a" + f.name;
        },
-       "cloud"},
+       "cloud: PointCloud2 (frame " + std::string(names::kVeloFrame) + "): no field \"x\" (x, y, z are required)"},
+      // Item 1 of the fault-injection report: width*height*point_step wraps around; it segfaulted.
+      {"cloud header whose sizes wrap around",
+       [](InputMsgs& m) {
+         m.cloud.width = m.cloud.height = 1u << 30;
+         m.cloud.row_step = 0;
+         m.cloud.data.resize(64);
+       },
+       "cloud: PointCloud2 (frame " + std::string(names::kVeloFrame) + "): rows are padded: row_step 0 != "
+           "width*point_step = " + std::to_string((std::uint64_t{1} << 30) * good_.cloud.point_step)},
+      {"cloud of one row claiming 2^30 points",
+       [](InputMsgs& m) {
+         m.cloud.width = 1u << 30;
+         m.cloud.height = 1;
+         m.cloud.data.resize(64);
+       },
+       "but width*height = 1073741824*1 = 1073741824 points"},
+      // Item 6: checked before the lookup, one report instead of tf2's error on every poll.
+      {"cloud with an empty frame_id", [](InputMsgs& m) { m.cloud.header.frame_id = ""; },
+       "frame_id: cloud has an empty frame_id", false, "", "no transform"},
       {"NaN-only cloud",
        [](InputMsgs& m) {
          for (std::size_t i = 0; i + 12 <= m.cloud.data.size(); i += m.cloud.point_step) {
@@ -309,21 +364,23 @@ TEST_F(DenseDepthNodeTest, BadInputMatrix) {
            for (int k = 0; k < 3; ++k) std::memcpy(&m.cloud.data[i + 4 * k], &nan, 4);
          }
        },
-       "no LiDAR depth"},
+       "put no LiDAR depth into the image",
+       false, "no LiDAR return in this frame: depth is blanked above the last scan's top"},
       {"empty cloud",
        [](InputMsgs& m) {
          m.cloud.width = 0;
          m.cloud.row_step = 0;
          m.cloud.data.clear();
        },
-       "empty cloud"},
-      {"missing tf", [](InputMsgs& m) { m.cloud.header.frame_id = "lidar_without_tf"; }, "no transform"},
-      {"missing right camera_info", [](InputMsgs&) {}, "right camera_info", true},
+       "empty cloud (0 points)"},
+      {"missing tf", [](InputMsgs& m) { m.cloud.header.frame_id = "lidar_without_tf"; },
+       "no transform lidar_without_tf -> " + std::string(names::kLeftFrame)},
+      {"missing right camera_info", [](InputMsgs&) {}, "; missing: right camera_info (check the remappings", true},
       {"camera_info with zero focal length",
        [](InputMsgs& m) {
          for (auto* info : {&m.left_info, &m.right_info}) info->P[0] = info->P[5] = 0;
        },
-       "focal length"},
+       "camera_info: camera_info P matrices (left ", false, "): focal length must be positive (fx=0"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
@@ -331,24 +388,105 @@ TEST_F(DenseDepthNodeTest, BadInputMatrix) {
     c.spoil(bad);
     const ::ros::Time t_bad = nextStamp();
     const ::ros::Time since = ::ros::Time::now();
-    // The watchdog case needs inputs to keep arriving without ever synchronizing.
-    const int repeats = c.skip_right_info ? 8 : 1;
+    // The watchdog case needs inputs to keep arriving without ever synchronizing, for more sets than the
+    // synchronizer's queue (10 in config/listereo.yaml) and longer than its 3 s window.
+    const int repeats = c.skip_right_info ? 40 : 1;
     bool seen = false;
     for (int i = 0; i < repeats && !seen; ++i) {
       publish(bad, i == 0 ? t_bad : nextStamp(), c.skip_right_info);
-      seen = waitFor([&] { return reported(c.report, since); }, c.skip_right_info ? 1.0 : kWait);
+      seen = waitFor([&] { return reported(c.report, since); }, c.skip_right_info ? 0.2 : kWait);
     }
     EXPECT_TRUE(seen) << "no WARN/ERROR containing '" << c.report << "'";
+    if (!c.also.empty()) EXPECT_TRUE(waitFor([&] { return reported(c.also, since); }, 5.0)) << c.also;
 
     const ::ros::Time t_good = nextStamp();
     publish(good_, t_good);
     EXPECT_TRUE(waitFor([&] { return depth.get() && depth.get()->header.stamp == t_good; }))
         << "the good frame after the bad one was not processed";
+    if (!c.never.empty()) EXPECT_FALSE(reported(c.never, since)) << "reported '" << c.never << "'";
+    ASSERT_TRUE(alive(pid)) << "the node's process died at this case";
   }
-  EXPECT_TRUE(::ros::master::check());
-  std::vector<std::string> nodes;
-  ::ros::master::getNodes(nodes);
-  EXPECT_NE(std::find(nodes.begin(), nodes.end(), "/listereo/dense_depth"), nodes.end()) << "the node died";
+  EXPECT_EQ(pidOf("/listereo/dense_depth"), pid) << "the node was restarted or does not answer";
+}
+
+// Item 8: a set republished with the same stamps is processed once.
+TEST_F(DenseDepthNodeTest, ARepeatedSetIsProcessedOnce) {
+  Latest<FusionStats> stats;
+  std::atomic<int> count{0};
+  const ::ros::Time t = nextStamp();
+  auto sub = nh_->subscribe<FusionStats>("/listereo/stats", 10, [&](const listereo::FusionStatsConstPtr& m) {
+    if (m->header.stamp == t) ++count;
+  });
+  ASSERT_TRUE(waitFor([] { return pub_left_.getNumSubscribers() > 0 && pub_cloud_.getNumSubscribers() > 0; }, 10.0));
+  broadcastTf();
+  ::ros::WallDuration(0.5).sleep();
+  const ::ros::Time since = ::ros::Time::now();
+  publish(good_, t);
+  ASSERT_TRUE(waitFor([&] { return count.load() == 1; }));
+  publish(good_, t);
+  EXPECT_TRUE(waitFor([&] { return reported("was processed already: skipping its repeat", since); }));
+  ::ros::WallDuration(1.0).sleep();
+  EXPECT_EQ(count.load(), 1);
+}
+
+namespace {
+
+// Everything this process logs, as rosconsole formats it (the nodelet loaded in-process below logs here).
+struct LogCapture : ::ros::console::LogAppender {
+  std::mutex m;
+  std::vector<std::string> lines;
+  void log(::ros::console::Level, const char* str, const char*, const char*, int) override {
+    std::lock_guard<std::mutex> l(m);
+    lines.emplace_back(str);
+  }
+  bool has(const std::string& text) {
+    std::lock_guard<std::mutex> l(m);
+    for (const auto& line : lines)
+      if (line.find(text) != std::string::npos) return true;
+    return false;
+  }
+};
+
+}  // namespace
+
+// Items 3 and 5: start-up parameters. The nodelet is loaded into this process (nodelet::Loader, as a
+// manager would) so that its start-up messages are read where they are logged.
+TEST_F(DenseDepthNodeTest, StartUpParametersAreCheckedAndThreadsBounded) {
+  std::string model;
+  ASSERT_TRUE(::ros::param::get("/listereo/dense_depth/model", model));
+  LogCapture capture;
+  ::ros::console::register_appender(&capture);
+  nodelet::Loader loader(false);
+
+  const std::string bad = "/params_test/bad";
+  ::ros::param::set(bad + "/model", model);
+  ::ros::param::set(bad + "/threads", std::string("abc"));
+  ::ros::param::set(bad + "/approximate_sync", std::string("yes"));
+  ::ros::param::set(bad + "/lidar_input", std::string("velodyne"));
+  ::ros::param::set(bad + "/min_range", 50);
+  ::ros::param::set(bad + "/max_range", 10);
+  ::ros::param::set(bad + "/points_decimation", 0);
+  ::ros::param::set(bad + "/queue_size", -5);
+  ::ros::param::set(bad + "/queue_sise", 5);
+  EXPECT_FALSE(loader.load(bad, "listereo/DenseDepthNodelet", {}, {})) << "started with invalid parameters";
+  for (const char* text : {"invalid parameter ~threads = \"abc\" (a string): must be an integer >= 0",
+                           "invalid parameter ~approximate_sync = \"yes\" (a string): must be true or false",
+                           "invalid parameter ~lidar_input = \"velodyne\" (a string): must be one of cloud, sparse_depth",
+                           "invalid parameter ~min_range = 50 and max_range = 10 [m]: min_range must be less than max_range",
+                           "invalid parameter ~points_decimation = 0: must be an integer >= 1",
+                           "invalid parameter ~queue_size = -5: must be >= 1", "unknown parameter ~queue_sise = 5"})
+    EXPECT_TRUE(capture.has(text)) << text;
+
+  const std::string many = "/params_test/many_threads";
+  ::ros::param::set(many + "/model", model);
+  ::ros::param::set(many + "/threads", 100000);
+  const ::ros::WallTime t0 = ::ros::WallTime::now();
+  EXPECT_TRUE(loader.load(many, "listereo/DenseDepthNodelet", {}, {}));
+  EXPECT_LT((::ros::WallTime::now() - t0).toSec(), 60.0);
+  EXPECT_TRUE(capture.has("~threads = 100000 is more than the ")) << "no message about the bounded threads";
+  EXPECT_TRUE(capture.has(" cores present: using "));
+  loader.clear();
+  ::ros::console::deregister_appender(&capture);
 }
 
 int main(int argc, char** argv) {
