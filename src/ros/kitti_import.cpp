@@ -58,6 +58,7 @@ ImportReport importKittiRawDrive(const KittiRawDrive& drive, const std::string& 
       throw std::runtime_error("KITTI raw drive " + drive.name + ", frame " + std::to_string(i) + ": " + e.what());
     }
     count(f, r);
+    if (drive.has_scans && f.scan.size() == 0) r.empty_scans.push_back(drive.name + " frame " + std::to_string(i));
     report(options, r, selected.size());
   }
   writer.close();
@@ -81,6 +82,7 @@ ImportReport importKittiObjectFrames(const std::vector<KittiObjectFiles>& frames
                                ": a bag holds one rig, write these frames to separate bags");
     writer.write(o.frame);
     count(o.frame, r);
+    if (o.frame.scan.size() == 0) r.empty_scans.push_back(frames[k].velodyne);
     report(options, r, frames.size());
   }
   writer.close();

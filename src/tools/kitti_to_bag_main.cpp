@@ -118,6 +118,12 @@ ProgressCallback progressPrinter() {
 void printReport(const ImportReport& r) {
   std::cout << "wrote " << r.bag << ": " << r.frames << " frames (" << r.with_scan << " with a scan, "
             << r.with_sparse_depth << " with sparse depth, " << r.with_ground_truth << " with ground truth)\n";
+  if (!r.empty_scans.empty()) {
+    std::cerr << "kitti_to_bag: warning: " << r.empty_scans.size() << " of " << r.frames << " frames in " << r.bag
+              << " have an empty scan (0 points, a 0-byte .bin): their clouds are empty, the node gets no LiDAR there:";
+    for (std::size_t i = 0; i < r.empty_scans.size() && i < 5; ++i) std::cerr << " " << r.empty_scans[i];
+    std::cerr << (r.empty_scans.size() > 5 ? " ...\n" : "\n");
+  }
 }
 
 int run(const Args& a) {

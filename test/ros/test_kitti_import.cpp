@@ -305,6 +305,17 @@ TEST(KittiToBagTool, ConvertsAndFailsCleanly) {
 
   ASSERT_EQ(run("object " + kData + "/kitti_object -o " + (dir / "object.bag")), 0) << log();
   EXPECT_EQ(BagFrameReader().readSequence(dir / "object.bag").frames.size(), 1u);
+  EXPECT_EQ(log().find("warning"), std::string::npos) << log();
+
+  // A 0-byte scan is written (an empty cloud), with a warning that names it.
+  fs::copy(kData + "/kitti_object", dir / "empty_scan", fs::copy_options::recursive);
+  std::ofstream(dir / "empty_scan/lidar.bin", std::ios::trunc).close();
+  ASSERT_EQ(run("object " + (dir / "empty_scan") + " -o " + (dir / "empty_scan.bag")), 0) << log();
+  EXPECT_NE(log().find("kitti_to_bag: warning: 1 of 1 frames in " + (dir / "empty_scan.bag") +
+                       " have an empty scan (0 points, a 0-byte .bin): their clouds are empty, the node gets no LiDAR "
+                       "there: " + (dir / "empty_scan/lidar.bin")),
+            std::string::npos)
+      << log();
 
   fs::create_directories(dir / "out");
   EXPECT_EQ(run("raw " + kDrive + " -o " + (dir / "out/x.bag") + " --frames 2-9"), 1);

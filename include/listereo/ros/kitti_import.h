@@ -38,6 +38,9 @@ struct ImportReport {
   std::size_t with_scan = 0;          ///< frames with a Velodyne cloud
   std::size_t with_sparse_depth = 0;  ///< frames with a velodyne_raw depth image
   std::size_t with_ground_truth = 0;  ///< frames with a groundtruth depth image
+  /// Frames whose scan file holds no point (a 0-byte .bin: a copy that failed?); their cloud is
+  /// empty, so the node sees no LiDAR there. Named by their .bin file.
+  std::vector<std::string> empty_scans;
 };
 
 /// A raw drive (all frames, or the given file numbers, in ascending order) to one bag: images,
