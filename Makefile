@@ -4,7 +4,7 @@
 SHELL := /bin/bash
 OUT ?= out/demo
 
-.PHONY: all deps build test demo bench bench-node screenshot ablation clean
+.PHONY: all deps build test sanitize demo bench bench-node screenshot ablation clean
 
 all: build
 
@@ -17,6 +17,11 @@ build: deps
 # The whole suite (gtest + rostest) through ctest; non-zero exit on any failure.
 test: deps
 	scripts/run_tests.sh
+
+# The message fuzz test once under AddressSanitizer + UBSan, in its own workspace .ws_asan/
+# (scripts/sanitize_fuzz.sh; not part of `make test`: the instrumented build takes minutes).
+sanitize: deps
+	scripts/sanitize_fuzz.sh
 
 # The main job: bundled KITTI frames + a synthetic street -> bags -> the nodelet with the shipped
 # model -> depth PNGs, PLY clouds, panels and an evaluation against the baselines in $(OUT).
@@ -49,4 +54,4 @@ ablation: build
 	LIDAR=$(LIDAR) scripts/train_ablation.sh $(ABLATION_OUT) $(BUDGET)
 
 clean:
-	rm -rf .ws
+	rm -rf .ws .ws_asan
