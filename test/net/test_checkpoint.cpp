@@ -202,6 +202,22 @@ int temporariesOf(const std::string& path) {
   return n;
 }
 
+// In a death test's child: saves under a file-size limit and exits 0 after a CheckpointError that left
+// no temporary (its message on stderr), 2 when one is left, 1 when the save succeeded.
+[[noreturn]] void saveUnderFileSizeLimit(const std::string& path, LiStereoNet& net, const CheckpointMetadata& meta,
+                                         const torch::optim::Adam& adam, rlim_t limit) {
+  std::signal(SIGXFSZ, SIG_IGN);  // a write past the limit then fails with EFBIG instead of killing
+  const rlimit lim{limit, limit};
+  ::setrlimit(RLIMIT_FSIZE, &lim);
+  try {
+    saveCheckpoint(path, net, meta, &adam);
+  } catch (const CheckpointError& e) {
+    std::cerr << e.what() << "\n";
+    std::exit(temporariesOf(path) == 0 ? 0 : 2);
+  }
+  std::exit(1);
+}
+
 }  // namespace
 
 // A write that fails part-way (here a file-size limit: EFBIG from the second write; a full disk
@@ -220,20 +236,7 @@ TEST(Checkpoint, AWriteFailingMidStreamKeepsThePreviousCheckpoint) {
   train(net, adam, 1);
   CheckpointMetadata second;
   second.steps = 2;
-  EXPECT_EXIT(
-      {
-        std::signal(SIGXFSZ, SIG_IGN);  // a write past the limit then fails with EFBIG instead of killing
-        const rlim_t limit = before.size() / 2;
-        const rlimit lim{limit, limit};
-        ::setrlimit(RLIMIT_FSIZE, &lim);
-        try {
-          saveCheckpoint(path, net, second, &adam);
-        } catch (const CheckpointError& e) {
-          std::cerr << e.what() << "\n";
-          std::exit(temporariesOf(path) == 0 ? 0 : 2);
-        }
-        std::exit(1);
-      },
+  EXPECT_EXIT(saveUnderFileSizeLimit(path, net, second, adam, before.size() / 2),
       ::testing::ExitedWithCode(0),
       "checkpoint not saved: cannot write .*limited\\.pt: writing .*limited\\.pt\\.tmp\\.[0-9]+ failed after "
       "[0-9]+ of [0-9]+ bytes: File too large; .*limited\\.pt is unchanged");
