@@ -86,13 +86,14 @@ class Fuzzer {
   }
 
   sensor_msgs::CameraInfo info(const sensor_msgs::CameraInfo& good) {
+    // Mostly one change at a time, so that both refused and accepted pairs occur.
     sensor_msgs::CameraInfo i = good;
-    if (coin()) i.width = size32();
-    if (coin()) i.height = size32();
+    if (pick(4) == 0) i.width = size32();
+    if (pick(4) == 0) i.height = size32();
     const double odd[] = {0.0, -1.0, 1e300, -1e300, std::numeric_limits<double>::quiet_NaN(),
                           std::numeric_limits<double>::infinity(), 1e-300};
     for (auto& p : i.P)
-      if (pick(6) == 0) p = odd[pick(7)];
+      if (pick(48) == 0) p = odd[pick(7)];
     return i;
   }
 
