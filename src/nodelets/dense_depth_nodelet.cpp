@@ -280,6 +280,7 @@ void DenseDepthNodelet::unsubscribe() {
 bool DenseDepthNodelet::throttle(const std::string& key, double period) {
   std::lock_guard<std::mutex> lock(throttle_mutex_);
   const ::ros::WallTime now = ::ros::WallTime::now();
+  if (last_report_.size() > 256) last_report_.clear();  // keys come from messages: keep the map bounded
   auto it = last_report_.find(key);
   if (it != last_report_.end() && (now - it->second).toSec() < period) return false;
   last_report_[key] = now;
@@ -307,7 +308,8 @@ void DenseDepthNodelet::workerLoop() {
     try {
       processSet(*set);
     } catch (const StageError& e) {
-      if (throttle(e.stage))
+      // Throttled per kind of problem, so that a second problem of the same stage is not hidden by the first.
+      if (throttle(nodelets::problemKey(e.what())))
         NODELET_ERROR("dropping frame at %.3f: %s", set->left->header.stamp.toSec(), e.what());
     } catch (const std::exception& e) {
       if (throttle("processing")) NODELET_ERROR("dropping frame at %.3f: %s", set->left->header.stamp.toSec(), e.what());

@@ -25,6 +25,13 @@ std::string sparseSizeProblem(const cv::Size& sparse, const cv::Size& camera) {
          " (it must be the projection into the left rectified image)";
 }
 
+std::string problemKey(const std::string& message) {
+  std::string key;
+  for (const char c : message)
+    if (c < '0' || c > '9') key += c;
+  return key;
+}
+
 bool RepeatFilter::repeated(std::int64_t image_stamp_ns, std::int64_t lidar_stamp_ns) {
   const auto stamps = std::make_pair(image_stamp_ns, lidar_stamp_ns);
   if (last_ && *last_ == stamps) return true;

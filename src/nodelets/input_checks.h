@@ -22,6 +22,10 @@ std::string sparseDepthProblem(const cv::Mat& sparse);
 /// Empty, or the error for a sparse depth image whose size differs from the camera's, both stated.
 std::string sparseSizeProblem(const cv::Size& sparse, const cv::Size& camera);
 
+/// The kind of problem an error message reports, for throttling: the message without its digits,
+/// so that the same problem with other sizes or stamps is one kind, and two problems are two.
+std::string problemKey(const std::string& message);
+
 /// Remembers the stamps of the last processed set: a set republished with the same stamps (a
 /// driver's retransmission, a bag played twice in a row) is processed once.
 class RepeatFilter {

@@ -380,7 +380,7 @@ TEST_F(DenseDepthNodeTest, BadInputMatrix) {
        [](InputMsgs& m) {
          for (auto* info : {&m.left_info, &m.right_info}) info->P[0] = info->P[5] = 0;
        },
-       "camera_info: camera_info P matrices (left ", false, "): focal length must be positive (fx=0"},
+       "camera_info: camera_info P matrices (left ", false, "focal length must be positive (fx=0"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);

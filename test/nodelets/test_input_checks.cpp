@@ -31,6 +31,11 @@ TEST(InputChecks, SparseDepthWithoutReturnsAndOfTheWrongSize) {
             "rectified image)");
 }
 
+TEST(InputChecks, ProblemKeysIgnoreNumbersButNotTheProblem) {
+  EXPECT_EQ(problemKey("cloud: data has 64 bytes, 4 points"), problemKey("cloud: data has 128 bytes, 8 points"));
+  EXPECT_NE(problemKey("cloud: data has 64 bytes"), problemKey("cloud: rows are padded: row_step 0"));
+}
+
 TEST(InputChecks, ASetWithTheSameStampsIsProcessedOnce) {
   RepeatFilter f;
   EXPECT_FALSE(f.repeated(100, 98));
