@@ -49,6 +49,27 @@ void train(LiStereoNet& net, torch::optim::Adam& adam, int steps) {
   }
 }
 
+// The tiny network with its Adam (lr 1e-3), from seed 0, after `steps` training steps.
+struct TrainedNet {
+  explicit TrainedNet(int steps)
+      : net([] {
+          torch::manual_seed(0);
+          return LiStereoNet(tinyConfig());
+        }()),
+        adam(net->parameters(), torch::optim::AdamOptions(1e-3)) {
+    train(net, adam, steps);
+  }
+  LiStereoNet net;
+  torch::optim::Adam adam;
+};
+
+torch::Tensor largestParameter(LiStereoNet& net) {
+  torch::Tensor largest;
+  for (const auto& p : net->parameters())
+    if (!largest.defined() || p.numel() > largest.numel()) largest = p;
+  return largest;
+}
+
 void expectError(const std::function<void()>& f, const std::string& expected) {
   try {
     f();
@@ -90,10 +111,9 @@ TEST(Checkpoint, RoundTripGivesBitIdenticalOutputs) {
 }
 
 TEST(Checkpoint, OptimizerStateResumesTheSameTrajectory) {
-  torch::manual_seed(0);
-  LiStereoNet net(tinyConfig());
-  torch::optim::Adam adam(net->parameters(), torch::optim::AdamOptions(1e-3));
-  train(net, adam, 2);
+  TrainedNet trained(2);
+  LiStereoNet& net = trained.net;
+  torch::optim::Adam& adam = trained.adam;
   const std::string path = tempPath("resume.pt");
   saveCheckpoint(path, net, {}, &adam);
 
@@ -137,9 +157,7 @@ TEST(Checkpoint, BadFilesRaiseErrorsThatSayWhich) {
 
   // One flipped byte inside the weights: found by the raw bytes of the largest parameter, which the
   // archive stores as they are in memory.
-  torch::Tensor largest;
-  for (const auto& p : net->parameters())
-    if (!largest.defined() || p.numel() > largest.numel()) largest = p;
+  const torch::Tensor largest = largestParameter(net);
   const std::string record(static_cast<const char*>(largest.contiguous().data_ptr()), 64);
   const std::size_t at = bytes.find(record);
   ASSERT_NE(at, std::string::npos);
@@ -224,10 +242,9 @@ int temporariesOf(const std::string& path) {
 // gives ENOSPC the same way) is a CheckpointError, the temporary is gone, the old file intact.
 TEST(Checkpoint, AWriteFailingMidStreamKeepsThePreviousCheckpoint) {
   GTEST_FLAG_SET(death_test_style, "threadsafe");  // the child re-executes this test: no fork of torch's threads
-  torch::manual_seed(0);
-  LiStereoNet net(tinyConfig());
-  torch::optim::Adam adam(net->parameters(), torch::optim::AdamOptions(1e-3));
-  train(net, adam, 1);
+  TrainedNet trained(1);
+  LiStereoNet& net = trained.net;
+  torch::optim::Adam& adam = trained.adam;
   const std::string path = tempPath("limited.pt");
   CheckpointMetadata first;
   first.steps = 1;
@@ -250,17 +267,12 @@ TEST(Checkpoint, AWriteFailingMidStreamKeepsThePreviousCheckpoint) {
 // The digest covers the optimizer state: one flipped byte in an Adam moment is refused on resume
 // (the run would silently diverge otherwise), while the weights still load for inference.
 TEST(Checkpoint, CorruptedOptimizerStateIsRefusedOnResume) {
-  torch::manual_seed(0);
-  LiStereoNet net(tinyConfig());
-  torch::optim::Adam adam(net->parameters(), torch::optim::AdamOptions(1e-3));
-  train(net, adam, 2);
+  TrainedNet trained(2);
   const std::string path = tempPath("optimizer.pt");
-  saveCheckpoint(path, net, {}, &adam);
-  torch::Tensor largest;
-  for (const auto& p : net->parameters())
-    if (!largest.defined() || p.numel() > largest.numel()) largest = p;
+  saveCheckpoint(path, trained.net, {}, &trained.adam);
+  const torch::Tensor largest = largestParameter(trained.net);
   const auto& state = static_cast<const torch::optim::AdamParamState&>(
-      *adam.state().at(c10::guts::to_string(largest.unsafeGetTensorImpl())));
+      *trained.adam.state().at(c10::guts::to_string(largest.unsafeGetTensorImpl())));
   const torch::Tensor moment = state.exp_avg_sq().contiguous();
   std::string bytes = readAll(path);
   const std::size_t at = bytes.find(std::string(static_cast<const char*>(moment.data_ptr()), 64));
