@@ -43,7 +43,7 @@ struct Digest {
   }
   void add(int64_t v) { mix(&v, sizeof v); }
   void add(const std::string& name, const torch::Tensor& t) {
-    add(name);
+    mix(name.data(), name.size());  // as format 1 did, so that its files keep their digest
     const torch::Tensor c = t.detach().to(torch::kCPU).contiguous();
     mix(c.data_ptr(), c.numel() * c.element_size());
   }

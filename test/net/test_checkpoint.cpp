@@ -309,3 +309,11 @@ TEST(Checkpoint, EditedMetadataIsRefused) {
   expectError([&] { loadModel(edited); }, "is corrupt: its weights or metadata do not match their stored digest");
   for (const auto& p : {path, edited}) std::remove(p.c_str());
 }
+
+// Files of format 1 (the shipped model among them) keep loading: their digest covers the weights.
+TEST(Checkpoint, TheShippedFormatOneModelStillLoads) {
+  const std::string shipped = std::string(LISTEREO_CONFIG_DIR) + "/../models/listereo_lite.pt";
+  CheckpointInfo info;
+  EXPECT_NO_THROW(loadModel(shipped, &info));
+  EXPECT_EQ(info.config.name, "lite");
+}
