@@ -27,7 +27,10 @@
 #include "listereo/core/latest_slot.h"
 #include "listereo/ros/conversions.h"
 #include "listereo/ros/stereo_lidar_sync.h"
+#include "input_checks.h"
+#include "input_watchdog.h"
 #include "output_messages.h"
+#include "parameter_server.h"
 
 namespace listereo {
 
@@ -114,9 +117,9 @@ class DenseDepthNodelet : public nodelet::Nodelet {
   std::map<std::string, ::ros::WallTime> last_report_;
 
   // Input watchdog: when inputs arrive but never synchronize, say which one is missing.
-  std::array<std::atomic<double>, 5> last_input_{};  // wall time [s] of the last message per input, 0 = never
-  std::atomic<double> last_synced_{0};
+  std::unique_ptr<nodelets::InputWatchdog> watchdog_;
   ::ros::Timer watchdog_timer_;
+  nodelets::RepeatFilter repeats_;  // worker thread only
 
   // Cached per (lidar frame, camera frame) when the transform is static (a rigid LiDAR-camera mount)
   bool extrinsic_static_ = true;
@@ -129,18 +132,32 @@ void DenseDepthNodelet::onInit() {
   in_nh_ = nh;
   it_ = std::make_unique<image_transport::ImageTransport>(nh);
 
+  // Parameters: every value checked before anything starts (node_parameters.h).
+  const nodelets::ParameterReport checked =
+      nodelets::checkNodeParameters(nodelets::privateParameters(pnh), std::thread::hardware_concurrency());
+  for (const std::string& w : checked.warnings) NODELET_WARN("%s", w.c_str());
+  if (!checked.ok()) {
+    std::string all;
+    for (const std::string& e : checked.errors) {
+      NODELET_FATAL("invalid parameter %s", e.c_str());
+      all += (all.empty() ? "" : "; ") + e;
+    }
+    throw std::invalid_argument("invalid parameters: " + all);  // refused at start-up, not run with defaults
+  }
+  const nodelets::NodeParameters& param = checked.values;
+
   // Network
   net::EngineOptions engine_options;
-  const std::string model = pnh.param<std::string>("model", "");
-  engine_options.device = pnh.param<std::string>("device", "auto");
-  engine_options.threads = pnh.param("threads", 0);
-  engine_options.anchoring.enabled = pnh.param("lidar_anchoring", true);
+  const std::string& model = param.model;
+  engine_options.device = param.device;
+  engine_options.threads = param.threads;
+  engine_options.anchoring.enabled = param.lidar_anchoring;
   ProjectionOptions projection;
-  projection.min_range = pnh.param("min_range", 2.5);
-  projection.max_range = pnh.param("max_range", 120.0);
+  projection.min_range = param.min_range;
+  projection.max_range = param.max_range;
   AboveScanMaskOptions above_scan;
-  above_scan.enabled = pnh.param("mask_above_scan", true);
-  above_scan.margin = std::max(0, pnh.param("mask_above_scan_margin", above_scan.margin));
+  above_scan.enabled = param.mask_above_scan;
+  above_scan.margin = param.mask_above_scan_margin;
   try {
     processor_ = std::make_unique<nodelets::DenseDepthProcessor>(
         std::make_unique<net::Engine>(model, engine_options), projection, above_scan);
@@ -152,15 +169,18 @@ void DenseDepthNodelet::onInit() {
                engine_options.anchoring.enabled ? ", anchored to the LiDAR returns" : "");
 
   // Inputs and sync
-  lidar_is_cloud_ = pnh.param<std::string>("lidar_input", "cloud") != "sparse_depth";
-  sync_policy_.approximate = pnh.param("approximate_sync", true);
-  sync_policy_.queue_size = static_cast<std::uint32_t>(std::max(1, pnh.param("queue_size", 10)));
-  sync_policy_.max_interval = pnh.param("max_interval", 0.05);
-  transport_ = pnh.param<std::string>("image_transport", "raw");
-  tf_timeout_ = ::ros::Duration(pnh.param("tf_timeout", 0.1));
-  extrinsic_static_ = pnh.param("static_extrinsic", true);
-  decimation_ = std::max(1, pnh.param("points_decimation", 2));
-  points_max_range_ = pnh.param("points_max_range", 80.0);
+  lidar_is_cloud_ = param.lidar_input == "cloud";
+  sync_policy_.approximate = param.approximate_sync;
+  sync_policy_.queue_size = static_cast<std::uint32_t>(param.queue_size);
+  sync_policy_.max_interval = param.max_interval;
+  transport_ = param.image_transport;
+  tf_timeout_ = ::ros::Duration(param.tf_timeout);
+  extrinsic_static_ = param.static_extrinsic;
+  decimation_ = param.points_decimation;
+  points_max_range_ = param.points_max_range;
+  watchdog_ = std::make_unique<nodelets::InputWatchdog>(
+      std::vector<std::string>{"left image", "left camera_info", "right image", "right camera_info", "LiDAR input"},
+      sync_policy_.queue_size, 3.0);
 
   connectSync();
   tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
@@ -180,8 +200,8 @@ void DenseDepthNodelet::onInit() {
   diagnostics_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
   diagnostics_->setHardwareID(processor_->engine().device().str());
   diagnostics_->add("LiStereo pipeline", this, &DenseDepthNodelet::diagnose);
-  min_rate_ = pnh.param("diagnostic_min_rate", min_rate_);
-  max_rate_ = pnh.param("diagnostic_max_rate", max_rate_);
+  min_rate_ = param.diagnostic_min_rate;
+  max_rate_ = param.diagnostic_max_rate;
   depth_rate_ = std::make_unique<diagnostic_updater::TopicDiagnostic>(
       "depth/image", *diagnostics_, diagnostic_updater::FrequencyStatusParam(&min_rate_, &max_rate_, 0.1, 10),
       diagnostic_updater::TimeStampStatusParam(-1, 5));
@@ -203,11 +223,11 @@ void DenseDepthNodelet::connectCb() {
 void DenseDepthNodelet::connectSync() {
   auto enqueue = [this](InputSet s) {
     s.received = ::ros::Time::now();
-    last_synced_ = ::ros::WallTime::now().toSec();
+    watchdog_->synchronized(::ros::WallTime::now().toSec());
     slot_.put(std::move(s));
   };
   // Arrival times per input, for the watchdog that names a missing input.
-  auto stamp_input = [this](int i) { last_input_[i] = ::ros::WallTime::now().toSec(); };
+  auto stamp_input = [this](int i) { watchdog_->received(static_cast<std::size_t>(i), ::ros::WallTime::now().toSec()); };
   sub_left_.registerCallback(boost::function<void(const ImageConstPtr&)>([=](const ImageConstPtr&) { stamp_input(0); }));
   sub_left_info_.registerCallback(
       boost::function<void(const CameraInfoConstPtr&)>([=](const CameraInfoConstPtr&) { stamp_input(1); }));
@@ -260,6 +280,7 @@ void DenseDepthNodelet::unsubscribe() {
 bool DenseDepthNodelet::throttle(const std::string& key, double period) {
   std::lock_guard<std::mutex> lock(throttle_mutex_);
   const ::ros::WallTime now = ::ros::WallTime::now();
+  if (last_report_.size() > 256) last_report_.clear();  // keys come from messages: keep the map bounded
   auto it = last_report_.find(key);
   if (it != last_report_.end() && (now - it->second).toSec() < period) return false;
   last_report_[key] = now;
@@ -287,7 +308,8 @@ void DenseDepthNodelet::workerLoop() {
     try {
       processSet(*set);
     } catch (const StageError& e) {
-      if (throttle(e.stage))
+      // Throttled per kind of problem, so that a second problem of the same stage is not hidden by the first.
+      if (throttle(nodelets::problemKey(e.what())))
         NODELET_ERROR("dropping frame at %.3f: %s", set->left->header.stamp.toSec(), e.what());
     } catch (const std::exception& e) {
       if (throttle("processing")) NODELET_ERROR("dropping frame at %.3f: %s", set->left->header.stamp.toSec(), e.what());
@@ -296,19 +318,8 @@ void DenseDepthNodelet::workerLoop() {
 }
 
 void DenseDepthNodelet::watchInputs(const ::ros::TimerEvent&) {
-  static const char* names[5] = {"left image", "left camera_info", "right image", "right camera_info", "LiDAR input"};
-  const double now = ::ros::WallTime::now().toSec(), window = 3.0;
-  bool any_recent = false;
-  std::string missing;
-  for (int i = 0; i < 5; ++i) {
-    const double t = last_input_[i];
-    if (t > 0 && now - t < window) any_recent = true;
-    else missing += std::string(missing.empty() ? "" : ", ") + names[i] + (t > 0 ? " (stale)" : " (never received)");
-  }
-  if (any_recent && now - last_synced_ > window && throttle("sync", 10.0))
-    NODELET_WARN("inputs arrive but no synchronized set in the last %.0f s; missing: %s (check the remappings, "
-                 "approximate_sync and max_interval)",
-                 window, missing.empty() ? "none: stamps too far apart?" : missing.c_str());
+  const std::string problem = watchdog_->check(::ros::WallTime::now().toSec());
+  if (!problem.empty() && throttle("sync", 10.0)) NODELET_WARN("%s", problem.c_str());
 }
 
 bool DenseDepthNodelet::lookupExtrinsic(const std::string& lidar_frame, const std::string& camera_frame,
@@ -338,6 +349,12 @@ void DenseDepthNodelet::processSet(const InputSet& in) {
   FusionStats stats;
   stats.header = in.left->header;
   stats.sync_wait_ms = static_cast<float>((in.received.toSec() - in.left->header.stamp.toSec()) * 1e3);
+  const ::ros::Time& lidar_stamp = in.cloud ? in.cloud->header.stamp : in.sparse->header.stamp;
+  if (repeats_.repeated(listereo::ros::nsFromRosTime(in.left->header.stamp), listereo::ros::nsFromRosTime(lidar_stamp))) {
+    if (throttle("repeat"))
+      NODELET_WARN("the set at %.3f was processed already: skipping its repeat (same stamps)", lidar_stamp.toSec());
+    return;
+  }
 
   const cv::Mat left = stage("left image", [&] { return listereo::ros::colorImageFromMsg(*in.left); });
   const cv::Mat right = stage("right image", [&] { return listereo::ros::colorImageFromMsg(*in.right); });
@@ -355,6 +372,13 @@ void DenseDepthNodelet::processSet(const InputSet& in) {
   const nodelets::DenseDepthResult* result = nullptr;
   if (in.cloud) {
     const PointBuffer points = stage("cloud", [&] { return listereo::ros::pointBufferFromCloud(*in.cloud); });
+    // Before any tf lookup: tf2 would print an error on every poll of a lookup with a bad id.
+    stage("frame_id", [&] {
+      for (const auto& [what, id] : {std::make_pair("cloud", in.cloud->header.frame_id),
+                                     std::make_pair("left image", in.left->header.frame_id)})
+        if (const std::string problem = nodelets::frameIdProblem(what, id); !problem.empty())
+          throw std::invalid_argument(problem);
+    });
     Eigen::Isometry3d T_cam_lidar;
     if (!lookupExtrinsic(in.cloud->header.frame_id, in.left->header.frame_id, in.cloud->header.stamp, T_cam_lidar))
       return;
@@ -368,8 +392,13 @@ void DenseDepthNodelet::processSet(const InputSet& in) {
                    c.total, c.non_finite, c.out_of_range, c.behind, c.outside_image);
   } else {
     const cv::Mat sparse = stage("sparse depth", [&] { return listereo::ros::depthImageFromMsg(*in.sparse); });
-    result = &processor_->processSparse(left, right, sparse, camera);
+    result = stage("sparse depth", [&] { return &processor_->processSparse(left, right, sparse, camera); });
+    if (const std::string problem = nodelets::sparseDepthProblem(sparse); !problem.empty() && throttle("empty sparse"))
+      NODELET_WARN("%s", problem.c_str());
   }
+  if (!result->sky_fallback.empty() && throttle("sky fallback"))
+    NODELET_WARN("no LiDAR return in this frame: depth is blanked above %s instead of the scan's top ring",
+                 result->sky_fallback.c_str());
   publish(in, left, camera, *result, stats);
 }
 
