@@ -10,26 +10,36 @@
 namespace listereo {
 namespace {
 
-template <class T>
-void require(bool ok, const char* key, T value, const std::string& allowed) {
-  if (ok) return;
+std::string number(double v) {
   std::ostringstream s;
-  s << std::boolalpha << key << " = " << value << " is not allowed: " << allowed;
-  throw std::invalid_argument(s.str());
+  s << v;
+  return s.str();
 }
 
 }  // namespace
 
-void PipelineOptions::validate() const {
+std::vector<std::string> PipelineOptions::problems() const {
+  std::vector<std::string> out;
   const auto& p = projection;
-  require(std::isfinite(p.min_range) && p.min_range >= 0, "min_range", p.min_range, "a finite range >= 0 [m]");
-  require(std::isfinite(p.max_range) && p.max_range > p.min_range, "max_range", p.max_range,
-          "a finite range > min_range = " + std::to_string(p.min_range) + " [m]");
-  require(std::isfinite(p.min_depth) && p.min_depth > 0, "min_depth", p.min_depth, "a finite depth > 0 [m]");
-  require(sync.queue_size >= 1, "queue_size", sync.queue_size, "an integer >= 1");
-  require(std::isfinite(sync.max_interval) && sync.max_interval >= 0, "max_interval", sync.max_interval,
-          "a finite duration >= 0 [s] (0 = unbounded)");
-  require(mask_above_scan.margin >= 0, "mask_above_scan_margin", mask_above_scan.margin, "an integer >= 0 [px]");
+  if (!std::isfinite(p.min_range) || !(p.min_range >= 0))
+    out.push_back("min_range = " + number(p.min_range) + " [m]: must be >= 0");
+  if (!std::isfinite(p.max_range) || !(p.max_range > p.min_range))
+    out.push_back("min_range = " + number(p.min_range) + " and max_range = " + number(p.max_range) +
+                  " [m]: min_range must be less than max_range (every LiDAR return would be dropped)");
+  if (!std::isfinite(p.min_depth) || !(p.min_depth > 0))
+    out.push_back("min_depth = " + number(p.min_depth) + " [m]: must be > 0");
+  if (sync.queue_size < 1) out.push_back("queue_size = " + std::to_string(sync.queue_size) + ": must be >= 1");
+  if (!std::isfinite(sync.max_interval) || !(sync.max_interval >= 0))
+    out.push_back("max_interval = " + number(sync.max_interval) + " [s]: must be >= 0 (0 = unbounded)");
+  if (mask_above_scan.margin < 0)
+    out.push_back("mask_above_scan_margin = " + std::to_string(mask_above_scan.margin) + " [px]: must be >= 0");
+  return out;
+}
+
+void PipelineOptions::validate() const {
+  std::string all;
+  for (const auto& p : problems()) all += (all.empty() ? "" : "; ") + p;
+  if (!all.empty()) throw std::invalid_argument(all);
 }
 
 PipelineOptions loadPipelineOptions(const std::string& yaml_path) {

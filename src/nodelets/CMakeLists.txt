@@ -42,7 +42,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_nodelets_node_parameters ${PROJECT_SOURCE_DIR}/test/nodelets/test_node_parameters.cpp
     node_parameters.cpp)
   target_include_directories(test_nodelets_node_parameters PRIVATE ${PROJECT_SOURCE_DIR}/src/nodelets)
-  target_link_libraries(test_nodelets_node_parameters gtest_main)
+  target_link_libraries(test_nodelets_node_parameters listereo_core gtest_main)
   catkin_add_gtest(test_nodelets_input_checks ${PROJECT_SOURCE_DIR}/test/nodelets/test_input_checks.cpp
     input_checks.cpp input_watchdog.cpp sky_fallback.cpp)
   target_include_directories(test_nodelets_input_checks PRIVATE ${PROJECT_SOURCE_DIR}/src/nodelets)

@@ -151,16 +151,10 @@ void DenseDepthNodelet::onInit() {
   const std::string& model = param.model;
   engine_options.device = param.device;
   engine_options.threads = param.threads;
-  engine_options.anchoring.enabled = param.lidar_anchoring;
-  ProjectionOptions projection;
-  projection.min_range = param.min_range;
-  projection.max_range = param.max_range;
-  AboveScanMaskOptions above_scan;
-  above_scan.enabled = param.mask_above_scan;
-  above_scan.margin = param.mask_above_scan_margin;
+  engine_options.anchoring.enabled = param.pipeline.anchoring.enabled;
   try {
-    processor_ = std::make_unique<nodelets::DenseDepthProcessor>(
-        std::make_unique<net::Engine>(model, engine_options), projection, above_scan);
+    processor_ = std::make_unique<nodelets::DenseDepthProcessor>(std::make_unique<net::Engine>(model, engine_options),
+                                                                 param.pipeline.projection, param.pipeline.mask_above_scan);
   } catch (const std::exception& e) {
     NODELET_FATAL("cannot load the LiStereo model '%s': %s", model.c_str(), e.what());
     throw;  // a node without its model is useless: fail loudly at start-up, not per frame
@@ -170,9 +164,7 @@ void DenseDepthNodelet::onInit() {
 
   // Inputs and sync
   lidar_is_cloud_ = param.lidar_input == "cloud";
-  sync_policy_.approximate = param.approximate_sync;
-  sync_policy_.queue_size = static_cast<std::uint32_t>(param.queue_size);
-  sync_policy_.max_interval = param.max_interval;
+  sync_policy_ = listereo::ros::SyncPolicy::from(param.pipeline.sync);
   transport_ = param.image_transport;
   tf_timeout_ = ::ros::Duration(param.tf_timeout);
   extrinsic_static_ = param.static_extrinsic;

@@ -116,21 +116,6 @@ std::string ParamValue::describe() const {
   return s.empty() ? "a value of another type" : s;
 }
 
-std::vector<std::string> pipelineRangeErrors(const PipelineRanges& r) {
-  std::vector<std::string> errors;
-  if (!(r.min_range >= 0) || !std::isfinite(r.min_range))
-    errors.push_back("min_range = " + number(r.min_range) + " [m]: must be >= 0");
-  if (!std::isfinite(r.max_range) || !(r.max_range > r.min_range))
-    errors.push_back("min_range = " + number(r.min_range) + " and max_range = " + number(r.max_range) +
-                     " [m]: min_range must be less than max_range (every LiDAR return would be dropped)");
-  if (r.queue_size < 1) errors.push_back("queue_size = " + std::to_string(r.queue_size) + ": must be >= 1");
-  if (!(r.max_interval >= 0) || !std::isfinite(r.max_interval))
-    errors.push_back("max_interval = " + number(r.max_interval) + " [s]: must be >= 0 (0 = unbounded)");
-  if (r.mask_above_scan_margin < 0)
-    errors.push_back("mask_above_scan_margin = " + std::to_string(r.mask_above_scan_margin) + " [px]: must be >= 0");
-  return errors;
-}
-
 ParameterReport checkNodeParameters(const ParamValues& given, unsigned cores) {
   ParameterReport report;
   NodeParameters& p = report.values;
@@ -139,15 +124,14 @@ ParameterReport checkNodeParameters(const ParamValues& given, unsigned cores) {
   r.text("model", p.model);
   r.text("device", p.device);
   r.integer("threads", p.threads, 0, " (0 = all cores)");
-  r.boolean("lidar_anchoring", p.lidar_anchoring);
-  r.real("min_range", p.min_range, false, " [m]");
-  r.real("max_range", p.max_range, false, " [m]");
-  r.boolean("mask_above_scan", p.mask_above_scan);
-  r.integer("mask_above_scan_margin", p.mask_above_scan_margin, kAnyInt);
+  // Types here; the ranges and their combinations are the pipeline's own checks, below.
+  forEachPipelineKey(p.pipeline, [&](const char* key, auto& field, const char*) {
+    using T = std::decay_t<decltype(field)>;
+    if constexpr (std::is_same_v<T, bool>) r.boolean(key, field);
+    else if constexpr (std::is_same_v<T, int>) r.integer(key, field, kAnyInt);
+    else r.real(key, field, false, "");
+  });
   r.choice("lidar_input", p.lidar_input, {"cloud", "sparse_depth"});
-  r.boolean("approximate_sync", p.approximate_sync);
-  r.integer("queue_size", p.queue_size, kAnyInt);
-  r.real("max_interval", p.max_interval, false, " [s]");
   r.text("image_transport", p.image_transport);
   r.real("tf_timeout", p.tf_timeout, false, " [s]");
   r.boolean("static_extrinsic", p.static_extrinsic);
@@ -156,9 +140,7 @@ ParameterReport checkNodeParameters(const ParamValues& given, unsigned cores) {
   r.real("diagnostic_min_rate", p.diagnostic_min_rate, true, " [Hz]");
   r.real("diagnostic_max_rate", p.diagnostic_max_rate, true, " [Hz]");
 
-  for (const std::string& e : pipelineRangeErrors(
-           {p.min_range, p.max_range, p.queue_size, p.max_interval, p.mask_above_scan_margin}))
-    report.errors.push_back("~" + e);
+  for (const std::string& e : p.pipeline.problems()) report.errors.push_back("~" + e);
   if (p.tf_timeout < 0) report.errors.push_back("~tf_timeout = " + number(p.tf_timeout) + " [s]: must be >= 0");
   if (p.diagnostic_min_rate > p.diagnostic_max_rate)
     report.errors.push_back("~diagnostic_min_rate = " + number(p.diagnostic_min_rate) + " and ~diagnostic_max_rate = " +

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "listereo/core/pipeline_options.h"
+
 namespace listereo::nodelets {
 
 /// A value as the parameter server holds it (XmlRpc's scalar types).
@@ -35,14 +37,10 @@ struct NodeParameters {
   std::string model;
   std::string device = "auto";
   int threads = 0;  ///< LibTorch intra-op threads, 0 = all cores; at most the cores present
-  bool lidar_anchoring = true;
-  double min_range = 2.5, max_range = 120.0;  ///< [m]
-  bool mask_above_scan = true;
-  int mask_above_scan_margin = 2;  ///< [px]
+  /// Projection, sync, anchoring, mask: the keys of config/pipeline.yaml, which listereo_train and
+  /// listereo_eval read too (core/pipeline_options.h).
+  PipelineOptions pipeline;
   std::string lidar_input = "cloud";  ///< cloud | sparse_depth
-  bool approximate_sync = true;
-  int queue_size = 10;
-  double max_interval = 0.05;  ///< [s], 0 = unbounded
   std::string image_transport = "raw";
   double tf_timeout = 0.1;  ///< [s]
   bool static_extrinsic = true;
@@ -58,20 +56,8 @@ struct ParameterReport {
   bool ok() const { return errors.empty(); }
 };
 
-/// The pipeline keys that eval and train read too, for the cross-field checks below.
-struct PipelineRanges {
-  double min_range = 2.5, max_range = 120.0;  ///< [m]
-  int queue_size = 10;
-  double max_interval = 0.05;  ///< [s], 0 = unbounded
-  int mask_above_scan_margin = 2;  ///< [px]
-};
-
-/// The checks of the pipeline keys in one place: min_range < max_range (both finite, >= 0),
-/// queue_size >= 1, max_interval >= 0 (0 = unbounded), mask_above_scan_margin >= 0.
-std::vector<std::string> pipelineRangeErrors(const PipelineRanges& r);
-
-/// Checks `given` against the node's schema: types, enum values, ranges, the cross-field checks
-/// (pipelineRangeErrors), threads bounded by `cores`, and a warning per unknown top-level key.
+/// Checks `given` against the node's schema: types, enum values, ranges, the pipeline's checks
+/// (PipelineOptions::problems), threads bounded by `cores`, and a warning per unknown top-level key.
 ParameterReport checkNodeParameters(const ParamValues& given, unsigned cores);
 
 }  // namespace listereo::nodelets

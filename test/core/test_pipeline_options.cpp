@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 
@@ -51,8 +52,9 @@ TEST(PipelineOptions, ReadsEveryKeyAndNamesWhatIsWrong) {
   EXPECT_FALSE(o.mask_above_scan.enabled);
   EXPECT_EQ(o.mask_above_scan.margin, 5);
 
-  EXPECT_NE(errorOf("min_range: 50\nmax_range: 10\n").find("max_range = 10 is not allowed"), std::string::npos);
-  EXPECT_NE(errorOf("queue_size: -5\n").find("queue_size = -5"), std::string::npos);
+  EXPECT_NE(errorOf("min_range: 50\nmax_range: 10\n").find("min_range = 50 and max_range = 10 [m]: min_range must be less"),
+            std::string::npos);
+  EXPECT_NE(errorOf("queue_size: -5\n").find("queue_size = -5: must be >= 1"), std::string::npos);
   EXPECT_NE(errorOf("queue_size: ten\n").find("queue_size = 'ten' is not an integer"), std::string::npos);
   EXPECT_NE(errorOf("approximate_sync: maybe\n").find("approximate_sync = 'maybe' is not true or false"),
             std::string::npos);
@@ -60,5 +62,12 @@ TEST(PipelineOptions, ReadsEveryKeyAndNamesWhatIsWrong) {
   EXPECT_NE(errorOf("mask_above_scan_margin: -1\n").find("mask_above_scan_margin = -1"), std::string::npos);
   EXPECT_NE(errorOf("[1, 2]\n").find("not a map"), std::string::npos);
   EXPECT_EQ(errorOf(""), "");  // an empty file is the defaults
+  // Every problem at once, not only the first.
+  PipelineOptions bad;
+  bad.projection.min_range = -1;
+  bad.sync.queue_size = 0;
+  bad.sync.max_interval = std::nan("");
+  EXPECT_EQ(bad.problems().size(), 3u);
+  EXPECT_TRUE(PipelineOptions{}.problems().empty());
   EXPECT_THROW(loadPipelineOptions("/nonexistent/pipeline.yaml"), std::runtime_error);
 }

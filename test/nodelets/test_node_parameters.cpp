@@ -7,6 +7,7 @@
 #include "node_parameters.h"
 
 using namespace listereo::nodelets;
+using listereo::PipelineOptions;
 
 namespace {
 
@@ -27,7 +28,7 @@ TEST(NodeParameters, DefaultsAndTheShippedConfigPass) {
   const ParameterReport none = checkNodeParameters({}, 8);
   EXPECT_TRUE(none.ok());
   EXPECT_TRUE(none.warnings.empty());
-  EXPECT_EQ(none.values.queue_size, 10);
+  EXPECT_EQ(none.values.pipeline.sync.queue_size, 10);
   // config/listereo.yaml's values, as rosparam types them.
   const ParamValues shipped = {{"device", ParamValue::of("auto")},      {"threads", ParamValue::of(0)},
                                {"lidar_anchoring", ParamValue::of(true)}, {"approximate_sync", ParamValue::of(true)},
@@ -45,7 +46,7 @@ TEST(NodeParameters, DefaultsAndTheShippedConfigPass) {
   EXPECT_TRUE(r.warnings.empty()) << r.warnings.front();
   EXPECT_EQ(r.values.model, "/m.pt");
   // An integer where a number is expected is that number.
-  EXPECT_EQ(checkNodeParameters({{"max_range", ParamValue::of(90)}}, 8).values.max_range, 90.0);
+  EXPECT_EQ(checkNodeParameters({{"max_range", ParamValue::of(90)}}, 8).values.pipeline.projection.max_range, 90.0);
 }
 
 TEST(NodeParameters, WrongTypesAreRefusedByName) {
@@ -83,12 +84,25 @@ TEST(NodeParameters, UnknownEnumValuesAndBadRangesAreRefused) {
 }
 
 TEST(NodeParameters, PipelineRangesInOnePlace) {
-  EXPECT_TRUE(pipelineRangeErrors({}).empty());
-  EXPECT_TRUE(pipelineRangeErrors({0.0, 1.0, 1, 0.0, 0}).empty());  // max_interval 0 = unbounded
-  EXPECT_EQ(pipelineRangeErrors({-1.0, 10.0, 1, 0.05, 2}).size(), 1u);
-  EXPECT_EQ(pipelineRangeErrors({5.0, 5.0, 1, 0.05, 2}).size(), 1u);  // an empty range
-  EXPECT_EQ(pipelineRangeErrors({2.5, 120.0, 0, 0.05, 2}).size(), 1u);
-  EXPECT_EQ(pipelineRangeErrors({2.5, 120.0, 1, std::nan(""), 2}).size(), 1u);
+  // The node's cross-field checks are the pipeline's own (core/pipeline_options.h), which listereo_eval
+  // and listereo_train apply to config/pipeline.yaml.
+  const auto with = [](auto change) {
+    PipelineOptions o;
+    change(o);
+    return o.problems().size();
+  };
+  EXPECT_TRUE(PipelineOptions{}.problems().empty());
+  EXPECT_EQ(with([](PipelineOptions& o) { o.projection.min_range = 0, o.projection.max_range = 1, o.sync.max_interval = 0; }),
+            0u);  // max_interval 0 = unbounded
+  EXPECT_EQ(with([](PipelineOptions& o) { o.projection.min_range = -1; }), 1u);
+  EXPECT_EQ(with([](PipelineOptions& o) { o.projection.min_range = 5, o.projection.max_range = 5; }), 1u);  // empty range
+  EXPECT_EQ(with([](PipelineOptions& o) { o.sync.queue_size = 0; }), 1u);
+  EXPECT_EQ(with([](PipelineOptions& o) { o.sync.max_interval = std::nan(""); }), 1u);
+  // A value given to the node lands in the same struct.
+  const ParameterReport r = checkNodeParameters({{"max_range", ParamValue::of(90)}, {"min_depth", ParamValue::of(0.5)}}, 8);
+  EXPECT_TRUE(r.ok());
+  EXPECT_DOUBLE_EQ(r.values.pipeline.projection.max_range, 90.0);
+  EXPECT_DOUBLE_EQ(r.values.pipeline.projection.min_depth, 0.5);
 }
 
 TEST(NodeParameters, ThreadsAreBoundedByTheCores) {

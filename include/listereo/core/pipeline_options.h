@@ -9,6 +9,7 @@
 
 #include <string>
 #include <type_traits>
+#include <vector>
 
 #include "listereo/core/lidar_anchoring.h"
 #include "listereo/core/projection.h"
@@ -36,7 +37,9 @@ struct PipelineOptions {
     p.min_range = 2.5;
     return p;
   }
-  /// @throws std::invalid_argument naming the key, its value and what is allowed
+  /// Every invalid value or combination, each naming the keys, their values and what is allowed.
+  std::vector<std::string> problems() const;
+  /// @throws std::invalid_argument with problems(), "; "-separated, when there are any
   void validate() const;
 };
 
