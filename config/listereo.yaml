@@ -3,6 +3,7 @@
 
 # Network
 device: auto          # cpu, cuda or auto (CUDA when LibTorch has it and a GPU is present)
+precision: auto       # auto (bfloat16 layers where the CPU has avx512_bf16/amx_bf16), float32 or bfloat16
 threads: 0            # LibTorch intra-op threads; 0 = all cores
 lidar_anchoring: true # correct the network's depth towards the LiDAR returns (core/lidar_anchoring.h)
 

@@ -16,6 +16,7 @@ set(net_sources
   losses.cpp
   checkpoint.cpp
   preprocessing.cpp
+  inference_copy.cpp
   engine.cpp
   memory_tuning.cpp)
 add_library(listereo_net ${net_sources})
@@ -31,11 +32,12 @@ if(CATKIN_ENABLE_TESTING)
     catkin_add_gtest(test_net_${t} ${PROJECT_SOURCE_DIR}/test/net/test_${t}.cpp)
     target_link_libraries(test_net_${t} listereo_net gtest_main)
     target_compile_definitions(test_net_${t} PRIVATE LISTEREO_TEST_DATA="${LISTEREO_DATA_DIR}"
-      LISTEREO_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+      LISTEREO_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config" LISTEREO_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
   endforeach()
 endif()
 
 # Benchmarks of this layer, compiled into listereo_bench (src/tools).
-target_sources(listereo_bench PRIVATE ${PROJECT_SOURCE_DIR}/src/tools/bench/bench_net.cpp)
+target_sources(listereo_bench PRIVATE ${PROJECT_SOURCE_DIR}/src/tools/bench/bench_net.cpp
+  ${PROJECT_SOURCE_DIR}/src/tools/bench/bench_conv_peak.cpp)
 target_link_libraries(listereo_bench listereo_net)
 target_compile_definitions(listereo_bench PRIVATE LISTEREO_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")

@@ -17,7 +17,9 @@ torch::Tensor ConvexUpsamplingImpl::forward(const torch::Tensor& features, const
   // The image's pixels inside each cell as channels: where in the cell an edge runs.
   const torch::Tensor x = torch::cat({features, torch::pixel_unshuffle(image, s)}, 1);
   // [B, 9 neighbours, s, s, h, w]: for each of the s x s pixels of a cell, weights over its 3x3 cells.
-  const torch::Tensor w9 = torch::softmax(weights->forward(hidden->forward(x)).view({B, 9, s, s, h, w}), 1);
+  // The weights' softmax in the disparity's precision (float32), whatever the layers' (bfloat16 at inference).
+  const torch::Tensor w9 = torch::softmax(
+      weights->forward(hidden->forward(x)).to(disparity.scalar_type()).reshape({B, 9, s, s, h, w}), 1);
   const torch::Tensor padded = F::pad(disparity, F::PadFuncOptions({1, 1, 1, 1}).mode(torch::kReplicate));
   const torch::Tensor cells = F::unfold(padded, F::UnfoldFuncOptions({3, 3})).view({B, 9, 1, 1, h, w});
   // [B, sy, sx, h, w] -> [B, 1, h*sy, w*sx]

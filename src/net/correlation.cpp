@@ -25,6 +25,10 @@ torch::Tensor CorrelationLayerImpl::forward(const torch::Tensor& left, const tor
     planes.push_back((left * shifted).mean(1));
   }
   if (ForwardProfiler::active()) addMacs(static_cast<double>(left.numel()) * (max_displacement + 1));
+  // Channels-last features give a channels-last cost volume ([B, h, w, D] seen as [B, D, h, w]), so the
+  // concatenation after it stays NHWC; the mean over C is then over the innermost, contiguous dimension.
+  if (left.suggest_memory_format() == torch::MemoryFormat::ChannelsLast)
+    return torch::stack(planes, 3).permute({0, 3, 1, 2});
   return torch::stack(planes, 1);
 }
 

@@ -1,5 +1,6 @@
 #include "listereo/net/engine.h"
 
+#include <chrono>
 #include <stdexcept>
 #include <thread>
 
@@ -44,14 +45,18 @@ void Engine::setUp(const EngineOptions& options) {
   if (device_.is_cpu()) keepFreedMemoryForReuse();
   model_->eval();
   model_->to(device_);
+  layout_ = InferenceLayout{options.channels_last, resolvePrecision(options.precision, device_)};
+  if (layout_.channels_last || layout_.precision != Precision::float32) model_ = inferenceCopy(model_, layout_);
 }
 
-const torch::Tensor& Engine::onDevice(const torch::Tensor& cpu, torch::Tensor& device_buffer) {
-  if (device_.is_cpu()) return cpu;
-  if (!device_buffer.defined() || device_buffer.sizes() != cpu.sizes())
-    device_buffer = torch::empty(cpu.sizes(), cpu.options().device(device_));
-  device_buffer.copy_(cpu);
-  return device_buffer;
+const torch::Tensor& Engine::networkInput(const torch::Tensor& cpu, torch::Tensor& buffer) {
+  const auto dtype = layout_.precision == Precision::bfloat16 ? torch::kBFloat16 : torch::kFloat32;
+  if (device_.is_cpu() && dtype == torch::kFloat32) return cpu;
+  const auto format = layout_.channels_last ? torch::MemoryFormat::ChannelsLast : torch::MemoryFormat::Contiguous;
+  if (!buffer.defined() || buffer.sizes() != cpu.sizes())
+    buffer = torch::empty(cpu.sizes(), cpu.options().device(device_).dtype(dtype).memory_format(format));
+  buffer.copy_(cpu);
+  return buffer;
 }
 
 void Engine::infer(const cv::Mat& left, const cv::Mat& right, const cv::Mat& sparse_depth, const StereoCamera& camera,
@@ -66,8 +71,8 @@ void Engine::infer(const cv::Mat& left, const cv::Mat& right, const cv::Mat& spa
     throw std::invalid_argument("Engine: the images are not of the camera's size");
   if (!(camera.focalBaseline() > 0)) throw std::invalid_argument("Engine: the camera's f*B must be > 0");
 
-  imageToTensor(left, left_scratch_, left_);
-  if (c.stereo) imageToTensor(right, right_scratch_, right_);
+  imageToTensor(left, left_scratch_, left_, layout_.channels_last);
+  if (c.stereo) imageToTensor(right, right_scratch_, right_, layout_.channels_last);
   if (sparse_depth.empty()) {
     if (!sparse_.defined() || sparse_.size(2) != size.height || sparse_.size(3) != size.width)
       sparse_ = torch::zeros({1, 1, size.height, size.width});
@@ -80,14 +85,17 @@ void Engine::infer(const cv::Mat& left, const cv::Mat& right, const cv::Mat& spa
   focal_baseline_.fill_(camera.focalBaseline());
 
   torch::NoGradGuard no_grad;
-  const NetOutput net = model_->forward(onDevice(left_, left_dev_), c.stereo ? onDevice(right_, right_dev_) : torch::Tensor(),
-                                        onDevice(sparse_, sparse_dev_), focal_baseline_);
+  const NetOutput net =
+      model_->forward(networkInput(left_, left_dev_), c.stereo ? networkInput(right_, right_dev_) : torch::Tensor(),
+                      networkInput(sparse_, sparse_dev_), focal_baseline_);
   const torch::Tensor confidence = model_->toInputSize(
       distributionConfidence(net.probabilities, net.disparity_lowres, model_->bins()), size.height, size.width);
   tensorToMat(net.depth, out.depth);
   tensorToMat(net.disparity, out.disparity);
   tensorToMat(confidence, out.confidence);
+  out.anchoring_ms = 0;
   if (anchoring_.enabled && !sparse_depth.empty()) {
+    const auto t0 = std::chrono::steady_clock::now();
     // The anchored depth stays within the network's range, disparity in [f*B / d_max, max disparity],
     // written into the same output Mats; the disparity follows the depth.
     const double fb = camera.focalBaseline();
@@ -95,6 +103,7 @@ void Engine::infer(const cv::Mat& left, const cv::Mat& right, const cv::Mat& spa
     cv::min(anchored, c.d_max, out.depth);
     cv::max(out.depth, fb / c.maxDisparity(), out.depth);
     cv::divide(fb, out.depth, out.disparity);
+    out.anchoring_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   }
 }
 

@@ -47,6 +47,20 @@ torch::Tensor ConvLayerImpl::forward(const torch::Tensor& x) {
   return y;
 }
 
+void ConvLayerImpl::foldBatchNorm() {
+  if (!bn) return;
+  torch::NoGradGuard no_grad;
+  // y = gamma * (conv(x) - mean) / sqrt(var + eps) + beta = conv_{W*s}(x) + (beta - mean*s), s = gamma / sqrt(var + eps)
+  const torch::Tensor scale = bn->weight / torch::sqrt(bn->running_var + bn->options.eps());
+  torch::nn::Conv2d folded = makeConv(spec.in, spec.out, spec.kernel, spec.stride, /*bias=*/true);
+  folded->weight.copy_(conv->weight * scale.view({-1, 1, 1, 1}));
+  folded->bias.copy_(bn->bias - bn->running_mean * scale);
+  folded->to(conv->weight.device());
+  conv = replace_module("conv", folded);
+  unregister_module("bn");
+  bn = nullptr;
+}
+
 SparseConvImpl::SparseConvImpl(int in, int out, int k, int s, bool act, float sl)
     : kernel(k), stride(s), activation(act), slope(sl) {
   conv = register_module("conv", makeConv(in, out, k, s, /*bias=*/false));

@@ -87,8 +87,11 @@ NetOutput LiStereoNetImpl::forward(const torch::Tensor& left, const torch::Tenso
     throw std::invalid_argument("LiStereoNet: focal_baseline must hold one f*B per sample (" + std::to_string(B) + ")");
 
   const int64_t Hp = roundUp(H, config_.feature_stride), Wp = roundUp(W, config_.feature_stride);
-  const torch::Tensor l = padTo(left, Hp, Wp, true);
-  const torch::Tensor lidar = padTo(sparse_inverted, Hp, Wp, false);
+  // Activations keep the left image's memory format (channels-last from the Engine: oneDNN's fast
+  // convolutions); padding returns NCHW, so the padded inputs are brought back to it.
+  const auto format = left.suggest_memory_format();
+  const torch::Tensor l = padTo(left, Hp, Wp, true).contiguous(format);
+  const torch::Tensor lidar = padTo(sparse_inverted, Hp, Wp, false).contiguous(format);
 
   BranchFeatures lf;
   {
@@ -100,7 +103,7 @@ NetOutput LiStereoNetImpl::forward(const torch::Tensor& left, const torch::Tenso
     torch::Tensor rf;
     {
       StageScope scope("image_branch");
-      rf = image_branch->forward(padTo(right, Hp, Wp, true)).features;
+      rf = image_branch->forward(padTo(right, Hp, Wp, true).contiguous(format)).features;
     }
     StageScope scope("correlation");
     fused.push_back(correlation->forward(lf.features, rf));
@@ -132,7 +135,9 @@ NetOutput LiStereoNetImpl::forward(const torch::Tensor& left, const torch::Tenso
   NetOutput out;
   {
     StageScope scope("head");
-    out.logits = head->forward(x);
+    // The distribution in float32 whatever the layers' precision: a bfloat16 softmax over 49 bins
+    // would quantise the soft argmax to about 1 % of the disparity.
+    out.logits = head->forward(x).to(torch::kFloat32);
   }
   {
     StageScope scope("soft_argmax");
@@ -148,7 +153,8 @@ NetOutput LiStereoNetImpl::forward(const torch::Tensor& left, const torch::Tenso
     const torch::Tensor image = stride == 1 ? l : F::avg_pool2d(l, F::AvgPool2dFuncOptions(stride).stride(stride));
     const LidarDisparity lidar_s =
         lidarDisparity(lidar, focal_baseline, config_.d_max, config_.maxDisparity(), stride);
-    const torch::Tensor correction = refinement->forward(x, out.disparity_lowres, image, lidar_s);
+    const torch::Tensor correction =
+        refinement->forward(x, out.disparity_lowres.to(x.scalar_type()), image, lidar_s).to(torch::kFloat32);
     disparity_lowres = (out.disparity_lowres + correction).clamp(0.0, config_.maxDisparity());
   }
   {

@@ -4,23 +4,32 @@
 #include <stdexcept>
 #include <string>
 
+#include <opencv2/imgproc.hpp>
+
 namespace listereo::net {
 namespace {
 
-void ensureShape(torch::Tensor& t, std::initializer_list<int64_t> shape) {
-  if (!t.defined() || t.sizes() != c10::IntArrayRef(shape) || !t.is_contiguous() || t.device() != torch::kCPU ||
+void ensureShape(torch::Tensor& t, std::initializer_list<int64_t> shape,
+                 torch::MemoryFormat format = torch::MemoryFormat::Contiguous) {
+  if (!t.defined() || t.sizes() != c10::IntArrayRef(shape) || !t.is_contiguous(format) || t.device() != torch::kCPU ||
       t.scalar_type() != torch::kFloat32)
-    t = torch::empty(shape, torch::kFloat32);
+    t = torch::empty(shape, torch::TensorOptions(torch::kFloat32).memory_format(format));
 }
 
 }  // namespace
 
-void imageToTensor(const cv::Mat& bgr, cv::Mat& scratch, torch::Tensor& out) {
+void imageToTensor(const cv::Mat& bgr, cv::Mat& scratch, torch::Tensor& out, bool channels_last) {
   if (bgr.empty() || bgr.type() != CV_8UC3)
     throw std::invalid_argument("imageToTensor: expected a non-empty CV_8UC3 BGR image, got type " +
                                 std::to_string(bgr.type()) + " of " + std::to_string(bgr.cols) + "x" +
                                 std::to_string(bgr.rows));
   bgr.convertTo(scratch, CV_32FC3, 1.0 / 127.5, -1.0);
+  if (channels_last) {
+    ensureShape(out, {1, 3, bgr.rows, bgr.cols}, torch::MemoryFormat::ChannelsLast);
+    cv::Mat rgb(bgr.rows, bgr.cols, CV_32FC3, out.data_ptr<float>());  // NHWC with N = 1 is an RGB HWC image
+    cv::cvtColor(scratch, rgb, cv::COLOR_BGR2RGB);
+    return;
+  }
   ensureShape(out, {1, 3, bgr.rows, bgr.cols});
   const torch::Tensor hwc = torch::from_blob(scratch.data, {bgr.rows, bgr.cols, 3},
                                              {static_cast<int64_t>(scratch.step1()), 3, 1}, torch::kFloat32);

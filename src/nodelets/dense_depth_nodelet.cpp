@@ -133,6 +133,7 @@ void DenseDepthNodelet::onInit() {
   net::EngineOptions engine_options;
   const std::string model = pnh.param<std::string>("model", "");
   engine_options.device = pnh.param<std::string>("device", "auto");
+  engine_options.precision = pnh.param<std::string>("precision", "auto");
   engine_options.threads = pnh.param("threads", 0);
   engine_options.anchoring.enabled = pnh.param("lidar_anchoring", true);
   ProjectionOptions projection;
@@ -338,6 +339,7 @@ void DenseDepthNodelet::processSet(const InputSet& in) {
   FusionStats stats;
   stats.header = in.left->header;
   stats.sync_wait_ms = static_cast<float>((in.received.toSec() - in.left->header.stamp.toSec()) * 1e3);
+  const auto t_conversion = Clock::now();
 
   const cv::Mat left = stage("left image", [&] { return listereo::ros::colorImageFromMsg(*in.left); });
   const cv::Mat right = stage("right image", [&] { return listereo::ros::colorImageFromMsg(*in.right); });
@@ -355,9 +357,12 @@ void DenseDepthNodelet::processSet(const InputSet& in) {
   const nodelets::DenseDepthResult* result = nullptr;
   if (in.cloud) {
     const PointBuffer points = stage("cloud", [&] { return listereo::ros::pointBufferFromCloud(*in.cloud); });
+    stats.conversion_ms = std::chrono::duration<float, std::milli>(Clock::now() - t_conversion).count();
+    const auto t_tf = Clock::now();
     Eigen::Isometry3d T_cam_lidar;
     if (!lookupExtrinsic(in.cloud->header.frame_id, in.left->header.frame_id, in.cloud->header.stamp, T_cam_lidar))
       return;
+    stats.tf_ms = std::chrono::duration<float, std::milli>(Clock::now() - t_tf).count();
     result = &processor_->process(left, right, points, T_cam_lidar, camera);
     const ProjectionCounts& c = result->counts;
     if (c.total == 0 && throttle("empty cloud"))
@@ -368,6 +373,7 @@ void DenseDepthNodelet::processSet(const InputSet& in) {
                    c.total, c.non_finite, c.out_of_range, c.behind, c.outside_image);
   } else {
     const cv::Mat sparse = stage("sparse depth", [&] { return listereo::ros::depthImageFromMsg(*in.sparse); });
+    stats.conversion_ms = std::chrono::duration<float, std::milli>(Clock::now() - t_conversion).count();
     result = &processor_->processSparse(left, right, sparse, camera);
   }
   publish(in, left, camera, *result, stats);
@@ -376,6 +382,7 @@ void DenseDepthNodelet::processSet(const InputSet& in) {
 void DenseDepthNodelet::publish(const InputSet& in, const cv::Mat& left_bgr, const StereoCamera& camera,
                                 const nodelets::DenseDepthResult& r, FusionStats& stats) {
   const auto t0 = Clock::now();
+  auto msSince = [](Clock::time_point t) { return std::chrono::duration<float, std::milli>(Clock::now() - t).count(); };
   const std_msgs::Header& header = in.left->header;  // every output carries the left image's stamp and frame
   if (pub_depth_.getNumSubscribers()) {
     pub_depth_.publish(listereo::ros::depthImageToMsg(r.depth, header), *in.left_info);
@@ -383,10 +390,17 @@ void DenseDepthNodelet::publish(const InputSet& in, const cv::Mat& left_bgr, con
   }
   if (pub_confidence_.getNumSubscribers()) pub_confidence_.publish(nodelets::floatImageMsg(r.confidence, header));
   if (pub_sparse_.getNumSubscribers()) pub_sparse_.publish(listereo::ros::depthImageToMsg(r.sparse, header));
+  stats.depth_msg_ms = msSince(t0);
+  const auto t_disparity = Clock::now();
   if (pub_disparity_.getNumSubscribers())
     pub_disparity_.publish(nodelets::disparityMsg(r.disparity, camera, processor_->engine().config().maxDisparity(), header));
+  stats.disparity_msg_ms = msSince(t_disparity);
+  const auto t_points = Clock::now();
   if (pub_points_.getNumSubscribers())
     pub_points_.publish(nodelets::pointsMsg(r.depth, left_bgr, camera, decimation_, points_max_range_, header));
+  stats.points_msg_ms = msSince(t_points);
+  stats.anchoring_ms = static_cast<float>(r.timings.anchoring_ms);
+  stats.mask_ms = static_cast<float>(r.timings.mask_ms);
 
   stats.projection_ms = static_cast<float>(r.timings.projection_ms);
   stats.preprocessing_ms = static_cast<float>(r.timings.preprocessing_ms);

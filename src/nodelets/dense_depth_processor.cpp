@@ -58,6 +58,8 @@ void DenseDepthProcessor::infer(const cv::Mat& left, const cv::Mat& right, const
   result_.depth = out.depth;
   result_.disparity = out.disparity;
   result_.confidence = out.confidence;
+  result_.timings.anchoring_ms = out.anchoring_ms;
+  const auto t_mask = Clock::now();
   // Nothing constrains the network above the top ring: publish "no depth" (REP 118's NaN) there.
   const cv::Mat above = aboveScanMask(result_.sparse, above_scan_);
   const float nan = std::numeric_limits<float>::quiet_NaN();
@@ -65,6 +67,7 @@ void DenseDepthProcessor::infer(const cv::Mat& left, const cv::Mat& right, const
   result_.disparity.setTo(nan, above);
   result_.confidence.setTo(0.f, above);
   result_.above_scan_fraction = cv::countNonZero(above) / static_cast<double>(above.total());
+  result_.timings.mask_ms = msSince(t_mask);
 }
 
 }  // namespace listereo::nodelets

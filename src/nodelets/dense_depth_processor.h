@@ -17,6 +17,8 @@ namespace listereo::nodelets {
 
 struct ProcessorTimings {
   double projection_ms = 0, preprocessing_ms = 0, network_ms = 0;
+  double anchoring_ms = 0;  ///< part of preprocessing_ms (the Engine's post-step)
+  double mask_ms = 0;       ///< the mask above the scan
 };
 
 struct DenseDepthResult {

@@ -66,6 +66,8 @@ void forEachField(Config& c, F&& f) {
   f("log_every", c.log_every);
   f("threads", c.threads);
   f("device", c.device);
+  f("precision", c.precision);
+  f("channels_last", c.channels_last);
   f("val_max_frames", c.val_max_frames);
   f("val_baselines", c.val_baselines);
   f("max_steps", c.max_steps);
@@ -81,7 +83,8 @@ void forEachField(Config& c, F&& f) {
 // output cadence, threads, where it validates and writes. Data, model and optimiser keys are fixed.
 const std::set<std::string> kChangeableOnResume = {
     "epochs", "max_steps", "checkpoint_every", "log_every", "threads", "val_bags", "val_gt_topic",
-    "val_max_frames", "val_baselines", "output_dir", "cache_dir", "rank", "master_addr", "master_port", "dist_timeout", "train_bags", "device"};
+    "val_max_frames", "val_baselines", "output_dir", "cache_dir", "rank", "master_addr", "master_port", "dist_timeout", "train_bags", "device",
+    "precision", "channels_last"};  // the speed, not the model: numerics within the tolerance of docs/BENCHMARKS.md
 
 template <class T>
 void parse(const YAML::Node& n, T& out) {
@@ -162,6 +165,8 @@ void TrainConfig::validate() const {
   require(checkpoint_every >= 0 && log_every >= 1, "checkpoint_every must be >= 0 and log_every >= 1");
   require(threads >= 0, "threads must be >= 0 (0 = all cores)");
   require(device == "cpu" || device == "cuda" || device.rfind("cuda:", 0) == 0, "device must be cpu or cuda[:N]");
+  require(precision == "auto" || precision == "float32" || precision == "bfloat16",
+          "precision must be auto, float32 or bfloat16, got '" + precision + "'");
   require(val_max_frames >= 0 && max_steps >= 0, "val_max_frames and max_steps must be >= 0");
   require(world_size >= 1 && rank >= 0 && rank < world_size, "need world_size >= 1 and 0 <= rank < world_size");
   require(master_port > 0 && master_port < 65536, "master_port must be in 1..65535");

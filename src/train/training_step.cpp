@@ -1,5 +1,9 @@
 #include "listereo/train/training_step.h"
 
+#include <ATen/autocast_mode.h>
+
+#include "listereo/net/inference_copy.h"
+
 namespace listereo::train {
 
 net::LossWeights lossWeights(const TrainConfig& config) {
@@ -19,11 +23,49 @@ TrainingStep::TrainingStep(net::LiStereoNet model, const TrainConfig& config, Da
       optimizer_(model_->parameters(), torch::optim::AdamOptions(config.learning_rate)
                                            .betas({config.adam_beta1, config.adam_beta2})
                                            .eps(config.adam_eps)
-                                           .weight_decay(config.weight_decay)) {}
+                                           .weight_decay(config.weight_decay)),
+      channels_last_(config.channels_last),
+      mixed_precision_(net::resolvePrecision(config.precision, model_->bins().device()) == net::Precision::bfloat16) {}
+
+namespace {
+
+// Autocast on the CPU in bfloat16 for the forward pass: convolutions run in bf16 from the float32
+// weights (master copy, Adam state); the network returns its distribution and disparity in float32.
+class CpuAutocast {
+ public:
+  explicit CpuAutocast(bool enabled) : enabled_(enabled) {
+    if (!enabled_) return;
+    previous_dtype_ = at::autocast::get_autocast_cpu_dtype();
+    at::autocast::set_autocast_cpu_dtype(at::kBFloat16);
+    at::autocast::set_cpu_enabled(true);
+  }
+  ~CpuAutocast() {
+    if (!enabled_) return;
+    at::autocast::set_cpu_enabled(false);
+    at::autocast::set_autocast_cpu_dtype(previous_dtype_);
+    at::autocast::clear_cache();
+  }
+
+ private:
+  bool enabled_;
+  at::ScalarType previous_dtype_ = at::kBFloat16;
+};
+
+torch::Tensor layout(const torch::Tensor& t, bool channels_last) {
+  return channels_last && t.defined() ? t.contiguous(torch::MemoryFormat::ChannelsLast) : t;
+}
+
+}  // namespace
 
 StepLosses TrainingStep::computeGradients(const Batch& batch, bool stop_requested) {
   optimizer_.zero_grad();
-  const net::NetOutput out = model_->forward(batch.left, batch.right, batch.sparse_inverted, batch.focal_baseline);
+  net::NetOutput out;
+  {
+    CpuAutocast autocast(mixed_precision_);
+    out = model_->forward(layout(batch.left, channels_last_), layout(batch.right, channels_last_),
+                          layout(batch.sparse_inverted, channels_last_), batch.focal_baseline);
+  }
+  // The losses in float32 on the NCHW images (grid_sample, SSIM): only the network runs NHWC.
   const net::LossTerms terms =
       net::totalLoss(out.disparity, out.depth, batch.left, batch.right, batch.depth_target, weights_);
   terms.total.backward();

@@ -1,5 +1,8 @@
-// Engine on the bundled real KITTI frame (with an untrained lite model: shapes, units, invariants).
+// Engine on the bundled real KITTI frame (with an untrained lite model: shapes, units, invariants; with the
+// shipped model: the fast layout and bfloat16 against the reference forward).
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
@@ -131,10 +134,12 @@ TEST(Engine, AnchoringMovesTheDepthTowardsTheLidarAndKeepsTheBuffers) {
   const double raw_error = cv::norm(raw.depth, f.sparse, cv::NORM_L1, lidar);
   const double anchored_error = cv::norm(anchored.depth, f.sparse, cv::NORM_L1, lidar);
   EXPECT_LT(anchored_error, 0.5 * raw_error);
+  EXPECT_GT(anchored.anchoring_ms, 0.0) << "the anchoring is timed (FusionStats::anchoring_ms)";
   // No LiDAR input: nothing to anchor to, the network's output is returned as it is.
   const EngineOutput no_lidar = anchored_engine.infer(f.left, f.right, cv::Mat(), f.camera);
   const EngineOutput no_lidar_raw = Engine(model, network_alone).infer(f.left, f.right, cv::Mat(), f.camera);
   EXPECT_EQ(cv::norm(no_lidar.depth, no_lidar_raw.depth, cv::NORM_INF), 0.0);
+  EXPECT_EQ(no_lidar.anchoring_ms, 0.0);
 }
 
 TEST(Engine, LoadsACheckpointAndGivesTheSameMaps) {
@@ -191,4 +196,89 @@ TEST(Engine, RejectsBadInputsAndDevices) {
   }
   EXPECT_THROW(Engine(liteModel(), EngineOptions{"cpu", -1}), std::invalid_argument);
   EXPECT_THROW(Engine("/nonexistent.pt"), CheckpointError);
+}
+
+namespace {
+
+// |a - b| / b per pixel: its median and largest value.
+std::pair<double, double> relativeDifference(const cv::Mat& a, const cv::Mat& b) {
+  cv::Mat rel = cv::abs(a - b) / b;
+  std::vector<float> v(rel.begin<float>(), rel.end<float>());
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  const double median = v[v.size() / 2];
+  return {median, *std::max_element(v.begin(), v.end())};
+}
+
+EngineOptions layout(const std::string& precision, bool channels_last, int threads = 2) {
+  EngineOptions o{"cpu", threads};
+  o.precision = precision;
+  o.channels_last = channels_last;
+  return o;
+}
+
+const std::string kShippedModel = std::string(LISTEREO_MODEL_DIR) + "/listereo_lite.pt";
+
+}  // namespace
+
+// The Engine's fast layout (NHWC, BatchNorm folded) against the reference forward (the network as trained:
+// NCHW float32) with the shipped model on the real frame, anchored as the node runs it. Only the order
+// of the sums differs: at most 0.1 % of the depth anywhere.
+TEST(Engine, ChannelsLastFoldedForwardMatchesTheReferenceOnTheRealFrame) {
+  const KittiFrame& f = kittiFrame();
+  Engine reference(kShippedModel, layout("float32", false));
+  Engine fast(kShippedModel, layout("float32", true));
+  EXPECT_FALSE(reference.channelsLast());
+  EXPECT_TRUE(fast.channelsLast());
+  const EngineOutput a = reference.infer(f.left, f.right, f.sparse, f.camera);
+  const EngineOutput b = fast.infer(f.left, f.right, f.sparse, f.camera);
+  const auto [median, largest] = relativeDifference(b.depth, a.depth);
+  EXPECT_LE(largest, 1e-3) << "median " << median;
+  EXPECT_LE(cv::norm(a.confidence, b.confidence, cv::NORM_INF), 1e-3);
+}
+
+// bfloat16 layers (forced: emulated, and slow, where the CPU has no bf16), on a crop of the real frame to
+// keep the test short. The distribution and soft argmax stay float32; the layers' 8-bit mantissa moves
+// the depth by at most the bounds below (measured: see the failure message).
+TEST(Engine, Bfloat16ForwardStaysCloseToFloat32OnTheRealFrame) {
+  const KittiFrame& f = kittiFrame();
+  const cv::Rect crop(400, 375 - 192, 512, 192);
+  const cv::Mat left = f.left(crop).clone(), right = f.right(crop).clone(), sparse = f.sparse(crop).clone();
+  StereoCamera camera = f.camera;
+  camera.size = crop.size();
+  camera.cx -= crop.x;
+  camera.cy -= crop.y;
+  EngineOptions alone = layout("float32", false);
+  alone.anchoring.enabled = false;  // the network's own error, not hidden by the anchoring
+  Engine reference(kShippedModel, alone);
+  alone.precision = "bfloat16";
+  alone.channels_last = true;
+  Engine bf16(kShippedModel, alone);
+  EXPECT_EQ(bf16.precision(), Precision::bfloat16);
+  const EngineOutput a = reference.infer(left, right, sparse, camera);
+  const EngineOutput b = bf16.infer(left, right, sparse, camera);
+  EXPECT_TRUE(cv::checkRange(b.depth));
+  const auto [median, largest] = relativeDifference(b.depth, a.depth);
+  EXPECT_LE(median, 0.01) << "largest " << largest;
+  EXPECT_LE(largest, 0.25) << "median " << median;
+}
+
+TEST(Engine, PrecisionIsResolvedAtRunTimeAndTheCallersModelIsLeftAsItIs) {
+  EXPECT_EQ(resolvePrecision("float32", torch::kCPU), Precision::float32);
+  EXPECT_EQ(resolvePrecision("bfloat16", torch::kCPU), Precision::bfloat16);
+  EXPECT_EQ(resolvePrecision("auto", torch::kCPU) == Precision::bfloat16, cpuHasBfloat16());
+  EXPECT_EQ(resolvePrecision("auto", torch::Device(torch::kCUDA)), Precision::float32);
+  EXPECT_THROW(resolvePrecision("fp16", torch::kCPU), std::invalid_argument);
+  EXPECT_THROW(Engine(liteModel(), layout("half", true)), std::invalid_argument);
+
+  LiStereoNet model = liteModel();
+  torch::manual_seed(7);
+  const torch::Tensor expected = torch::rand({4});
+  torch::manual_seed(7);
+  Engine engine(model, layout("auto", true));
+  EXPECT_TRUE(torch::equal(torch::rand({4}), expected)) << "building the Engine's copy must not draw from the RNG";
+  EXPECT_TRUE(model->image_branch->stem->bn) << "the caller's module keeps its BatchNorm (the checkpoint's layout)";
+  EXPECT_TRUE(model->image_branch->stem->conv->weight.is_contiguous());
+  EXPECT_FALSE(engine.model()->image_branch->stem->bn);
+  EXPECT_TRUE(engine.model()->image_branch->stem->conv->weight.is_contiguous(torch::MemoryFormat::ChannelsLast));
+  EXPECT_EQ(engine.model()->bins().scalar_type(), torch::kFloat32);
 }

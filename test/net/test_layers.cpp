@@ -175,3 +175,63 @@ TEST(Profiler, CountsConvolutionMacsFromShapes) {
   conv->forward(x);  // outside any stage
   EXPECT_DOUBLE_EQ(profiler.totalMacs(), 2 * 2.0 * 8 * 5 * 6 * 27);
 }
+
+TEST(ConvLayer, FoldedBatchNormIsTheSameFunctionInEvalMode) {
+  torch::manual_seed(3);
+  ConvLayer layer(ConvSpec{8, 16, 3, 2, true, true, 0.2f});
+  {
+    torch::NoGradGuard no_grad;  // statistics and affine far from the identity, as after training
+    layer->bn->running_mean.uniform_(-1, 1);
+    layer->bn->running_var.uniform_(0.1, 3);
+    layer->bn->weight.uniform_(0.5, 2);
+    layer->bn->bias.uniform_(-1, 1);
+  }
+  layer->eval();
+  const torch::Tensor x = torch::randn({2, 8, 13, 17});
+  torch::NoGradGuard no_grad;
+  const torch::Tensor reference = layer->forward(x);
+  layer->foldBatchNorm();
+  EXPECT_FALSE(layer->bn);
+  EXPECT_EQ(layer->named_children().size(), 1u) << "only the convolution is left";
+  EXPECT_TRUE(layer->conv->bias.defined());
+  const torch::Tensor folded = layer->forward(x);
+  EXPECT_TRUE(torch::allclose(folded, reference, 1e-4, 1e-5))
+      << "max difference " << (folded - reference).abs().max().item<float>();
+  // Channels-last in, channels-last out: the layout the Engine runs.
+  const torch::Tensor nhwc = layer->forward(x.contiguous(torch::MemoryFormat::ChannelsLast));
+  EXPECT_TRUE(nhwc.is_contiguous(torch::MemoryFormat::ChannelsLast));
+  EXPECT_TRUE(torch::allclose(nhwc, reference, 1e-4, 1e-5));
+  layer->foldBatchNorm();  // nothing left to fold: a no-op
+  EXPECT_TRUE(torch::allclose(layer->forward(x), reference, 1e-4, 1e-5));
+}
+
+TEST(CorrelationLayer, ChannelsLastFeaturesGiveTheSameChannelsLastVolume) {
+  torch::manual_seed(4);
+  CorrelationLayer corr(6);
+  const torch::Tensor l = torch::randn({1, 8, 5, 19}), r = torch::randn({1, 8, 5, 19});
+  const torch::Tensor nchw = corr->forward(l, r);
+  const torch::Tensor nhwc = corr->forward(l.contiguous(torch::MemoryFormat::ChannelsLast),
+                                           r.contiguous(torch::MemoryFormat::ChannelsLast));
+  EXPECT_TRUE(nhwc.is_contiguous(torch::MemoryFormat::ChannelsLast));
+  EXPECT_TRUE(torch::allclose(nhwc, nchw, 1e-5, 1e-6));
+}
+
+// The ops between the convolutions of the forward keep NHWC inputs NHWC (else each convolution after
+// them would reorder its input back): what README's "Performance" section states.
+TEST(ChannelsLast, EveryOpBetweenTheConvolutionsKeepsIt) {
+  namespace F = torch::nn::functional;
+  const auto cl = torch::MemoryFormat::ChannelsLast;
+  const torch::Tensor x = torch::randn({1, 16, 12, 20}).contiguous(cl);
+  auto keeps = [&](const torch::Tensor& y, const char* what) {
+    EXPECT_TRUE(y.is_contiguous(cl) && !y.is_contiguous()) << what;
+  };
+  keeps(F::max_pool2d(x, F::MaxPool2dFuncOptions(3).stride(2).padding(1)), "max_pool2d");
+  keeps(F::adaptive_avg_pool2d(x, F::AdaptiveAvgPool2dFuncOptions(6)), "adaptive_avg_pool2d");
+  keeps(F::interpolate(x, F::InterpolateFuncOptions().size(std::vector<int64_t>{24, 40}).mode(torch::kBilinear)
+                              .align_corners(false)),
+        "bilinear interpolate");
+  keeps(torch::cat({x, x}, 1), "cat");
+  keeps(x + x, "residual sum");
+  keeps(F::leaky_relu(x.clone(), F::LeakyReLUFuncOptions().negative_slope(0.2).inplace(true)), "LeakyReLU");
+  keeps(PyramidPooling(16, std::vector<int>{1, 2, 3, 6}, 8, 0.2f)->forward(x), "pyramid pooling");
+}

@@ -10,6 +10,7 @@
 #include "listereo/core/lidar_anchoring.h"
 #include "listereo/core/stereo_camera.h"
 #include "listereo/net/checkpoint.h"
+#include "listereo/net/inference_copy.h"
 #include "listereo/net/listereo_net.h"
 
 namespace listereo::net {
@@ -20,6 +21,12 @@ struct EngineOptions {
   /// Applied to the network's depth (and the disparity recomputed from it) when the frame has LiDAR
   /// returns; `enabled = false` gives the network's output alone.
   LidarAnchoringOptions anchoring;
+  /// "auto" (bfloat16 layers where the CPU has bf16 dot products, float32 elsewhere), "float32" or
+  /// "bfloat16"; the disparity distribution and the soft argmax are float32 either way (inference_copy.h).
+  std::string precision = "auto";
+  /// Runs a copy of the network with BatchNorm folded into the convolutions and NHWC activations
+  /// (oneDNN's fast path). false = the network as trained, NCHW: the reference the tests compare with.
+  bool channels_last = true;
 };
 
 /// One frame's result; all HxW CV_32FC1 at the input size.
@@ -27,6 +34,7 @@ struct EngineOutput {
   cv::Mat depth;       ///< [m], in (0, d_max]
   cv::Mat disparity;   ///< [px]
   cv::Mat confidence;  ///< [0, 1]: distributionConfidence, upsampled to the input like the disparity
+  double anchoring_ms = 0;  ///< [ms] wall time of the LiDAR anchoring (0 when off or without LiDAR)
 };
 
 /// "cpu", "cuda", "cuda:N" or "auto" -> a device.
@@ -38,8 +46,9 @@ class Engine {
  public:
   /// Loads a checkpoint (see checkpoint.h). @throws CheckpointError, std::invalid_argument (device)
   explicit Engine(const std::string& checkpoint_path, const EngineOptions& options = {});
-  /// Uses a constructed (e.g. freshly trained) network. The module is shared, not copied: it is
-  /// switched to eval mode and moved to the device for the caller too.
+  /// Uses a constructed (e.g. freshly trained) network: it is switched to eval mode and moved to the
+  /// device for the caller too. With channels_last or bfloat16 the Engine runs a copy made here
+  /// (inferenceCopy): later changes to the caller's weights do not reach it.
   explicit Engine(LiStereoNet model, const EngineOptions& options = {});
 
   /// @param left, right rectified CV_8UC3 BGR of the same size (right may be empty for LiMono)
@@ -59,21 +68,26 @@ class Engine {
   bool anchored() const { return anchoring_.enabled; }
   /// Config and metadata of the loaded checkpoint (default-constructed metadata for a given model).
   const CheckpointInfo& checkpoint() const { return info_; }
+  /// The network the Engine runs (the folded copy unless channels_last = false and float32).
   LiStereoNet& model() { return model_; }
+  Precision precision() const { return layout_.precision; }
+  bool channelsLast() const { return layout_.channels_last; }
 
  private:
   void setUp(const EngineOptions& options);
-  const torch::Tensor& onDevice(const torch::Tensor& cpu, torch::Tensor& device_buffer);
+  // The network's input: `cpu` itself, or its copy on the device / in bfloat16 in a reused buffer.
+  const torch::Tensor& networkInput(const torch::Tensor& cpu, torch::Tensor& buffer);
 
   LiStereoNet model_{nullptr};
   CheckpointInfo info_;
   torch::Device device_ = torch::kCPU;
   int threads_ = 1;
   LidarAnchoringOptions anchoring_;
+  InferenceLayout layout_;
   // Per-frame buffers, kept while the image size stays the same.
   cv::Mat left_scratch_, right_scratch_;
-  torch::Tensor left_, right_, sparse_;              // CPU inputs
-  torch::Tensor left_dev_, right_dev_, sparse_dev_;  // their device copies (CUDA only)
+  torch::Tensor left_, right_, sparse_;              // CPU float32 inputs
+  torch::Tensor left_dev_, right_dev_, sparse_dev_;  // their device (CUDA) or bfloat16 copies
   torch::Tensor focal_baseline_;
 };
 

@@ -23,6 +23,10 @@ struct ConvSpec {
 struct ConvLayerImpl : torch::nn::Module {
   explicit ConvLayerImpl(const ConvSpec& spec);
   torch::Tensor forward(const torch::Tensor& x);
+  /// Folds the BatchNorm's running statistics and affine into the convolution's weight and a bias
+  /// (the same function in eval mode, one pass over the activations less); bn becomes null. For
+  /// inference copies only: a folded layer no longer trains as the paper's and is not a checkpoint's layout.
+  void foldBatchNorm();
 
   ConvSpec spec;
   torch::nn::Conv2d conv{nullptr};

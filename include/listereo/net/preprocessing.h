@@ -8,9 +8,10 @@
 namespace listereo::net {
 
 /// BGR CV_8UC3 -> RGB float in [-1, 1] (v / 127.5 - 1), into `out` [1, 3, H, W] (CPU, float),
-/// which is (re)allocated only when its shape differs. `scratch` holds the float HWC image.
+/// which is (re)allocated only when its shape or memory format differs. `scratch` holds the float
+/// HWC image. `channels_last`: `out` is NHWC, the image's own interleaved layout (one copy less).
 /// @throws std::invalid_argument on another type or an empty image
-void imageToTensor(const cv::Mat& bgr, cv::Mat& scratch, torch::Tensor& out);
+void imageToTensor(const cv::Mat& bgr, cv::Mat& scratch, torch::Tensor& out, bool channels_last = false);
 
 /// Sparse depth CV_32FC1 [m], 0 (or NaN) = no measurement -> IP-Basic inverted [1, 1, H, W]:
 /// D_max - min(d, D_max) where d > 0, 0 elsewhere. `out` is reused as in imageToTensor.

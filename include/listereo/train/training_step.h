@@ -37,12 +37,16 @@ class TrainingStep {
 
   net::LiStereoNet& model() { return model_; }
   torch::optim::Adam& optimizer() { return optimizer_; }
+  /// Whether the forward runs under bfloat16 autocast (TrainConfig::precision resolved for this CPU).
+  bool mixedPrecision() const { return mixed_precision_; }
 
  private:
   net::LiStereoNet model_;
   net::LossWeights weights_;
   DataParallel& parallel_;
   torch::optim::Adam optimizer_;
+  bool channels_last_ = true;
+  bool mixed_precision_ = false;
 };
 
 }  // namespace listereo::train

@@ -5,6 +5,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <tuple>
 
 #include <opencv2/imgcodecs.hpp>
 #include <torch/torch.h>
@@ -112,7 +113,8 @@ Result forward(const Context& ctx, const std::string& config, int h, int w, int 
   return r;
 }
 
-Result engineOnKitti(const Context& ctx) {
+// options: the Engine's layout (channels-last + folded BatchNorm, precision) or the float32 NCHW reference.
+Result engineOnKitti(const Context& ctx, const std::string& name, const EngineOptions& options) {
   const std::string dir = ctx.data_dir + "/kitti_object/";
   const cv::Mat left = cv::imread(dir + "left.png"), right = cv::imread(dir + "right.png");
   if (left.empty() || right.empty()) throw std::runtime_error("cannot read the images in " + dir);
@@ -122,15 +124,27 @@ Result engineOnKitti(const Context& ctx) {
       projectToSparseDepth(PointBuffer::fromFloats(scan.xyzi.data(), scan.size()), calib.T_cam_velo, calib.camera).depth;
   resetPeakRss();
   torch::manual_seed(0);
-  Engine engine(LiStereoNet(benchConfig("lite")), EngineOptions{"cpu", 2});
+  Engine engine(LiStereoNet(benchConfig("lite")), options);
   EngineOutput out;
   Result r;
-  r.name = "net_engine_lite_kitti_object_1242x375_t2";
+  r.name = name;
   r.threads = 2;
-  r.times_ms = timeRuns(ctx.runs, [&] { engine.infer(left, right, sparse, calib.camera, out); });
+  // Emulated bfloat16 (no avx512_bf16/amx_bf16) is seconds per frame: a few runs say so.
+  const bool emulated = engine.precision() == Precision::bfloat16 && !cpuHasBfloat16();
+  r.times_ms = timeRuns(emulated ? std::min(ctx.runs, 3) : ctx.runs,
+                        [&] { engine.infer(left, right, sparse, calib.camera, out); }, emulated ? 1 : 3);
   r.add("min_ms", percentile(r.times_ms, 0.0));
   r.add("peak_rss_mb", peakRssMb());
+  r.add("precision", toString(engine.precision()));
+  r.add("layout", engine.channelsLast() ? "NHWC, BatchNorm folded" : "NCHW, as trained");
   return r;
+}
+
+EngineOptions engineOptions(const std::string& precision, bool channels_last) {
+  EngineOptions o{"cpu", 2};
+  o.precision = precision;
+  o.channels_last = channels_last;
+  return o;
 }
 
 Result trainStep(const Context& ctx) {
@@ -171,9 +185,17 @@ const bool kRegistered = [] {
              << (config == "paper" ? " (at most 3 runs)" : "");
         Registrar(name.str(), what.str(), [=](const Context& ctx) { return forward(ctx, config, h, w, t); });
       }
-  Registrar("net_engine_lite_kitti_object_1242x375_t2",
-            "Engine::infer (preprocessing, lite forward, confidence, cv::Mat out) on the real KITTI frame, 2 threads",
-            engineOnKitti);
+  const std::string what =
+      "Engine::infer (preprocessing, lite forward, confidence, cv::Mat out) on the real KITTI frame, 2 threads";
+  for (const auto& [suffix, precision, channels_last, how] :
+       {std::tuple<std::string, std::string, bool, std::string>{"", "auto", true, "as the node runs it (precision auto)"},
+        {"_float32_nchw", "float32", false, "the reference: float32, NCHW, BatchNorm as trained"},
+        {"_float32_nhwc", "float32", true, "float32, NHWC, BatchNorm folded"},
+        {"_bfloat16_nhwc", "bfloat16", true, "bfloat16 forced (emulated where the CPU lacks bf16)"}}) {
+    const std::string name = "net_engine_lite_kitti_object_1242x375_t2" + suffix;
+    const EngineOptions options = engineOptions(precision, channels_last);
+    Registrar(name, what + ", " + how, [=](const Context& ctx) { return engineOnKitti(ctx, name, options); });
+  }
   Registrar("net_train_step_lite_256x1024_b2_t2",
             "lite forward + self-supervised loss + backward + Adam, batch 2 of 256x1024, 2 threads (at most 10 runs)",
             trainStep);

@@ -75,22 +75,28 @@ train::TrainConfig benchRun(const fs::path& dir, int batch, int steps) {
 }
 
 // Steps of one Trainer::run; the first (allocations, oneDNN primitive creation) is dropped.
-Result throughput(const Context& ctx, const std::string& model, int batch, int max_runs) {
+// `suffix`, `precision`, `channels_last`: the layout variant (TrainConfig's keys; defaults = as listereo_train runs).
+Result throughput(const Context& ctx, const std::string& model, int batch, int max_runs, const std::string& suffix = "",
+                  const std::string& precision = "auto", bool channels_last = true) {
   Scratch scratch;
   const int runs = std::min(ctx.runs, max_runs);
-  const train::TrainConfig config = benchRun(scratch.dir, batch, runs + 1);
+  train::TrainConfig config = benchRun(scratch.dir, batch, runs + 1);
+  config.precision = precision;
+  config.channels_last = channels_last;
   std::ostringstream quiet;
   train::Trainer trainer(config, net::loadModelConfig(std::string(LISTEREO_CONFIG_DIR) + "/model_" + model + ".yaml"),
                          syntheticData(scratch.dir, batch * (runs + 1)), quiet);
   trainer.run([] { return false; });
   Result r;
-  r.name = "train_step_" + model + "_256x1024_b" + std::to_string(batch);
+  r.name = "train_step_" + model + "_256x1024_b" + std::to_string(batch) + suffix;
   r.threads = config.threads;
   const auto steps = train::TrainingLog::readSteps(config.output_dir + "/train_log.csv");
   for (std::size_t i = 1; i < steps.size(); ++i) r.times_ms.push_back(1000.0 * batch / steps[i].samples_per_s);
   r.add("samples_per_s", batch * 1000.0 / percentile(r.times_ms, 0.5));
   r.add("batch", static_cast<double>(batch));
   r.add("peak_rss_mb", peakRssMb());
+  r.add("mixed_precision", trainer.trainingStep().mixedPrecision() ? "bfloat16 autocast" : "float32");
+  r.add("layout", config.channels_last ? "NHWC activations" : "NCHW");
   return r;
 }
 
@@ -113,6 +119,16 @@ Result prepareBatch(const Context& ctx) {
 const Registrar kLite{"train_step_lite_256x1024_b2",
                       "Trainer steps, lite model, batch 2 of 256x1024 bottom crops, 2 threads (samples_per_s)",
                       [](const Context& ctx) { return throughput(ctx, "lite", 2, 10); }};
+const Registrar kLiteReference{
+    "train_step_lite_256x1024_b2_float32_nchw",
+    "the same, float32 and NCHW (the reference the mixed-precision channels-last figure is a multiple of)",
+    [](const Context& ctx) { return throughput(ctx, "lite", 2, 10, "_float32_nchw", "float32", false); }};
+const Registrar kLiteNhwc{"train_step_lite_256x1024_b2_float32_nhwc", "the same, float32 with NHWC activations",
+                          [](const Context& ctx) { return throughput(ctx, "lite", 2, 10, "_float32_nhwc", "float32", true); }};
+const Registrar kLiteBf16{
+    "train_step_lite_256x1024_b2_bfloat16_nhwc",
+    "the same, bfloat16 autocast forced, NHWC (emulated, slow, where the CPU lacks bf16; 3 steps)",
+    [](const Context& ctx) { return throughput(ctx, "lite", 2, 3, "_bfloat16_nhwc", "bfloat16", true); }};
 // The paper model's 193-bin full-resolution distribution needs several GB per sample: batch 1.
 const Registrar kPaper{"train_step_paper_256x1024_b1",
                        "Trainer steps, paper model, batch 1 of 256x1024 bottom crops, 2 threads (3 steps)",

@@ -1,0 +1,79 @@
+#include "listereo/net/inference_copy.h"
+
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+
+#include <ATen/CPUGeneratorImpl.h>
+
+namespace listereo::net {
+
+bool cpuHasBfloat16() {
+  static const bool has = [] {
+    std::ifstream in("/proc/cpuinfo");
+    for (std::string line; std::getline(in, line);) {
+      if (line.rfind("flags", 0) != 0) continue;
+      std::istringstream flags(line.substr(line.find(':') + 1));
+      for (std::string f; flags >> f;)
+        if (f == "avx512_bf16" || f == "amx_bf16") return true;
+      return false;  // the first CPU's flags stand for all
+    }
+    return false;
+  }();
+  return has;
+}
+
+Precision resolvePrecision(const std::string& name, const torch::Device& device) {
+  if (name == "float32") return Precision::float32;
+  if (name == "bfloat16") return Precision::bfloat16;
+  if (name == "auto") return device.is_cpu() && cpuHasBfloat16() ? Precision::bfloat16 : Precision::float32;
+  throw std::invalid_argument("precision '" + name + "' is not one of auto, float32, bfloat16");
+}
+
+std::string toString(Precision p) { return p == Precision::bfloat16 ? "bfloat16" : "float32"; }
+
+namespace {
+
+// Constructing a LiStereoNet draws its initial weights from the global generator; a caller seeding it
+// for its own draws should not see the Engine's copy consume them.
+LiStereoNet constructWithoutDrawing(const ModelConfig& config) {
+  at::Generator gen = at::detail::getDefaultCPUGenerator();
+  torch::Tensor state;
+  {
+    std::lock_guard<std::mutex> lock(gen.mutex());  // not held while constructing: the draws take it
+    state = gen.get_state();
+  }
+  LiStereoNet copy(config);
+  std::lock_guard<std::mutex> lock(gen.mutex());
+  gen.set_state(state);
+  return copy;
+}
+
+void foldAll(torch::nn::Module& module) {
+  for (const auto& m : module.modules(/*include_self=*/false))
+    if (auto* layer = m->as<ConvLayerImpl>()) layer->foldBatchNorm();
+}
+
+}  // namespace
+
+LiStereoNet inferenceCopy(const LiStereoNet& model, const InferenceLayout& layout) {
+  LiStereoNet copy = constructWithoutDrawing(model->config());
+  torch::NoGradGuard no_grad;
+  const torch::Device device = model->bins().device();
+  copy->to(device);
+  auto from_params = model->named_parameters(), to_params = copy->named_parameters();
+  for (auto& p : to_params) p.value().copy_(from_params[p.key()]);
+  auto from_buffers = model->named_buffers(), to_buffers = copy->named_buffers();
+  for (auto& b : to_buffers) b.value().copy_(from_buffers[b.key()]);
+  copy->eval();
+  if (layout.channels_last) foldAll(*copy);
+  const auto format = layout.channels_last ? torch::MemoryFormat::ChannelsLast : torch::MemoryFormat::Contiguous;
+  const auto dtype = layout.precision == Precision::bfloat16 ? torch::kBFloat16 : torch::kFloat32;
+  // Parameters only: the one buffer left after folding is the disparity bins, kept float32.
+  for (auto& p : copy->parameters())
+    p.set_data(p.dim() == 4 ? p.to(dtype).contiguous(format) : p.to(dtype));
+  return copy;
+}
+
+}  // namespace listereo::net
