@@ -15,6 +15,12 @@ CorrelationLayerImpl::CorrelationLayerImpl(int d) : max_displacement(d) {
 torch::Tensor CorrelationLayerImpl::forward(const torch::Tensor& left, const torch::Tensor& right) {
   if (left.dim() != 4 || left.sizes() != right.sizes())
     throw std::invalid_argument("CorrelationLayer: left and right must be [B,C,h,w] of the same shape");
+  if (left.suggest_memory_format() == torch::MemoryFormat::ChannelsLast) {
+    // NCHW inside: the mean over C of NHWC features is a strided reduction per pixel, 5x slower here (vm2,
+    // net_forward_lite_1242x375_t1_nhwc) than over whole planes; the features and the volume are small
+    // (32 and 25 channels at 1/8), so the two reorders cost less. The volume goes back NHWC for the concatenation.
+    return forward(left.contiguous(), right.contiguous()).contiguous(torch::MemoryFormat::ChannelsLast);
+  }
   const int64_t w = left.size(3);
   // Zero columns on the left of the right features: shifting by d is then one slice.
   const torch::Tensor padded = F::pad(right, F::PadFuncOptions({max_displacement, 0, 0, 0}));
@@ -25,10 +31,6 @@ torch::Tensor CorrelationLayerImpl::forward(const torch::Tensor& left, const tor
     planes.push_back((left * shifted).mean(1));
   }
   if (ForwardProfiler::active()) addMacs(static_cast<double>(left.numel()) * (max_displacement + 1));
-  // Channels-last features give a channels-last cost volume ([B, h, w, D] seen as [B, D, h, w]), so the
-  // concatenation after it stays NHWC; the mean over C is then over the innermost, contiguous dimension.
-  if (left.suggest_memory_format() == torch::MemoryFormat::ChannelsLast)
-    return torch::stack(planes, 3).permute({0, 3, 1, 2});
   return torch::stack(planes, 1);
 }
 

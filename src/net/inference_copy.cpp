@@ -35,20 +35,23 @@ std::string toString(Precision p) { return p == Precision::bfloat16 ? "bfloat16"
 
 namespace {
 
-// Constructing a LiStereoNet draws its initial weights from the global generator; a caller seeding it
-// for its own draws should not see the Engine's copy consume them.
-LiStereoNet constructWithoutDrawing(const ModelConfig& config) {
-  at::Generator gen = at::detail::getDefaultCPUGenerator();
-  torch::Tensor state;
-  {
-    std::lock_guard<std::mutex> lock(gen.mutex());  // not held while constructing: the draws take it
-    state = gen.get_state();
+// Constructing a LiStereoNet, and each folded convolution, draws initial weights from the global
+// generator; a caller seeding it for its own draws should not see the Engine's copy consume them.
+class KeepGlobalRng {
+ public:
+  KeepGlobalRng() : gen_(at::detail::getDefaultCPUGenerator()) {
+    std::lock_guard<std::mutex> lock(gen_.mutex());  // only here: the draws in between take it
+    state_ = gen_.get_state();
   }
-  LiStereoNet copy(config);
-  std::lock_guard<std::mutex> lock(gen.mutex());
-  gen.set_state(state);
-  return copy;
-}
+  ~KeepGlobalRng() {
+    std::lock_guard<std::mutex> lock(gen_.mutex());
+    gen_.set_state(state_);
+  }
+
+ private:
+  at::Generator gen_;
+  torch::Tensor state_;
+};
 
 void foldAll(torch::nn::Module& module) {
   for (const auto& m : module.modules(/*include_self=*/false))
@@ -58,7 +61,8 @@ void foldAll(torch::nn::Module& module) {
 }  // namespace
 
 LiStereoNet inferenceCopy(const LiStereoNet& model, const InferenceLayout& layout) {
-  LiStereoNet copy = constructWithoutDrawing(model->config());
+  KeepGlobalRng keep_rng;
+  LiStereoNet copy(model->config());
   torch::NoGradGuard no_grad;
   const torch::Device device = model->bins().device();
   copy->to(device);

@@ -136,8 +136,9 @@ NetOutput LiStereoNetImpl::forward(const torch::Tensor& left, const torch::Tenso
   {
     StageScope scope("head");
     // The distribution in float32 whatever the layers' precision: a bfloat16 softmax over 49 bins
-    // would quantise the soft argmax to about 1 % of the disparity.
-    out.logits = head->forward(x).to(torch::kFloat32);
+    // would quantise the soft argmax to about 1 % of the disparity. And NCHW: the softmax and the sum over
+    // the bins then run over whole planes, 1.5x faster here (vm2) than over 49 interleaved channels.
+    out.logits = head->forward(x).to(torch::kFloat32).contiguous();
   }
   {
     StageScope scope("soft_argmax");

@@ -2,6 +2,7 @@
 // shipped model: the fast layout and bfloat16 against the reference forward).
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -110,8 +111,8 @@ TEST(Engine, ReusesItsBuffersAndMatchesTheModel) {
   torch::NoGradGuard no_grad;
   const NetOutput direct = model->forward(toTensor(f.left), toTensor(f.right), inv, f.camera.focalBaseline());
   const torch::Tensor engine_disp = torch::from_blob(out.disparity.data, {1, 1, out.disparity.rows, out.disparity.cols});
-  // Not bit-equal: oneDNN sums in another order for the differently laid out input tensors.
-  EXPECT_TRUE(torch::allclose(direct.disparity, engine_disp, 0.0, 0.01))
+  // Not bit-equal: the Engine runs NHWC with BatchNorm folded, and oneDNN sums in another order.
+  EXPECT_TRUE(torch::allclose(direct.disparity, engine_disp, 0.0, 0.05))
       << "max difference " << (direct.disparity - engine_disp).abs().max().item<float>() << " px";
 }
 
@@ -222,7 +223,8 @@ const std::string kShippedModel = std::string(LISTEREO_MODEL_DIR) + "/listereo_l
 
 // The Engine's fast layout (NHWC, BatchNorm folded) against the reference forward (the network as trained:
 // NCHW float32) with the shipped model on the real frame, anchored as the node runs it. Only the order
-// of the sums differs: at most 0.1 % of the depth anywhere.
+// of the sums differs: at most 0.01 % of the depth anywhere (measured 16 Dec: 7.6e-6). The confidence
+// (the mass within +-1 bin of the soft argmax) jumps where the soft argmax crosses a bin's edge: 0.01.
 TEST(Engine, ChannelsLastFoldedForwardMatchesTheReferenceOnTheRealFrame) {
   const KittiFrame& f = kittiFrame();
   Engine reference(kShippedModel, layout("float32", false));
@@ -232,13 +234,15 @@ TEST(Engine, ChannelsLastFoldedForwardMatchesTheReferenceOnTheRealFrame) {
   const EngineOutput a = reference.infer(f.left, f.right, f.sparse, f.camera);
   const EngineOutput b = fast.infer(f.left, f.right, f.sparse, f.camera);
   const auto [median, largest] = relativeDifference(b.depth, a.depth);
-  EXPECT_LE(largest, 1e-3) << "median " << median;
-  EXPECT_LE(cv::norm(a.confidence, b.confidence, cv::NORM_INF), 1e-3);
+  EXPECT_LE(largest, 1e-4) << "median " << median;
+  EXPECT_LE(cv::norm(a.confidence, b.confidence, cv::NORM_INF), 0.01);
+  std::cout << "[ measured ] NHWC folded vs NCHW reference, depth: median relative difference " << median
+            << ", largest " << largest << "\n";
 }
 
 // bfloat16 layers (forced: emulated, and slow, where the CPU has no bf16), on a crop of the real frame to
 // keep the test short. The distribution and soft argmax stay float32; the layers' 8-bit mantissa moves
-// the depth by at most the bounds below (measured: see the failure message).
+// the depth by a median 0.5 % and at most 5 % (measured 16 Dec: 0.05 % and 1.75 %).
 TEST(Engine, Bfloat16ForwardStaysCloseToFloat32OnTheRealFrame) {
   const KittiFrame& f = kittiFrame();
   const cv::Rect crop(400, 375 - 192, 512, 192);
@@ -258,8 +262,10 @@ TEST(Engine, Bfloat16ForwardStaysCloseToFloat32OnTheRealFrame) {
   const EngineOutput b = bf16.infer(left, right, sparse, camera);
   EXPECT_TRUE(cv::checkRange(b.depth));
   const auto [median, largest] = relativeDifference(b.depth, a.depth);
-  EXPECT_LE(median, 0.01) << "largest " << largest;
-  EXPECT_LE(largest, 0.25) << "median " << median;
+  EXPECT_LE(median, 0.005) << "largest " << largest;
+  EXPECT_LE(largest, 0.05) << "median " << median;
+  std::cout << "[ measured ] bfloat16 vs float32 reference, network alone, depth: median relative difference "
+            << median << ", largest " << largest << "\n";
 }
 
 TEST(Engine, PrecisionIsResolvedAtRunTimeAndTheCallersModelIsLeftAsItIs) {

@@ -258,6 +258,17 @@ TEST_F(DenseDepthNodeTest, ReplayedFrameGivesConsistentOutputs) {
   EXPECT_GT(cv::countNonZero(sm), 15000);  // ~17.8k returns of this scan fall into the image
   EXPECT_EQ(stats.get()->lidar_points_in_image, static_cast<std::uint32_t>(cv::countNonZero(sm)));
   EXPECT_GT(stats.get()->network_ms, 0.f);
+  // The non-network stages are timed one by one (each ran here: the cloud input, anchoring and the mask are on,
+  // and depth, disparity and points have subscribers).
+  EXPECT_GT(stats.get()->conversion_ms, 0.f);
+  EXPECT_GE(stats.get()->tf_ms, 0.f);
+  EXPECT_GT(stats.get()->anchoring_ms, 0.f);
+  EXPECT_GT(stats.get()->mask_ms, 0.f);
+  EXPECT_GT(stats.get()->depth_msg_ms, 0.f);
+  EXPECT_GT(stats.get()->disparity_msg_ms, 0.f);
+  EXPECT_GT(stats.get()->points_msg_ms, 0.f);
+  EXPECT_LE(stats.get()->depth_msg_ms + stats.get()->disparity_msg_ms + stats.get()->points_msg_ms,
+            stats.get()->publishing_ms + 1e-3f);
 
   // mask_above_scan (on in config/listereo.yaml, margin as the core default): no depth and no disparity
   // exactly above the scan's top ring, the network's depth everywhere else.

@@ -82,7 +82,8 @@ class StageTimes {
   double macs_ = 0;
 };
 
-Result forward(const Context& ctx, const std::string& config, int h, int w, int threads) {
+// channels_last: the network as the Engine runs it (inferenceCopy: BatchNorm folded, NHWC) on NHWC inputs.
+Result forward(const Context& ctx, const std::string& config, int h, int w, int threads, bool channels_last = false) {
   torch::set_num_threads(threads);
   keepFreedMemoryForReuse();  // as the Engine does
   resetPeakRss();
@@ -90,7 +91,11 @@ Result forward(const Context& ctx, const std::string& config, int h, int w, int 
   torch::manual_seed(0);
   LiStereoNet net(c);
   net->eval();
-  const Inputs in = randomInputs(1, h, w, c.d_max);
+  Inputs in = randomInputs(1, h, w, c.d_max);
+  if (channels_last) {
+    net = inferenceCopy(net, InferenceLayout{true, Precision::float32});
+    for (torch::Tensor* t : {&in.left, &in.right, &in.sparse}) *t = t->contiguous(torch::MemoryFormat::ChannelsLast);
+  }
   const bool paper = config == "paper";
   const int runs = paper ? std::min(ctx.runs, kPaperMaxRuns) : ctx.runs;
   torch::NoGradGuard no_grad;
@@ -98,7 +103,8 @@ Result forward(const Context& ctx, const std::string& config, int h, int w, int 
   int call = 0;
   const int warmup = paper ? 1 : 3;
   Result r;
-  r.name = "net_forward_" + config + "_" + std::to_string(w) + "x" + std::to_string(h) + "_t" + std::to_string(threads);
+  r.name = "net_forward_" + config + "_" + std::to_string(w) + "x" + std::to_string(h) + "_t" + std::to_string(threads) +
+           (channels_last ? "_nhwc" : "");
   r.threads = threads;
   r.times_ms = timeRuns(runs, [&] {
     ForwardProfiler profiler;
@@ -184,6 +190,9 @@ const bool kRegistered = [] {
         what << config << " model forward, batch 1, " << w << "x" << h << ", " << t << " thread(s), random inputs"
              << (config == "paper" ? " (at most 3 runs)" : "");
         Registrar(name.str(), what.str(), [=](const Context& ctx) { return forward(ctx, config, h, w, t); });
+        if (config == "lite")
+          Registrar(name.str() + "_nhwc", what.str() + "; BatchNorm folded, NHWC (as the Engine runs it)",
+                    [=](const Context& ctx) { return forward(ctx, config, h, w, t, true); });
       }
   const std::string what =
       "Engine::infer (preprocessing, lite forward, confidence, cv::Mat out) on the real KITTI frame, 2 threads";
