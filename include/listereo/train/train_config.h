@@ -72,7 +72,9 @@ struct TrainConfig {
   /// auto | float32 | bfloat16: bfloat16 = autocast-style mixed precision (convolutions in bf16, float32
   /// master weights, Adam state, distribution and losses); auto = bfloat16 where the CPU has bf16 (net/inference_copy.h)
   std::string precision = "auto";
-  bool channels_last = true;    ///< NHWC activations (oneDNN's fast convolutions); the weights stay NCHW
+  /// NHWC activations (the weights stay NCHW). Off by default: 0.8x the NCHW steps/s on vm2's Zen 2 (docs/BENCHMARKS.md,
+  /// "Throughput"); try it on an AVX-512 CPU.
+  bool channels_last = false;
   int val_max_frames = 0;       ///< validation frames per epoch, 0 = all
   std::vector<std::string> val_baselines{"ip_basic"};  ///< listereo_eval baselines scored once for reference
   int max_steps = 0;            ///< stop after this many steps in total (quick runs, tests); 0 = all epochs

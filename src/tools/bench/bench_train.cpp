@@ -77,7 +77,8 @@ train::TrainConfig benchRun(const fs::path& dir, int batch, int steps) {
 // Steps of one Trainer::run; the first (allocations, oneDNN primitive creation) is dropped.
 // `suffix`, `precision`, `channels_last`: the layout variant (TrainConfig's keys; defaults = as listereo_train runs).
 Result throughput(const Context& ctx, const std::string& model, int batch, int max_runs, const std::string& suffix = "",
-                  const std::string& precision = "auto", bool channels_last = true) {
+                  const std::string& precision = train::TrainConfig{}.precision,
+                  bool channels_last = train::TrainConfig{}.channels_last) {
   Scratch scratch;
   const int runs = std::min(ctx.runs, max_runs);
   train::TrainConfig config = benchRun(scratch.dir, batch, runs + 1);
@@ -123,6 +124,7 @@ const Registrar kLiteReference{
     "train_step_lite_256x1024_b2_float32_nchw",
     "the same, float32 and NCHW (the reference the mixed-precision channels-last figure is a multiple of)",
     [](const Context& ctx) { return throughput(ctx, "lite", 2, 10, "_float32_nchw", "float32", false); }};
+// The default (train.yaml) is NCHW where channels-last was measured slower; this is the NHWC variant.
 const Registrar kLiteNhwc{"train_step_lite_256x1024_b2_float32_nhwc", "the same, float32 with NHWC activations",
                           [](const Context& ctx) { return throughput(ctx, "lite", 2, 10, "_float32_nhwc", "float32", true); }};
 const Registrar kLiteBf16{
