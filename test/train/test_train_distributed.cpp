@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
@@ -182,4 +183,67 @@ TEST(DataParallelTest, BadSettingsAreClearErrors) {
   o.backend = "nccl";
   EXPECT_THROW(DataParallel{o}, std::invalid_argument);
 #endif
+}
+
+namespace {
+
+// One random 64x128 batch of 2 (5 % LiDAR) and a lite model drawn from seed 0.
+Batch smallBatch() {
+  torch::manual_seed(1);
+  Batch b;
+  b.left = torch::rand({2, 3, 64, 128}) * 2 - 1;
+  b.right = torch::rand({2, 3, 64, 128}) * 2 - 1;
+  const torch::Tensor depth = (torch::rand({2, 1, 64, 128}) < 0.05).to(torch::kFloat32) * (torch::rand({2, 1, 64, 128}) * 70 + 5);
+  b.sparse_inverted = torch::where(depth > 0, 100.0 - depth, torch::zeros_like(depth));
+  b.depth_target = depth;
+  b.focal_baseline = torch::full({2}, 388.8);
+  return b;
+}
+
+struct StepResult {
+  StepLosses losses;
+  torch::Tensor head_grad;
+  bool mixed = false, all_float32 = true;
+};
+
+StepResult oneStep(const std::string& precision, bool channels_last) {
+  torch::manual_seed(0);
+  net::LiStereoNet model(net::loadModelConfig(std::string(LISTEREO_CONFIG_DIR) + "/model_lite.yaml"));
+  model->train();
+  TrainConfig config;
+  config.precision = precision;
+  config.channels_last = channels_last;
+  DataParallel single(DataParallelOptions{});
+  TrainingStep step(model, config, single);
+  StepResult r;
+  r.losses = step.computeGradients(smallBatch());
+  r.mixed = step.mixedPrecision();
+  r.head_grad = model->head->conv->weight.grad().clone();
+  for (const auto& p : model->parameters())
+    r.all_float32 = r.all_float32 && p.scalar_type() == torch::kFloat32 &&
+                    (!p.grad().defined() || p.grad().scalar_type() == torch::kFloat32);
+  return r;
+}
+
+}  // namespace
+
+// TrainConfig's channels_last and precision: NHWC activations give the NCHW step's loss and gradients;
+// bfloat16 autocast keeps the weights and gradients float32 (master copy) and the loss near float32's.
+TEST(TrainingStepTest, ChannelsLastAndBfloat16AutocastKeepTheStep) {
+  const StepResult nchw = oneStep("float32", false);
+  const StepResult nhwc = oneStep("float32", true);
+  EXPECT_FALSE(nchw.mixed);
+  EXPECT_NEAR(nhwc.losses.total, nchw.losses.total, 1e-4 * nchw.losses.total);
+  // The sums run in another order (oneDNN's NHWC kernels, BatchNorm over NHWC): equal to 0.1 % of the norm.
+  const double relative = ((nhwc.head_grad - nchw.head_grad).norm() / nchw.head_grad.norm()).item<double>();
+  EXPECT_LE(relative, 1e-3);
+  const StepResult bf16 = oneStep("bfloat16", true);
+  EXPECT_TRUE(bf16.mixed);
+  EXPECT_TRUE(bf16.all_float32) << "master weights and their gradients stay float32";
+  EXPECT_TRUE(std::isfinite(bf16.losses.total));
+  EXPECT_NEAR(bf16.losses.total, nchw.losses.total, 0.05 * nchw.losses.total);
+  EXPECT_GT(bf16.head_grad.abs().sum().item<double>(), 0.0);
+  TrainConfig bad;
+  bad.precision = "fp16";
+  EXPECT_THROW(bad.validate(), std::invalid_argument);
 }
