@@ -84,7 +84,7 @@ void forEachField(Config& c, F&& f) {
 const std::set<std::string> kChangeableOnResume = {
     "epochs", "max_steps", "checkpoint_every", "log_every", "threads", "val_bags", "val_gt_topic",
     "val_max_frames", "val_baselines", "output_dir", "cache_dir", "rank", "master_addr", "master_port", "dist_timeout", "train_bags", "device",
-    "precision", "channels_last"};  // the speed, not the model: numerics within the tolerance of docs/BENCHMARKS.md
+    "precision", "channels_last"};  // the speed, not the model (the loss curves: scripts/check_mixed_precision.sh)
 
 template <class T>
 void parse(const YAML::Node& n, T& out) {
