@@ -152,6 +152,7 @@ void DenseDepthNodelet::onInit() {
   engine_options.device = param.device;
   engine_options.threads = param.threads;
   engine_options.anchoring.enabled = param.pipeline.anchoring.enabled;
+  engine_options.precision = param.precision;
   try {
     processor_ = std::make_unique<nodelets::DenseDepthProcessor>(std::make_unique<net::Engine>(model, engine_options),
                                                                  param.pipeline.projection, param.pipeline.mask_above_scan);
@@ -347,6 +348,7 @@ void DenseDepthNodelet::processSet(const InputSet& in) {
       NODELET_WARN("the set at %.3f was processed already: skipping its repeat (same stamps)", lidar_stamp.toSec());
     return;
   }
+  const auto t_conversion = Clock::now();
 
   const cv::Mat left = stage("left image", [&] { return listereo::ros::colorImageFromMsg(*in.left); });
   const cv::Mat right = stage("right image", [&] { return listereo::ros::colorImageFromMsg(*in.right); });
@@ -371,9 +373,12 @@ void DenseDepthNodelet::processSet(const InputSet& in) {
         if (const std::string problem = nodelets::frameIdProblem(what, id); !problem.empty())
           throw std::invalid_argument(problem);
     });
+    stats.conversion_ms = std::chrono::duration<float, std::milli>(Clock::now() - t_conversion).count();
+    const auto t_tf = Clock::now();
     Eigen::Isometry3d T_cam_lidar;
     if (!lookupExtrinsic(in.cloud->header.frame_id, in.left->header.frame_id, in.cloud->header.stamp, T_cam_lidar))
       return;
+    stats.tf_ms = std::chrono::duration<float, std::milli>(Clock::now() - t_tf).count();
     result = &processor_->process(left, right, points, T_cam_lidar, camera);
     const ProjectionCounts& c = result->counts;
     if (c.total == 0 && throttle("empty cloud"))
@@ -384,6 +389,7 @@ void DenseDepthNodelet::processSet(const InputSet& in) {
                    c.total, c.non_finite, c.out_of_range, c.behind, c.outside_image);
   } else {
     const cv::Mat sparse = stage("sparse depth", [&] { return listereo::ros::depthImageFromMsg(*in.sparse); });
+    stats.conversion_ms = std::chrono::duration<float, std::milli>(Clock::now() - t_conversion).count();
     result = stage("sparse depth", [&] { return &processor_->processSparse(left, right, sparse, camera); });
     if (const std::string problem = nodelets::sparseDepthProblem(sparse); !problem.empty() && throttle("empty sparse"))
       NODELET_WARN("%s", problem.c_str());
@@ -397,6 +403,7 @@ void DenseDepthNodelet::processSet(const InputSet& in) {
 void DenseDepthNodelet::publish(const InputSet& in, const cv::Mat& left_bgr, const StereoCamera& camera,
                                 const nodelets::DenseDepthResult& r, FusionStats& stats) {
   const auto t0 = Clock::now();
+  auto msSince = [](Clock::time_point t) { return std::chrono::duration<float, std::milli>(Clock::now() - t).count(); };
   const std_msgs::Header& header = in.left->header;  // every output carries the left image's stamp and frame
   if (pub_depth_.getNumSubscribers()) {
     pub_depth_.publish(listereo::ros::depthImageToMsg(r.depth, header), *in.left_info);
@@ -404,10 +411,17 @@ void DenseDepthNodelet::publish(const InputSet& in, const cv::Mat& left_bgr, con
   }
   if (pub_confidence_.getNumSubscribers()) pub_confidence_.publish(nodelets::floatImageMsg(r.confidence, header));
   if (pub_sparse_.getNumSubscribers()) pub_sparse_.publish(listereo::ros::depthImageToMsg(r.sparse, header));
+  stats.depth_msg_ms = msSince(t0);
+  const auto t_disparity = Clock::now();
   if (pub_disparity_.getNumSubscribers())
     pub_disparity_.publish(nodelets::disparityMsg(r.disparity, camera, processor_->engine().config().maxDisparity(), header));
+  stats.disparity_msg_ms = msSince(t_disparity);
+  const auto t_points = Clock::now();
   if (pub_points_.getNumSubscribers())
     pub_points_.publish(nodelets::pointsMsg(r.depth, left_bgr, camera, decimation_, points_max_range_, header));
+  stats.points_msg_ms = msSince(t_points);
+  stats.anchoring_ms = static_cast<float>(r.timings.anchoring_ms);
+  stats.mask_ms = static_cast<float>(r.timings.mask_ms);
 
   stats.projection_ms = static_cast<float>(r.timings.projection_ms);
   stats.preprocessing_ms = static_cast<float>(r.timings.preprocessing_ms);

@@ -123,6 +123,7 @@ ParameterReport checkNodeParameters(const ParamValues& given, unsigned cores) {
   constexpr int kAnyInt = std::numeric_limits<int>::min();
   r.text("model", p.model);
   r.text("device", p.device);
+  r.choice("precision", p.precision, {"auto", "float32", "bfloat16"});
   r.integer("threads", p.threads, 0, " (0 = all cores)");
   // Types here; the ranges and their combinations are the pipeline's own checks, below.
   forEachPipelineKey(p.pipeline, [&](const char* key, auto& field, const char*) {

@@ -36,6 +36,7 @@ using ParamValues = std::map<std::string, ParamValue>;
 struct NodeParameters {
   std::string model;
   std::string device = "auto";
+  std::string precision = "auto";  ///< auto | float32 | bfloat16 (net/engine.h)
   int threads = 0;  ///< LibTorch intra-op threads, 0 = all cores; at most the cores present
   /// Projection, sync, anchoring, mask: the keys of config/pipeline.yaml, which listereo_train and
   /// listereo_eval read too (core/pipeline_options.h).

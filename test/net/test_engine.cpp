@@ -1,5 +1,9 @@
-// Engine on the bundled real KITTI frame (with an untrained lite model: shapes, units, invariants).
+// Engine on the bundled real KITTI frame (with an untrained lite model: shapes, units, invariants; with the
+// shipped model: the fast layout and bfloat16 against the reference forward).
+#include <algorithm>
 #include <cmath>
+#include <iostream>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
@@ -107,8 +111,8 @@ TEST(Engine, ReusesItsBuffersAndMatchesTheModel) {
   torch::NoGradGuard no_grad;
   const NetOutput direct = model->forward(toTensor(f.left), toTensor(f.right), inv, f.camera.focalBaseline());
   const torch::Tensor engine_disp = torch::from_blob(out.disparity.data, {1, 1, out.disparity.rows, out.disparity.cols});
-  // Not bit-equal: oneDNN sums in another order for the differently laid out input tensors.
-  EXPECT_TRUE(torch::allclose(direct.disparity, engine_disp, 0.0, 0.01))
+  // Not bit-equal: the Engine runs NHWC with BatchNorm folded, and oneDNN sums in another order.
+  EXPECT_TRUE(torch::allclose(direct.disparity, engine_disp, 0.0, 0.05))
       << "max difference " << (direct.disparity - engine_disp).abs().max().item<float>() << " px";
 }
 
@@ -131,10 +135,12 @@ TEST(Engine, AnchoringMovesTheDepthTowardsTheLidarAndKeepsTheBuffers) {
   const double raw_error = cv::norm(raw.depth, f.sparse, cv::NORM_L1, lidar);
   const double anchored_error = cv::norm(anchored.depth, f.sparse, cv::NORM_L1, lidar);
   EXPECT_LT(anchored_error, 0.5 * raw_error);
+  EXPECT_GT(anchored.anchoring_ms, 0.0) << "the anchoring is timed (FusionStats::anchoring_ms)";
   // No LiDAR input: nothing to anchor to, the network's output is returned as it is.
   const EngineOutput no_lidar = anchored_engine.infer(f.left, f.right, cv::Mat(), f.camera);
   const EngineOutput no_lidar_raw = Engine(model, network_alone).infer(f.left, f.right, cv::Mat(), f.camera);
   EXPECT_EQ(cv::norm(no_lidar.depth, no_lidar_raw.depth, cv::NORM_INF), 0.0);
+  EXPECT_EQ(no_lidar.anchoring_ms, 0.0);
 }
 
 TEST(Engine, LoadsACheckpointAndGivesTheSameMaps) {
@@ -191,4 +197,94 @@ TEST(Engine, RejectsBadInputsAndDevices) {
   }
   EXPECT_THROW(Engine(liteModel(), EngineOptions{"cpu", -1}), std::invalid_argument);
   EXPECT_THROW(Engine("/nonexistent.pt"), CheckpointError);
+}
+
+namespace {
+
+// |a - b| / b per pixel: its median and largest value.
+std::pair<double, double> relativeDifference(const cv::Mat& a, const cv::Mat& b) {
+  cv::Mat rel = cv::abs(a - b) / b;
+  std::vector<float> v(rel.begin<float>(), rel.end<float>());
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  const double median = v[v.size() / 2];
+  return {median, *std::max_element(v.begin(), v.end())};
+}
+
+EngineOptions layout(const std::string& precision, bool channels_last, int threads = 2) {
+  EngineOptions o{"cpu", threads};
+  o.precision = precision;
+  o.channels_last = channels_last;
+  return o;
+}
+
+const std::string kShippedModel = std::string(LISTEREO_MODEL_DIR) + "/listereo_lite.pt";
+
+}  // namespace
+
+// The Engine's fast layout (NHWC, BatchNorm folded) against the reference forward (the network as trained:
+// NCHW float32) with the shipped model on the real frame, anchored as the node runs it. Only the order
+// of the sums differs: at most 0.01 % of the depth anywhere (measured 16 Dec: 7.6e-6). The confidence
+// (the mass within +-1 bin of the soft argmax) jumps where the soft argmax crosses a bin's edge: 0.01.
+TEST(Engine, ChannelsLastFoldedForwardMatchesTheReferenceOnTheRealFrame) {
+  const KittiFrame& f = kittiFrame();
+  Engine reference(kShippedModel, layout("float32", false));
+  Engine fast(kShippedModel, layout("float32", true));
+  EXPECT_FALSE(reference.channelsLast());
+  EXPECT_TRUE(fast.channelsLast());
+  const EngineOutput a = reference.infer(f.left, f.right, f.sparse, f.camera);
+  const EngineOutput b = fast.infer(f.left, f.right, f.sparse, f.camera);
+  const auto [median, largest] = relativeDifference(b.depth, a.depth);
+  EXPECT_LE(largest, 1e-4) << "median " << median;
+  EXPECT_LE(cv::norm(a.confidence, b.confidence, cv::NORM_INF), 0.01);
+  std::cout << "[ measured ] NHWC folded vs NCHW reference, depth: median relative difference " << median
+            << ", largest " << largest << "\n";
+}
+
+// bfloat16 layers (forced: emulated, and slow, where the CPU has no bf16), on a crop of the real frame to
+// keep the test short. The distribution and soft argmax stay float32; the layers' 8-bit mantissa moves
+// the depth by a median 0.5 % and at most 5 % (measured 16 Dec: 0.05 % and 1.75 %).
+TEST(Engine, Bfloat16ForwardStaysCloseToFloat32OnTheRealFrame) {
+  const KittiFrame& f = kittiFrame();
+  const cv::Rect crop(400, 375 - 192, 512, 192);
+  const cv::Mat left = f.left(crop).clone(), right = f.right(crop).clone(), sparse = f.sparse(crop).clone();
+  StereoCamera camera = f.camera;
+  camera.size = crop.size();
+  camera.cx -= crop.x;
+  camera.cy -= crop.y;
+  EngineOptions alone = layout("float32", false);
+  alone.anchoring.enabled = false;  // the network's own error, not hidden by the anchoring
+  Engine reference(kShippedModel, alone);
+  alone.precision = "bfloat16";
+  alone.channels_last = true;
+  Engine bf16(kShippedModel, alone);
+  EXPECT_EQ(bf16.precision(), Precision::bfloat16);
+  const EngineOutput a = reference.infer(left, right, sparse, camera);
+  const EngineOutput b = bf16.infer(left, right, sparse, camera);
+  EXPECT_TRUE(cv::checkRange(b.depth));
+  const auto [median, largest] = relativeDifference(b.depth, a.depth);
+  EXPECT_LE(median, 0.005) << "largest " << largest;
+  EXPECT_LE(largest, 0.05) << "median " << median;
+  std::cout << "[ measured ] bfloat16 vs float32 reference, network alone, depth: median relative difference "
+            << median << ", largest " << largest << "\n";
+}
+
+TEST(Engine, PrecisionIsResolvedAtRunTimeAndTheCallersModelIsLeftAsItIs) {
+  EXPECT_EQ(resolvePrecision("float32", torch::kCPU), Precision::float32);
+  EXPECT_EQ(resolvePrecision("bfloat16", torch::kCPU), Precision::bfloat16);
+  EXPECT_EQ(resolvePrecision("auto", torch::kCPU) == Precision::bfloat16, cpuHasBfloat16());
+  EXPECT_EQ(resolvePrecision("auto", torch::Device(torch::kCUDA)), Precision::float32);
+  EXPECT_THROW(resolvePrecision("fp16", torch::kCPU), std::invalid_argument);
+  EXPECT_THROW(Engine(liteModel(), layout("half", true)), std::invalid_argument);
+
+  LiStereoNet model = liteModel();
+  torch::manual_seed(7);
+  const torch::Tensor expected = torch::rand({4});
+  torch::manual_seed(7);
+  Engine engine(model, layout("auto", true));
+  EXPECT_TRUE(torch::equal(torch::rand({4}), expected)) << "building the Engine's copy must not draw from the RNG";
+  EXPECT_TRUE(model->image_branch->stem->bn) << "the caller's module keeps its BatchNorm (the checkpoint's layout)";
+  EXPECT_TRUE(model->image_branch->stem->conv->weight.is_contiguous());
+  EXPECT_FALSE(engine.model()->image_branch->stem->bn);
+  EXPECT_TRUE(engine.model()->image_branch->stem->conv->weight.is_contiguous(torch::MemoryFormat::ChannelsLast));
+  EXPECT_EQ(engine.model()->bins().scalar_type(), torch::kFloat32);
 }

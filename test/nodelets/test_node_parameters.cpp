@@ -31,6 +31,7 @@ TEST(NodeParameters, DefaultsAndTheShippedConfigPass) {
   EXPECT_EQ(none.values.pipeline.sync.queue_size, 10);
   // config/listereo.yaml's values, as rosparam types them.
   const ParamValues shipped = {{"device", ParamValue::of("auto")},      {"threads", ParamValue::of(0)},
+                               {"precision", ParamValue::of("auto")},
                                {"lidar_anchoring", ParamValue::of(true)}, {"approximate_sync", ParamValue::of(true)},
                                {"queue_size", ParamValue::of(10)},       {"max_interval", ParamValue::of(0.05)},
                                {"lidar_input", ParamValue::of("cloud")}, {"image_transport", ParamValue::of("raw")},

@@ -5,6 +5,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <tuple>
 
 #include <opencv2/imgcodecs.hpp>
 #include <torch/torch.h>
@@ -81,7 +82,8 @@ class StageTimes {
   double macs_ = 0;
 };
 
-Result forward(const Context& ctx, const std::string& config, int h, int w, int threads) {
+// channels_last: the network as the Engine runs it (inferenceCopy: BatchNorm folded, NHWC) on NHWC inputs.
+Result forward(const Context& ctx, const std::string& config, int h, int w, int threads, bool channels_last = false) {
   torch::set_num_threads(threads);
   keepFreedMemoryForReuse();  // as the Engine does
   resetPeakRss();
@@ -89,7 +91,11 @@ Result forward(const Context& ctx, const std::string& config, int h, int w, int 
   torch::manual_seed(0);
   LiStereoNet net(c);
   net->eval();
-  const Inputs in = randomInputs(1, h, w, c.d_max);
+  Inputs in = randomInputs(1, h, w, c.d_max);
+  if (channels_last) {
+    net = inferenceCopy(net, InferenceLayout{true, Precision::float32});
+    for (torch::Tensor* t : {&in.left, &in.right, &in.sparse}) *t = t->contiguous(torch::MemoryFormat::ChannelsLast);
+  }
   const bool paper = config == "paper";
   const int runs = paper ? std::min(ctx.runs, kPaperMaxRuns) : ctx.runs;
   torch::NoGradGuard no_grad;
@@ -97,7 +103,8 @@ Result forward(const Context& ctx, const std::string& config, int h, int w, int 
   int call = 0;
   const int warmup = paper ? 1 : 3;
   Result r;
-  r.name = "net_forward_" + config + "_" + std::to_string(w) + "x" + std::to_string(h) + "_t" + std::to_string(threads);
+  r.name = "net_forward_" + config + "_" + std::to_string(w) + "x" + std::to_string(h) + "_t" + std::to_string(threads) +
+           (channels_last ? "_nhwc" : "");
   r.threads = threads;
   r.times_ms = timeRuns(runs, [&] {
     ForwardProfiler profiler;
@@ -112,7 +119,8 @@ Result forward(const Context& ctx, const std::string& config, int h, int w, int 
   return r;
 }
 
-Result engineOnKitti(const Context& ctx) {
+// options: the Engine's layout (channels-last + folded BatchNorm, precision) or the float32 NCHW reference.
+Result engineOnKitti(const Context& ctx, const std::string& name, const EngineOptions& options) {
   const std::string dir = ctx.data_dir + "/kitti_object/";
   const cv::Mat left = cv::imread(dir + "left.png"), right = cv::imread(dir + "right.png");
   if (left.empty() || right.empty()) throw std::runtime_error("cannot read the images in " + dir);
@@ -122,15 +130,27 @@ Result engineOnKitti(const Context& ctx) {
       projectToSparseDepth(PointBuffer::fromFloats(scan.xyzi.data(), scan.size()), calib.T_cam_velo, calib.camera).depth;
   resetPeakRss();
   torch::manual_seed(0);
-  Engine engine(LiStereoNet(benchConfig("lite")), EngineOptions{"cpu", 2});
+  Engine engine(LiStereoNet(benchConfig("lite")), options);
   EngineOutput out;
   Result r;
-  r.name = "net_engine_lite_kitti_object_1242x375_t2";
+  r.name = name;
   r.threads = 2;
-  r.times_ms = timeRuns(ctx.runs, [&] { engine.infer(left, right, sparse, calib.camera, out); });
+  // Emulated bfloat16 (no avx512_bf16/amx_bf16) is seconds per frame: a few runs say so.
+  const bool emulated = engine.precision() == Precision::bfloat16 && !cpuHasBfloat16();
+  r.times_ms = timeRuns(emulated ? std::min(ctx.runs, 3) : ctx.runs,
+                        [&] { engine.infer(left, right, sparse, calib.camera, out); }, emulated ? 1 : 3);
   r.add("min_ms", percentile(r.times_ms, 0.0));
   r.add("peak_rss_mb", peakRssMb());
+  r.add("precision", toString(engine.precision()));
+  r.add("layout", engine.channelsLast() ? "NHWC, BatchNorm folded" : "NCHW, as trained");
   return r;
+}
+
+EngineOptions engineOptions(const std::string& precision, bool channels_last) {
+  EngineOptions o{"cpu", 2};
+  o.precision = precision;
+  o.channels_last = channels_last;
+  return o;
 }
 
 Result trainStep(const Context& ctx) {
@@ -170,10 +190,21 @@ const bool kRegistered = [] {
         what << config << " model forward, batch 1, " << w << "x" << h << ", " << t << " thread(s), random inputs"
              << (config == "paper" ? " (at most 3 runs)" : "");
         Registrar(name.str(), what.str(), [=](const Context& ctx) { return forward(ctx, config, h, w, t); });
+        if (config == "lite")
+          Registrar(name.str() + "_nhwc", what.str() + "; BatchNorm folded, NHWC (as the Engine runs it)",
+                    [=](const Context& ctx) { return forward(ctx, config, h, w, t, true); });
       }
-  Registrar("net_engine_lite_kitti_object_1242x375_t2",
-            "Engine::infer (preprocessing, lite forward, confidence, cv::Mat out) on the real KITTI frame, 2 threads",
-            engineOnKitti);
+  const std::string what =
+      "Engine::infer (preprocessing, lite forward, confidence, cv::Mat out) on the real KITTI frame, 2 threads";
+  for (const auto& [suffix, precision, channels_last, how] :
+       {std::tuple<std::string, std::string, bool, std::string>{"", "auto", true, "as the node runs it (precision auto)"},
+        {"_float32_nchw", "float32", false, "the reference: float32, NCHW, BatchNorm as trained"},
+        {"_float32_nhwc", "float32", true, "float32, NHWC, BatchNorm folded"},
+        {"_bfloat16_nhwc", "bfloat16", true, "bfloat16 forced (emulated where the CPU lacks bf16)"}}) {
+    const std::string name = "net_engine_lite_kitti_object_1242x375_t2" + suffix;
+    const EngineOptions options = engineOptions(precision, channels_last);
+    Registrar(name, what + ", " + how, [=](const Context& ctx) { return engineOnKitti(ctx, name, options); });
+  }
   Registrar("net_train_step_lite_256x1024_b2_t2",
             "lite forward + self-supervised loss + backward + Adam, batch 2 of 256x1024, 2 threads (at most 10 runs)",
             trainStep);
