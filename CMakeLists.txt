@@ -24,7 +24,8 @@ generate_messages(DEPENDENCIES std_msgs)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES listereo_core
-  CATKIN_DEPENDS message_runtime std_msgs sensor_msgs stereo_msgs
+  CATKIN_DEPENDS roscpp nodelet pluginlib message_runtime std_msgs sensor_msgs stereo_msgs image_transport
+    cv_bridge tf2_ros tf2_eigen tf2_msgs message_filters rosbag pcl_conversions diagnostic_updater rosgraph_msgs
   DEPENDS OpenCV)
 
 # Where the bundled fixtures live (tests, bench, demo); tools take --data to override.
@@ -43,4 +44,19 @@ foreach(layer net sim ros data train eval nodelets)
 endforeach()
 
 install(DIRECTORY include/listereo/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(DIRECTORY launch config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+# The share folder is what the tools and launch files find at run time (core/package_paths.h):
+# launch files, configs (with the rviz config), the shipped model and the bundled KITTI frames
+# (listereo_project's and listereo_bench's default input, the demo's bags), in the source layout.
+install(DIRECTORY launch config models DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY test/data DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/test)
+catkin_install_python(PROGRAMS nodes/listereo_rviz DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+# Package-level checks (scripts/): package.xml's keys resolve with rosdep on Debian; catkin_lint
+# finds no error; the install space alone starts listereo.launch and publishes depth.
+if(CATKIN_ENABLE_TESTING)
+  add_test(NAME rosdep_keys COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_rosdep_keys.sh)
+  add_test(NAME catkin_lint COMMAND catkin_lint -W0 --skip-path .ws ${PROJECT_SOURCE_DIR})
+  add_test(NAME launch_files COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_launch.sh)
+  add_test(NAME install_space COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_install.sh ${CMAKE_BINARY_DIR})
+  set_tests_properties(install_space PROPERTIES TIMEOUT 300)
+endif()

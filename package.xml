@@ -30,8 +30,9 @@
   <depend>pcl_conversions</depend>
   <depend>libpcl-all-dev</depend>
   <depend>eigen</depend>
-  <depend>opencv</depend>
+  <depend>libopencv-dev</depend>  <!-- `opencv` is no rosdep key -->
   <depend>yaml-cpp</depend>
+  <depend>nlohmann-json-dev</depend>
   <!-- LibTorch has no rosdep key in the default rosdistro; on Debian it is libtorch-dev
        (see README "Ubuntu 20.04 + ROS Noetic"). -->
 
@@ -40,8 +41,10 @@
 
   <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>
-  <test_depend>rosgraph_msgs</test_depend>
-  <depend>nlohmann-json-dev</depend>
+  <test_depend>rosbag</test_depend>
+  <test_depend>rostopic</test_depend>  <!-- scripts/check_install.sh waits on a topic with it -->
+  <!-- rosgraph_msgs: the nodelet reads /clock for its diagnostics windows (built against it). -->
+  <depend>rosgraph_msgs</depend>
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml" />

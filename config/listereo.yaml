@@ -24,5 +24,11 @@ points_decimation: 2  # every n-th pixel in each direction goes into `points`
 points_max_range: 80.0  # [m] deeper pixels become NaN points
 mask_above_scan: true   # NaN depth/disparity/points above the LiDAR's top ring, where nothing constrains the network
 mask_above_scan_margin: 2  # [px] rows kept above the highest return, besides half the ring spacing
-diagnostic_min_rate: 1.0   # [Hz] below: the depth rate diagnostic warns
-diagnostic_max_rate: 20.0  # [Hz]
+# Diagnostics ("LiStereo pipeline" on /diagnostics), over a sliding window of wall time (not /clock)
+diagnostic_window: 10.0          # [s]
+diagnostic_min_rate: 1.0         # [Hz] output rate below: WARN (only while an output has subscribers)
+diagnostic_max_rate: 20.0        # [Hz] above: WARN
+diagnostic_warn_drop_ratio: 0.2  # dropped / (dropped + published) at or above: WARN
+diagnostic_error_drop_ratio: 0.5 # at or above: ERROR
+diagnostic_warn_latency: 1.0     # [s] mean left stamp -> outputs out, at or above: WARN
+diagnostic_error_latency: 5.0    # [s] at or above: ERROR

@@ -8,9 +8,8 @@
   <arg name="lidar_input" default="cloud" doc="cloud, or sparse_depth for bags with projected depth only" />
   <arg name="rate" default="0.2" doc="slow enough that no frame is dropped on 2 cores (10 Hz bags: 2 frames/s)" />
   <arg name="rviz" default="false" />
-  <!-- The bag plays once the nodelet (and the recorder) listen: a one-frame bag played while the
-       model still loads would lose its only frame. -->
-  <arg name="lidar_topic" value="$(eval '/kitti/velo/pointcloud' if lidar_input == 'cloud' else '/kitti/camera_color_left/depth_sparse')" />
+  <!-- replay.launch plays the bag once the nodelet listens: a one-frame bag played while the model
+       still loads would lose its only frame. -->
   <arg name="max_frames" default="3" doc="PLY clouds and panels for the first N frames" />
 
   <include file="$(find listereo)/launch/replay.launch">
@@ -20,8 +19,7 @@
     <arg name="rate" value="$(arg rate)" />
     <arg name="rviz" value="$(arg rviz)" />
     <arg name="approximate_sync" value="false" />  <!-- kitti_to_bag and listereo_sim stamp a frame's topics alike -->
-    <arg name="player_required" value="false" />
-    <arg name="play_args" value="--wait-for-subscribers --topics /tf_static /kitti/camera_color_left/image_raw /kitti/camera_color_left/camera_info /kitti/camera_color_right/image_raw /kitti/camera_color_right/camera_info $(arg lidar_topic)" />
+    <arg name="monitor" value="false" />  <!-- the recorder ends the launch, once it has written the last frame -->
   </include>
 
   <node pkg="listereo" type="listereo_demo_recorder" name="recorder" output="screen" required="true">

@@ -11,8 +11,7 @@
   <arg name="device" default="auto" />
   <arg name="depth_gt" default="/kitti/camera_color_left/depth_gt" />
   <arg name="lidar_input" default="cloud" doc="cloud, or sparse_depth for bags with projected depth only" />
-  <!-- The bag plays once the nodelet and the evaluator listen (the model loads first). -->
-  <arg name="lidar_topic" value="$(eval '/kitti/velo/pointcloud' if lidar_input == 'cloud' else '/kitti/camera_color_left/depth_sparse')" />
+  <!-- replay.launch plays the bag once the nodelet and the evaluator listen (the model loads first). -->
   <arg name="evaluator_required" default="true" doc="the launch ends with the evaluator" />
 
   <include file="$(find listereo)/launch/replay.launch">
@@ -21,9 +20,9 @@
     <arg name="model" value="$(arg model)" />
     <arg name="params" value="$(arg params)" />
     <arg name="device" value="$(arg device)" />
-    <arg name="player_required" value="false" />
     <arg name="lidar_input" value="$(arg lidar_input)" />
-    <arg name="play_args" value="--wait-for-subscribers --topics /tf_static /kitti/camera_color_left/image_raw /kitti/camera_color_left/camera_info /kitti/camera_color_right/image_raw /kitti/camera_color_right/camera_info $(arg lidar_topic) $(arg depth_gt)" />
+    <arg name="extra_topics" value="$(arg depth_gt)" />
+    <arg name="monitor" value="false" />  <!-- the evaluator ends the launch, with its report -->
   </include>
 
   <arg name="idle_timeout" default="10.0" doc="[s] without depth after the first frame: the replay is over" />

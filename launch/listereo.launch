@@ -21,6 +21,9 @@
   <arg name="approximate_sync" default="" doc="true/false overrides the params file; false = ExactTime, for bags whose
        topics share one stamp per frame (kitti_to_bag, listereo_sim): ApproximateTime holds a bag's last frame back" />
 
+  <arg name="image_pipeline_names" default="false" doc="true: publish points as points2 (stereo_image_proc's
+       name) and depth/image as depth_registered/image_rect (+ depth_registered/camera_info, depth_image_proc's)" />
+
   <group ns="$(arg ns)">
     <node pkg="nodelet" type="nodelet" name="dense_depth" output="screen"
           args="$(eval ('standalone listereo/DenseDepthNodelet' if manager == '' else 'load listereo/DenseDepthNodelet ' + manager))">
@@ -36,6 +39,8 @@
       <remap from="right/camera_info" to="$(arg right_info)" />
       <remap from="velodyne_points" to="$(arg velodyne_points)" />
       <remap from="sparse_depth_in" to="$(arg sparse_depth_in)" />
+      <remap if="$(arg image_pipeline_names)" from="points" to="points2" />
+      <remap if="$(arg image_pipeline_names)" from="depth/image" to="depth_registered/image_rect" />
     </node>
   </group>
 </launch>

@@ -1,6 +1,11 @@
 <launch>
-  <!-- Replays a bag with kitti2bag's topic and frame names (kitti_to_bag, listereo_sim, or
-       kitti2bag itself) through the LiStereo nodelet, optionally with rviz. -->
+  <!-- Replays a bag through the LiStereo nodelet, optionally with rviz. Works on every bag the
+       package's tools write (kitti_to_bag, listereo_sim: kitti2bag's names), one frame or many:
+       the player starts once the nodelet listens (the model loads first), ExactTime releases each
+       frame's set as soon as it is complete (the last one included), and the launch ends when
+       listereo_replay_monitor has seen the outputs of the bag's last frame (the player is held
+       until then). kitti2bag's own newer layout (/kitti/camera_color/left/image_rect_color, ...):
+       layout:=camera_color; any other names: the *_topic arguments. -->
   <arg name="bag" doc="the bag to play" />
   <arg name="rate" default="1.0" doc="rosbag play rate" />
   <arg name="model" default="$(find listereo)/models/listereo_lite.pt" />
@@ -8,17 +13,31 @@
   <arg name="device" default="auto" />
   <arg name="rviz" default="false" />
   <arg name="lidar_input" default="cloud" doc="cloud, or sparse_depth for bags with projected depth only" />
-  <arg name="loop" default="false" />
-  <arg name="approximate_sync" default="" doc="false: ExactTime (see listereo.launch); empty: the params file's" />
-  <arg name="player_required" default="true" doc="end the launch when the bag ends" />
-  <arg name="play_args" default=""
-       doc="more rosbag play options, last: e.g. '--wait-for-subscribers --topics /a /b' plays once the node listens" />
+  <arg name="loop" default="false" doc="play forever (no monitor: the launch runs until Ctrl-C)" />
+  <arg name="approximate_sync" default="false" doc="false: ExactTime, for bags whose topics share one stamp per
+       frame (this package's); true for bags whose camera and LiDAR stamps differ (kitti2bag's own): a bag's last
+       set then waits for a later message and is lost" />
+  <arg name="monitor" default="$(eval str(loop).lower() not in ('true', '1'))" doc="end the launch once the last frame's outputs are out" />
+  <arg name="player_required" default="false" doc="end the launch when the player ends (the monitor does it better)" />
+  <arg name="layout" default="kitti_to_bag" doc="kitti_to_bag (this package's tools, kitti2bag's first names) or camera_color (newer kitti2bag)" />
+  <arg name="left_image_topic" default="$(eval '/kitti/camera_color/left/image_rect_color' if layout == 'camera_color' else '/kitti/camera_color_left/image_raw')" />
+  <arg name="left_info_topic" default="$(eval '/kitti/camera_color/left/camera_info' if layout == 'camera_color' else '/kitti/camera_color_left/camera_info')" />
+  <arg name="right_image_topic" default="$(eval '/kitti/camera_color/right/image_rect_color' if layout == 'camera_color' else '/kitti/camera_color_right/image_raw')" />
+  <arg name="right_info_topic" default="$(eval '/kitti/camera_color/right/camera_info' if layout == 'camera_color' else '/kitti/camera_color_right/camera_info')" />
+  <arg name="velodyne_topic" default="/kitti/velo/pointcloud" />
+  <arg name="sparse_depth_topic" default="/kitti/camera_color_left/depth_sparse" />
+  <arg name="extra_topics" default="" doc="more bag topics to play (e.g. a ground-truth depth for evaluate.launch)" />
+  <arg name="play_args" default="" doc="more rosbag play options" />
+  <arg name="fixed_frame" default="velo_link" doc="rviz's fixed frame (base_link in bags written since REP 105 frames)" />
+
+  <!-- Only the topics the node reads: waiting for subscribers on every bag topic would wait forever. -->
+  <arg name="lidar_topic" value="$(eval velodyne_topic if lidar_input == 'cloud' else sparse_depth_topic)" />
+  <arg name="topics" value="/tf_static $(arg left_image_topic) $(arg left_info_topic) $(arg right_image_topic) $(arg right_info_topic) $(arg lidar_topic) $(arg extra_topics)" />
+  <arg name="loop_flag" value="$(eval '--loop' if str(loop).lower() in ('true', '1') else '--keep-alive')" />
 
   <param name="use_sim_time" value="true" />
-  <node if="$(arg loop)" pkg="rosbag" type="play" name="player" output="screen" required="$(arg player_required)"
-        args="--clock --rate $(arg rate) --loop --bags=$(arg bag) $(arg play_args)" />
-  <node unless="$(arg loop)" pkg="rosbag" type="play" name="player" output="screen" required="$(arg player_required)"
-        args="--clock --rate $(arg rate) --bags=$(arg bag) $(arg play_args)" />
+  <node pkg="rosbag" type="play" name="player" output="screen" required="$(arg player_required)"
+        args="--clock --rate $(arg rate) $(arg loop_flag) --wait-for-subscribers $(arg play_args) --bags=$(arg bag) --topics $(arg topics)" />
 
   <include file="$(find listereo)/launch/listereo.launch">
     <arg name="model" value="$(arg model)" />
@@ -26,13 +45,23 @@
     <arg name="device" value="$(arg device)" />
     <arg name="lidar_input" value="$(arg lidar_input)" />
     <arg name="approximate_sync" value="$(arg approximate_sync)" />
-    <arg name="left_image" value="/kitti/camera_color_left/image_raw" />
-    <arg name="right_image" value="/kitti/camera_color_right/image_raw" />
-    <arg name="left_info" value="/kitti/camera_color_left/camera_info" />
-    <arg name="right_info" value="/kitti/camera_color_right/camera_info" />
-    <arg name="velodyne_points" value="/kitti/velo/pointcloud" />
-    <arg name="sparse_depth_in" value="/kitti/camera_color_left/depth_sparse" />
+    <arg name="left_image" value="$(arg left_image_topic)" />
+    <arg name="right_image" value="$(arg right_image_topic)" />
+    <arg name="left_info" value="$(arg left_info_topic)" />
+    <arg name="right_info" value="$(arg right_info_topic)" />
+    <arg name="velodyne_points" value="$(arg velodyne_topic)" />
+    <arg name="sparse_depth_in" value="$(arg sparse_depth_topic)" />
   </include>
 
-  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find listereo)/config/listereo.rviz" />
+  <node if="$(arg monitor)" pkg="listereo" type="listereo_replay_monitor" name="replay_monitor" output="screen" required="true">
+    <param name="bag" value="$(arg bag)" />
+    <param name="left_topic" value="$(arg left_image_topic)" />
+    <remap from="stats" to="/listereo/stats" />
+  </node>
+
+  <include if="$(arg rviz)" file="$(find listereo)/launch/rviz.launch">
+    <arg name="fixed_frame" value="$(arg fixed_frame)" />
+    <arg name="left_image" value="$(arg left_image_topic)" />
+    <arg name="velodyne_points" value="$(arg velodyne_topic)" />
+  </include>
 </launch>

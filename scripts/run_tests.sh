@@ -5,7 +5,8 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 export PATH="/usr/bin:/bin:$PATH"
 ws="${LISTEREO_WS:-$root/.ws}"
-"$root/scripts/build.sh" tests
+# all: the install-space check installs every target.
+"$root/scripts/build.sh" all tests
 # rostests need a ROS environment and a private log/home folder, never the user's ~/.ros.
 set +u
 source "$ws/devel/setup.bash"

@@ -22,8 +22,7 @@ start_roscore "$work/roscore.log"
 
 # Software OpenGL (llvmpipe) in Xvfb; the one-frame bag plays once, the cloud stays on screen.
 # It plays once the nodelet listens (rviz subscribing to the cloud wakes the lazy nodelet).
-DISPLAY=$display LIBGL_ALWAYS_SOFTWARE=1 roslaunch listereo replay.launch bag:="$bag" rviz:=true player_required:=false \
-  play_args:="--wait-for-subscribers --topics /tf_static /kitti/camera_color_left/image_raw /kitti/camera_color_left/camera_info /kitti/camera_color_right/image_raw /kitti/camera_color_right/camera_info /kitti/velo/pointcloud" >"$work/replay.log" 2>&1 &
+DISPLAY=$display LIBGL_ALWAYS_SOFTWARE=1 roslaunch listereo replay.launch bag:="$bag" rviz:=true monitor:=false >"$work/replay.log" 2>&1 &
 launch=$!
 for _ in $(seq 120); do  # the dense cloud has been published
   rostopic echo -n 1 /listereo/points/header/stamp >/dev/null 2>&1 && break

@@ -16,7 +16,8 @@ add_library(listereo_core
   scan_coverage.cpp
   statistics.cpp
   plot.cpp
-  ply_io.cpp)
+  ply_io.cpp
+  package_paths.cpp)
 target_include_directories(listereo_core PUBLIC
   ${PROJECT_SOURCE_DIR}/include ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(listereo_core PUBLIC ${OpenCV_LIBS})
@@ -26,7 +27,7 @@ install(TARGETS listereo_core
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  set(core_tests stereo_camera projection depth_conversions kitti_calib kitti_io metrics real_geometry baselines sparsity plot latest_slot ply_io lidar_anchoring scan_coverage statistics)
+  set(core_tests stereo_camera projection depth_conversions kitti_calib kitti_io metrics real_geometry baselines sparsity plot latest_slot ply_io lidar_anchoring scan_coverage statistics visualization package_paths)
   foreach(t ${core_tests})
     catkin_add_gtest(test_core_${t} ${PROJECT_SOURCE_DIR}/test/core/test_${t}.cpp)
     target_link_libraries(test_core_${t} listereo_core gtest_main pthread)

@@ -45,6 +45,41 @@ cv::Mat colorizeDepth(const cv::Mat& depth, float min_depth, float max_depth) {
   return bgr;
 }
 
+float depthAtColourBarRow(int row, int height, float min_depth, float max_depth) {
+  // Row 0 = level 255 (min_depth), last row = level 0 (max_depth); levels are linear in 1/depth.
+  const float t = 1.f - static_cast<float>(row) / static_cast<float>(std::max(height - 1, 1));
+  return 1.f / (1.f / max_depth + t * (1.f / min_depth - 1.f / max_depth));
+}
+
+cv::Mat withDepthColourBar(const cv::Mat& colourized, float min_depth, float max_depth) {
+  if (colourized.type() != CV_8UC3 || colourized.empty())
+    throw std::invalid_argument("withDepthColourBar: expected a CV_8UC3 picture");
+  constexpr int kGap = 6, kBar = 16, kLabels = 58;  // [px]
+  const int h = colourized.rows;
+  cv::Mat out(h, colourized.cols + kGap + kBar + kLabels, CV_8UC3, cv::Scalar::all(0));
+  colourized.copyTo(out(cv::Rect(0, 0, colourized.cols, h)));
+  const int x0 = colourized.cols + kGap;
+  const cv::Mat& lut = turboLut();
+  for (int r = 0; r < h; ++r)
+    out(cv::Rect(x0, r, kBar, 1)).setTo(lut.at<cv::Vec3b>(depthLevel(depthAtColourBarRow(r, h, min_depth, max_depth),
+                                                                       min_depth, max_depth)));
+  // Ticks at round depths, placed where the bar shows them; labels that would overlap are left out.
+  const double scale = std::clamp(h / 600.0, 0.3, 0.6);
+  int last_y = -1000;
+  for (float d : {2.f, 3.f, 5.f, 7.f, 10.f, 15.f, 20.f, 30.f, 40.f, 60.f, 80.f, 100.f, 150.f}) {
+    if (d < min_depth || d > max_depth) continue;
+    const float t = (1.f / d - 1.f / max_depth) / (1.f / min_depth - 1.f / max_depth);
+    const int y = static_cast<int>(std::lround((1.f - t) * (h - 1)));
+    if (y - last_y < 22 * scale / 0.5) continue;
+    last_y = y;
+    cv::line(out, {x0 + kBar, y}, {x0 + kBar + 4, y}, cv::Scalar::all(255), 1);
+    const int baseline_y = std::clamp(y + 5, 10, h - 2);
+    cv::putText(out, std::to_string(static_cast<int>(d)) + " m", {x0 + kBar + 6, baseline_y}, cv::FONT_HERSHEY_SIMPLEX,
+                scale, cv::Scalar::all(255), 1, cv::LINE_AA);
+  }
+  return out;
+}
+
 cv::Mat overlaySparseDepth(const cv::Mat& bgr, const cv::Mat& sparse_depth, int radius, float min_depth,
                            float max_depth) {
   if (bgr.type() != CV_8UC3 || sparse_depth.type() != CV_32FC1 || bgr.size() != sparse_depth.size())

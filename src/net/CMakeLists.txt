@@ -38,4 +38,3 @@ endif()
 # Benchmarks of this layer, compiled into listereo_bench (src/tools).
 target_sources(listereo_bench PRIVATE ${PROJECT_SOURCE_DIR}/src/tools/bench/bench_net.cpp)
 target_link_libraries(listereo_bench listereo_net)
-target_compile_definitions(listereo_bench PRIVATE LISTEREO_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")

@@ -3,7 +3,8 @@ if(NOT TARGET listereo_net OR NOT TARGET listereo_ros)
   return()
 endif()
 
-add_library(listereo_nodelets dense_depth_nodelet.cpp dense_depth_processor.cpp output_messages.cpp)
+add_library(listereo_nodelets dense_depth_nodelet.cpp dense_depth_processor.cpp output_messages.cpp
+  pipeline_health.cpp transport_check.cpp)
 target_include_directories(listereo_nodelets PRIVATE ${catkin_INCLUDE_DIRS}
   ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 target_link_libraries(listereo_nodelets listereo_ros listereo_net ${catkin_LIBRARIES})
@@ -19,6 +20,12 @@ add_executable(listereo_demo_recorder ${PROJECT_SOURCE_DIR}/src/tools/demo_recor
 target_include_directories(listereo_demo_recorder PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(listereo_demo_recorder listereo_ros ${catkin_LIBRARIES})
 
+add_executable(listereo_replay_monitor ${PROJECT_SOURCE_DIR}/src/tools/replay_monitor_main.cpp)
+target_include_directories(listereo_replay_monitor PRIVATE ${catkin_INCLUDE_DIRS}
+  ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+target_link_libraries(listereo_replay_monitor ${catkin_LIBRARIES})
+add_dependencies(listereo_replay_monitor ${PROJECT_NAME}_generate_messages_cpp)
+
 add_executable(listereo_init_model ${PROJECT_SOURCE_DIR}/src/tools/init_model_main.cpp)
 target_link_libraries(listereo_init_model listereo_net)
 
@@ -31,13 +38,18 @@ add_executable(listereo_latency_probe ${PROJECT_SOURCE_DIR}/src/tools/latency_pr
 target_include_directories(listereo_latency_probe PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(listereo_latency_probe listereo_core nlohmann_json::nlohmann_json ${catkin_LIBRARIES})
 
-install(TARGETS listereo_node listereo_init_model listereo_demo_recorder listereo_latency_probe RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS listereo_node listereo_init_model listereo_demo_recorder listereo_latency_probe listereo_replay_monitor RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(FILES ${PROJECT_SOURCE_DIR}/nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_nodelets_output_messages ${PROJECT_SOURCE_DIR}/test/nodelets/test_output_messages.cpp)
   target_include_directories(test_nodelets_output_messages PRIVATE ${PROJECT_SOURCE_DIR}/src/nodelets ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_nodelets_output_messages listereo_nodelets gtest_main)
+  foreach(t pipeline_health transport_check)
+    catkin_add_gtest(test_nodelets_${t} ${PROJECT_SOURCE_DIR}/test/nodelets/test_${t}.cpp)
+    target_include_directories(test_nodelets_${t} PRIVATE ${PROJECT_SOURCE_DIR}/src/nodelets ${catkin_INCLUDE_DIRS})
+    target_link_libraries(test_nodelets_${t} listereo_nodelets gtest_main)
+  endforeach()
 
   # The rostest needs a network of the lite shape; its weights are the initialisation (the
   # test checks plumbing and conventions, not accuracy).
@@ -60,4 +72,18 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_dense_depth_node listereo_nodelets listereo_test_model ${PROJECT_NAME}_generate_messages_cpp)
   # `make tests` must build the rostest's node too (a fresh workspace otherwise lacks it).
   add_dependencies(tests test_dense_depth_node)
+
+  # replay.launch as a user runs it, on a one-frame bag (kitti_to_bag object) and a multi-frame one.
+  set(one_frame_bag ${CATKIN_DEVEL_PREFIX}/share/${PROJECT_NAME}/test_bags/kitti_object_1.bag)
+  add_custom_command(OUTPUT ${one_frame_bag}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CATKIN_DEVEL_PREFIX}/share/${PROJECT_NAME}/test_bags
+    COMMAND kitti_to_bag object ${LISTEREO_DATA_DIR}/kitti_object -o ${one_frame_bag}
+    DEPENDS kitti_to_bag)
+  add_custom_target(listereo_test_bag_one_frame DEPENDS ${one_frame_bag})
+  add_dependencies(tests listereo_test_bag_one_frame listereo_replay_monitor listereo_nodelets)
+  add_test(NAME replay_one_frame_bag COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_replay.sh ${one_frame_bag} ${test_model})
+  if(TARGET listereo_test_bag)  # the 3-frame synthetic bag of src/eval
+    add_test(NAME replay_multi_frame_bag COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_replay.sh
+      ${CATKIN_DEVEL_PREFIX}/share/${PROJECT_NAME}/test_bags/sim_seed5_3.bag ${test_model})
+  endif()
 endif()

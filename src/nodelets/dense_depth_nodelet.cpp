@@ -28,6 +28,8 @@
 #include "listereo/ros/conversions.h"
 #include "listereo/ros/stereo_lidar_sync.h"
 #include "output_messages.h"
+#include "pipeline_health.h"
+#include "transport_check.h"
 
 namespace listereo {
 
@@ -99,15 +101,17 @@ class DenseDepthNodelet : public nodelet::Nodelet {
   image_transport::Publisher pub_confidence_, pub_sparse_;
   ::ros::Publisher pub_disparity_, pub_points_, pub_stats_;
   std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
-  std::unique_ptr<diagnostic_updater::TopicDiagnostic> depth_rate_;
-  double min_rate_ = 1.0, max_rate_ = 20.0;  // [Hz] expected output rate (diagnostics)
-  ::ros::Timer diagnostics_timer_;
+  std::unique_ptr<diagnostic_updater::TimeStampStatus> depth_stamp_;
+  std::unique_ptr<nodelets::PipelineHealth> health_;  // rate, drops, latency in wall time (guarded by stats_mutex_)
+  std::string transport_error_;                        // set when the requested image transport is missing
+  ::ros::WallTimer diagnostics_timer_;
 
   // Worker
   LatestSlot<InputSet> slot_;
   std::thread worker_;
   std::mutex stats_mutex_;
   double last_latency_ms_ = 0;
+  double last_saturated_fraction_ = 0;
   std::uint64_t frames_done_ = 0;
 
   std::mutex throttle_mutex_;
@@ -166,6 +170,13 @@ void DenseDepthNodelet::onInit() {
   tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
   tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
 
+  // Before any subscription: a missing transport plugin would throw from subscribe() inside a
+  // connect callback and abort the whole nodelet manager (transport_check.h).
+  const nodelets::TransportChoice transport = nodelets::chooseTransport(transport_, it_->getLoadableTransports());
+  transport_ = transport.transport;
+  transport_error_ = transport.error;
+  if (!transport_error_.empty()) NODELET_ERROR("%s", transport_error_.c_str());
+
   // Outputs; the connect callbacks drive the lazy subscription.
   connect_cb_ = boost::bind(&DenseDepthNodelet::connectCb, this);
   const image_transport::SubscriberStatusCallback it_cb = boost::bind(&DenseDepthNodelet::connectCb, this);
@@ -180,12 +191,12 @@ void DenseDepthNodelet::onInit() {
   diagnostics_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
   diagnostics_->setHardwareID(processor_->engine().device().str());
   diagnostics_->add("LiStereo pipeline", this, &DenseDepthNodelet::diagnose);
-  min_rate_ = pnh.param("diagnostic_min_rate", min_rate_);
-  max_rate_ = pnh.param("diagnostic_max_rate", max_rate_);
-  depth_rate_ = std::make_unique<diagnostic_updater::TopicDiagnostic>(
-      "depth/image", *diagnostics_, diagnostic_updater::FrequencyStatusParam(&min_rate_, &max_rate_, 0.1, 10),
-      diagnostic_updater::TimeStampStatusParam(-1, 5));
-  diagnostics_timer_ = nh.createTimer(::ros::Duration(1.0), [this](const ::ros::TimerEvent&) { diagnostics_->update(); });
+  health_ = std::make_unique<nodelets::PipelineHealth>(nodelets::readHealthThresholds(pnh));
+  depth_stamp_ = std::make_unique<diagnostic_updater::TimeStampStatus>(diagnostic_updater::TimeStampStatusParam(-1, 5));
+  diagnostics_->add(*depth_stamp_);
+  // Wall timer and force_update: under /clock, ROS timers and Updater::update() stop with the bag.
+  diagnostics_timer_ =
+      nh.createWallTimer(::ros::WallDuration(1.0), [this](const ::ros::WallTimerEvent&) { diagnostics_->force_update(); });
 
   watchdog_timer_ = nh.createTimer(::ros::Duration(1.0), &DenseDepthNodelet::watchInputs, this);
   worker_ = std::thread(&DenseDepthNodelet::workerLoop, this);
@@ -379,7 +390,7 @@ void DenseDepthNodelet::publish(const InputSet& in, const cv::Mat& left_bgr, con
   const std_msgs::Header& header = in.left->header;  // every output carries the left image's stamp and frame
   if (pub_depth_.getNumSubscribers()) {
     pub_depth_.publish(listereo::ros::depthImageToMsg(r.depth, header), *in.left_info);
-    depth_rate_->tick(header.stamp);
+    depth_stamp_->tick(header.stamp);
   }
   if (pub_confidence_.getNumSubscribers()) pub_confidence_.publish(nodelets::floatImageMsg(r.confidence, header));
   if (pub_sparse_.getNumSubscribers()) pub_sparse_.publish(listereo::ros::depthImageToMsg(r.sparse, header));
@@ -401,12 +412,24 @@ void DenseDepthNodelet::publish(const InputSet& in, const cv::Mat& left_bgr, con
 
   std::lock_guard<std::mutex> lock(stats_mutex_);
   last_latency_ms_ = (::ros::Time::now() - header.stamp).toSec() * 1e3;  // left stamp -> all outputs out
+  last_saturated_fraction_ = r.saturated_fraction;
+  health_->published(last_latency_ms_ * 1e-3);
   ++frames_done_;
 }
 
 void DenseDepthNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
+  bool subscribed;
+  {
+    std::lock_guard<std::mutex> lock(connect_mutex_);
+    subscribed = subscribed_;
+  }
   std::lock_guard<std::mutex> lock(stats_mutex_);
-  stat.summary(diagnostic_msgs::DiagnosticStatus::OK, frames_done_ ? "running" : "waiting for input");
+  const nodelets::HealthStatus health = health_->assess(slot_.dropped(), subscribed, transport_error_);
+  stat.summary(health.level, health.message);
+  stat.add("output rate [Hz] (wall clock)", health.rate);
+  stat.add("drop ratio", health.drop_ratio);
+  stat.add("mean latency [s]", health.latency);
+  stat.add("saturated at d_max (NaN) [share]", last_saturated_fraction_);
   stat.add("frames processed", frames_done_);
   stat.add("frames dropped", slot_.dropped());
   stat.add("last latency [ms]", last_latency_ms_);

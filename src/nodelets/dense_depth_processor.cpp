@@ -1,6 +1,7 @@
 #include "dense_depth_processor.h"
 
 #include "listereo/net/profiler.h"
+#include "output_messages.h"
 
 #include <chrono>
 #include <limits>
@@ -65,6 +66,9 @@ void DenseDepthProcessor::infer(const cv::Mat& left, const cv::Mat& right, const
   result_.disparity.setTo(nan, above);
   result_.confidence.setTo(0.f, above);
   result_.above_scan_fraction = cv::countNonZero(above) / static_cast<double>(above.total());
+  // Depth at the network's ceiling is "d_max or farther": no measurement (README, "Depth range").
+  result_.saturated_fraction =
+      blankSaturatedDepth(result_.depth, result_.disparity, result_.confidence, engine_->config().d_max);
 }
 
 }  // namespace listereo::nodelets

@@ -21,10 +21,11 @@ struct ProcessorTimings {
 
 struct DenseDepthResult {
   cv::Mat sparse;      ///< CV_32FC1 [m], 0 = none: the projected scan (or the given sparse image)
-  cv::Mat depth;       ///< CV_32FC1 [m], NaN above the scan (when masked)
-  cv::Mat disparity;   ///< CV_32FC1 [px], NaN above the scan
-  cv::Mat confidence;  ///< CV_32FC1 [0,1], 0 above the scan
+  cv::Mat depth;       ///< CV_32FC1 [m] in (0, d_max), NaN above the scan (when masked) and where saturated
+  cv::Mat disparity;   ///< CV_32FC1 [px], NaN above the scan and where saturated
+  cv::Mat confidence;  ///< CV_32FC1 [0,1], 0 above the scan and where saturated
   double above_scan_fraction = 0;  ///< [0,1] share of the pixels blanked above the scan
+  double saturated_fraction = 0;   ///< [0,1] share of the pixels at the network's d_max, blanked (output_messages.h)
   ProjectionCounts counts;
   ProcessorTimings timings;
 };

@@ -74,6 +74,9 @@ struct KittiBagWriter::Impl {
     Eigen::Isometry3d T_left_right = Eigen::Isometry3d::Identity();
     T_left_right.translation() = Eigen::Vector3d(calib.camera.baseline, 0, 0);  // right camera at +x
     tf.transforms.push_back(transformMsg(T_left_right, names::kLeftFrame, names::kRightFrame, stamp));
+    // REP 105's vehicle frame, at the Velodyne with its axes (x forward, z up): base_link is the root,
+    // so rviz and the tools can use it as the fixed frame. (KITTI's Velodyne is 1.73 m above the road.)
+    tf.transforms.push_back(transformMsg(calib.T_cam_velo.inverse(), names::kBaseFrame, names::kLeftFrame, stamp));
     bag.write(names::kTfStatic, stamp, tf, latchedConnectionHeader<tf2_msgs::TFMessage>(names::kTfStatic));
   }
 

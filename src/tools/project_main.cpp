@@ -10,6 +10,7 @@
 
 #include "listereo/core/kitti_calib.h"
 #include "listereo/core/kitti_io.h"
+#include "listereo/core/package_paths.h"
 #include "listereo/core/projection.h"
 #include "listereo/core/visualization.h"
 
@@ -29,9 +30,8 @@ int usage() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string frame = std::string(LISTEREO_DATA_DIR) + "/kitti_object";
+  std::string frame, config;  // default: the package's (found at run time, package_paths.h)
   std::string out_dir = "out/demo";
-  std::string config = std::string(LISTEREO_CONFIG_DIR) + "/listereo.yaml";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a.rfind("__", 0) == 0) continue;  // roslaunch's __name:= and __log:=
@@ -42,6 +42,8 @@ int main(int argc, char** argv) {
     else return usage();
   }
   try {
+    if (frame.empty()) frame = packageFile("test/data/kitti_object");
+    if (config.empty()) config = packageFile("config/listereo.yaml");
     ProjectionOptions options;
     const YAML::Node yaml = YAML::LoadFile(config);
     options.min_range = yaml["min_range"].as<double>(options.min_range);

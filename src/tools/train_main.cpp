@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "listereo/core/package_paths.h"
 #include "listereo/net/checkpoint.h"
 #include "listereo/train/bag_samples.h"
 #include "listereo/train/stop_signal.h"
@@ -34,7 +35,7 @@ int usage(std::ostream& os, int code) {
 }
 
 struct Arguments {
-  std::string config = std::string(LISTEREO_CONFIG_DIR) + "/train.yaml";
+  std::string config;  // empty: the package's config/train.yaml (found at run time)
   bool resume = false;
   std::string resume_path;
   std::vector<std::pair<std::string, std::string>> overrides;
@@ -93,9 +94,15 @@ Arguments parse(int argc, char** argv) {
 // A model config given by name only ("model_lite.yaml") is also looked up in the package's config/.
 std::string findModelConfig(const std::string& path) {
   if (fs::exists(path) || fs::path(path).is_absolute()) return path;
-  const fs::path packaged = fs::path(LISTEREO_CONFIG_DIR) / fs::path(path).filename();
-  return fs::exists(packaged) ? packaged.string() : path;
+  try {
+    const fs::path packaged = fs::path(packageDir()) / "config" / fs::path(path).filename();
+    return fs::exists(packaged) ? packaged.string() : path;
+  } catch (const std::runtime_error&) {
+    return path;  // no package found: loading `path` names the missing file
+  }
 }
+
+std::string configFile(const Arguments& a) { return a.config.empty() ? packageFile("config/train.yaml") : a.config; }
 
 void applyOverrides(TrainConfig& c, const Arguments& a) {
   for (const auto& [k, v] : a.overrides) c.set(k, v);
@@ -120,7 +127,7 @@ int main(int argc, char** argv) {
     if (args.resume) {
       checkpoint = args.resume_path;
       if (checkpoint.empty()) {
-        TrainConfig probe = loadTrainConfig(args.config);
+        TrainConfig probe = loadTrainConfig(configFile(args));
         applyOverrides(probe, args);
         checkpoint = probe.output_dir + "/checkpoint.pt";
       }
@@ -130,7 +137,7 @@ int main(int argc, char** argv) {
       // The run continues where its checkpoint is (a moved or copied output folder), unless told otherwise.
       config.output_dir = fs::path(checkpoint).parent_path().empty() ? "." : fs::path(checkpoint).parent_path().string();
     } else {
-      config = loadTrainConfig(args.config);
+      config = loadTrainConfig(configFile(args));
     }
     applyOverrides(config, args);
     config.validate();

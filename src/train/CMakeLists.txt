@@ -35,7 +35,6 @@ target_compile_options(listereo_train_bags PRIVATE -Wall -Wextra)
 add_executable(listereo_train_tool ${PROJECT_SOURCE_DIR}/src/tools/train_main.cpp)
 set_target_properties(listereo_train_tool PROPERTIES OUTPUT_NAME listereo_train)
 target_link_libraries(listereo_train_tool listereo_train listereo_train_bags)
-target_compile_definitions(listereo_train_tool PRIVATE LISTEREO_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 
 install(TARGETS listereo_train listereo_train_bags
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -61,4 +60,3 @@ endif()
 # Benchmarks of this layer, compiled into listereo_bench (src/tools).
 target_sources(listereo_bench PRIVATE ${PROJECT_SOURCE_DIR}/src/tools/bench/bench_train.cpp)
 target_link_libraries(listereo_bench listereo_train)
-target_compile_definitions(listereo_bench PRIVATE LISTEREO_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")

@@ -84,3 +84,26 @@ TEST(OutputMessages, ConfidenceImage) {
   EXPECT_EQ(msg.data.size(), 24u);
   EXPECT_THROW(nodelets::floatImageMsg(cv::Mat(2, 2, CV_8UC1), header()), std::invalid_argument);
 }
+
+// The network's ceiling d_max means "that far or farther": published as NaN, not as d_max.
+TEST(OutputMessages, SaturatedDepthBecomesNaN) {
+  const float d_max = 100.f, fb = 350.f;  // fb = f*B [px*m]
+  cv::Mat depth(2, 3, CV_32FC1, cv::Scalar(20.f));
+  depth.at<float>(0, 0) = fb / (fb / d_max);  // the clamped disparity's depth, as the network computes it
+  depth.at<float>(0, 1) = d_max;
+  depth.at<float>(0, 2) = 99.9f;  // a deep but real depth stays
+  depth.at<float>(1, 0) = NAN;    // already "no depth" (above the scan)
+  cv::Mat disparity = fb / depth, confidence(2, 3, CV_32FC1, cv::Scalar(0.7f));
+  const double share = nodelets::blankSaturatedDepth(depth, disparity, confidence, d_max);
+  EXPECT_DOUBLE_EQ(share, 2.0 / 6);
+  EXPECT_TRUE(std::isnan(depth.at<float>(0, 0)));
+  EXPECT_TRUE(std::isnan(depth.at<float>(0, 1)));
+  EXPECT_TRUE(std::isnan(disparity.at<float>(0, 1)));
+  EXPECT_FLOAT_EQ(confidence.at<float>(0, 1), 0.f);
+  EXPECT_FLOAT_EQ(depth.at<float>(0, 2), 99.9f);
+  EXPECT_FLOAT_EQ(confidence.at<float>(0, 2), 0.7f);
+  EXPECT_TRUE(std::isnan(depth.at<float>(1, 0)));
+  EXPECT_FLOAT_EQ(depth.at<float>(1, 1), 20.f);
+  cv::Mat wrong(2, 2, CV_32FC1);
+  EXPECT_THROW(nodelets::blankSaturatedDepth(depth, wrong, confidence, d_max), std::invalid_argument);
+}

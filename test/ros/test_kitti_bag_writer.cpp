@@ -101,11 +101,16 @@ TEST(KittiBagWriter, TwoFramesReadBackWithRosbag) {
       EXPECT_EQ(back.xyzi, f.scan.xyzi);
       EXPECT_EQ(back.ring, f.scan.ring);
     } else if (auto tf = m.instantiate<tf2_msgs::TFMessage>()) {
-      ASSERT_EQ(tf->transforms.size(), 2u);
+      ASSERT_EQ(tf->transforms.size(), 3u);
       for (const auto& t : tf->transforms) {
-        EXPECT_EQ(t.header.frame_id, names::kLeftFrame);
         EXPECT_EQ(nsFromRosTime(t.header.stamp), kStamp0);
         const Eigen::Isometry3d T = tf2::transformToEigen(t);
+        if (t.child_frame_id == names::kLeftFrame) {  // REP 105: base_link is the root, at velo_link
+          EXPECT_EQ(t.header.frame_id, names::kBaseFrame);
+          EXPECT_LT((T.matrix() - calib.T_cam_velo.inverse().matrix()).cwiseAbs().maxCoeff(), 1e-12);
+          continue;
+        }
+        EXPECT_EQ(t.header.frame_id, names::kLeftFrame);
         if (t.child_frame_id == names::kVeloFrame) {
           EXPECT_LT((T.matrix() - calib.T_cam_velo.matrix()).cwiseAbs().maxCoeff(), 1e-12);
         } else {

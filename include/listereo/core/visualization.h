@@ -14,6 +14,15 @@ struct OrganizedCloud;  // depth_conversions.h
 /// @param min_depth, max_depth colour range [m]
 cv::Mat colorizeDepth(const cv::Mat& depth, float min_depth = 2.f, float max_depth = 80.f);
 
+/// `colourized` (a colorizeDepth picture of the same range) with a vertical colour bar on its right:
+/// the map from min_depth (top) to max_depth (bottom), spaced as colorizeDepth spaces it (by inverse
+/// depth), with tick labels in metres, so that a depth panel reads without the map's definition.
+/// @return CV_8UC3, colourized.rows high, wider by the bar and its labels (the same for any image height)
+cv::Mat withDepthColourBar(const cv::Mat& colourized, float min_depth = 2.f, float max_depth = 80.f);
+
+/// The depth [m] shown at `row` of a withDepthColourBar bar `height` px high (inverse of its layout).
+float depthAtColourBarRow(int row, int height, float min_depth = 2.f, float max_depth = 80.f);
+
 /// Draws sparse depth over a BGR image: each valid pixel becomes a filled dot of `radius` [px]
 /// in the colour of colorizeDepth, so that a LiDAR scan is visible at full-frame scale.
 cv::Mat overlaySparseDepth(const cv::Mat& bgr, const cv::Mat& sparse_depth, int radius = 1, float min_depth = 2.f,

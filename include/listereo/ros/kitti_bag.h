@@ -22,6 +22,7 @@ inline constexpr const char* kTfStatic = "/tf_static";
 inline constexpr const char* kLeftFrame = "camera_color_left";    ///< left optical frame
 inline constexpr const char* kRightFrame = "camera_color_right";  ///< right optical frame
 inline constexpr const char* kVeloFrame = "velo_link";
+inline constexpr const char* kBaseFrame = "base_link";  ///< REP 105 vehicle frame (= velo_link's pose)
 }  // namespace kitti_names
 
 /// Chunk compression of a written bag (rosbag's; readers decompress transparently).
@@ -31,7 +32,8 @@ enum class BagCompression { kNone, kLz4, kBz2 };
 /// (P from calib.camera in the ROS convention: left P(0,3) = 0, right P(0,3) = -fx*B; K, R = I,
 /// D = plumb_bob zeros), PointCloud2 x,y,z,intensity[,ring] float32 (ring uint16) in velo_link,
 /// 32FC1 depth images [m] with NaN = none (REP 118), and /tf_static once, latched, at the first
-/// stamp (velo_link and camera_color_right relative to camera_color_left).
+/// stamp (velo_link and camera_color_right relative to camera_color_left, camera_color_left
+/// relative to base_link, which sits at velo_link: the tree's root, REP 105).
 /// Every message of a frame carries the frame's stamp in its header and as its bag time.
 /// Topics appear only for what a frame holds: no cloud for an empty scan, no depth message for
 /// an empty depth_sparse / depth_gt.

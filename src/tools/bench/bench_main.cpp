@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "bench_registry.h"
+#include "listereo/core/package_paths.h"
 
 using listereo::bench::registry;
 
@@ -27,7 +28,6 @@ int usage(const char* argv0) {
 
 int main(int argc, char** argv) {
   listereo::bench::Context ctx;
-  ctx.data_dir = LISTEREO_DATA_DIR;
   std::vector<std::string> patterns;
   bool list = false;
   for (int i = 1; i < argc; ++i) {
@@ -47,6 +47,7 @@ int main(int argc, char** argv) {
       return usage(argv[0]);
     }
   }
+  if (ctx.data_dir.empty()) ctx.data_dir = listereo::packageFile("test/data");  // the package's (run-time lookup)
   if (list) {
     for (const auto& b : registry()) std::cout << b.name << "\t" << b.description << "\n";
     return 0;

@@ -10,6 +10,7 @@
 #include <torch/torch.h>
 
 #include "bench_registry.h"
+#include "listereo/core/package_paths.h"
 #include "listereo/core/kitti_calib.h"
 #include "listereo/core/kitti_io.h"
 #include "listereo/core/projection.h"
@@ -28,7 +29,7 @@ using namespace listereo::net;
 constexpr int kPaperMaxRuns = 3;
 
 ModelConfig benchConfig(const std::string& name) {
-  return loadModelConfig(std::string(LISTEREO_CONFIG_DIR) + "/model_" + name + ".yaml");
+  return loadModelConfig(listereo::packageDir() + "/config/model_" + name + ".yaml");
 }
 
 // Peak resident set size [MiB] since the last reset (Linux: VmHWM; writing 5 to clear_refs resets it).

@@ -12,6 +12,7 @@
 #include <opencv2/core.hpp>
 
 #include "bench_registry.h"
+#include "listereo/core/package_paths.h"
 #include "listereo/data/sample_cache.h"
 #include "listereo/net/model_config.h"
 #include "listereo/train/trainer.h"
@@ -80,7 +81,7 @@ Result throughput(const Context& ctx, const std::string& model, int batch, int m
   const int runs = std::min(ctx.runs, max_runs);
   const train::TrainConfig config = benchRun(scratch.dir, batch, runs + 1);
   std::ostringstream quiet;
-  train::Trainer trainer(config, net::loadModelConfig(std::string(LISTEREO_CONFIG_DIR) + "/model_" + model + ".yaml"),
+  train::Trainer trainer(config, net::loadModelConfig(listereo::packageDir() + "/config/model_" + model + ".yaml"),
                          syntheticData(scratch.dir, batch * (runs + 1)), quiet);
   trainer.run([] { return false; });
   Result r;
@@ -100,7 +101,7 @@ Result prepareBatch(const Context& ctx) {
   train::TrainConfig config = benchRun(scratch.dir, 10, 1);
   config.los = 0.5;
   std::ostringstream quiet;
-  train::Trainer trainer(config, net::loadModelConfig(std::string(LISTEREO_CONFIG_DIR) + "/model_lite.yaml"),
+  train::Trainer trainer(config, net::loadModelConfig(listereo::packageDir() + "/config/model_lite.yaml"),
                          syntheticData(scratch.dir, 20), quiet);
   Result r;
   r.name = "train_prepare_batch_b10_kitti";

@@ -1,0 +1,112 @@
+<launch>
+  <!-- LiStereo on a vehicle, everything in one nodelet manager: a Velodyne (velodyne_driver +
+       velodyne_pointcloud), a stereo camera (uvc_camera's stereo node; any driver publishing
+       stereo/{left,right}/image_raw + camera_info works: driver:=false and start your own),
+       stereo_image_proc's rectification (image_proc debayer + rectify per camera), the LiStereo
+       nodelet and optionally rviz. Frames follow REP 105: base_link -> velodyne, base_link -> the
+       left camera's optical frame, from the *_pose arguments ("x y z yaw pitch roll" [m, rad]).
+       The drivers are not dependencies of this package: install ros-velodyne, uvc-camera and
+       stereo-image-proc (or their ros-noetic-* packages) on the vehicle. -->
+  <arg name="manager" default="vehicle_manager" />
+  <arg name="model" default="$(find listereo)/models/listereo_lite.pt" />
+  <arg name="params" default="$(find listereo)/config/listereo.yaml" />
+  <arg name="device" default="auto" />
+  <arg name="rviz" default="false" />
+  <arg name="image_pipeline_names" default="false" doc="also see listereo.launch" />
+
+  <!-- Velodyne -->
+  <arg name="velodyne_model" default="64E" doc="velodyne_driver's model: 64E, 64E_S3, 32E, VLP16, ..." />
+  <arg name="velodyne_calibration" doc="velodyne_pointcloud's calibration YAML, e.g. the 64e_utexas.yaml in velodyne_pointcloud/params" />
+  <arg name="velodyne_ip" default="" doc="empty: the first device that sends" />
+  <arg name="velodyne_port" default="2368" />
+  <arg name="velodyne_rpm" default="600.0" />
+  <arg name="velodyne_frame" default="velodyne" />
+  <arg name="velodyne_pose" default="0 0 1.73 0 0 0" doc="base_link -> velodyne: x y z yaw pitch roll" />
+
+  <!-- Stereo camera -->
+  <arg name="driver" default="true" doc="start uvc_camera's stereo node; false: your driver publishes stereo/*" />
+  <arg name="left_device" default="/dev/video0" />
+  <arg name="right_device" default="/dev/video1" />
+  <arg name="width" default="1280" />
+  <arg name="height" default="720" />
+  <arg name="fps" default="10" />
+  <arg name="left_info_url" default="" doc="camera_info_manager URL of the left calibration, e.g. file:///path/left.yaml" />
+  <arg name="right_info_url" default="" />
+  <arg name="camera_frame" default="stereo_left_optical" />
+  <arg name="camera_pose" default="0.27 0.06 1.65 -1.5708 0 -1.5708" doc="base_link -> left optical frame (z forward, x right)" />
+
+  <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen" />
+
+  <node pkg="tf2_ros" type="static_transform_publisher" name="base_to_velodyne"
+        args="$(arg velodyne_pose) base_link $(arg velodyne_frame)" />
+  <node pkg="tf2_ros" type="static_transform_publisher" name="base_to_camera"
+        args="$(arg camera_pose) base_link $(arg camera_frame)" />
+
+  <node pkg="nodelet" type="nodelet" name="velodyne_driver" args="load velodyne_driver/DriverNodelet $(arg manager)">
+    <param name="model" value="$(arg velodyne_model)" />
+    <param name="device_ip" value="$(arg velodyne_ip)" />
+    <param name="port" value="$(arg velodyne_port)" />
+    <param name="rpm" value="$(arg velodyne_rpm)" />
+    <param name="frame_id" value="$(arg velodyne_frame)" />
+  </node>
+  <node pkg="nodelet" type="nodelet" name="velodyne_transform" args="load velodyne_pointcloud/TransformNodelet $(arg manager)">
+    <param name="model" value="$(arg velodyne_model)" />
+    <param name="calibration" value="$(arg velodyne_calibration)" />
+    <param name="min_range" value="0.9" />
+    <param name="max_range" value="130.0" />
+    <param name="organize_cloud" value="false" />
+    <param name="target_frame" value="$(arg velodyne_frame)" />
+    <param name="fixed_frame" value="" />
+  </node>
+
+  <group ns="stereo">
+    <node if="$(arg driver)" pkg="uvc_camera" type="uvc_stereo_node" name="camera">
+      <param name="left/device" value="$(arg left_device)" />
+      <param name="right/device" value="$(arg right_device)" />
+      <param name="width" value="$(arg width)" />
+      <param name="height" value="$(arg height)" />
+      <param name="fps" value="$(arg fps)" />
+      <param name="frame_id" value="$(arg camera_frame)" />
+      <param name="left/camera_info_url" value="$(arg left_info_url)" />
+      <param name="right/camera_info_url" value="$(arg right_info_url)" />
+    </node>
+    <!-- stereo_image_proc's rectification, per camera: image_raw -> image_color -> image_rect_color -->
+    <node pkg="nodelet" type="nodelet" name="left_debayer" args="load image_proc/debayer /$(arg manager)">
+      <remap from="image_raw" to="left/image_raw" />
+      <remap from="image_mono" to="left/image_mono" />
+      <remap from="image_color" to="left/image_color" />
+    </node>
+    <node pkg="nodelet" type="nodelet" name="left_rectify_color" args="load image_proc/rectify /$(arg manager)">
+      <remap from="image_mono" to="left/image_color" />
+      <remap from="camera_info" to="left/camera_info" />
+      <remap from="image_rect" to="left/image_rect_color" />
+    </node>
+    <node pkg="nodelet" type="nodelet" name="right_debayer" args="load image_proc/debayer /$(arg manager)">
+      <remap from="image_raw" to="right/image_raw" />
+      <remap from="image_mono" to="right/image_mono" />
+      <remap from="image_color" to="right/image_color" />
+    </node>
+    <node pkg="nodelet" type="nodelet" name="right_rectify_color" args="load image_proc/rectify /$(arg manager)">
+      <remap from="image_mono" to="right/image_color" />
+      <remap from="camera_info" to="right/camera_info" />
+      <remap from="image_rect" to="right/image_rect_color" />
+    </node>
+  </group>
+
+  <include file="$(find listereo)/launch/listereo.launch">
+    <arg name="manager" value="/$(arg manager)" />
+    <arg name="model" value="$(arg model)" />
+    <arg name="params" value="$(arg params)" />
+    <arg name="device" value="$(arg device)" />
+    <arg name="left" value="/stereo/left" />
+    <arg name="right" value="/stereo/right" />
+    <arg name="velodyne_points" value="/velodyne_points" />
+    <arg name="image_pipeline_names" value="$(arg image_pipeline_names)" />
+  </include>
+
+  <include if="$(arg rviz)" file="$(find listereo)/launch/rviz.launch">
+    <arg name="fixed_frame" value="base_link" />
+    <arg name="left_image" value="/stereo/left/image_rect_color" />
+    <arg name="velodyne_points" value="/velodyne_points" />
+  </include>
+</launch>
