@@ -3,7 +3,8 @@
 # only that prefix and Debian's /usr on the ROS paths (no source tree, no devel space), converts the
 # installed KITTI frame into a bag with the installed kitti_to_bag, starts the installed
 # listereo.launch (default model: the installed one), plays the bag and waits for a depth image.
-# Also checks the nodelet plugin was loaded from the prefix. Run by ctest (install_space).
+# Also checks the nodelet plugin was loaded from the prefix, and (the launch asks for a missing
+# image transport) that the nodelet falls back to raw with an error naming the plugin. Run by ctest (install_space).
 #   scripts/check_install.sh [BUILD_DIR]     (default: .ws/build)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -53,15 +54,21 @@ run "$prefix/lib/listereo/kitti_to_bag" object "$share/test/data/kitti_object" -
 
 run roslaunch -p "$port" listereo listereo.launch left:=/kitti/camera_color_left right:=/kitti/camera_color_right \
   left_image:=/kitti/camera_color_left/image_raw right_image:=/kitti/camera_color_right/image_raw \
-  velodyne_points:=/kitti/velo/pointcloud approximate_sync:=false >"$tmp/launch.log" 2>&1 &
+  velodyne_points:=/kitti/velo/pointcloud approximate_sync:=false image_transport:=listereo_no_such_plugin \
+  >"$tmp/launch.log" 2>&1 &
 pids+=($!)
 for _ in $(seq 100); do run rostopic list >/dev/null 2>&1 && break; sleep 0.3; done
 run rosbag play -q --loop "$tmp/frame.bag" >"$tmp/play.log" 2>&1 &
 pids+=($!)
 # One depth image (the nodelet subscribes its inputs once this listens); the model loads first.
+# The launch asks for an image transport whose plugin does not exist: the nodelet must fall back to
+# raw with an error naming it, not die at the first subscriber.
 run timeout 100 rostopic echo -n 1 --noarr /listereo/depth/image/header >"$tmp/depth.log" 2>&1 ||
   fail "no depth image on /listereo/depth/image within 100 s"
 grep -q "frame_id" "$tmp/depth.log" || fail "unexpected output: $(cat "$tmp/depth.log")"
+
+grep -q "image_transport plugin 'listereo_no_such_plugin' is not installed" "$tmp/launch.log" ||
+  fail "no error naming the missing image_transport plugin"
 
 # The plugin the manager loaded is the installed one.
 pid=$(run rosnode info /listereo/dense_depth 2>/dev/null | sed -n 's/^Pid: //p')

@@ -183,7 +183,7 @@ void writePanels(const std::string& dir, const Evaluator& ev) {
     std::vector<cv::Mat> rows = {labelled(p.input, "input: left image + sparse depth")};
     for (const auto& [name, depth] : p.depth) {
       cv::Mat row;
-      cv::hconcat(labelled(depth, name + ": depth"), labelled(p.error.at(name), name + ": |error| 0-5 m"), row);
+      cv::hconcat(labelled(withDepthColourBar(depth), name + ": depth"), labelled(p.error.at(name), name + ": |error| 0-5 m"), row);
       rows.push_back(row);
     }
     // The input row is half as wide as the method rows: pad it with black.

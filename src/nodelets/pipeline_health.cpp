@@ -18,7 +18,7 @@ std::string format(const char* fmt, double a, double b) {
 
 }  // namespace
 
-HealthThresholds readHealthThresholds(const ros::NodeHandle& pnh) {
+HealthThresholds readHealthThresholds(const ::ros::NodeHandle& pnh) {
   HealthThresholds t;
   pnh.param("diagnostic_min_rate", t.min_rate, t.min_rate);
   pnh.param("diagnostic_max_rate", t.max_rate, t.max_rate);

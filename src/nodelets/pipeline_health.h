@@ -26,7 +26,7 @@ struct HealthThresholds {
 
 /// diagnostic_min_rate, diagnostic_max_rate, diagnostic_warn_drop_ratio, diagnostic_error_drop_ratio,
 /// diagnostic_warn_latency, diagnostic_error_latency, diagnostic_window from the private namespace.
-HealthThresholds readHealthThresholds(const ros::NodeHandle& pnh);
+HealthThresholds readHealthThresholds(const ::ros::NodeHandle& pnh);
 
 struct HealthStatus {
   std::uint8_t level = 0;  ///< diagnostic_msgs/DiagnosticStatus: 0 OK, 1 WARN, 2 ERROR

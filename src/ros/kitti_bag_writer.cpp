@@ -126,7 +126,10 @@ void KittiBagWriter::write(const StereoLidarFrame& frame) {
   const auto seq = static_cast<std::uint32_t>(d.frames);
   // Convert everything first: a malformed scan must not leave half a frame in the bag.
   const auto left_header = header(names::kLeftFrame, stamp, seq);
-  const auto right_header = header(names::kRightFrame, stamp, seq);
+  // The right camera's messages name the left optical frame, as stereo_image_proc requires
+  // (image_geometry's StereoCameraModel: one frame for the pair; the right camera's offset is in its
+  // camera_info, P(0,3) = -fx*B). camera_color_right stays in /tf_static for other consumers.
+  const auto right_header = header(names::kLeftFrame, stamp, seq);
   sensor_msgs::PointCloud2 cloud;
   if (frame.scan.size() > 0) cloud = cloudFromLidarScan(frame.scan, header(names::kVeloFrame, stamp, seq));
 

@@ -72,8 +72,11 @@ class Recorder {
         const listereo::OrganizedCloud cloud = listereo::backProject(depth, left, cam, 1, 80.f);
         listereo::writePly(base.str() + ".ply", cloud);
         cv::Mat top, bottom, panel;
-        cv::hconcat(listereo::labelled(left, "left image", 0.9), listereo::labelled(listereo::overlaySparseDepth(left, sparse, 1), "sparse LiDAR", 0.9), top);
-        cv::hconcat(listereo::labelled(colour, "LiStereo dense depth", 0.9),
+        // Both depth pictures carry the colour bar in metres (and so keep the two rows equally wide).
+        cv::hconcat(listereo::labelled(left, "left image", 0.9),
+                    listereo::labelled(listereo::withDepthColourBar(listereo::overlaySparseDepth(left, sparse, 1)), "sparse LiDAR", 0.9),
+                    top);
+        cv::hconcat(listereo::labelled(listereo::withDepthColourBar(colour), "LiStereo dense depth", 0.9),
                     listereo::labelled(listereo::renderCloudView(listereo::backProject(depth, left, cam, 2, 60.f), left.size(), cam.fx),
                                        "dense cloud (from behind, above)", 0.9),
                     bottom);

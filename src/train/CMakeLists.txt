@@ -49,6 +49,8 @@ if(CATKIN_ENABLE_TESTING)
   endforeach()
   target_compile_definitions(test_train_distributed PRIVATE $<$<BOOL:${TORCH_CUDA_LIBRARIES}>:LISTEREO_WITH_NCCL>)
 
+  catkin_add_gtest(test_train_bag_description ${PROJECT_SOURCE_DIR}/test/train/test_train_bag_description.cpp)
+  target_link_libraries(test_train_bag_description listereo_train_bags gtest_main)
   # The tool as a subprocess, on bags the test writes with the ros layer.
   catkin_add_gtest(test_train_tool ${PROJECT_SOURCE_DIR}/test/train/test_train_tool.cpp)
   target_include_directories(test_train_tool PRIVATE ${catkin_INCLUDE_DIRS})

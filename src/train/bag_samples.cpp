@@ -1,5 +1,6 @@
 #include "listereo/train/bag_samples.h"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <ostream>
@@ -74,6 +75,7 @@ BagSamples loadBagSamples(const std::vector<std::string>& bags, const TrainConfi
   const ProjectionOptions projection = projectionOptions(config);
   const bool need_gt = role == BagRole::kTraining && config.supervised();
   BagSamples result;
+  std::vector<std::pair<std::string, std::size_t>> listed;
   for (const std::string& bag : bags) {
     if (!fs::is_regular_file(bag)) throw std::runtime_error("bag " + bag + " does not exist");
     const std::string file = cacheDir(config) + "/" + data::cacheFileName(bag);
@@ -104,11 +106,29 @@ BagSamples loadBagSamples(const std::vector<std::string>& bags, const TrainConfi
     } else {
       out << "using the cache of " << bag << " (" << cache.size() << " samples)\n";
     }
-    result.description += (result.description.empty() ? "" : ", ") + fs::path(bag).filename().string() + " (" +
-                          std::to_string(cache.size()) + " frames)";
+    listed.emplace_back(fs::path(bag).filename().string(), cache.size());
     result.samples.add(std::move(cache));
   }
+  result.description = describeBags(listed);
   return result;
+}
+
+std::string describeBags(const std::vector<std::pair<std::string, std::size_t>>& bags) {
+  struct Entry {
+    std::string name;
+    std::size_t frames, times;
+  };
+  std::vector<Entry> entries;
+  for (const auto& [name, frames] : bags) {
+    auto it = std::find_if(entries.begin(), entries.end(), [&](const Entry& e) { return e.name == name && e.frames == frames; });
+    if (it == entries.end()) entries.push_back({name, frames, 1});
+    else ++it->times;
+  }
+  std::string s;
+  for (const Entry& e : entries)
+    s += (s.empty() ? "" : ", ") + e.name + " (" + std::to_string(e.frames) + (e.frames == 1 ? " frame" : " frames") +
+         (e.times > 1 ? ", x" + std::to_string(e.times) : "") + ")";
+  return s;
 }
 
 }  // namespace listereo::train

@@ -11,17 +11,8 @@ Clock::time_point at(double s) {
   return Clock::time_point{} + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
 }
 
-HealthThresholds thresholds() {
-  HealthThresholds t;
-  t.min_rate = 1.0;
-  t.max_rate = 20.0;
-  t.warn_drop_ratio = 0.2;
-  t.error_drop_ratio = 0.5;
-  t.warn_latency = 0.5;
-  t.error_latency = 2.0;
-  t.window = 10.0;
-  return t;
-}
+// min/max rate [Hz], warn/error drop ratio, warn/error latency [s], window [s]
+HealthThresholds thresholds() { return {1.0, 20.0, 0.2, 0.5, 0.5, 2.0, 10.0}; }
 
 }  // namespace
 

@@ -72,7 +72,7 @@ TEST(KittiBagWriter, TwoFramesReadBackWithRosbag) {
         EXPECT_EQ(img->encoding, "bgr8");
         const cv::Mat expected = m.getTopic() == names::kLeftImage ? f.left : f.right;
         EXPECT_EQ(cv::norm(colorImageFromMsg(*img), expected, cv::NORM_INF), 0.0);
-        EXPECT_EQ(img->header.frame_id, m.getTopic() == names::kLeftImage ? names::kLeftFrame : names::kRightFrame);
+        EXPECT_EQ(img->header.frame_id, names::kLeftFrame);  // both cameras: stereo_image_proc's one frame
       } else {
         EXPECT_EQ(img->encoding, "32FC1");
         EXPECT_EQ(img->header.frame_id, names::kLeftFrame);
@@ -90,7 +90,7 @@ TEST(KittiBagWriter, TwoFramesReadBackWithRosbag) {
       EXPECT_EQ(info->R[4], 1.0);
       const bool right = m.getTopic() == names::kRightInfo;
       EXPECT_NEAR(info->P[3], right ? -25.0 : 0.0, 1e-12);
-      EXPECT_EQ(info->header.frame_id, right ? names::kRightFrame : names::kLeftFrame);
+      EXPECT_EQ(info->header.frame_id, names::kLeftFrame);  // StereoCameraModel requires one frame
     } else if (auto cloud = m.instantiate<sensor_msgs::PointCloud2>()) {
       EXPECT_EQ(cloud->header.frame_id, names::kVeloFrame);
       ASSERT_EQ(cloud->fields.size(), 5u);

@@ -34,6 +34,8 @@ enum class BagCompression { kNone, kLz4, kBz2 };
 /// 32FC1 depth images [m] with NaN = none (REP 118), and /tf_static once, latched, at the first
 /// stamp (velo_link and camera_color_right relative to camera_color_left, camera_color_left
 /// relative to base_link, which sits at velo_link: the tree's root, REP 105).
+/// Both cameras' images and camera_infos name the left optical frame (stereo_image_proc's
+/// convention: image_geometry's StereoCameraModel requires one frame for the pair).
 /// Every message of a frame carries the frame's stamp in its header and as its bag time.
 /// Topics appear only for what a frame holds: no cloud for an empty scan, no depth message for
 /// an empty depth_sparse / depth_gt.

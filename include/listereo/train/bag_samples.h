@@ -21,8 +21,13 @@ enum class BagRole {
 
 struct BagSamples {
   data::SampleSet samples;
-  std::string description;  ///< "a.bag (120 frames), b.bag (80 frames)"
+  std::string description;  ///< "a.bag (120 frames), b.bag (80 frames, x3)": describeBags
 };
+
+/// Each bag once, in first-seen order, with its frames and how often the list repeats it (a
+/// training list oversamples a small real bag by naming it many times): "a.bag (1 frame, x40),
+/// b.bag (80 frames)". `bags` holds (file name, frames) per listed bag.
+std::string describeBags(const std::vector<std::pair<std::string, std::size_t>>& bags);
 
 /// The cache key of one bag: its identity and the settings that change its samples.
 /// @throws std::runtime_error when the bag does not exist
