@@ -56,7 +56,7 @@ catkin_install_python(PROGRAMS nodes/listereo_rviz DESTINATION ${CATKIN_PACKAGE_
 if(CATKIN_ENABLE_TESTING)
   add_test(NAME rosdep_keys COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_rosdep_keys.sh)
   add_test(NAME catkin_lint COMMAND catkin_lint -W0 --skip-path .ws ${PROJECT_SOURCE_DIR})
-  add_test(NAME launch_files COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_launch.sh)
+  add_test(NAME launch_files COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_launch.py)
   add_test(NAME install_space COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_install.sh ${CMAKE_BINARY_DIR})
   set_tests_properties(install_space PROPERTIES TIMEOUT 300)
 endif()

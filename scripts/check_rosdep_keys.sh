@@ -23,16 +23,23 @@ tags = ("depend", "build_depend", "build_export_depend", "exec_depend", "test_de
 print("\n".join(sorted({e.text.strip() for t in tags for e in ET.parse(sys.argv[1]).getroot().iter(t)})))
 PY
 )
+# One rosdep call for all keys (each call costs seconds): it prints "#ROSDEP[key]" and the Debian
+# packages per resolved key, and an error per key it cannot resolve.
+resolved=$(rosdep resolve $keys --os=debian:bookworm 2>"$tmp/errors" || true)
+# Keys followed by packages (an unresolved key in a batch still gets its "#ROSDEP[key]" line).
+ok_keys=$(awk '/^#ROSDEP\[/ {key = substr($0, 9, length($0) - 9); next} /^#/ {next} NF && key != "" {print key; key = ""}' <<<"$resolved")
 failed=0
 for key in $keys; do
-  if ! resolved=$(rosdep resolve "$key" --os=debian:bookworm 2>/dev/null | grep -v '^#'); then
-    echo "package.xml: rosdep key '$key' does not resolve on Debian" >&2
+  if ! grep -qxF "$key" <<<"$ok_keys"; then
+    echo "package.xml: rosdep key '$key' does not resolve on Debian: $(grep -F "$key" "$tmp/errors" | head -1)" >&2
     failed=1
-    continue
   fi
-  for deb in $resolved; do
-    apt-cache show "$deb" >/dev/null 2>&1 || { echo "package.xml: '$key' -> Debian package '$deb' unknown to apt" >&2; failed=1; }
-  done
-  echo "$key -> $(echo $resolved)"
 done
+debs=$(grep -v '^#' <<<"$resolved" | tr ' ' '\n' | grep -v '^$' | sort -u)
+if ! apt-cache show $debs >/dev/null 2>&1; then  # one call; per package only to name the unknown one
+  for deb in $debs; do
+    apt-cache show "$deb" >/dev/null 2>&1 || { echo "package.xml: a key resolves to '$deb', unknown to apt" >&2; failed=1; }
+  done
+fi
+[ $failed -eq 0 ] && echo "check_rosdep_keys: $(wc -w <<<"$keys") keys resolve to $(wc -w <<<"$debs") Debian packages"
 exit $failed
