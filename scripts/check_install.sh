@@ -17,7 +17,7 @@ cleanup() {
   rm -rf "$tmp"
 }
 trap cleanup EXIT
-fail() { echo "check_install: $*" >&2; tail -n 40 "$tmp/launch.log" 2>/dev/null >&2 || true; exit 1; }
+fail() { echo "check_install: $*" >&2; tail -n 40 "$tmp/launch.log" >&2 2>/dev/null || true; exit 1; }
 
 prefix="$tmp/install"
 cmake --install "$build" --prefix "$prefix" >"$tmp/install.log" 2>&1 || { cat "$tmp/install.log" >&2; fail "cmake --install failed"; }
@@ -52,13 +52,14 @@ run "$prefix/lib/listereo/listereo_train" --print-config >/dev/null 2>"$tmp/trai
 run "$prefix/lib/listereo/kitti_to_bag" object "$share/test/data/kitti_object" -o "$tmp/frame.bag" >"$tmp/bag.log" 2>&1 ||
   { cat "$tmp/bag.log" >&2; fail "installed kitti_to_bag failed"; }
 
-run roslaunch -p "$port" listereo listereo.launch left:=/kitti/camera_color_left right:=/kitti/camera_color_right \
+# Started without the shell function: $! is then the process itself (env execs it), which cleanup kills.
+"${env_clean[@]}" roslaunch -p "$port" listereo listereo.launch left:=/kitti/camera_color_left right:=/kitti/camera_color_right \
   left_image:=/kitti/camera_color_left/image_raw right_image:=/kitti/camera_color_right/image_raw \
   velodyne_points:=/kitti/velo/pointcloud approximate_sync:=false image_transport:=listereo_no_such_plugin \
   >"$tmp/launch.log" 2>&1 &
 pids+=($!)
 for _ in $(seq 100); do run rostopic list >/dev/null 2>&1 && break; sleep 0.3; done
-run rosbag play -q --loop "$tmp/frame.bag" >"$tmp/play.log" 2>&1 &
+"${env_clean[@]}" rosbag play -q --loop "$tmp/frame.bag" >"$tmp/play.log" 2>&1 &
 pids+=($!)
 # One depth image (the nodelet subscribes its inputs once this listens); the model loads first.
 # The launch asks for an image transport whose plugin does not exist: the nodelet must fall back to

@@ -245,7 +245,10 @@ void DenseDepthNodelet::connectSync() {
 }
 
 void DenseDepthNodelet::subscribe() {
-  const image_transport::TransportHints hints(transport_, ::ros::TransportHints(), getPrivateNodeHandle());
+  // transport_ is ~image_transport as checked in onInit: the hints must not read the parameter again
+  // (their default parameter name), or a missing plugin would be asked for after all.
+  const image_transport::TransportHints hints(transport_, ::ros::TransportHints(), getPrivateNodeHandle(),
+                                              "listereo_unused_image_transport");
   const std::uint32_t q = sync_policy_.queue_size;
   sub_left_.subscribe(*it_, "left/image_rect_color", q, hints);
   sub_right_.subscribe(*it_, "right/image_rect_color", q, hints);
