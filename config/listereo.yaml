@@ -24,6 +24,7 @@ points_decimation: 2  # every n-th pixel in each direction goes into `points`
 points_max_range: 80.0  # [m] deeper pixels become NaN points
 mask_above_scan: true   # NaN depth/disparity/points above the LiDAR's top ring, where nothing constrains the network
 mask_above_scan_margin: 2  # [px] rows kept above the highest return, besides half the ring spacing
+mask_saturated: false      # true: NaN (not d_max) where the network's depth saturates (README, "Depth range")
 # Diagnostics ("LiStereo pipeline" on /diagnostics), over a sliding window of wall time (not /clock)
 diagnostic_window: 10.0          # [s]
 diagnostic_min_rate: 1.0         # [Hz] output rate below: WARN (only while an output has subscribers)

@@ -13,6 +13,7 @@
   <arg name="lidar_input" default="cloud" doc="cloud, or sparse_depth for bags with projected depth only" />
   <!-- replay.launch plays the bag once the nodelet and the evaluator listen (the model loads first). -->
   <arg name="evaluator_required" default="true" doc="the launch ends with the evaluator" />
+  <arg name="approximate_sync" default="" doc="empty: the params file's (the evaluator waits for every frame itself)" />
 
   <include file="$(find listereo)/launch/replay.launch">
     <arg name="bag" value="$(arg bag)" />
@@ -22,6 +23,7 @@
     <arg name="device" value="$(arg device)" />
     <arg name="lidar_input" value="$(arg lidar_input)" />
     <arg name="extra_topics" value="$(arg depth_gt)" />
+    <arg name="approximate_sync" value="$(arg approximate_sync)" />
     <arg name="monitor" value="false" />  <!-- the evaluator ends the launch, with its report -->
   </include>
 

@@ -192,6 +192,7 @@ void DenseDepthNodelet::onInit() {
   diagnostics_->setHardwareID(processor_->engine().device().str());
   diagnostics_->add("LiStereo pipeline", this, &DenseDepthNodelet::diagnose);
   health_ = std::make_unique<nodelets::PipelineHealth>(nodelets::readHealthThresholds(pnh));
+  processor_->setMaskSaturated(pnh.param("mask_saturated", false));  // before the worker starts
   depth_stamp_ = std::make_unique<diagnostic_updater::TimeStampStatus>(diagnostic_updater::TimeStampStatusParam(-1, 5));
   diagnostics_->add(*depth_stamp_);
   // Wall timer and force_update: under /clock, ROS timers and Updater::update() stop with the bag.
@@ -432,7 +433,7 @@ void DenseDepthNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& st
   stat.add("output rate [Hz] (wall clock)", health.rate);
   stat.add("drop ratio", health.drop_ratio);
   stat.add("mean latency [s]", health.latency);
-  stat.add("saturated at d_max (NaN) [share]", last_saturated_fraction_);
+  stat.add("share of pixels at d_max", last_saturated_fraction_);
   stat.add("frames processed", frames_done_);
   stat.add("frames dropped", slot_.dropped());
   stat.add("last latency [ms]", last_latency_ms_);

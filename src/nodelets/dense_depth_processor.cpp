@@ -66,9 +66,11 @@ void DenseDepthProcessor::infer(const cv::Mat& left, const cv::Mat& right, const
   result_.disparity.setTo(nan, above);
   result_.confidence.setTo(0.f, above);
   result_.above_scan_fraction = cv::countNonZero(above) / static_cast<double>(above.total());
-  // Depth at the network's ceiling is "d_max or farther": no measurement (README, "Depth range").
+  // Depth at the network's ceiling means "d_max or farther" (README, "Depth range").
+  const double d_max = engine_->config().d_max;
   result_.saturated_fraction =
-      blankSaturatedDepth(result_.depth, result_.disparity, result_.confidence, engine_->config().d_max);
+      mask_saturated_ ? blankSaturatedDepth(result_.depth, result_.disparity, result_.confidence, d_max)
+                      : cv::countNonZero(saturatedDepthMask(result_.depth, d_max)) / static_cast<double>(result_.depth.total());
 }
 
 }  // namespace listereo::nodelets

@@ -21,11 +21,11 @@ struct ProcessorTimings {
 
 struct DenseDepthResult {
   cv::Mat sparse;      ///< CV_32FC1 [m], 0 = none: the projected scan (or the given sparse image)
-  cv::Mat depth;       ///< CV_32FC1 [m] in (0, d_max), NaN above the scan (when masked) and where saturated
-  cv::Mat disparity;   ///< CV_32FC1 [px], NaN above the scan and where saturated
-  cv::Mat confidence;  ///< CV_32FC1 [0,1], 0 above the scan and where saturated
+  cv::Mat depth;       ///< CV_32FC1 [m] in (0, d_max], NaN above the scan (when masked) and at d_max (mask_saturated)
+  cv::Mat disparity;   ///< CV_32FC1 [px], NaN where depth is
+  cv::Mat confidence;  ///< CV_32FC1 [0,1], 0 where depth is NaN
   double above_scan_fraction = 0;  ///< [0,1] share of the pixels blanked above the scan
-  double saturated_fraction = 0;   ///< [0,1] share of the pixels at the network's d_max, blanked (output_messages.h)
+  double saturated_fraction = 0;   ///< [0,1] share of the pixels at the network's d_max (blanked with mask_saturated)
   ProjectionCounts counts;
   ProcessorTimings timings;
 };
@@ -45,6 +45,10 @@ class DenseDepthProcessor {
   const DenseDepthResult& processSparse(const cv::Mat& left, const cv::Mat& right, const cv::Mat& sparse,
                                         const StereoCamera& camera);
 
+  /// Publish NaN (not d_max) where the network saturates (blankSaturatedDepth); off by default: the
+  /// evaluation counts a NaN as a miss, and d_max is close for most saturated pixels (README, "Depth range").
+  void setMaskSaturated(bool mask) { mask_saturated_ = mask; }
+
   const net::Engine& engine() const { return *engine_; }
   const ProjectionOptions& projection() const { return projection_; }
 
@@ -54,6 +58,7 @@ class DenseDepthProcessor {
   std::unique_ptr<net::Engine> engine_;
   ProjectionOptions projection_;
   AboveScanMaskOptions above_scan_;
+  bool mask_saturated_ = false;
   SparseDepth sparse_buffer_;       // reused per frame
   net::EngineOutput engine_output_;  // reused per frame
   DenseDepthResult result_;

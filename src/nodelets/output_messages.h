@@ -16,6 +16,9 @@ namespace listereo::nodelets {
 /// pixels blanked, in [0,1]. All three are CV_32FC1 of one size.
 double blankSaturatedDepth(cv::Mat& depth, cv::Mat& disparity, cv::Mat& confidence, double d_max);
 
+/// The pixels blankSaturatedDepth blanks: CV_8UC1, 255 where depth >= d_max (to float rounding).
+cv::Mat saturatedDepthMask(const cv::Mat& depth, double d_max);
+
 /// CV_32FC1 -> 32FC1 as is (confidence in [0,1]).
 sensor_msgs::Image floatImageMsg(const cv::Mat& image, const std_msgs::Header& header);
 
