@@ -73,7 +73,7 @@ cv::Mat withDepthColourBar(const cv::Mat& colourized, float min_depth, float max
     if (y - last_y < 22 * scale / 0.5) continue;
     last_y = y;
     cv::line(out, {x0 + kBar, y}, {x0 + kBar + 4, y}, cv::Scalar::all(255), 1);
-    const int baseline_y = std::clamp(y + 5, 10, h - 2);
+    const int baseline_y = std::clamp(y + 5, static_cast<int>(24 * scale) + 1, h - 2);  // whole text inside
     cv::putText(out, std::to_string(static_cast<int>(d)) + " m", {x0 + kBar + 6, baseline_y}, cv::FONT_HERSHEY_SIMPLEX,
                 scale, cv::Scalar::all(255), 1, cv::LINE_AA);
   }
