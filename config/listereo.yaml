@@ -18,5 +18,12 @@ static_extrinsic: true  # look the transform up once and reuse it (a rigid mount
 # Outputs
 points_decimation: 2  # every n-th pixel in each direction goes into `points`
 points_max_range: 80.0  # [m] deeper pixels become NaN points
-diagnostic_min_rate: 1.0   # [Hz] below: the depth rate diagnostic warns
-diagnostic_max_rate: 20.0  # [Hz]
+mask_saturated: false      # true: NaN (not d_max) where the network's depth saturates (README, "Depth range")
+# Diagnostics ("LiStereo pipeline" on /diagnostics), over a sliding window of wall time (not /clock)
+diagnostic_window: 10.0          # [s]
+diagnostic_min_rate: 1.0         # [Hz] output rate below: WARN (only while an output has subscribers)
+diagnostic_max_rate: 20.0        # [Hz] above: WARN
+diagnostic_warn_drop_ratio: 0.2  # dropped / (dropped + published) at or above: WARN
+diagnostic_error_drop_ratio: 0.5 # at or above: ERROR
+diagnostic_warn_latency: 1.0     # [s] mean left stamp -> outputs out, at or above: WARN
+diagnostic_error_latency: 5.0    # [s] at or above: ERROR

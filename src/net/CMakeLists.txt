@@ -40,4 +40,3 @@ endif()
 target_sources(listereo_bench PRIVATE ${PROJECT_SOURCE_DIR}/src/tools/bench/bench_net.cpp
   ${PROJECT_SOURCE_DIR}/src/tools/bench/bench_conv_peak.cpp)
 target_link_libraries(listereo_bench listereo_net)
-target_compile_definitions(listereo_bench PRIVATE LISTEREO_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")

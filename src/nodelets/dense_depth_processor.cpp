@@ -2,6 +2,7 @@
 
 #include "input_checks.h"
 #include "listereo/net/profiler.h"
+#include "output_messages.h"
 
 #include <chrono>
 #include <limits>
@@ -79,6 +80,11 @@ void DenseDepthProcessor::infer(const cv::Mat& left, const cv::Mat& right, const
   result_.confidence.setTo(0.f, above);
   result_.above_scan_fraction = cv::countNonZero(above) / static_cast<double>(above.total());
   result_.timings.mask_ms = msSince(t_mask);
+  // Depth at the network's ceiling means "d_max or farther" (README, "Depth range").
+  const double d_max = engine_->config().d_max;
+  result_.saturated_fraction =
+      mask_saturated_ ? blankSaturatedDepth(result_.depth, result_.disparity, result_.confidence, d_max)
+                      : cv::countNonZero(saturatedDepthMask(result_.depth, d_max)) / static_cast<double>(result_.depth.total());
 }
 
 }  // namespace listereo::nodelets

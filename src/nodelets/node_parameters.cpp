@@ -138,14 +138,22 @@ ParameterReport checkNodeParameters(const ParamValues& given, unsigned cores) {
   r.boolean("static_extrinsic", p.static_extrinsic);
   r.integer("points_decimation", p.points_decimation, 1, " (1 = every pixel)");
   r.real("points_max_range", p.points_max_range, true, " [m]");
-  r.real("diagnostic_min_rate", p.diagnostic_min_rate, true, " [Hz]");
-  r.real("diagnostic_max_rate", p.diagnostic_max_rate, true, " [Hz]");
+  r.boolean("mask_saturated", p.mask_saturated);
+  r.real("diagnostic_min_rate", p.health.min_rate, true, " [Hz]");
+  r.real("diagnostic_max_rate", p.health.max_rate, true, " [Hz]");
+  r.real("diagnostic_warn_drop_ratio", p.health.warn_drop_ratio, true, "");
+  r.real("diagnostic_error_drop_ratio", p.health.error_drop_ratio, true, "");
+  r.real("diagnostic_warn_latency", p.health.warn_latency, true, " [s]");
+  r.real("diagnostic_error_latency", p.health.error_latency, true, " [s]");
+  r.real("diagnostic_window", p.health.window, true, " [s]");
 
   for (const std::string& e : p.pipeline.problems()) report.errors.push_back("~" + e);
   if (p.tf_timeout < 0) report.errors.push_back("~tf_timeout = " + number(p.tf_timeout) + " [s]: must be >= 0");
-  if (p.diagnostic_min_rate > p.diagnostic_max_rate)
-    report.errors.push_back("~diagnostic_min_rate = " + number(p.diagnostic_min_rate) + " and ~diagnostic_max_rate = " +
-                            number(p.diagnostic_max_rate) + " [Hz]: the minimum must not exceed the maximum");
+  if (p.health.min_rate > p.health.max_rate)
+    report.errors.push_back("~diagnostic_min_rate = " + number(p.health.min_rate) + " and ~diagnostic_max_rate = " +
+                            number(p.health.max_rate) + " [Hz]: the minimum must not exceed the maximum");
+  if (p.health.warn_drop_ratio > p.health.error_drop_ratio || p.health.warn_latency > p.health.error_latency)
+    report.errors.push_back("~diagnostic_warn_* above ~diagnostic_error_*: a WARN threshold must not exceed its ERROR one");
 
   // More threads than cores only adds contention; tens of thousands hang the start-up.
   const int available = static_cast<int>(std::max(1u, cores));

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "listereo/core/pipeline_options.h"
+#include "pipeline_health.h"
 
 namespace listereo::nodelets {
 
@@ -47,7 +48,9 @@ struct NodeParameters {
   bool static_extrinsic = true;
   int points_decimation = 2;
   double points_max_range = 80.0;  ///< [m]
-  double diagnostic_min_rate = 1.0, diagnostic_max_rate = 20.0;  ///< [Hz]
+  bool mask_saturated = false;  ///< NaN (not d_max) where the network's depth saturates
+  /// The pipeline diagnostic (pipeline_health.h): rate, drop ratio and latency over a window of wall time.
+  HealthThresholds health;
 };
 
 struct ParameterReport {

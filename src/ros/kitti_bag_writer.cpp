@@ -74,6 +74,9 @@ struct KittiBagWriter::Impl {
     Eigen::Isometry3d T_left_right = Eigen::Isometry3d::Identity();
     T_left_right.translation() = Eigen::Vector3d(calib.camera.baseline, 0, 0);  // right camera at +x
     tf.transforms.push_back(transformMsg(T_left_right, names::kLeftFrame, names::kRightFrame, stamp));
+    // REP 105's vehicle frame, at the Velodyne with its axes (x forward, z up): base_link is the root,
+    // so rviz and the tools can use it as the fixed frame. (KITTI's Velodyne is 1.73 m above the road.)
+    tf.transforms.push_back(transformMsg(calib.T_cam_velo.inverse(), names::kBaseFrame, names::kLeftFrame, stamp));
     bag.write(names::kTfStatic, stamp, tf, latchedConnectionHeader<tf2_msgs::TFMessage>(names::kTfStatic));
   }
 
@@ -123,7 +126,10 @@ void KittiBagWriter::write(const StereoLidarFrame& frame) {
   const auto seq = static_cast<std::uint32_t>(d.frames);
   // Convert everything first: a malformed scan must not leave half a frame in the bag.
   const auto left_header = header(names::kLeftFrame, stamp, seq);
-  const auto right_header = header(names::kRightFrame, stamp, seq);
+  // The right camera's messages name the left optical frame, as stereo_image_proc requires
+  // (image_geometry's StereoCameraModel: one frame for the pair; the right camera's offset is in its
+  // camera_info, P(0,3) = -fx*B). camera_color_right stays in /tf_static for other consumers.
+  const auto right_header = header(names::kLeftFrame, stamp, seq);
   sensor_msgs::PointCloud2 cloud;
   if (frame.scan.size() > 0) cloud = cloudFromLidarScan(frame.scan, header(names::kVeloFrame, stamp, seq));
 

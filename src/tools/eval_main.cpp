@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "listereo/core/package_paths.h"
 #include "listereo/eval/evaluator.h"
 #include "listereo/eval/listereo_method.h"
 #include "listereo/eval/report.h"
@@ -33,7 +34,7 @@ struct Args {
   std::string device = "auto";
   int threads = 0;
   std::string lidar = "auto";
-  std::string pipeline = std::string(LISTEREO_CONFIG_DIR) + "/pipeline.yaml";
+  std::string pipeline;  // "": the package's config/pipeline.yaml, found at run time (package_paths.h)
   bool skip_bad_frames = false;
 };
 
@@ -137,7 +138,7 @@ int main(int argc, char** argv) {
   std::string error;
   if (!parse(argc, argv, args, error)) return usage(error);
   try {
-    args.options.pipeline = loadPipelineOptions(args.pipeline);
+    args.options.pipeline = loadPipelineOptions(args.pipeline.empty() ? packageFile("config/pipeline.yaml") : args.pipeline);
     eval::Evaluator evaluator(makeMethods(args), args.options);
     std::size_t skipped = 0;
     // One frame that cannot be scored (a malformed message, a frame without a target) stops the run,

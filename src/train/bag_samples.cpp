@@ -1,5 +1,6 @@
 #include "listereo/train/bag_samples.h"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <ostream>
@@ -75,6 +76,7 @@ void addBagSamples(BagSamples& result, const std::vector<std::string>& bags, con
   const ros::BagFrameReader reader(readerOptions(config, role));
   const ProjectionOptions projection = projectionOptions(config);
   const bool need_gt = role == BagRole::kTraining && config.supervised();
+  std::vector<std::pair<std::string, std::size_t>> listed;  // this call's bags, for the description
   for (const std::string& bag : bags) {
     if (!fs::is_regular_file(bag)) throw std::runtime_error("bag " + bag + " does not exist");
     // A bag read in another role (without its ground truth) keeps its own cache: both stay valid.
@@ -107,11 +109,30 @@ void addBagSamples(BagSamples& result, const std::vector<std::string>& bags, con
     } else {
       out << "using the cache of " << bag << " (" << cache.size() << " samples)\n";
     }
-    result.description += (result.description.empty() ? "" : ", ") + fs::path(bag).filename().string() +
-                          (role == BagRole::kSelfSupervisedTraining ? " self-supervised" : "") + " (" +
-                          std::to_string(cache.size()) + " frames)";
+    listed.emplace_back(fs::path(bag).filename().string() + (role == BagRole::kSelfSupervisedTraining ? " self-supervised" : ""),
+                        cache.size());
     result.samples.add(std::move(cache));
   }
+  const std::string described = describeBags(listed);
+  result.description += (result.description.empty() || described.empty() ? "" : ", ") + described;
+}
+
+std::string describeBags(const std::vector<std::pair<std::string, std::size_t>>& bags) {
+  struct Entry {
+    std::string name;
+    std::size_t frames, times;
+  };
+  std::vector<Entry> entries;
+  for (const auto& [name, frames] : bags) {
+    auto it = std::find_if(entries.begin(), entries.end(), [&](const Entry& e) { return e.name == name && e.frames == frames; });
+    if (it == entries.end()) entries.push_back({name, frames, 1});
+    else ++it->times;
+  }
+  std::string s;
+  for (const Entry& e : entries)
+    s += (s.empty() ? "" : ", ") + e.name + " (" + std::to_string(e.frames) + (e.frames == 1 ? " frame" : " frames") +
+         (e.times > 1 ? ", x" + std::to_string(e.times) : "") + ")";
+  return s;
 }
 
 }  // namespace listereo::train

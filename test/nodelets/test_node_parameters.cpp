@@ -40,6 +40,11 @@ TEST(NodeParameters, DefaultsAndTheShippedConfigPass) {
                                {"points_decimation", ParamValue::of(2)}, {"points_max_range", ParamValue::of(80.0)},
                                {"mask_above_scan", ParamValue::of(true)}, {"mask_above_scan_margin", ParamValue::of(2)},
                                {"diagnostic_min_rate", ParamValue::of(1.0)}, {"diagnostic_max_rate", ParamValue::of(20.0)},
+                               {"mask_saturated", ParamValue::of(false)}, {"diagnostic_window", ParamValue::of(10.0)},
+                               {"diagnostic_warn_drop_ratio", ParamValue::of(0.2)},
+                               {"diagnostic_error_drop_ratio", ParamValue::of(0.5)},
+                               {"diagnostic_warn_latency", ParamValue::of(1.0)},
+                               {"diagnostic_error_latency", ParamValue::of(5.0)},
                                {"model", ParamValue::of("/m.pt")},       {"diagnostic_period", ParamValue::of(1.0)},
                                {"compressed/mode", ParamValue::of("unchanged")}};
   const ParameterReport r = checkNodeParameters(shipped, 8);

@@ -72,7 +72,7 @@ TEST(KittiBagWriter, TwoFramesReadBackWithRosbag) {
         EXPECT_EQ(img->encoding, "bgr8");
         const cv::Mat expected = m.getTopic() == names::kLeftImage ? f.left : f.right;
         EXPECT_EQ(cv::norm(colorImageFromMsg(*img), expected, cv::NORM_INF), 0.0);
-        EXPECT_EQ(img->header.frame_id, m.getTopic() == names::kLeftImage ? names::kLeftFrame : names::kRightFrame);
+        EXPECT_EQ(img->header.frame_id, names::kLeftFrame);  // both cameras: stereo_image_proc's one frame
       } else {
         EXPECT_EQ(img->encoding, "32FC1");
         EXPECT_EQ(img->header.frame_id, names::kLeftFrame);
@@ -90,7 +90,7 @@ TEST(KittiBagWriter, TwoFramesReadBackWithRosbag) {
       EXPECT_EQ(info->R[4], 1.0);
       const bool right = m.getTopic() == names::kRightInfo;
       EXPECT_NEAR(info->P[3], right ? -25.0 : 0.0, 1e-12);
-      EXPECT_EQ(info->header.frame_id, right ? names::kRightFrame : names::kLeftFrame);
+      EXPECT_EQ(info->header.frame_id, names::kLeftFrame);  // StereoCameraModel requires one frame
     } else if (auto cloud = m.instantiate<sensor_msgs::PointCloud2>()) {
       EXPECT_EQ(cloud->header.frame_id, names::kVeloFrame);
       ASSERT_EQ(cloud->fields.size(), 5u);
@@ -101,11 +101,16 @@ TEST(KittiBagWriter, TwoFramesReadBackWithRosbag) {
       EXPECT_EQ(back.xyzi, f.scan.xyzi);
       EXPECT_EQ(back.ring, f.scan.ring);
     } else if (auto tf = m.instantiate<tf2_msgs::TFMessage>()) {
-      ASSERT_EQ(tf->transforms.size(), 2u);
+      ASSERT_EQ(tf->transforms.size(), 3u);
       for (const auto& t : tf->transforms) {
-        EXPECT_EQ(t.header.frame_id, names::kLeftFrame);
         EXPECT_EQ(nsFromRosTime(t.header.stamp), kStamp0);
         const Eigen::Isometry3d T = tf2::transformToEigen(t);
+        if (t.child_frame_id == names::kLeftFrame) {  // REP 105: base_link is the root, at velo_link
+          EXPECT_EQ(t.header.frame_id, names::kBaseFrame);
+          EXPECT_LT((T.matrix() - calib.T_cam_velo.inverse().matrix()).cwiseAbs().maxCoeff(), 1e-12);
+          continue;
+        }
+        EXPECT_EQ(t.header.frame_id, names::kLeftFrame);
         if (t.child_frame_id == names::kVeloFrame) {
           EXPECT_LT((T.matrix() - calib.T_cam_velo.matrix()).cwiseAbs().maxCoeff(), 1e-12);
         } else {
