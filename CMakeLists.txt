@@ -31,7 +31,7 @@ catkin_package(
 # Where the bundled fixtures live (tests, bench, demo); tools take --data to override.
 set(LISTEREO_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/test/data")
 
-# One folder per layer (ARCHITECTURE.md); each owns its library, tools and tests.
+# One folder per layer (README, "Layout"); each owns its library, tools and tests.
 # Order matters: later layers add their benchmarks to listereo_bench (defined in src/tools).
 # Test helpers shared by the layers (test/common).
 include_directories(${PROJECT_SOURCE_DIR}/test)

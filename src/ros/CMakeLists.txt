@@ -1,4 +1,4 @@
-# listereo_ros: the only library that includes ROS headers (ARCHITECTURE.md): message
+# listereo_ros: the only library that includes ROS headers (the layering of README "Layout"): message
 # conversions, the kitti2bag-layout bag writer, the bag reader with its message_filters sync,
 # and the KITTI importer behind the kitti_to_bag tool.
 add_library(listereo_ros

@@ -9,7 +9,7 @@
 
 namespace listereo::ros {
 
-/// kitti2bag's names (ARCHITECTURE.md), plus the depth-completion topics of this package.
+/// kitti2bag's names (what replay.launch expects by default), plus the depth-completion topics of this package.
 namespace kitti_names {
 inline constexpr const char* kLeftImage = "/kitti/camera_color_left/image_raw";
 inline constexpr const char* kLeftInfo = "/kitti/camera_color_left/camera_info";
