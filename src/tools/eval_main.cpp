@@ -189,7 +189,7 @@ int main(int argc, char** argv) {
         } catch (const std::exception& e) {
           // rosbag's own words for a bag whose recorder was killed; say what fixes it.
           const std::string what = e.what();
-          if (what.find("unindexed") != std::string::npos || what.find("ndex") != std::string::npos)
+          if (what.find("unindexed") != std::string::npos)
             throw std::runtime_error(what + " (a truncated or unindexed bag: `rosbag reindex " + bag + "` repairs it)");
           throw;
         }

@@ -288,13 +288,11 @@ TrainConfig loadTrainConfig(const std::string& path) {
     } catch (const std::runtime_error& e) {
       throw std::invalid_argument("train config " + path + ": " + e.what());
     }
+    // Start from the file, then take the train YAML's own pipeline keys again (fromYaml read and checked them).
     const YAML::Node root = YAML::Load(text.str());
-    forEachPipelineKey(file, [&](const char* key, const auto& value, const char*) {
-      if (root[key]) return;
-      forEachPipelineKey(c.pipeline_options, [&](const char* k, auto& field, const char*) {
-        if constexpr (std::is_same_v<std::decay_t<decltype(field)>, std::decay_t<decltype(value)>>)
-          if (std::string(k) == key) field = value;
-      });
+    c.pipeline_options = file;
+    forEachPipelineKey(c.pipeline_options, [&](const char* key, auto& field, const char*) {
+      if (root[key]) field = root[key].as<std::decay_t<decltype(field)>>();
     });
   }
   c.model_config = resolve(dir, c.model_config);
