@@ -12,9 +12,12 @@ set(net_sources
   disparity_regression.cpp
   refinement.cpp
   convex_upsampling.cpp
+  lidar_fill.cpp
+  fill_fusion.cpp
   listereo_net.cpp
   losses.cpp
   checkpoint.cpp
+  weight_transfer.cpp
   preprocessing.cpp
   inference_copy.cpp
   engine.cpp
@@ -28,7 +31,7 @@ install(TARGETS listereo_net
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  foreach(t model_config layers net_shapes losses training checkpoint engine)
+  foreach(t model_config layers net_shapes losses training checkpoint engine fill_fusion)
     catkin_add_gtest(test_net_${t} ${PROJECT_SOURCE_DIR}/test/net/test_${t}.cpp)
     target_link_libraries(test_net_${t} listereo_net gtest_main)
     target_compile_definitions(test_net_${t} PRIVATE LISTEREO_TEST_DATA="${LISTEREO_DATA_DIR}"

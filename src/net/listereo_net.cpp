@@ -64,6 +64,8 @@ LiStereoNetImpl::LiStereoNetImpl(const ModelConfig& c) : config_(c) {
     refinement->correction->conv->weight.zero_();  // starts as the identity on the soft argmax
   }
   if (upsampling) upsampling->startAsBilinear();
+  if (c.fill_fusion_channels > 0)
+    fill_fusion = register_module("fill_fusion", FillFusion(c.fill_fusion_channels, c.fill_levels, c.maxDisparity(), s));
 }
 
 NetOutput LiStereoNetImpl::forward(const torch::Tensor& left, const torch::Tensor& right,
@@ -162,6 +164,15 @@ NetOutput LiStereoNetImpl::forward(const torch::Tensor& left, const torch::Tenso
     StageScope scope("upsample_depth");
     out.disparity = upsampling ? upsampling->forward(x, l, disparity_lowres).narrow(2, 0, H).narrow(3, 0, W)
                                : toInputSize(disparity_lowres, H, W);
+  }
+  if (fill_fusion) {
+    StageScope scope("fill_fusion");
+    const torch::Tensor lidar_full =
+        lidarDisparity(sparse_inverted, focal_baseline, config_.d_max, config_.maxDisparity(), 1).disparity;
+    FillFusionOutput fused = fill_fusion->forward(out.disparity, left, lidar_full);
+    out.disparity_network = out.disparity;
+    out.fill_weights = fused.weights;
+    out.disparity = fused.disparity;
   }
   out.depth = disparityToDepth(out.disparity, focal_baseline, config_.d_max);
   return out;

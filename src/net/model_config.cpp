@@ -33,6 +33,8 @@ void forEachField(Config& c, F&& f) {
   f("refinement_channels", c.refinement_channels);
   f("upsampling_channels", c.upsampling_channels);
   f("lidar_skip", c.lidar_skip);
+  f("fill_fusion_channels", c.fill_fusion_channels);
+  f("fill_levels", c.fill_levels);
   f("stereo", c.stereo);
   f("lidar_conv", c.lidar_conv);
   f("d_max", c.d_max);
@@ -106,6 +108,8 @@ void ModelConfig::validate() const {
   require(disparity_bins >= 2, "disparity_bins must be >= 2");
   require(refinement_channels >= 0, "refinement_channels must be >= 0 (0: no refinement)");
   require(upsampling_channels >= 0, "upsampling_channels must be >= 0 (0: bilinear)");
+  require(fill_fusion_channels >= 0, "fill_fusion_channels must be >= 0 (0: no fill fusion)");
+  require(fill_levels >= 0 && fill_levels <= 10, "fill_levels must be in 0..10 (cells up to 2^fill_levels px)");
   require(!lidar_skip || lidar_conv == LidarConv::regular, "lidar_skip needs lidar_conv: regular");
   require(d_max > 0.f, "d_max must be > 0 [m]");
   require(leaky_relu_slope >= 0.f && leaky_relu_slope < 1.f, "leaky_relu_slope must be in [0, 1)");

@@ -8,6 +8,7 @@
 #include "listereo/net/correlation.h"
 #include "listereo/net/decoder.h"
 #include "listereo/net/feature_branch.h"
+#include "listereo/net/fill_fusion.h"
 #include "listereo/net/layers.h"
 #include "listereo/net/model_config.h"
 #include "listereo/net/pyramid_pooling.h"
@@ -22,8 +23,12 @@ struct NetOutput {
   torch::Tensor probabilities;     ///< [B, K, Hp/s, Wp/s] softmax over K
   torch::Tensor disparity_lowres;  ///< [B, 1, Hp/s, Wp/s] soft argmax [px, full-resolution units]
   torch::Tensor disparity;         ///< [B, 1, H, W] [px]: the soft argmax (plus the refinement's correction, if any),
-                                   ///< upsampled (bilinearly, or by the learned convex weights)
+                                   ///< upsampled (bilinearly, or by the learned convex weights), then fused with
+                                   ///< the LiDAR fills when the model has a fill fusion
   torch::Tensor depth;             ///< [B, 1, H, W] [m] = f*B / disparity, at most d_max
+  /// With the fill fusion only (else undefined): the network's own upsampled disparity [B, 1, H, W] [px],
+  /// and the fusion's weights [B, 3, H, W] of the network, the mean fill and the nearest fill.
+  torch::Tensor disparity_network, fill_weights;
 };
 
 /// The LiStereo network (see docs/network.md for the module list and shapes).
@@ -62,6 +67,7 @@ struct LiStereoNetImpl : torch::nn::Module {
   ConvLayer head{nullptr};  ///< plain convolution to disparity_bins channels
   DisparityRefinement refinement{nullptr};  ///< refinement_channels > 0
   ConvexUpsampling upsampling{nullptr};     ///< upsampling_channels > 0 and output_stride > 1
+  FillFusion fill_fusion{nullptr};          ///< fill_fusion_channels > 0
 
  private:
   ModelConfig config_;

@@ -60,6 +60,11 @@ struct ModelConfig {
   /// false: the decoder's skips come from the left image branch (the paper). true: the LiDAR branch's 1/4
   /// features join them at 1/4 (lidar_conv regular only; not in the paper; docs/network.md).
   bool lidar_skip = false;
+  /// 0: the network's disparity is the output (the paper). > 0: width of a full-resolution fill fusion that
+  /// weighs, per pixel, the network's disparity against two classical fills of the LiDAR (net/fill_fusion.h;
+  /// not in the paper; docs/network.md).
+  int fill_fusion_channels = 0;
+  int fill_levels = 6;                      ///< the fills' pyramid: cells up to 2^fill_levels px wide
 
   // --- variants and constants
   bool stereo = true;                       ///< false: LiMono (no right branch, no correlation)
