@@ -1,5 +1,5 @@
 # LiStereo lite: every component of the paper's network, smaller, for a CPU (docs/network.md says
-# what each choice costs). Target: <= 250 ms per 1242x375 KITTI frame on 2 cores (docs/BENCHMARKS.md).
+# what each choice costs). Target: <= 250 ms per 1242x375 KITTI frame on 2 cores (docs/BENCHMARKS.md, "Network").
 name: lite
 backbone: resnet18            # basic blocks (3x3, 3x3)
 stem_channels: 16
@@ -18,7 +18,7 @@ decoder_channels: [32, 32, 32, 32]
 disparity_bins: 49            # 0..192 px in 4 px steps (1 px steps at 1/4 scale)
 output_stride: 4              # distribution at 1/4 resolution, disparity upsampled bilinearly
 refinement_channels: 0        # 32: a residual refinement at 1/4 that sees the LiDAR (not in the paper; docs/network.md):
-                              # a better network alone, a worse one anchored, in a 60-min run (docs/BENCHMARKS.md)
+                              # a better network alone, a worse one anchored, in a 60-min run (docs/experiments.md)
 upsampling_channels: 0        # 32: learned convex upsampling from 1/4 instead of bilinear (not in the paper;
                               # docs/network.md): better at 10-40 m, worse at 40-80 m in a 60-min run
 lidar_skip: false             # true: the LiDAR branch's 1/4 features join the decoder's 1/4 skip (not in the paper):

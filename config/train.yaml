@@ -70,7 +70,7 @@ log_every: 10              # steps between progress lines
 threads: 0                 # torch intra-op threads, 0 = all cores
 device: cpu                # cpu | cuda | cuda:N
 precision: auto            # auto | float32 | bfloat16 (autocast-style mixed precision; auto: where the CPU has bf16)
-channels_last: false       # NHWC activations: 0.8x the NCHW speed on a Zen 2 (AVX2) VM, docs/BENCHMARKS.md; try on AVX-512
+channels_last: false       # NHWC activations: 0.8x the NCHW speed on a Zen 2 (AVX2) VM, docs/experiments.md; try on AVX-512
 val_max_frames: 0          # validation frames per epoch, 0 = all
 val_baselines: [ip_basic]  # listereo_eval baselines scored once, for reference
 max_steps: 0               # stop after this many steps in total (a quick run), 0 = all epochs

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The nodelet's benchmarks (docs/BENCHMARKS.md, [nodelet]): end-to-end latency of the LiStereo
+# The nodelet's benchmarks (docs/BENCHMARKS.md, "Node"): end-to-end latency of the LiStereo
 # nodelet on a full-size replay at 10 Hz, next to ROS's stereo_image_proc on the same replay
 # (the peer a user would otherwise run), and a soak of the nodelet's resident memory.
 #

@@ -6,7 +6,7 @@
 # LiDAR-only IP-Basic and stereo-only SGBM baselines.
 #   scripts/train_ablation.sh [OUT] [BUDGET_S] [MODEL_YAML] [CROP]
 #   (default out/ablation, 3600 s, config/model_lite.yaml, 352x368 bottom crops: WIDTHxHEIGHT; the 512x256
-#   crops of the first runs never showed the network the image above the far band, docs/BENCHMARKS.md)
+#   crops of the first runs never showed the network the image above the far band, docs/experiments.md)
 # LIDAR=vlp16 (or hdl32) renders the streets with that sensor instead of the HDL-64 (the cheap-LiDAR case: wide
 # gaps between the rings, where only the photometric term supervises).
 # Needs the build (make build). Data: 13 streets of 40 frames (seeds 1-13), validation street 999,

@@ -18,7 +18,7 @@ add_executable(kitti_to_bag ${PROJECT_SOURCE_DIR}/src/tools/kitti_to_bag_main.cp
 target_link_libraries(kitti_to_bag listereo_ros)
 install(TARGETS kitti_to_bag RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
-# Bag write/read/import timings in listereo_bench (docs/BENCHMARKS.md, "ROS: bags").
+# Bag write/read/import timings in listereo_bench (docs/BENCHMARKS.md, "Components").
 target_sources(listereo_bench PRIVATE ${PROJECT_SOURCE_DIR}/src/tools/bench/bench_ros.cpp)
 target_link_libraries(listereo_bench listereo_ros)
 

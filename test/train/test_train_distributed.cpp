@@ -236,7 +236,7 @@ TEST(TrainingStepTest, ChannelsLastAndBfloat16AutocastKeepTheStep) {
   EXPECT_NEAR(nhwc.losses.total, nchw.losses.total, 1e-4 * nchw.losses.total);
   // The sums run in another order (oneDNN's NHWC kernels, BatchNorm over NHWC). Below 0.1 % of the norm with the
   // photometric loss on [-1, 1] images; 0.44 % since it is on [0, 1] (the SSIM fix; the loss itself stays within
-  // 1e-4): under 1 % here, and a closer look is a note on [throughput] (training keeps channels_last off).
+  // 1e-4): under 1 % here; not examined further (training keeps channels_last off).
   const double relative = ((nhwc.head_grad - nchw.head_grad).norm() / nchw.head_grad.norm()).item<double>();
   EXPECT_LE(relative, 1e-2);
   const StepResult bf16 = oneStep("bfloat16", true);
