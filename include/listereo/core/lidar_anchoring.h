@@ -6,7 +6,8 @@
 /// offset over a surface. The log-ratio r = log(lidar / predicted) at every LiDAR pixel is spread
 /// over the image by normalised convolution at two scales, and the prediction is multiplied by
 /// exp(r̄). Pixels far from any return keep the prediction (a prior weight pulls r̄ to 0 there); the
-/// shape between returns is still the network's. Off in the paper configuration; see docs/network.md.
+/// shape between returns is still the network's. It is a pipeline setting, not part of a model: on by default for
+/// every model the node loads (`lidar_anchoring` in config/pipeline.yaml); see docs/network.md.
 
 #include <opencv2/core.hpp>
 
@@ -14,8 +15,8 @@ namespace listereo {
 
 struct LidarAnchoringOptions {
   bool enabled = true;
-  // Chosen on synthetic streets 999 and 1001 with the shipped model (docs/network.md); neither the
-  // held-out street 1000 nor the real frames were used.
+  // Chosen on synthetic streets 999 and 1001 with an earlier lite model, before the shipped one, and not
+  // re-tuned since (docs/network.md); neither the held-out street 1000 nor the real frames were used.
   double sigma_near = 2.0;      ///< [px] Gaussian scale of the local correction (LiDAR rows are 2-5 px apart)
   double sigma_far = 24.0;      ///< [px] scale of the fallback correction, where local returns are missing
   double far_weight = 0.5;      ///< weight of the far scale relative to the near one
