@@ -1,5 +1,5 @@
 <launch>
-  <!-- Offline training from bags with listereo_train (see the README's "Training" section). The tool
+  <!-- Offline training from bags with listereo_train (see docs/training.md). The tool
        reads the bags itself with the rosbag API: no bag is played and no topic is subscribed, so
        this launch needs no sensors. Ctrl-C writes a checkpoint; resume:=true continues the run in
        output_dir exactly. Any other key of config/train.yaml: args:="epochs=3 batch_size=4". -->
