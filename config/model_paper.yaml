@@ -1,4 +1,5 @@
-# LiStereo, the paper's configuration (Zhang et al.; docs/network.md). Every field is in ModelConfig
+# LiStereo, the paper's configuration (Zhang et al.; docs/method.md lists the paper's numbers and the
+# choices it leaves open, docs/network.md the shapes). Every field is in ModelConfig
 # (include/listereo/net/model_config.h); a checkpoint stores the configuration it was trained with.
 name: paper
 backbone: resnet50            # bottlenecks (1x1, 3x3, 1x1), expansion 4

@@ -1,4 +1,4 @@
-# listereo_train: the paper's training settings (Zhang et al., LiStereo; docs/network.md). Every key can
+# listereo_train: the paper's training settings (Zhang et al., LiStereo; docs/method.md, "Training"). Every key can
 # be overridden on the command line: `--epochs 3` or `--set epochs=3`; `listereo_train --list-keys`
 # prints them all. Relative paths in this file are relative to this file's folder.
 
