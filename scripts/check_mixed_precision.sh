@@ -2,8 +2,8 @@
 # The mixed-precision training check (docs/experiments.md, "Channels-last, folded BatchNorm, bfloat16"): the
 # same lite run (same seed, data, crops, batch) trained twice for STEPS steps, once as the reference
 # (float32, NCHW) and once optimised (channels-last, precision PRECISION: bfloat16 autocast by default),
-# and the two loss curves compared: the mean total
-# loss of each block of 20 steps must stay within TOL (relative, default 0.05) of the reference's.
+# and the two loss curves compared: the mean total loss of each block of 20 steps must stay within TOL
+# (relative, default 0.05) of the reference's.
 #   scripts/check_mixed_precision.sh [OUT] [STEPS] [PRECISION] [TOL]
 #   (default out/mixed_precision, 500 steps, bfloat16, 0.05). Where the CPU has no bf16 (no avx512_bf16 or
 #   amx_bf16 flag) bfloat16 is emulated and slow: pass PRECISION=float32 to check the layout alone, or fewer steps.
