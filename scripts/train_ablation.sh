@@ -2,8 +2,8 @@
 # The photometric-loss ablation (docs/experiments.md, "Training ablations"), reproducible: two lite
 # models trained self-supervised from the same initialisation, data and settings, one with the
 # photometric loss (beta 0.5, the paper) and one without (beta 0), side by side with one thread each
-# for the same wall-clock budget (both share the machine alike), then scored with listereo_eval on held-out synthetic streets against the
-# LiDAR-only IP-Basic and stereo-only SGBM baselines.
+# for the same wall-clock budget (both share the machine alike), then scored with listereo_eval on
+# held-out synthetic streets against the LiDAR-only IP-Basic and stereo-only SGBM baselines.
 #   scripts/train_ablation.sh [OUT] [BUDGET_S] [MODEL_YAML] [CROP]
 #   (default out/ablation, 3600 s, config/model_lite.yaml, 352x368 bottom crops: WIDTHxHEIGHT; the 512x256
 #   crops of the first runs never showed the network the image above the far band, docs/experiments.md)
