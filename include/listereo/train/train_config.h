@@ -83,8 +83,8 @@ struct TrainConfig {
   /// auto | float32 | bfloat16: bfloat16 = autocast-style mixed precision (convolutions in bf16, float32
   /// master weights, Adam state, distribution and losses); auto = bfloat16 where the CPU has bf16 (net/inference_copy.h)
   std::string precision = "auto";
-  /// NHWC activations (the weights stay NCHW). Off by default: 0.8x the NCHW steps/s on vm2's Zen 2 (docs/experiments.md,
-  /// "Channels-last, folded BatchNorm, bfloat16"); try it on an AVX-512 CPU.
+  /// NHWC activations (the weights stay NCHW). Off by default: 0.8x the NCHW steps/s on vm2's Zen 2
+  /// (docs/experiments.md, "Channels-last, folded BatchNorm, bfloat16"); try it on an AVX-512 CPU.
   bool channels_last = false;
   int val_max_frames = 0;       ///< validation frames per epoch, 0 = all
   std::vector<std::string> val_baselines{"ip_basic"};  ///< listereo_eval baselines scored once for reference

@@ -1,7 +1,8 @@
 // This CPU's throughput for one 3x3 convolution, as LibTorch/oneDNN gives it: NCHW vs channels-last
 // (NHWC), float32 vs bfloat16, forward (batch 1, the lite network's widths at 1/8, 1/4, 1/2 of a KITTI
 // frame) and forward + backward (batch 4, the same widths at 1/8, 1/4, 1/2 of a 256x1024 training crop).
-// The network's figures are stated as fractions of these (docs/experiments.md, "Channels-last, folded BatchNorm, bfloat16").
+// The network's figures are stated as fractions of these (docs/experiments.md, "Channels-last, folded
+// BatchNorm, bfloat16").
 #include <string>
 #include <vector>
 
