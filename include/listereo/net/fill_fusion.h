@@ -1,8 +1,8 @@
 #pragma once
 /// @file FillFusion (not in the paper; fill_fusion_channels > 0): a full-resolution stage that
 /// chooses, pixel by pixel, between the network's upsampled disparity and two classical fills of
-/// the LiDAR (lidar_fill.h), with weights a small convolutional net computes from the image, the
-/// three candidates and how far the pixel is from a return. Why: the network predicts at 1/4 and
+/// the LiDAR (lidar_fill.h), with weights a small convolutional net computes at half resolution from the
+/// image, the three candidates and how far the pixel is from a return. Why: the network predicts at 1/4 and
 /// blurs the edges that a fill keeps next to dense returns; with this stage the output is never
 /// bound to that blur where the LiDAR is dense, and uses stereo between the rings (docs/network.md).
 

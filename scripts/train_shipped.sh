@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Trains the shipped lite model (models/MODEL.md) from scratch, reproducibly: synthetic streets only
+# (no real frame enters training, so every bundled real KITTI frame is an unseen test frame),
+# supervised on the streets' ground truth with the paper's photometric and smoothness terms beside
+# it, with LiDAR pattern and image augmentation; then scores it (scripts/eval_protocols.sh).
+#   scripts/train_shipped.sh [OUT] [BUDGET_S]     (default out/shipped, 3600 s of wall clock)
+# The run stops at the budget (SIGINT: the trainer writes its checkpoint); the model is the checkpoint at
+# the end of the budget: no choice among checkpoints, so no test frame decides anything.
+# Data (about 4.5 GB in OUT/data): 12 training streets of 30 frames whose rigs differ (camera height,
+# focal length, image noise, LiDAR: hdl64, hdl32, vlp16), validation street 999 (watched, never in a
+# loss), held-out test streets 1001 (hdl32) and 1003 (vlp16) besides eval_protocols.sh's 1000 and 1002.
+set -euo pipefail
+out=$(mkdir -p "${1:-$(dirname "$0")/../out/shipped}" && cd "${1:-$(dirname "$0")/../out/shipped}" && pwd)
+budget=${2:-3600}
+source "$(dirname "$0")/ros_env.sh" "${LISTEREO_TRAIN_PORT:-11574}"
+mkdir -p "$out/data"
+
+echo "== data (skipped where the bag exists)"
+sim() { local bag=$1; shift; [ -f "$out/data/$bag" ] || rosrun listereo listereo_sim --out "$out/data/$bag" --threads 2 "$@" | tail -1; }
+heights=(1.65 1.45 1.85 1.55 1.75 1.65 1.50 1.80 1.60 1.70 1.40 1.90)   # camera above the road [m]
+fxs=(721.5377 650 780 700 740 690 760 721.5377 670 730 710 800)        # focal length [px] at 1242 px
+noises=(1 2 1 3 1 2 1 2 3 1 2 1)                                       # image noise [8-bit levels]
+lidars=(hdl64 hdl64 hdl64 hdl32 hdl64 hdl64 vlp16 hdl64 hdl64 hdl32 hdl64 vlp16)
+for i in $(seq 0 11); do
+  s=$((101 + i))
+  sim "train_$s.bag" --frames 30 --seed "$s" --camera-height "${heights[$i]}" --fx "${fxs[$i]}" \
+    --noise "${noises[$i]}" --lidar "${lidars[$i]}"
+done
+sim val_999.bag --frames 10 --seed 999
+sim test_1001_hdl32.bag --frames 8 --seed 1001 --lidar hdl32
+sim test_1003_vlp16.bag --frames 8 --seed 1003 --lidar vlp16
+
+echo "== training, ${budget} s"
+# Every second sample keeps all rings; the others emulate 32 and 16 beams (aug_ring_keep) and a lower LoS.
+# The ground truth is the L_depth target, so the fill fusion learns what lies between the rings it was given.
+timeout -s INT "$budget" rosrun listereo listereo_train --model_config "$root/config/model_lite.yaml" \
+  --output_dir "$out/train" --gt_topic /kitti/camera_color_left/depth_gt \
+  --batch_size 4 --crop_width 352 --crop_height 368 --learning_rate 3e-4 --epochs 40 --lr_milestones "[25]" \
+  --checkpoint_every 100 --val_bags "$out/data/val_999.bag" --val_max_frames 3 --seed 7 --threads 1 \
+  --aug_ring_keep "[1,1,2,4]" --aug_los_min 0.6 --aug_flip 0.5 --aug_brightness 0.1 --aug_contrast 0.15 \
+  --aug_gamma 0.15 --aug_colour 0.08 --aug_noise 0.01 --aug_blur 0.6 --aug_stereo_difference 0.2 \
+  "$out"/data/train_1*.bag > "$out/train.log" 2>&1 || true  # 124 = the budget, not a failure
+tail -3 "$out/train.log"
+echo "model: $out/train/checkpoint.pt"
