@@ -70,7 +70,8 @@ double overfit(LiStereoNet& net, const test::SyntheticPair& p, int max_steps, do
 
 TEST(Training, GradientsReachEveryParameterOfTheLiteModel) {
   torch::manual_seed(0);
-  for (const char* variant : {"lite", "sparse_invariant", "refinement", "convex_upsampling", "lidar_skip", "limono"}) {
+  for (const char* variant :
+       {"lite", "no_fill_fusion", "sparse_invariant", "refinement", "convex_upsampling", "lidar_skip", "limono"}) {
     SCOPED_TRACE(variant);
     ModelConfig c = test::shippedConfig("lite");
     if (std::string(variant) == "sparse_invariant") c.lidar_conv = LidarConv::sparse_invariant;
@@ -78,13 +79,15 @@ TEST(Training, GradientsReachEveryParameterOfTheLiteModel) {
     if (std::string(variant) == "convex_upsampling") c.upsampling_channels = 8;
     if (std::string(variant) == "lidar_skip") c.lidar_skip = true;
     if (std::string(variant) == "limono") c.stereo = false;
+    if (std::string(variant) == "no_fill_fusion") c.fill_fusion_channels = 0;
     LiStereoNet net(c);
-    // The last layers of the refinement and of the convex upsampling start at zero, so the layers before
+    // The last layers of the refinement, the convex upsampling and the fill fusion start at zero, so the layers before
     // them get a gradient from the second step on; as after a first step, they are made non-zero.
     {
       torch::NoGradGuard no_grad;
       if (net->refinement) net->refinement->correction->conv->weight.normal_(0.0, 0.01);
       if (net->upsampling) net->upsampling->weights->conv->weight.normal_(0.0, 0.01);
+      if (net->fill_fusion) net->fill_fusion->logits->conv->weight.normal_(0.0, 0.01);
     }
     net->train();
     const test::SyntheticPair p = test::syntheticPair(64, 256, 8, 0.1);
