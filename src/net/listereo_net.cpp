@@ -175,6 +175,7 @@ NetOutput LiStereoNetImpl::forward(const torch::Tensor& left, const torch::Tenso
     out.disparity = fused.disparity;
   }
   out.depth = disparityToDepth(out.disparity, focal_baseline, config_.d_max);
+  if (fill_fusion) out.depth_network = disparityToDepth(out.disparity_network, focal_baseline, config_.d_max);
   return out;
 }
 

@@ -68,7 +68,15 @@ StepLosses TrainingStep::computeGradients(const Batch& batch, bool stop_requeste
   // The losses in float32 on the NCHW images (grid_sample, SSIM): only the network runs NHWC.
   const net::LossTerms terms =
       net::totalLoss(out.disparity, out.depth, batch.left, batch.right, batch.depth_target, weights_);
-  terms.total.backward();
+  torch::Tensor total = terms.total;
+  if (out.disparity_network.defined()) {
+    // The network's own output keeps the paper's loss beside the fused one: once the fill fusion trusts the
+    // fills, the network would otherwise get almost no gradient where they reach (a gate starving what it gates).
+    total = total + net::totalLoss(out.disparity_network, out.depth_network, batch.left, batch.right,
+                                   batch.depth_target, weights_)
+                        .total;
+  }
+  total.backward();
   // The terms (for the log) and the stop flag travel in the gradients' all-reduce: no extra round trip.
   torch::Tensor extra = torch::tensor({terms.total.item<double>(), terms.depth.item<double>(),
                                        terms.photometric.item<double>(), terms.smooth.item<double>(),

@@ -26,9 +26,9 @@ struct NetOutput {
                                    ///< upsampled (bilinearly, or by the learned convex weights), then fused with
                                    ///< the LiDAR fills when the model has a fill fusion
   torch::Tensor depth;             ///< [B, 1, H, W] [m] = f*B / disparity, at most d_max
-  /// With the fill fusion only (else undefined): the network's own upsampled disparity [B, 1, H, W] [px],
-  /// and the fusion's weights [B, 3, H, W] of the network, the mean fill and the nearest fill.
-  torch::Tensor disparity_network, fill_weights;
+  /// With the fill fusion only (else undefined): the network's own upsampled disparity [B, 1, H, W] [px] and its
+  /// depth [m], and the fusion's weights [B, 3, H, W] of the network, the mean fill and the nearest fill.
+  torch::Tensor disparity_network, depth_network, fill_weights;
 };
 
 /// The LiStereo network (see docs/network.md for the module list and shapes).
