@@ -26,7 +26,7 @@ for f in package.xml nodelet_plugins.xml launch/listereo.launch launch/replay.la
          config/listereo.rviz models/listereo_lite.pt test/data/kitti_object/lidar.bin; do
   [ -e "$share/$f" ] || fail "not installed: share/listereo/$f"
 done
-for exe in kitti_to_bag listereo_sim listereo_train listereo_eval listereo_eval_node listereo_node listereo_project \
+for exe in kitti_to_bag listereo_sim listereo_train listereo_adapt listereo_eval listereo_eval_node listereo_node listereo_project \
            listereo_bench listereo_init_model listereo_demo_recorder listereo_latency_probe listereo_replay_monitor listereo_rviz; do
   [ -x "$prefix/lib/listereo/$exe" ] || fail "not installed: lib/listereo/$exe"
 done
@@ -48,6 +48,9 @@ found=$(run rospack find listereo) || fail "rospack does not find listereo in th
   { cat "$tmp/project.log" >&2; fail "installed listereo_project failed with its defaults"; }
 run "$prefix/lib/listereo/listereo_train" --print-config >/dev/null 2>"$tmp/train.log" ||
   { cat "$tmp/train.log" >&2; fail "installed listereo_train cannot read its default config"; }
+
+run "$prefix/lib/listereo/listereo_adapt" --help >/dev/null 2>"$tmp/adapt.log" ||
+  { cat "$tmp/adapt.log" >&2; fail "installed listereo_adapt --help failed"; }
 
 run "$prefix/lib/listereo/kitti_to_bag" object "$share/test/data/kitti_object" -o "$tmp/frame.bag" >"$tmp/bag.log" 2>&1 ||
   { cat "$tmp/bag.log" >&2; fail "installed kitti_to_bag failed"; }

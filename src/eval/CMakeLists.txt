@@ -21,7 +21,7 @@ if(TARGET listereo_net AND TARGET listereo_ros AND TARGET listereo_sim)
   add_executable(listereo_eval_tool ${PROJECT_SOURCE_DIR}/src/tools/eval_main.cpp)
   set_target_properties(listereo_eval_tool PROPERTIES OUTPUT_NAME listereo_eval)
   target_include_directories(listereo_eval_tool PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(listereo_eval_tool listereo_eval listereo_ros listereo_sim)
+  target_link_libraries(listereo_eval_tool listereo_eval listereo_ros listereo_sim listereo_train)
 
   add_executable(listereo_eval_node ${PROJECT_SOURCE_DIR}/src/tools/eval_node_main.cpp)
   target_include_directories(listereo_eval_node PRIVATE ${catkin_INCLUDE_DIRS}

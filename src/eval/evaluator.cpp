@@ -63,6 +63,16 @@ cv::Mat targetWithin(const cv::Mat& target, const cv::Mat& gap_px, const DepthRa
 
 }  // namespace
 
+HoldoutSpec holdoutOf(const StereoLidarFrame& frame, const EvalOptions& options) {
+  if (options.holdout) return *options.holdout;
+  return frame.depth_gt.empty() ? options.held_out : HoldoutSpec::parse("none");
+}
+
+cv::Mat methodInput(const StereoLidarFrame& frame, const KittiStereoCalib& calib, const EvalOptions& options) {
+  RingSplitInfo rings;
+  return splitOf(frame, calib, holdoutOf(frame, options), options.pipeline.projection, rings).input;
+}
+
 const char* protocolName(Protocol p) { return p == Protocol::GroundTruth ? "ground_truth" : "held_out_lidar"; }
 
 Evaluator::Evaluator(std::vector<std::unique_ptr<DepthMethod>> methods, EvalOptions options)
@@ -91,7 +101,7 @@ void Evaluator::addFrame(const StereoLidarFrame& frame, const KittiStereoCalib& 
   info.source = source;
   info.stamp_ns = frame.stamp_ns;
   info.protocol = protocol;
-  info.holdout = options_.holdout ? *options_.holdout : has_gt ? HoldoutSpec::parse("none") : options_.held_out;
+  info.holdout = holdoutOf(frame, options_);
   info.seen_in_training = std::find(options_.seen_in_training.begin(), options_.seen_in_training.end(), source.name) !=
                           options_.seen_in_training.end();
   const HeldOutSplit split = splitOf(frame, calib, info.holdout, options_.pipeline.projection, info.rings);

@@ -250,6 +250,10 @@ void saveCheckpoint(const std::string& path, LiStereoNet& model, const Checkpoin
   }
 }
 
+void saveWeights(const std::string& path, LiStereoNet& model, const CheckpointMetadata& metadata) {
+  saveCheckpoint(path, model, metadata, nullptr);
+}
+
 CheckpointInfo readCheckpointInfo(const std::string& path) {
   OpenedArchive opened;
   openArchive(path, opened, torch::kCPU);

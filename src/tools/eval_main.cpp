@@ -4,9 +4,12 @@
 //   listereo_eval --bag drive.bag [--bag more.bag] --methods ip_basic,sgbm,listereo:models/listereo_lite.pt
 //                 [--holdout rings:4] [--los 0.01,0.1,0.3,0.6,0.8,1] [--out out/eval] [--max-frames N]
 //   listereo_eval --sim-seed 7 --sim-frames 20 ...       (synthetic street, ground truth)
+//   listereo_eval ... --adapt 100   (each network also after 100 adaptation steps on the frames' inputs)
 // Every run uses config/pipeline.yaml (or --pipeline FILE): the projection, anchoring and mask the node runs.
 #include <filesystem>
+#include <functional>
 #include <iostream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <utility>
@@ -18,6 +21,7 @@
 #include "listereo/eval/report.h"
 #include "listereo/ros/bag_frame_reader.h"
 #include "listereo/sim/generator.h"
+#include "listereo/train/adaptation.h"
 
 using namespace listereo;
 
@@ -36,6 +40,7 @@ struct Args {
   std::string lidar = "auto";
   std::string pipeline;  // "": the package's config/pipeline.yaml, found at run time (package_paths.h)
   bool skip_bad_frames = false;
+  std::int64_t adapt_steps = 0;  // --adapt N: each network also scored after N adaptation steps
 };
 
 std::vector<std::string> splitList(const std::string& s) {
@@ -68,6 +73,10 @@ int usage(const std::string& error = "") {
                "  --seen-in-training LIST   bag file names whose frames the networks saw in training: the report\n"
                "                    marks every frame seen or unseen (models/MODEL.md says what the shipped model saw)\n"
                "  --skip-bad-frames  report a frame that cannot be scored and go on (default: stop with the error)\n"
+               "  --adapt N         each listereo method is also scored after N self-supervised adaptation steps\n"
+               "                    (train/adaptation.h) on the evaluated frames' inputs only: their images and the\n"
+               "                    LiDAR returns the methods get, never a held-out return or the ground truth; the\n"
+               "                    adapted weights go to OUT/<checkpoint>_adaptN.pt, both rows in one table\n"
                "  --lidar auto|cloud|sparse_depth   the bag's LiDAR input (default auto)\n"
                "  --device auto|cpu|cuda, --threads N   for LiStereo checkpoints\n";
   return 2;
@@ -102,6 +111,7 @@ bool parse(int argc, char** argv, Args& a, std::string& error) {
       else if (k == "--lidar") a.lidar = v;
       else if (k == "--device") a.device = v;
       else if (k == "--threads") a.threads = std::stoi(v);
+      else if (k == "--adapt") a.adapt_steps = std::stoll(v);
       else return error = "unknown option " + k, false;
     } catch (const std::invalid_argument& e) {
       return error = "bad value '" + v + "' for " + k + (std::string(e.what()).find(' ') != std::string::npos ? std::string(": ") + e.what() : ""), false;
@@ -113,13 +123,14 @@ bool parse(int argc, char** argv, Args& a, std::string& error) {
   return true;
 }
 
+// A checkpoint method is "listereo:FILE" (anchored, as the nodelet runs it) or "listereo_raw:FILE".
+const std::pair<std::string, bool> kNetworks[] = {{"listereo:", true}, {"listereo_raw:", false}};
+
 std::vector<std::unique_ptr<eval::DepthMethod>> makeMethods(const Args& a) {
   std::vector<std::unique_ptr<eval::DepthMethod>> m;
-  // A checkpoint method is "listereo:FILE" (anchored, as the nodelet runs it) or "listereo_raw:FILE".
-  const std::pair<std::string, bool> networks[] = {{"listereo:", true}, {"listereo_raw:", false}};
   for (const auto& name : a.methods) {
     bool network = false;
-    for (const auto& [prefix, anchored] : networks)
+    for (const auto& [prefix, anchored] : kNetworks)
       if (name.rfind(prefix, 0) == 0) {
         m.push_back(eval::makeLiStereoMethod(name.substr(prefix.size()), a.device, a.threads,
                                              anchored && a.options.pipeline.anchoring.enabled,
@@ -131,6 +142,96 @@ std::vector<std::unique_ptr<eval::DepthMethod>> makeMethods(const Args& a) {
   return m;
 }
 
+using FrameCallback = std::function<void(const StereoLidarFrame&, const KittiStereoCalib&, const eval::FrameSource&)>;
+
+// Every frame of the synthetic sequence and the bags, in order; returns what they were (for the report).
+std::string forEachFrame(const Args& args, const FrameCallback& add) {
+  std::string source;
+  auto progress = [&](std::size_t n, const std::string& what) {
+    std::cerr << "\r" << what << ": frame " << n << std::flush;
+  };
+  if (args.sim_seed >= 0) {
+    sim::SimConfig cfg;
+    cfg.seed = static_cast<std::uint64_t>(args.sim_seed);
+    cfg.frames = args.sim_frames;
+    const sim::Generator gen(cfg);
+    const std::string name = "synthetic seed " + std::to_string(cfg.seed);
+    for (int i = 0; i < gen.frameCount(); ++i) {
+      add(gen.frame(i).frame, gen.calib(), {name, static_cast<std::size_t>(i)});
+      progress(i + 1, name);
+    }
+    source = "synthetic street, seed " + std::to_string(cfg.seed) + ", " + std::to_string(cfg.frames) + " frames";
+  }
+  if (!args.bags.empty()) {
+    listereo::ros::BagReaderOptions ro;
+    ro.max_frames = args.max_frames;
+    ro.sync = listereo::ros::SyncPolicy::from(args.options.pipeline.sync);
+    ro.lidar = args.lidar == "cloud"          ? listereo::ros::LidarInput::kCloud
+               : args.lidar == "sparse_depth" ? listereo::ros::LidarInput::kSparseDepth
+                                              : listereo::ros::LidarInput::kAuto;
+    const listereo::ros::BagFrameReader reader(ro);
+    for (const auto& bag : args.bags) {
+      std::size_t n = 0;
+      const std::string name = std::filesystem::path(bag).filename().string();
+      try {
+        reader.read(bag, [&](const StereoLidarFrame& f, const KittiStereoCalib& calib) {
+          add(f, calib, {name, n});
+          progress(++n, bag);
+        });
+      } catch (const std::exception& e) {
+        // rosbag's own words for a bag whose recorder was killed; say what fixes it.
+        const std::string what = e.what();
+        if (what.find("unindexed") != std::string::npos)
+          throw std::runtime_error(what + " (a truncated or unindexed bag: `rosbag reindex " + bag + "` repairs it)");
+        throw;
+      }
+      source += (source.empty() ? "" : ", ") + bag;
+    }
+  }
+  return source;
+}
+
+// --adapt: every network adapted on what the methods get from the frames (images, LiDAR input after the
+// hold-out) and nothing else, written to the report folder; its method follows the original's in the table.
+void addAdaptedMethods(Args& args) {
+  std::vector<data::TrainingSample> samples;
+  const std::string source = forEachFrame(args, [&](const StereoLidarFrame& f, const KittiStereoCalib& calib,
+                                                    const eval::FrameSource&) {
+    try {
+      const cv::Mat input = eval::methodInput(f, calib, args.options);
+      samples.push_back(train::adaptationSample({f.left, f.right, input, calib.camera}));
+    } catch (const std::invalid_argument&) {
+      // not scorable either: the scoring pass reports it (or stops)
+    }
+  });
+  std::cerr << "\n";
+  if (samples.empty()) throw std::runtime_error("--adapt: no frame gives an input to adapt on");
+  std::filesystem::create_directories(args.out);
+  const std::string description = std::to_string(samples.size()) + " evaluated frames' inputs (" + source + ")";
+  std::map<std::string, std::string> adapted;  // checkpoint -> its adapted file (listereo: and listereo_raw: share it)
+  std::vector<std::string> methods;
+  for (const auto& name : args.methods) {
+    methods.push_back(name);
+    for (const auto& network : kNetworks) {
+      const std::string& prefix = network.first;
+      if (name.rfind(prefix, 0) != 0) continue;
+      const std::string checkpoint = name.substr(prefix.size());
+      auto [it, fresh] = adapted.try_emplace(checkpoint, args.out + "/" + std::filesystem::path(checkpoint).stem().string() +
+                                                             "_adapt" + std::to_string(args.adapt_steps) + ".pt");
+      if (fresh) {
+        train::AdaptationOptions o;
+        o.steps = args.adapt_steps;
+        o.train.threads = args.threads;
+        std::cerr << "listereo_eval: adapting " << checkpoint << " for " << o.steps << " steps on " << description << "\n";
+        train::adaptCheckpoint(checkpoint, it->second, train::AdaptationData::inMemory(samples, description), o,
+                               args.device, std::cerr);
+      }
+      methods.push_back(prefix + it->second);
+    }
+  }
+  args.methods = methods;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -139,6 +240,7 @@ int main(int argc, char** argv) {
   if (!parse(argc, argv, args, error)) return usage(error);
   try {
     args.options.pipeline = loadPipelineOptions(args.pipeline.empty() ? packageFile("config/pipeline.yaml") : args.pipeline);
+    if (args.adapt_steps > 0) addAdaptedMethods(args);
     eval::Evaluator evaluator(makeMethods(args), args.options);
     std::size_t skipped = 0;
     // One frame that cannot be scored (a malformed message, a frame without a target) stops the run,
@@ -154,48 +256,7 @@ int main(int argc, char** argv) {
         ++skipped;
       }
     };
-    std::string source;
-    auto progress = [&](std::size_t n, const std::string& what) {
-      std::cerr << "\r" << what << ": frame " << n << std::flush;
-    };
-    if (args.sim_seed >= 0) {
-      sim::SimConfig cfg;
-      cfg.seed = static_cast<std::uint64_t>(args.sim_seed);
-      cfg.frames = args.sim_frames;
-      const sim::Generator gen(cfg);
-      const std::string name = "synthetic seed " + std::to_string(cfg.seed);
-      for (int i = 0; i < gen.frameCount(); ++i) {
-        add(gen.frame(i).frame, gen.calib(), {name, static_cast<std::size_t>(i)});
-        progress(i + 1, name);
-      }
-      source = "synthetic street, seed " + std::to_string(cfg.seed) + ", " + std::to_string(cfg.frames) + " frames";
-    }
-    if (!args.bags.empty()) {
-      listereo::ros::BagReaderOptions ro;
-      ro.max_frames = args.max_frames;
-      ro.sync = listereo::ros::SyncPolicy::from(args.options.pipeline.sync);
-      ro.lidar = args.lidar == "cloud"          ? listereo::ros::LidarInput::kCloud
-                 : args.lidar == "sparse_depth" ? listereo::ros::LidarInput::kSparseDepth
-                                                : listereo::ros::LidarInput::kAuto;
-      const listereo::ros::BagFrameReader reader(ro);
-      for (const auto& bag : args.bags) {
-        std::size_t n = 0;
-        const std::string name = std::filesystem::path(bag).filename().string();
-        try {
-          reader.read(bag, [&](const StereoLidarFrame& f, const KittiStereoCalib& calib) {
-            add(f, calib, {name, n});
-            progress(++n, bag);
-          });
-        } catch (const std::exception& e) {
-          // rosbag's own words for a bag whose recorder was killed; say what fixes it.
-          const std::string what = e.what();
-          if (what.find("unindexed") != std::string::npos)
-            throw std::runtime_error(what + " (a truncated or unindexed bag: `rosbag reindex " + bag + "` repairs it)");
-          throw;
-        }
-        source += (source.empty() ? "" : ", ") + bag;
-      }
-    }
+    const std::string source = forEachFrame(args, add);
     std::cerr << "\n";
     if (evaluator.frames() == 0) throw std::runtime_error("no frame could be scored");
     if (skipped) std::cerr << "listereo_eval: " << skipped << " frames skipped (see above)\n";

@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
     listereo::net::LiStereoNet model(config);
     listereo::net::CheckpointMetadata meta;
     meta.data = "untrained: initialisation only (seed " + std::to_string(seed) + ")";
-    listereo::net::saveCheckpoint(out, model, meta);
+    listereo::net::saveWeights(out, model, meta);
     std::cout << "wrote " << out << " (" << config.name << ", " << model->parameterCount() << " parameters, untrained)\n";
   } catch (const std::exception& e) {
     std::cerr << "listereo_init_model: " << e.what() << "\n";

@@ -18,7 +18,8 @@ add_library(listereo_train
   training_log.cpp
   progress.cpp
   validation.cpp
-  trainer.cpp)
+  trainer.cpp
+  adaptation.cpp)
 target_include_directories(listereo_train PUBLIC ${PROJECT_SOURCE_DIR}/include)
 # listereo_eval is defined after this folder (CMake resolves the name at generation time).
 target_link_libraries(listereo_train PUBLIC listereo_data listereo_net PRIVATE listereo_eval yaml-cpp)
@@ -36,17 +37,21 @@ add_executable(listereo_train_tool ${PROJECT_SOURCE_DIR}/src/tools/train_main.cp
 set_target_properties(listereo_train_tool PROPERTIES OUTPUT_NAME listereo_train)
 target_link_libraries(listereo_train_tool listereo_train listereo_train_bags)
 
+add_executable(listereo_adapt ${PROJECT_SOURCE_DIR}/src/tools/adapt_main.cpp)
+target_link_libraries(listereo_adapt listereo_train listereo_train_bags)
+
 install(TARGETS listereo_train listereo_train_bags
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
-install(TARGETS listereo_train_tool RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS listereo_train_tool listereo_adapt RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  foreach(t config log batch trainer distributed)
+  foreach(t config log batch trainer distributed adaptation)
     catkin_add_gtest(test_train_${t} ${PROJECT_SOURCE_DIR}/test/train/test_train_${t}.cpp)
     target_link_libraries(test_train_${t} listereo_train gtest_main)
     target_compile_definitions(test_train_${t} PRIVATE LISTEREO_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
   endforeach()
+  target_link_libraries(test_train_adaptation listereo_eval)
   target_compile_definitions(test_train_distributed PRIVATE $<$<BOOL:${TORCH_CUDA_LIBRARIES}>:LISTEREO_WITH_NCCL>)
 
   catkin_add_gtest(test_train_bag_description ${PROJECT_SOURCE_DIR}/test/train/test_train_bag_description.cpp)
@@ -55,8 +60,9 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_train_tool ${PROJECT_SOURCE_DIR}/test/train/test_train_tool.cpp)
   target_include_directories(test_train_tool PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_train_tool listereo_train listereo_ros gtest_main)
-  target_compile_definitions(test_train_tool PRIVATE LISTEREO_TRAIN_TOOL="$<TARGET_FILE:listereo_train_tool>")
-  add_dependencies(test_train_tool listereo_train_tool)
+  target_compile_definitions(test_train_tool PRIVATE LISTEREO_TRAIN_TOOL="$<TARGET_FILE:listereo_train_tool>"
+    LISTEREO_ADAPT_TOOL="$<TARGET_FILE:listereo_adapt>")
+  add_dependencies(test_train_tool listereo_train_tool listereo_adapt)
 endif()
 
 # Benchmarks of this layer, compiled into listereo_bench (src/tools).

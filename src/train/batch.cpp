@@ -3,7 +3,11 @@
 #include <stdexcept>
 #include <string>
 
+#include "listereo/data/augmentation.h"
+#include "listereo/data/epoch_order.h"
+#include "listereo/data/sampling.h"
 #include "listereo/net/preprocessing.h"
+#include "listereo/train/train_config.h"
 
 namespace listereo::train {
 namespace {
@@ -67,6 +71,23 @@ Batch makeBatch(const std::vector<data::TrainingSample>& samples, float d_max, S
   batch.depth_target.masked_fill_(batch.depth_target > d_max, 0.f);
   batch.focal_baseline = batch.focal_baseline.to(torch::kFloat32);
   return batch;
+}
+
+Supervision supervisionOf(const TrainConfig& c) {
+  return c.mixedSupervision() ? Supervision::kMixed : c.supervised() ? Supervision::kGroundTruth : Supervision::kSelf;
+}
+
+data::TrainingSample prepareSample(const data::TrainingSample& stored, const TrainConfig& config, int epoch,
+                                   std::size_t index) {
+  data::SamplingOptions sampling;
+  sampling.crop = {config.crop_width, config.crop_height};
+  sampling.los = config.los;
+  sampling.target_full_scan = config.depth_target == "scan";
+  sampling.held_out_fraction = config.held_out_fraction;
+  sampling.held_out_seed = config.held_out_seed;
+  const std::uint64_t seed = data::mixSeed(config.seed, epoch, index);
+  return data::augmentSample(data::prepareTrainingInput(stored, sampling, seed), config.augmentation,
+                             data::mixSeed(seed, 0xa06), sampling.target_full_scan);
 }
 
 }  // namespace listereo::train

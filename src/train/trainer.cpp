@@ -8,9 +8,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "listereo/data/augmentation.h"
 #include "listereo/data/epoch_order.h"
-#include "listereo/data/sampling.h"
 #include "listereo/eval/depth_method.h"
 #include "listereo/net/checkpoint.h"
 #include "listereo/net/engine.h"
@@ -37,10 +35,6 @@ std::string trainingState(const TrainConfig& config, const std::string& descript
   e << YAML::Key << "train_config" << YAML::Value << YAML::Literal << config.toYaml();
   e << YAML::EndMap;
   return e.c_str();
-}
-
-Supervision supervision(const TrainConfig& c) {
-  return c.mixedSupervision() ? Supervision::kMixed : c.supervised() ? Supervision::kGroundTruth : Supervision::kSelf;
 }
 
 }  // namespace
@@ -148,21 +142,10 @@ void Trainer::resume(const std::string& checkpoint) {
 Batch Trainer::loadBatch(int epoch, std::int64_t step_in_epoch) const {
   const data::EpochPlan plan(data_.train.size(), config_.batch_size, config_.rank, config_.world_size, config_.seed,
                              epoch);
-  data::SamplingOptions sampling;
-  sampling.crop = {config_.crop_width, config_.crop_height};
-  sampling.los = config_.los;
-  sampling.target_full_scan = config_.depth_target == "scan";
-  sampling.held_out_fraction = config_.held_out_fraction;
-  sampling.held_out_seed = config_.held_out_seed;
   std::vector<data::TrainingSample> samples;
-  for (std::size_t i : plan.batch(static_cast<std::size_t>(step_in_epoch))) {
-    const data::TrainingSample stored = data_.train.read(i);
-    // Randomness from (seed, epoch, sample): the same crop, LoS pixels and augmentation on resume and on any rank.
-    const std::uint64_t seed = data::mixSeed(config_.seed, epoch, i);
-    samples.push_back(data::augmentSample(data::prepareTrainingInput(stored, sampling, seed), config_.augmentation,
-                                          data::mixSeed(seed, 0xa06), sampling.target_full_scan));
-  }
-  return makeBatch(samples, step_->model()->config().d_max, supervision(config_)).to(device_);
+  for (std::size_t i : plan.batch(static_cast<std::size_t>(step_in_epoch)))
+    samples.push_back(prepareSample(data_.train.read(i), config_, epoch, i));
+  return makeBatch(samples, step_->model()->config().d_max, supervisionOf(config_)).to(device_);
 }
 
 void Trainer::save(const std::string& path, bool with_optimizer) {

@@ -1,5 +1,7 @@
 #include "listereo/train/training_step.h"
 
+#include <limits>
+
 #include <ATen/autocast_mode.h>
 
 #include "listereo/net/inference_copy.h"
@@ -65,15 +67,22 @@ StepLosses TrainingStep::computeGradients(const Batch& batch, bool stop_requeste
     out = model_->forward(layout(batch.left, channels_last_), layout(batch.right, channels_last_),
                           layout(batch.sparse_inverted, channels_last_), batch.focal_baseline);
   }
-  // The losses in float32 on the NCHW images (grid_sample, SSIM): only the network runs NHWC.
-  const net::LossTerms terms =
-      net::totalLoss(out.disparity, out.depth, batch.left, batch.right, batch.depth_target, weights_);
-  terms.total.backward();
+  // Diverged weights (a non-finite disparity) get no backward pass: LibTorch's grid_sample backward
+  // crashes on NaN coordinates. The step then reports NaN losses (every rank still joins the all-reduce).
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  double total = nan, depth = nan, photometric = nan, smooth = nan;
+  if (torch::isfinite(out.disparity).all().item<bool>()) {
+    // The losses in float32 on the NCHW images (grid_sample, SSIM): only the network runs NHWC.
+    const net::LossTerms terms =
+        net::totalLoss(out.disparity, out.depth, batch.left, batch.right, batch.depth_target, weights_);
+    terms.total.backward();
+    total = terms.total.item<double>();
+    depth = terms.depth.item<double>();
+    photometric = terms.photometric.item<double>();
+    smooth = terms.smooth.item<double>();
+  }
   // The terms (for the log) and the stop flag travel in the gradients' all-reduce: no extra round trip.
-  torch::Tensor extra = torch::tensor({terms.total.item<double>(), terms.depth.item<double>(),
-                                       terms.photometric.item<double>(), terms.smooth.item<double>(),
-                                       stop_requested ? 1.0 : 0.0},
-                                      torch::kFloat64);
+  torch::Tensor extra = torch::tensor({total, depth, photometric, smooth, stop_requested ? 1.0 : 0.0}, torch::kFloat64);
   parallel_.averageGradients(*model_, &extra);
   const double inv = 1.0 / parallel_.worldSize();
   const auto e = extra.accessor<double, 1>();

@@ -63,6 +63,8 @@ struct TrainedNet {
   torch::optim::Adam adam;
 };
 
+int temporariesOf(const std::string& path);
+
 torch::Tensor largestParameter(LiStereoNet& net) {
   torch::Tensor largest;
   for (const auto& p : net->parameters())
@@ -108,6 +110,43 @@ TEST(Checkpoint, RoundTripGivesBitIdenticalOutputs) {
   EXPECT_TRUE(info.has_optimizer);
   EXPECT_EQ(readCheckpointInfo(path).metadata.steps, 2);
   std::remove(path.c_str());
+}
+
+// saveWeights: config, weights and BatchNorm statistics, no optimizer state anywhere in the archive;
+// it loads for inference and as init_weights (loadCheckpoint without an optimizer), never for a resume.
+TEST(Checkpoint, WeightsOnlyFileRoundTripsWithoutOptimizerState) {
+  TrainedNet trained(2);
+  const std::string checkpoint = tempPath("with_adam.pt"), weights = tempPath("weights_only.pt");
+  CheckpointMetadata meta;
+  meta.data = "adapted";
+  meta.steps = 2;
+  saveCheckpoint(checkpoint, trained.net, meta, &trained.adam);
+  saveWeights(weights, trained.net, meta);
+  EXPECT_EQ(temporariesOf(weights), 0);
+
+  torch::serialize::InputArchive archive;
+  archive.load_from(weights);
+  torch::Tensor bytes;
+  EXPECT_FALSE(archive.try_read("optimizer_state", bytes));
+  c10::IValue v;
+  EXPECT_FALSE(archive.try_read("optimizer_digest", v));
+  EXPECT_LT(fs::file_size(weights), fs::file_size(checkpoint));
+
+  CheckpointInfo info;
+  LiStereoNet loaded = loadModel(weights, &info);
+  EXPECT_FALSE(info.has_optimizer);
+  EXPECT_EQ(info.metadata.data, "adapted");
+  EXPECT_EQ(info.metadata.steps, 2);
+  EXPECT_TRUE(torch::equal(outputOf(trained.net), outputOf(loaded)));
+  for (const auto& b : loaded->named_buffers())  // BatchNorm's running statistics came along
+    EXPECT_TRUE(torch::equal(b.value(), trained.net->named_buffers()[b.key()])) << b.key();
+
+  LiStereoNet fine_tuned(tinyConfig());
+  EXPECT_NO_THROW(loadCheckpoint(weights, fine_tuned));
+  EXPECT_TRUE(torch::equal(outputOf(fine_tuned), outputOf(loaded)));
+  torch::optim::Adam adam(fine_tuned->parameters());
+  expectError([&] { loadCheckpoint(weights, fine_tuned, &adam); }, "no optimizer state");
+  for (const auto& p : {checkpoint, weights}) std::remove(p.c_str());
 }
 
 TEST(Checkpoint, OptimizerStateResumesTheSameTrajectory) {

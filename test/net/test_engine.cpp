@@ -2,6 +2,7 @@
 // shipped model: the fast layout and bfloat16 against the reference forward).
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <vector>
 
@@ -225,6 +226,36 @@ const std::string kShippedModel = std::string(LISTEREO_MODEL_DIR) + "/listereo_l
 // NCHW float32) with the shipped model on the real frame, anchored as the node runs it. Only the order
 // of the sums differs: at most 0.01 % of the depth anywhere (measured 16 Dec: 7.6e-6). The confidence
 // (the mass within +-1 bin of the soft argmax) jumps where the soft argmax crosses a bin's edge: 0.01.
+// The shipped training checkpoint (an old file, with Adam state) rewritten as a weights-only file: no
+// optimizer state inside, a smaller file, the same metadata and bit-identical Engine maps (a 99x301
+// window of the real frame keeps it fast).
+TEST(Engine, WeightsOnlyFileOfTheShippedModelGivesIdenticalMaps) {
+  CheckpointInfo info;
+  LiStereoNet shipped = loadModel(kShippedModel, &info);
+  ASSERT_TRUE(info.has_optimizer) << "the shipped file is expected to be a training checkpoint";
+  const std::string path = testing::TempDir() + "/listereo_weights_only.pt";
+  saveWeights(path, shipped, info.metadata);
+  const CheckpointInfo written = readCheckpointInfo(path);
+  EXPECT_FALSE(written.has_optimizer);
+  EXPECT_EQ(written.metadata.data, info.metadata.data);
+  EXPECT_EQ(written.metadata.steps, info.metadata.steps);
+  EXPECT_LT(std::filesystem::file_size(path), std::filesystem::file_size(kShippedModel) / 2);
+
+  const cv::Rect window(400, 250, 301, 99);
+  StereoCamera camera = kittiFrame().camera;
+  camera.cx -= window.x;
+  camera.cy -= window.y;
+  camera.size = window.size();
+  const cv::Mat left = kittiFrame().left(window).clone(), right = kittiFrame().right(window).clone(),
+                sparse = kittiFrame().sparse(window).clone();
+  Engine from_checkpoint(kShippedModel, layout("float32", false)), from_weights(path, layout("float32", false));
+  const EngineOutput a = from_checkpoint.infer(left, right, sparse, camera);
+  const EngineOutput b = from_weights.infer(left, right, sparse, camera);
+  EXPECT_EQ(cv::norm(a.depth, b.depth, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(a.confidence, b.confidence, cv::NORM_INF), 0.0);
+  std::remove(path.c_str());
+}
+
 TEST(Engine, ChannelsLastFoldedForwardMatchesTheReferenceOnTheRealFrame) {
   const KittiFrame& f = kittiFrame();
   Engine reference(kShippedModel, layout("float32", false));

@@ -14,6 +14,7 @@
 #include <rosbag/bag.h>
 #include <tf2_msgs/TFMessage.h>
 
+#include "listereo/net/checkpoint.h"
 #include "listereo/ros/conversions.h"
 #include "listereo/ros/kitti_bag.h"
 #include "listereo/train/training_log.h"
@@ -35,7 +36,7 @@ struct ToolRun {
 /// with `file_size_limit` [bytes], no file it writes may grow beyond that (RLIMIT_FSIZE: a write
 /// past it fails with EFBIG, as on a full disk).
 ToolRun runTool(const std::vector<std::string>& args, const std::string& interrupt_at = "",
-                rlim_t file_size_limit = 0) {
+                rlim_t file_size_limit = 0, const char* tool = LISTEREO_TRAIN_TOOL) {
   int fds[2];
   if (::pipe(fds) != 0) throw std::runtime_error("pipe");
   const pid_t pid = ::fork();
@@ -48,10 +49,10 @@ ToolRun runTool(const std::vector<std::string>& args, const std::string& interru
       const rlimit lim{file_size_limit, file_size_limit};
       ::setrlimit(RLIMIT_FSIZE, &lim);
     }
-    std::vector<char*> argv{const_cast<char*>(LISTEREO_TRAIN_TOOL)};
+    std::vector<char*> argv{const_cast<char*>(tool)};
     for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
-    ::execv(LISTEREO_TRAIN_TOOL, argv.data());
+    ::execv(tool, argv.data());
     ::_exit(127);
   }
   ::close(fds[1]);
@@ -152,6 +153,11 @@ class TrainTool : public ::testing::Test {
   static test::TempDir* dir_;
 };
 test::TempDir* TrainTool::dir_ = nullptr;
+
+std::string readAll(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
 
 std::vector<std::string> with(std::vector<std::string> args, const std::vector<std::string>& more) {
   args.insert(args.end(), more.begin(), more.end());
@@ -307,4 +313,41 @@ TEST_F(TrainTool, FailedSavesAreReportedAndCorruptCheckpointsRefused) {
   EXPECT_NE(corrupt_resume.output.find("checkpoint " + path("truncated.pt") + " is truncated or corrupt"),
             std::string::npos)
       << corrupt_resume.output;
+}
+
+// listereo_adapt on a bag: a weights-only file that says what was done, the starting file untouched and
+// never the output; a save that fails part-way (a file-size limit below the file's size) leaves the
+// previous adapted file intact and no temporary.
+TEST_F(TrainTool, AdaptToolWritesAtomicallyAndNeverOverTheStartingWeights) {
+  torch::manual_seed(5);
+  net::LiStereoNet model(test::tinyModel());
+  const std::string init = path("adapt_init.pt"), out = path("adapted.pt");
+  net::saveWeights(init, model, {"tiny", 0, 0, "", "test"});
+  const std::string init_bytes = readAll(init);
+  const std::vector<std::string> run = {path("train.bag"), "--init", init, "--out", out, "--steps", "2",
+                                        "--check-every", "1", "--set", "threads=1"};
+  const ToolRun first = runTool(run, "", 0, LISTEREO_ADAPT_TOOL);
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  EXPECT_NE(first.output.find("adaptation: 2 steps in"), std::string::npos) << first.output;
+  const net::CheckpointInfo info = net::readCheckpointInfo(out);
+  EXPECT_FALSE(info.has_optimizer);
+  EXPECT_EQ(info.metadata.data.rfind("adapted from adapt_init.pt on train.bag", 0), 0u) << info.metadata.data;
+  EXPECT_EQ(readAll(init), init_bytes);
+
+  const std::string adapted = readAll(out);
+  const ToolRun limited = runTool(with(run, {"--steps", "1"}), "", adapted.size() / 2, LISTEREO_ADAPT_TOOL);
+  EXPECT_EQ(limited.exit_code, 1) << limited.output;
+  EXPECT_NE(limited.output.find("checkpoint not saved: cannot write " + out), std::string::npos) << limited.output;
+  EXPECT_NE(limited.output.find(out + " is unchanged"), std::string::npos) << limited.output;
+  EXPECT_EQ(readAll(out), adapted);
+  for (const auto& e : fs::directory_iterator(path("")))
+    EXPECT_EQ(e.path().filename().string().find("adapted.pt.tmp."), std::string::npos) << "left behind: " << e.path();
+
+  const ToolRun same = runTool({path("train.bag"), "--init", init, "--out", init}, "", 0, LISTEREO_ADAPT_TOOL);
+  EXPECT_EQ(same.exit_code, 2) << same.output;
+  EXPECT_NE(same.output.find("would overwrite the starting weights"), std::string::npos) << same.output;
+  EXPECT_EQ(readAll(init), init_bytes);
+  const ToolRun help = runTool({"--help"}, "", 0, LISTEREO_ADAPT_TOOL);
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.output.find("usage: listereo_adapt"), std::string::npos) << help.output;
 }

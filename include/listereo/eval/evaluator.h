@@ -95,6 +95,15 @@ struct FramePanel {
   std::map<std::string, cv::Mat> depth, error;  ///< by method name, CV_8UC3
 };
 
+/// The hold-out a frame is scored with: options.holdout, else none where it has ground truth and
+/// options.held_out where it has not.
+HoldoutSpec holdoutOf(const StereoLidarFrame& frame, const EvalOptions& options);
+
+/// The LiDAR input every method gets from `frame` before LoS subsampling: the input side of its
+/// hold-out, never a withheld return or the ground truth (what listereo_eval --adapt adapts on).
+/// @throws std::invalid_argument as Evaluator::addFrame for a frame without LiDAR or a ring hold-out without a scan
+cv::Mat methodInput(const StereoLidarFrame& frame, const KittiStereoCalib& calib, const EvalOptions& options);
+
 class Evaluator {
  public:
   Evaluator(std::vector<std::unique_ptr<DepthMethod>> methods, EvalOptions options);

@@ -43,6 +43,13 @@ struct CheckpointInfo {
 void saveCheckpoint(const std::string& path, LiStereoNet& model, const CheckpointMetadata& metadata,
                     const torch::optim::Optimizer* optimizer = nullptr);
 
+/// A weights-only model file: config, weights, BatchNorm statistics and `metadata`, no optimizer
+/// state (what ships and what listereo_adapt writes; about a third of a training checkpoint with
+/// Adam's two moments). The same format, atomic write and digest as saveCheckpoint: the Engine,
+/// listereo_eval and init_weights read it as they read a checkpoint; it cannot be resumed from.
+/// @throws CheckpointError as saveCheckpoint
+void saveWeights(const std::string& path, LiStereoNet& model, const CheckpointMetadata& metadata);
+
 /// Config and metadata only (the weights are read but not kept).
 /// @throws CheckpointError for a missing, truncated, corrupt or foreign file
 CheckpointInfo readCheckpointInfo(const std::string& path);

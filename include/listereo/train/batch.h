@@ -3,6 +3,7 @@
 /// step with the inference path's preprocessing (net/preprocessing.h), so training and the
 /// Engine see identical tensors.
 
+#include <cstddef>
 #include <vector>
 
 #include <torch/torch.h>
@@ -10,6 +11,8 @@
 #include "listereo/data/training_sample.h"
 
 namespace listereo::train {
+
+struct TrainConfig;
 
 struct Batch {
   torch::Tensor left, right;       ///< [B, 3, H, W] RGB in [-1, 1]
@@ -35,5 +38,15 @@ enum class Supervision {
 /// @throws std::invalid_argument for an empty list, samples of different sizes, or a ground truth
 ///         missing under Supervision::kGroundTruth
 Batch makeBatch(const std::vector<data::TrainingSample>& samples, float d_max, Supervision supervision);
+
+/// L_depth's target under a configuration: the ground truth (gt_topic set), that mixed with
+/// self-supervised bags, or the samples' own LiDAR (the paper).
+Supervision supervisionOf(const TrainConfig& config);
+
+/// A stored sample as one training input under `config`: its hold-out, crop, LoS and augmentation
+/// (data/sampling.h, data/augmentation.h), their randomness from (config.seed, epoch, index) alone,
+/// so that a resumed run, every rank and the adapter draw the same crops and pixels.
+data::TrainingSample prepareSample(const data::TrainingSample& stored, const TrainConfig& config, int epoch,
+                                   std::size_t index);
 
 }  // namespace listereo::train

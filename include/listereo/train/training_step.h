@@ -29,6 +29,8 @@ class TrainingStep {
 
   /// Zeroes the gradients, runs forward and backward on `batch` (already on the model's device)
   /// and averages the gradients over the ranks. The model must be in train mode.
+  /// Where the network's disparity is not finite (diverged weights) no gradient is computed and the
+  /// losses are NaN.
   /// @param stop_requested this rank's stop request, shared with all ranks in the same all-reduce
   StepLosses computeGradients(const Batch& batch, bool stop_requested = false);
 

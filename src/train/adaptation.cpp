@@ -1,0 +1,279 @@
+#include "listereo/train/adaptation.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ostream>
+#include <sstream>
+#include <stdexcept>
+
+#include <filesystem>
+
+#include "listereo/data/epoch_order.h"
+#include "listereo/net/checkpoint.h"
+#include "listereo/net/engine.h"
+#include "listereo/net/losses.h"
+#include "listereo/train/batch.h"
+#include "listereo/train/data_parallel.h"
+#include "listereo/train/training_step.h"
+
+namespace listereo::train {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// Train mode with every BatchNorm in eval mode: the running statistics stay those of training.
+void trainKeepingBatchNormStatistics(net::LiStereoNet& model) {
+  model->train();
+  for (const auto& m : model->modules(/*include_self=*/false))
+    if (dynamic_cast<torch::nn::BatchNorm2dImpl*>(m.get())) m->eval();
+}
+
+// Every parameter and buffer, copied: the weights to go back to.
+std::vector<torch::Tensor> snapshot(net::LiStereoNet& model) {
+  torch::NoGradGuard no_grad;
+  std::vector<torch::Tensor> s;
+  for (const auto& p : model->parameters()) s.push_back(p.detach().clone());
+  for (const auto& b : model->buffers()) s.push_back(b.detach().clone());
+  return s;
+}
+
+void restore(net::LiStereoNet& model, const std::vector<torch::Tensor>& s) {
+  torch::NoGradGuard no_grad;
+  std::size_t i = 0;
+  for (auto& p : model->parameters()) p.copy_(s[i++]);
+  for (auto& b : model->buffers()) b.copy_(s[i++]);
+}
+
+std::string metres(double v) {
+  std::ostringstream os;
+  os.precision(3);
+  os << v << " m";
+  return os.str();
+}
+
+}  // namespace
+
+AdaptationData AdaptationData::inMemory(std::vector<data::TrainingSample> samples, std::string description) {
+  AdaptationData d;
+  d.size = samples.size();
+  d.description = std::move(description);
+  d.read = [s = std::make_shared<std::vector<data::TrainingSample>>(std::move(samples))](std::size_t i) {
+    return s->at(i);
+  };
+  return d;
+}
+
+data::TrainingSample adaptationSample(const eval::MethodInput& input) {
+  data::TrainingSample s;
+  s.left = input.left.clone();
+  s.right = input.right.clone();
+  s.sparse = input.sparse.clone();
+  s.camera = input.camera;
+  return s;
+}
+
+TrainConfig adaptationConfig(TrainConfig base) {
+  base.learning_rate = 5e-5;
+  base.lr_milestones.clear();
+  base.batch_size = 2;
+  base.crop_width = 1024;
+  base.crop_height = 256;
+  base.los = 1.0;
+  base.depth_target = "input";
+  base.held_out_fraction = 0;
+  base.gt_topic.clear();
+  base.self_supervised_bags.clear();
+  base.augmentation = data::Augmentation{};
+  base.world_size = 1;
+  base.rank = 0;
+  return base;
+}
+
+class Adapter::Impl {
+ public:
+  Impl(net::LiStereoNet model, AdaptationData data, const AdaptationOptions& options)
+      : data_(std::move(data)), parallel_(DataParallelOptions{}), config_(options.train) {
+    if (data_.size == 0 || !data_.read) throw std::invalid_argument("adaptation: no frames to adapt on");
+    if (options.steps <= 0 && options.max_seconds <= 0)
+      throw std::invalid_argument("adaptation: give a number of steps or a time budget");
+    if (options.check_every < 1 || !(options.divergence_ratio > 1) || options.probe_samples < 1)
+      throw std::invalid_argument("adaptation: check_every and probe_samples must be >= 1, divergence_ratio > 1");
+    // The paper's crop where the images are larger, the whole image side where they are not.
+    const cv::Size size = data_.read(0).size();
+    config_.crop_width = config_.crop_width > 0 ? std::min(config_.crop_width, size.width) : 0;
+    config_.crop_height = config_.crop_height > 0 ? std::min(config_.crop_height, size.height) : 0;
+    config_.batch_size = std::min<int>(config_.batch_size, static_cast<int>(data_.size));
+    config_.validate();
+    if (config_.threads > 0) torch::set_num_threads(config_.threads);
+    const torch::Device device = model->parameters().front().device();
+    trainKeepingBatchNormStatistics(model);
+    step_ = std::make_unique<TrainingStep>(model, config_, parallel_);
+
+    // The probe: the same crops every check, no augmentation, every return of the input.
+    TrainConfig probe = config_;
+    probe.augmentation = data::Augmentation{};
+    probe.los = 1.0;
+    std::vector<data::TrainingSample> samples;
+    const std::size_t n = std::min<std::size_t>(static_cast<std::size_t>(options.probe_samples), data_.size);
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::size_t i = k * data_.size / n;
+      samples.push_back(prepareSample(data_.read(i), probe, 0, i));
+    }
+    probe_ = makeBatch(samples, model->config().d_max, Supervision::kSelf).to(device);
+  }
+
+  net::LiStereoNet& model() { return step_->model(); }
+
+  double probeError() {
+    net::LiStereoNet& m = model();
+    double e = 0;
+    {
+      torch::NoGradGuard no_grad;
+      m->eval();
+      const net::NetOutput out = m->forward(probe_.left, probe_.right, probe_.sparse_inverted, probe_.focal_baseline);
+      e = net::sparseDepthLoss(out.depth, probe_.depth_target).item<double>();
+    }
+    trainKeepingBatchNormStatistics(m);
+    return e;
+  }
+
+  // One optimiser step on the epoch plan's next batch (the trainer's order: a function of seed, epoch, step).
+  StepLosses step(std::int64_t step) {
+    const data::EpochPlan first(data_.size, config_.batch_size, 0, 1, config_.seed, 0);
+    const auto per_epoch = static_cast<std::int64_t>(first.steps());
+    const int epoch = static_cast<int>(step / per_epoch);
+    const data::EpochPlan plan(data_.size, config_.batch_size, 0, 1, config_.seed, epoch);
+    std::vector<data::TrainingSample> samples;
+    for (std::size_t i : plan.batch(static_cast<std::size_t>(step % per_epoch)))
+      samples.push_back(prepareSample(data_.read(i), config_, epoch, i));
+    const Batch batch = makeBatch(samples, model()->config().d_max, Supervision::kSelf).to(probe_.left.device());
+    const StepLosses losses = step_->computeGradients(batch);
+    if (std::isfinite(losses.total)) step_->apply(config_.learning_rate);  // constant: a few hundred steps
+    return losses;
+  }
+
+  const TrainConfig& config() const { return config_; }
+
+ private:
+  AdaptationData data_;
+  DataParallel parallel_;  // one process: every call is local
+  TrainConfig config_;
+  std::unique_ptr<TrainingStep> step_;
+  Batch probe_;
+};
+
+Adapter::Adapter(net::LiStereoNet model, AdaptationData data, AdaptationOptions options, std::ostream& log)
+    : impl_(std::make_unique<Impl>(std::move(model), std::move(data), options)), options_(std::move(options)), log_(log) {
+  options_.train = impl_->config();
+}
+
+Adapter::~Adapter() = default;
+
+net::LiStereoNet& Adapter::model() { return impl_->model(); }
+
+double Adapter::probeError() { return impl_->probeError(); }
+
+AdaptationOutcome Adapter::run(const std::function<bool()>& stop_requested) {
+  const auto t0 = Clock::now();
+  AdaptationOutcome o;
+  o.start_l1_m = probeError();
+  double best = o.start_l1_m, last = o.start_l1_m;
+  std::vector<torch::Tensor> best_weights = snapshot(model());
+  log_ << "adaptation: " << (options_.steps > 0 ? std::to_string(options_.steps) + " steps" : std::string("until the budget"))
+       << (options_.max_seconds > 0 ? " within " + std::to_string(static_cast<long>(options_.max_seconds)) + " s" : "")
+       << ", batch " << options_.train.batch_size << " of " << options_.train.crop_width << "x"
+       << options_.train.crop_height << " crops, Adam lr " << options_.train.learning_rate
+       << "; L1 on the frames' own LiDAR returns (network alone) " << metres(o.start_l1_m) << " before\n"
+       << std::flush;
+
+  const auto revert = [&](const std::string& why) {
+    restore(model(), best_weights);
+    o.reverted = true;
+    o.reason = why;
+    o.final_l1_m = best;
+    log_ << "adaptation: " << why << "; reverted to the weights of step " << o.kept_step << " (L1 " << metres(best)
+         << ") and stopped\n" << std::flush;
+  };
+  // The guard, after step `s`: false when it reverted.
+  const auto check = [&](std::int64_t s) {
+    last = probeError();
+    if (!std::isfinite(last) || last > options_.divergence_ratio * o.start_l1_m) {
+      std::ostringstream why;
+      why << "diverged at step " << s << ": L1 on the frames' own LiDAR returns " << metres(last) << " > "
+          << options_.divergence_ratio << " x the starting weights' " << metres(o.start_l1_m);
+      revert(why.str());
+      return false;
+    }
+    if (last < best) {
+      best = last;
+      best_weights = snapshot(model());
+      o.kept_step = s;
+    }
+    return true;
+  };
+
+  std::int64_t s = 0;
+  bool checked = true;
+  while ((options_.steps <= 0 || s < options_.steps) &&
+         (options_.max_seconds <= 0 || secondsSince(t0) < options_.max_seconds)) {
+    if (stop_requested && stop_requested()) break;
+    const StepLosses losses = impl_->step(s);
+    if (!std::isfinite(losses.total)) {
+      revert("diverged at step " + std::to_string(s + 1) + ": the loss is " + std::to_string(losses.total));
+      break;
+    }
+    ++s;
+    checked = s % options_.check_every == 0;
+    if (checked) {
+      if (!check(s)) break;
+      log_ << "adaptation: step " << s << ", loss " << losses.total << " (L_depth " << metres(losses.depth)
+           << "), L1 " << metres(last) << ", " << secondsSince(t0) / static_cast<double>(s) << " s/step\n"
+           << std::flush;
+    }
+  }
+  if (!o.reverted && !checked) check(s);
+  if (!o.reverted) {
+    o.kept_step = s;
+    o.final_l1_m = last;
+  }
+  o.steps = s;
+  o.seconds = secondsSince(t0);
+  log_ << "adaptation: " << s << " steps in " << o.seconds << " s (" << o.secondsPerStep() << " s/step); L1 "
+       << metres(o.start_l1_m) << " -> " << metres(o.final_l1_m) << (o.reverted ? " (reverted)" : "") << "\n"
+       << std::flush;
+  return o;
+}
+
+AdaptationOutcome adaptCheckpoint(const std::string& init, const std::string& out, AdaptationData data,
+                                  const AdaptationOptions& options, const std::string& device, std::ostream& log,
+                                  const std::function<bool()>& stop_requested) {
+  namespace fs = std::filesystem;
+  std::error_code ec_init, ec_out, ec_same;
+  const fs::path a = fs::weakly_canonical(init, ec_init), b = fs::weakly_canonical(out, ec_out);
+  if ((!ec_init && !ec_out && a == b) || fs::equivalent(init, out, ec_same))  // also through a link
+    throw std::invalid_argument("the adapted weights would overwrite the starting weights " + init +
+                                ": give another output file");
+  net::CheckpointInfo info;
+  net::LiStereoNet model = net::loadModel(init, &info);
+  model->to(net::resolveDevice(device));
+  const std::string description = data.description;
+  Adapter adapter(model, std::move(data), options, log);
+  const AdaptationOutcome o = adapter.run(stop_requested);
+  std::ostringstream what;
+  what.precision(3);
+  what << "adapted from " << fs::path(init).filename().string() << " on " << description << ": " << o.steps
+       << " steps, " << o.secondsPerStep() << " s/step, L1 on own LiDAR " << o.start_l1_m << " -> " << o.final_l1_m
+       << " m" << (o.reverted ? " (reverted to step " + std::to_string(o.kept_step) + ": " + o.reason + ")" : "");
+  net::CheckpointMetadata meta = info.metadata;
+  meta.data = what.str() + "\n" + info.metadata.data;
+  meta.steps = info.metadata.steps + o.kept_step;
+  meta.date.clear();  // saveWeights stamps it
+  meta.revision = "listereo adaptation";
+  net::saveWeights(out, adapter.model(), meta);
+  return o;
+}
+
+}  // namespace listereo::train
