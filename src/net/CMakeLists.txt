@@ -17,6 +17,7 @@ set(net_sources
   checkpoint.cpp
   preprocessing.cpp
   inference_copy.cpp
+  double_buffered_model.cpp
   engine.cpp
   memory_tuning.cpp)
 add_library(listereo_net ${net_sources})
@@ -28,7 +29,7 @@ install(TARGETS listereo_net
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  foreach(t model_config layers net_shapes losses training checkpoint engine)
+  foreach(t model_config layers net_shapes losses training checkpoint engine double_buffered_model)
     catkin_add_gtest(test_net_${t} ${PROJECT_SOURCE_DIR}/test/net/test_${t}.cpp)
     target_link_libraries(test_net_${t} listereo_net gtest_main)
     target_compile_definitions(test_net_${t} PRIVATE LISTEREO_TEST_DATA="${LISTEREO_DATA_DIR}"
