@@ -10,6 +10,7 @@
 #include "listereo/core/package_paths.h"
 #include "listereo/train/adaptation.h"
 #include "listereo/train/bag_samples.h"
+#include "listereo/train/command_line.h"
 #include "listereo/train/stop_signal.h"
 
 namespace fs = std::filesystem;
@@ -18,28 +19,26 @@ using namespace listereo::train;
 
 namespace {
 
-int usage(std::ostream& os, int code) {
-  os << "usage: listereo_adapt BAG... --init MODEL.pt --out ADAPTED.pt [--steps N | --minutes M] [options]\n"
-        "Fine-tunes MODEL.pt on the bags' own frames, self-supervised (L_depth on their LiDAR, photometric,\n"
-        "smoothness), and writes the weights (no optimizer state) to ADAPTED.pt atomically; MODEL.pt is never\n"
-        "written. A divergence guard tracks the L1 of the network's depth on the frames' own LiDAR returns and\n"
-        "puts the best weights back if it grows past --divergence-ratio times the starting value.\n"
-        "  --init FILE          starting weights (a training checkpoint or a weights-only file)\n"
-        "  --out FILE           the adapted model file (must differ from --init)\n"
-        "  --steps N            optimiser steps (default 100)\n"
-        "  --minutes M          wall-clock budget instead (with --steps too: whichever ends first)\n"
-        "  --config FILE        training YAML for topics, projection and sync (default: the package's\n"
-        "                       config/train.yaml); the optimisation keys are the adaptation's (below)\n"
-        "  --set KEY=VALUE      any training key after that, e.g. --set learning_rate=2e-5, --set threads=2,\n"
-        "                       --set crop_height=368, --set max_frames=50 (listereo_train --list-keys)\n"
-        "  --check-every N      steps between divergence checks (default 10)\n"
-        "  --divergence-ratio R (default 1.5)\n"
-        "  --device cpu|cuda|auto (default cpu)\n"
-        "Defaults (train/adaptation.h): Adam lr 5e-5 constant, betas 0.9/0.999, batch 2 of 1024x256 bottom crops\n"
-        "(clamped to the image), LoS 1, alpha/beta/gamma 1/0.5/0.01, no augmentation. SIGINT/SIGTERM stop\n"
-        "between steps and write what was adapted so far.\n";
-  return code;
-}
+constexpr const char* kUsage =
+    "usage: listereo_adapt BAG... --init MODEL.pt --out ADAPTED.pt [--steps N | --minutes M] [options]\n"
+    "Fine-tunes MODEL.pt on the bags' own frames, self-supervised (L_depth on their LiDAR, photometric,\n"
+    "smoothness), and writes the weights (no optimizer state) to ADAPTED.pt atomically; MODEL.pt is never\n"
+    "written. A divergence guard tracks the L1 of the network's depth on the frames' own LiDAR returns and\n"
+    "puts the best weights back if it grows past --divergence-ratio times the starting value.\n"
+    "  --init FILE          starting weights (a training checkpoint or a weights-only file)\n"
+    "  --out FILE           the adapted model file (must differ from --init)\n"
+    "  --steps N            optimiser steps (default 100)\n"
+    "  --minutes M          wall-clock budget instead (with --steps too: whichever ends first)\n"
+    "  --config FILE        training YAML for topics, projection and sync (default: the package's\n"
+    "                       config/train.yaml); the optimisation keys are the adaptation's (below)\n"
+    "  --set KEY=VALUE      any training key after that, e.g. --set learning_rate=2e-5, --set threads=2,\n"
+    "                       --set crop_height=368, --set max_frames=50 (listereo_train --list-keys)\n"
+    "  --check-every N      steps between divergence checks (default 10)\n"
+    "  --divergence-ratio R (default 1.5)\n"
+    "  --device cpu|cuda|auto (default cpu)\n"
+    "Defaults (train/adaptation.h): Adam lr 5e-5 constant, betas 0.9/0.999, batch 2 of 1024x256 bottom crops\n"
+    "(clamped to the image), LoS 1, alpha/beta/gamma 1/0.5/0.01, no augmentation. SIGINT/SIGTERM stop\n"
+    "between steps and write what was adapted so far.\n";
 
 struct Arguments {
   std::vector<std::string> bags;
@@ -53,28 +52,29 @@ struct Arguments {
 
 Arguments parse(int argc, char** argv) {
   Arguments a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    const auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(arg + " needs a value");
-      return argv[++i];
+  CommandLine line(argc, argv);
+  for (std::string arg; line.next(arg);) {
+    const auto number = [&](auto convert) {
+      const std::string v = line.value();
+      try {
+        return convert(v);
+      } catch (const std::exception&) {
+        throw std::invalid_argument("bad value '" + v + "' for " + arg);
+      }
     };
-    if (arg.rfind("__", 0) == 0) continue;  // roslaunch's __name:= and __log:=
+    const auto integer = [](const std::string& v) { return std::stoll(v); };
+    const auto real = [](const std::string& v) { return std::stod(v); };
     if (arg == "--help" || arg == "-h") a.help = true;
-    else if (arg == "--init") a.init = value();
-    else if (arg == "--out") a.out = value();
-    else if (arg == "--config") a.config = value();
-    else if (arg == "--device") a.device = value();
-    else if (arg == "--steps") a.steps = std::stoll(value());
-    else if (arg == "--minutes") a.minutes = std::stod(value());
-    else if (arg == "--check-every") a.options.check_every = std::stoi(value());
-    else if (arg == "--divergence-ratio") a.options.divergence_ratio = std::stod(value());
-    else if (arg == "--set") {
-      const std::string kv = value();
-      const auto eq = kv.find('=');
-      if (eq == std::string::npos) throw std::invalid_argument("--set expects KEY=VALUE, got '" + kv + "'");
-      a.overrides.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
-    } else if (arg.rfind("--", 0) == 0) throw std::invalid_argument("unknown option " + arg + " (see --help)");
+    else if (arg == "--init") a.init = line.value();
+    else if (arg == "--out") a.out = line.value();
+    else if (arg == "--config") a.config = line.value();
+    else if (arg == "--device") a.device = line.value();
+    else if (arg == "--steps") a.steps = number(integer);
+    else if (arg == "--minutes") a.minutes = number(real);
+    else if (arg == "--check-every") a.options.check_every = static_cast<int>(number(integer));
+    else if (arg == "--divergence-ratio") a.options.divergence_ratio = number(real);
+    else if (arg == "--set") a.overrides.push_back(CommandLine::setting(line.value()));
+    else if (arg.rfind("--", 0) == 0) throw std::invalid_argument("unknown option " + arg + " (see --help)");
     else a.bags.push_back(arg);
   }
   // --minutes alone: the budget alone; both: whichever ends first.
@@ -88,7 +88,10 @@ Arguments parse(int argc, char** argv) {
 int main(int argc, char** argv) {
   try {
     Arguments args = parse(argc, argv);
-    if (args.help) return usage(std::cout, 0);
+    if (args.help) {
+      std::cout << kUsage;
+      return 0;
+    }
     if (args.bags.empty() || args.init.empty() || args.out.empty())
       throw std::invalid_argument("give the bags, --init and --out (see --help)");
     StopSignal::install();

@@ -9,6 +9,7 @@
 #include "listereo/core/package_paths.h"
 #include "listereo/net/checkpoint.h"
 #include "listereo/train/bag_samples.h"
+#include "listereo/train/command_line.h"
 #include "listereo/train/stop_signal.h"
 #include "listereo/train/trainer.h"
 
@@ -57,31 +58,23 @@ std::string keyOf(std::string option) {
 
 Arguments parse(int argc, char** argv) {
   Arguments a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    const auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw std::invalid_argument(arg + " needs a value");
-      return argv[++i];
-    };
-    if (arg.rfind("__", 0) == 0) continue;  // roslaunch's __name:= and __log:=
+  CommandLine line(argc, argv);
+  for (std::string arg; line.next(arg);) {
     if (arg == "--help" || arg == "-h") a.help = true;
-    else if (arg == "--config") a.config = value();
+    else if (arg == "--config") a.config = line.value();
     else if (arg == "--print-config") a.print_config = true;
     else if (arg == "--list-keys") a.list_keys = true;
     else if (arg == "--resume") {
       a.resume = true;
-      const std::string next = i + 1 < argc ? argv[i + 1] : "";
+      const std::string next = line.peek();
       if (!next.empty() && next.rfind("--", 0) != 0 && fs::path(next).extension() != ".bag" && !isSetting(next))
-        a.resume_path = argv[++i];
+        a.resume_path = line.value();
     } else if (arg == "--set") {
-      const std::string kv = value();
-      const auto eq = kv.find('=');
-      if (eq == std::string::npos) throw std::invalid_argument("--set expects KEY=VALUE, got '" + kv + "'");
-      a.overrides.emplace_back(kv.substr(0, eq), kv.substr(eq + 1));
+      a.overrides.push_back(CommandLine::setting(line.value()));
     } else if (arg.rfind("--", 0) == 0) {
       const std::string key = keyOf(arg.substr(2));
       if (!TrainConfig::hasKey(key)) throw std::invalid_argument("unknown option " + arg + " (--list-keys lists the keys)");
-      a.overrides.emplace_back(key, value());
+      a.overrides.emplace_back(key, line.value());
     } else if (isSetting(arg)) {
       a.overrides.emplace_back(arg.substr(0, arg.find('=')), arg.substr(arg.find('=') + 1));
     } else {

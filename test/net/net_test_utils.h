@@ -13,6 +13,16 @@ inline ModelConfig shippedConfig(const std::string& name) {
   return loadModelConfig(std::string(LISTEREO_CONFIG_DIR) + "/model_" + name + ".yaml");
 }
 
+/// The lite config with few channels: every module, small files, fast steps.
+inline ModelConfig tinyConfig() {
+  ModelConfig c = shippedConfig("lite");
+  c.stem_channels = 8;
+  c.stage_channels = {8, 16};
+  c.feature_channels = 16;
+  c.fusion_channels = 16;
+  return c;
+}
+
 /// A textured fronto-parallel plane seen by a rectified pair: right(x) = left(x + disparity).
 struct SyntheticPair {
   torch::Tensor left, right;  ///< [1, 3, H, W] in [-1, 1]

@@ -18,15 +18,7 @@ namespace {
 
 std::string tempPath(const std::string& name) { return testing::TempDir() + "/listereo_ckpt_" + name; }
 
-// A small but complete configuration: every module, few channels, so the files stay small.
-ModelConfig tinyConfig() {
-  ModelConfig c = test::shippedConfig("lite");
-  c.stem_channels = 8;
-  c.stage_channels = {8, 16};
-  c.feature_channels = 16;
-  c.fusion_channels = 16;
-  return c;
-}
+using test::tinyConfig;
 
 torch::Tensor outputOf(LiStereoNet& net) {
   torch::NoGradGuard no_grad;

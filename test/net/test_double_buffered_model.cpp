@@ -14,14 +14,7 @@ using namespace listereo::net;
 
 namespace {
 
-ModelConfig tinyConfig() {
-  ModelConfig c = test::shippedConfig("lite");
-  c.stem_channels = 8;
-  c.stage_channels = {8, 16};
-  c.feature_channels = 16;
-  c.fusion_channels = 16;
-  return c;
-}
+using test::tinyConfig;
 
 LiStereoNet seeded(int seed) {
   torch::manual_seed(seed);
