@@ -30,6 +30,13 @@ if(TARGET listereo_net AND TARGET listereo_ros AND TARGET listereo_sim)
   add_dependencies(listereo_eval_node ${PROJECT_NAME}_generate_messages_cpp)
 
   install(TARGETS listereo_eval_tool listereo_eval_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+  # --adapt end to end (listereo_init_model is defined in src/nodelets; the name resolves at generation time).
+  if(CATKIN_ENABLE_TESTING)
+    add_test(NAME eval_adapt COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_eval_adapt.sh
+      $<TARGET_FILE:listereo_eval_tool> $<TARGET_FILE:listereo_init_model> ${PROJECT_SOURCE_DIR}/config/model_lite.yaml)
+    add_dependencies(tests listereo_eval_tool)
+  endif()
 endif()
 
 # The baselines on a generated street with ground truth.

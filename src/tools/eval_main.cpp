@@ -6,6 +6,7 @@
 //   listereo_eval --sim-seed 7 --sim-frames 20 ...       (synthetic street, ground truth)
 //   listereo_eval ... --adapt 100   (each network also after 100 adaptation steps on the frames' inputs)
 // Every run uses config/pipeline.yaml (or --pipeline FILE): the projection, anchoring and mask the node runs.
+#include <algorithm>
 #include <filesystem>
 #include <functional>
 #include <iostream>
@@ -194,6 +195,13 @@ std::string forEachFrame(const Args& args, const FrameCallback& add) {
 // --adapt: every network adapted on what the methods get from the frames (images, LiDAR input after the
 // hold-out) and nothing else, written to the report folder; its method follows the original's in the table.
 void addAdaptedMethods(Args& args) {
+  const auto network = [](const std::string& name) {
+    for (const auto& n : kNetworks)
+      if (name.rfind(n.first, 0) == 0) return true;
+    return false;
+  };
+  if (std::none_of(args.methods.begin(), args.methods.end(), network))
+    throw std::invalid_argument("--adapt needs a listereo:CHECKPOINT or listereo_raw:CHECKPOINT method to adapt");
   std::vector<data::TrainingSample> samples;
   const std::string source = forEachFrame(args, [&](const StereoLidarFrame& f, const KittiStereoCalib& calib,
                                                     const eval::FrameSource&) {

@@ -83,12 +83,14 @@ TEST(Adaptation, ForcedDivergenceIsRevertedToTheStartingWeights) {
   net::LiStereoNet model = tinyNet();
   const std::vector<torch::Tensor> start = weightsOf(model);
   std::ostringstream log;
-  Adapter adapter(model, AdaptationData::inMemory(planes(2), "planes"), quick(20, 1e3), log);
+  AdaptationOptions options = quick(20, 1e3);
+  options.check_every = 1;
+  Adapter adapter(model, AdaptationData::inMemory(planes(2), "planes"), options, log);
   const AdaptationOutcome o = adapter.run();
   EXPECT_TRUE(o.reverted) << log.str();
-  EXPECT_LT(o.steps, 20) << "it should stop at the first check";
+  EXPECT_EQ(o.steps, 1) << "it should stop at the first check";
   EXPECT_EQ(o.kept_step, 0);
-  EXPECT_NE(o.reason.find("diverged at step"), std::string::npos) << o.reason;
+  EXPECT_NE(o.reason.find("diverged at step 1: L1 on the frames' own LiDAR returns"), std::string::npos) << o.reason;
   EXPECT_NE(log.str().find("reverted to the weights of step 0"), std::string::npos) << log.str();
   EXPECT_TRUE(sameWeights(weightsOf(adapter.model()), start));
   EXPECT_DOUBLE_EQ(o.final_l1_m, o.start_l1_m);
