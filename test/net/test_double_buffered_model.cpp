@@ -53,7 +53,9 @@ TEST(DoubleBufferedModel, InferenceDuringSwapsNeverSeesMixedWeights) {
   const torch::Tensor s = torch::zeros({1, 1, 32, 64});
   int frames = 0, mixed = 0, wrong_version = 0;
   std::uint64_t first_version = 0, last_version = 0;
-  while (!done || frames < 20) {
+  // A publisher stuck on a copy that inference keeps using ends the loop at the deadline, not the test run.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while ((!done || frames < 20) && std::chrono::steady_clock::now() < deadline) {
     const DoubleBufferedModel::Lease lease = buffers.acquire();
     LiStereoNet& m = lease.model();
     LiStereoNet& expected = lease.version() % 2 ? ref_b : ref_a;
@@ -65,6 +67,7 @@ TEST(DoubleBufferedModel, InferenceDuringSwapsNeverSeesMixedWeights) {
     if (frames++ == 0) first_version = lease.version();
     last_version = lease.version();
   }
+  EXPECT_TRUE(done) << "the publisher did not finish while inference ran";
   publisher.join();
   EXPECT_EQ(mixed, 0) << "of " << frames << " frames";
   EXPECT_EQ(wrong_version, 0);
