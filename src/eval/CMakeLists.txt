@@ -21,7 +21,7 @@ if(TARGET listereo_net AND TARGET listereo_ros AND TARGET listereo_sim)
   add_executable(listereo_eval_tool ${PROJECT_SOURCE_DIR}/src/tools/eval_main.cpp)
   set_target_properties(listereo_eval_tool PROPERTIES OUTPUT_NAME listereo_eval)
   target_include_directories(listereo_eval_tool PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(listereo_eval_tool listereo_eval listereo_ros listereo_sim)
+  target_link_libraries(listereo_eval_tool listereo_eval listereo_ros listereo_sim listereo_train)
 
   add_executable(listereo_eval_node ${PROJECT_SOURCE_DIR}/src/tools/eval_node_main.cpp)
   target_include_directories(listereo_eval_node PRIVATE ${catkin_INCLUDE_DIRS}
@@ -30,6 +30,13 @@ if(TARGET listereo_net AND TARGET listereo_ros AND TARGET listereo_sim)
   add_dependencies(listereo_eval_node ${PROJECT_NAME}_generate_messages_cpp)
 
   install(TARGETS listereo_eval_tool listereo_eval_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+  # --adapt end to end (listereo_init_model is defined in src/nodelets; the name resolves at generation time).
+  if(CATKIN_ENABLE_TESTING)
+    add_test(NAME eval_adapt COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_eval_adapt.sh
+      $<TARGET_FILE:listereo_eval_tool> $<TARGET_FILE:listereo_init_model> ${PROJECT_SOURCE_DIR}/config/model_lite.yaml)
+    add_dependencies(tests listereo_eval_tool)
+  endif()
 endif()
 
 # The baselines on a generated street with ground truth.

@@ -68,7 +68,7 @@ int main(int argc, char** argv) {
                   std::to_string(report.kept.size()) + " tensors";
       meta.date.clear();
     }
-    listereo::net::saveCheckpoint(out, model, meta);
+    listereo::net::saveWeights(out, model, meta);
     std::cout << "wrote " << out << " (" << config.name << ", " << model->parameterCount() << " parameters"
               << (from.empty() ? ", untrained" : "") << ")\n";
   } catch (const std::exception& e) {
