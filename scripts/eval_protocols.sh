@@ -4,15 +4,20 @@
 # (core/holdout.h), nearest fill, IP-Basic, SGBM and a LiStereo checkpoint (anchored, as the node
 # runs it, and the network alone) in one listereo_eval run per table, scored as the KITTI devkit does.
 #   scripts/eval_protocols.sh [OUT] [CHECKPOINT]     (default out/eval_protocols, models/listereo_lite.pt)
-# SEEN="kitti_object.bag,kitti_0023.bag" names the bags the checkpoint saw in training (models/MODEL.md:
-# the shipped model saw both); the reports mark each frame seen or unseen. Needs the build (make build).
+# SEEN="kitti_object.bag,kitti_0023.bag" names the bags the checkpoint saw in training (the shipped model saw
+# none: models/MODEL.md); the reports mark each frame seen or unseen. COMPARE=OTHER.pt adds another checkpoint's
+# rows (anchored and alone) to every table, measured in the same run. Needs the build (make build).
 set -euo pipefail
 out=$(mkdir -p "${1:-$(dirname "$0")/../out/eval_protocols}" && cd "${1:-$(dirname "$0")/../out/eval_protocols}" && pwd)
 source "$(dirname "$0")/ros_env.sh" "${LISTEREO_EVAL_PORT:-11575}"
 model=$(realpath "${2:-$root/models/listereo_lite.pt}")
-seen=${SEEN-kitti_object.bag,kitti_0023.bag}
+seen=${SEEN-}
 data="$root/test/data"
 methods="nearest,ip_basic,sgbm,listereo:$model,listereo_raw:$model"
+if [ -n "${COMPARE:-}" ]; then
+  other=$(realpath "$COMPARE")
+  methods="$methods,listereo:$other,listereo_raw:$other"
+fi
 
 echo "== bags (skipped where they exist)"
 [ -f "$out/kitti_object.bag" ] || rosrun listereo kitti_to_bag object "$data/kitti_object" -o "$out/kitti_object.bag"
@@ -21,12 +26,23 @@ echo "== bags (skipped where they exist)"
 for s in 1000 1002; do
   [ -f "$out/sim_seed$s.bag" ] || rosrun listereo listereo_sim --out "$out/sim_seed$s.bag" --frames 8 --seed "$s"
 done
+# Held-out streets seen by a 32- and a 16-beam sensor (the same streets as scripts/train_shipped.sh's test bags).
+[ -f "$out/sim_seed1001_hdl32.bag" ] ||
+  rosrun listereo listereo_sim --out "$out/sim_seed1001_hdl32.bag" --frames 8 --seed 1001 --lidar hdl32
+[ -f "$out/sim_seed1003_vlp16.bag" ] ||
+  rosrun listereo listereo_sim --out "$out/sim_seed1003_vlp16.bag" --frames 8 --seed 1003 --lidar vlp16
 
+# JOBS=N runs N tables at a time (each with THREADS LibTorch threads, default 1 when JOBS > 1): on two cores
+# two single-threaded evaluations finish sooner than one with two threads beside other work.
+jobs=${JOBS:-1}
+threads=${THREADS:-$([ "$jobs" -gt 1 ] && echo 1 || echo 2)}
 run() {  # name, listereo_eval arguments...
   local name=$1
   shift
   echo "== $name"
-  rosrun listereo listereo_eval --methods "$methods" --seen-in-training "$seen" --visualize 1 --out "$out/$name" "$@"
+  while [ "$(jobs -rp | wc -l)" -ge "$jobs" ]; do wait -n || true; done
+  rosrun listereo listereo_eval --methods "$methods" --seen-in-training "$seen" --visualize 1 --threads "$threads" \
+    --out "$out/$name" "$@" > "$out/$name.log" 2>&1 || echo "$name failed: $out/$name.log" &
 }
 # The object frame has the real HDL-64 scan: whole rings withheld, and a 16-beam sensor emulated.
 run object_rings4 --bag "$out/kitti_object.bag" --holdout rings:4
@@ -37,12 +53,16 @@ run object_pixels --bag "$out/kitti_object.bag" --holdout pixels:0.2
 run real_pixels --bag "$out/kitti_object.bag" --bag "$out/kitti_0023.bag" --holdout pixels:0.2
 # Drive 0023 carries only the projected scan (velodyne_raw): scan lines of the image withheld.
 run raw0023_rows4 --bag "$out/kitti_0023.bag" --holdout rows:4
+run raw0023_rows2 --bag "$out/kitti_0023.bag" --holdout rows:2
 run raw0023_pixels --bag "$out/kitti_0023.bag" --holdout pixels:0.2
 # Held-out synthetic streets, scored on their ground truth: the whole HDL-64 scan as input, then thinned.
 run sim_all --bag "$out/sim_seed1000.bag" --bag "$out/sim_seed1002.bag"
 run sim_input_rings2 --bag "$out/sim_seed1000.bag" --bag "$out/sim_seed1002.bag" --holdout input-rings:2
 run sim_input_rings4 --bag "$out/sim_seed1000.bag" --bag "$out/sim_seed1002.bag" --holdout input-rings:4
+run sim_hdl32 --bag "$out/sim_seed1001_hdl32.bag"
+run sim_vlp16 --bag "$out/sim_seed1003_vlp16.bag"
 
+wait
 echo "== done: $out/*/summary.md"
 for d in "$out"/*/; do
   echo "### $(basename "$d")"

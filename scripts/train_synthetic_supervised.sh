@@ -1,18 +1,27 @@
 #!/usr/bin/env bash
-# Trains the shipped lite model (models/MODEL.md) from scratch, reproducibly: synthetic streets only
-# (no real frame enters training, so every bundled real KITTI frame is an unseen test frame),
-# supervised on the streets' ground truth with the paper's photometric and smoothness terms beside
-# it, with LiDAR pattern and image augmentation; then scores it (scripts/eval_protocols.sh).
-#   scripts/train_shipped.sh [OUT] [BUDGET_S]     (default out/shipped, 3600 s of wall clock)
-# The run stops at the budget (SIGINT: the trainer writes its checkpoint); the model is the checkpoint at
-# the end of the budget: no choice among checkpoints, so no test frame decides anything.
-# Data (about 4.5 GB in OUT/data): 12 training streets of 30 frames whose rigs differ (camera height,
-# focal length, image noise, LiDAR: hdl64, hdl32, vlp16), validation street 999 (watched, never in a
-# loss), held-out test streets 1001 (hdl32) and 1003 (vlp16) besides eval_protocols.sh's 1000 and 1002.
+# Trains a lite model from scratch on synthetic streets only (no real frame enters training, so every bundled
+# real KITTI frame stays an unseen test frame), supervised on the streets' ground truth with the paper's
+# photometric and smoothness terms beside it, with LiDAR pattern and image augmentation: the experiment of
+# docs/experiments.md, "Fill fusion trained from scratch on synthetic streets".
+#   scripts/train_synthetic_supervised.sh [OUT] [BUDGET_S] [MODEL_YAML]
+#   (default out/synthetic_supervised, 3600 s of wall clock, config/model_lite.yaml with fill_fusion_channels 16)
+# The run stops at the budget (SIGINT: the trainer writes its checkpoint); the model is the checkpoint at the end of
+# the budget, chosen by nothing else. Score it with scripts/eval_protocols.sh OUT/eval OUT/train/checkpoint.pt.
+# Data (about 4.5 GB in OUT/data): 12 training streets of 30 frames whose rigs differ (camera height, focal
+# length, image noise, LiDAR: hdl64, hdl32, vlp16), validation street 999 (watched, never in a loss), held-out
+# test streets 1001 (hdl32) and 1003 (vlp16) besides eval_protocols.sh's 1000 and 1002.
+# One LibTorch thread: with anything else running on the two cores, two threads ran 5-10x slower than one.
 set -euo pipefail
-out=$(mkdir -p "${1:-$(dirname "$0")/../out/shipped}" && cd "${1:-$(dirname "$0")/../out/shipped}" && pwd)
+out=$(mkdir -p "${1:-$(dirname "$0")/../out/synthetic_supervised}" &&
+  cd "${1:-$(dirname "$0")/../out/synthetic_supervised}" && pwd)
 budget=${2:-3600}
 source "$(dirname "$0")/ros_env.sh" "${LISTEREO_TRAIN_PORT:-11574}"
+if [ -n "${3:-}" ]; then
+  model_yaml=$(realpath "$3")
+else  # the lite model with the fill fusion stage
+  model_yaml="$out/model_lite_fill.yaml"
+  sed 's/^fill_fusion_channels: 0 .*/fill_fusion_channels: 16/' "$root/config/model_lite.yaml" > "$model_yaml"
+fi
 mkdir -p "$out/data"
 
 echo "== data (skipped where the bag exists)"
@@ -33,7 +42,7 @@ sim test_1003_vlp16.bag --frames 8 --seed 1003 --lidar vlp16
 echo "== training, ${budget} s"
 # Every second sample keeps all rings; the others emulate 32 and 16 beams (aug_ring_keep) and a lower LoS.
 # The ground truth is the L_depth target, so the fill fusion learns what lies between the rings it was given.
-timeout -s INT "$budget" rosrun listereo listereo_train --model_config "$root/config/model_lite.yaml" \
+timeout -s INT "$budget" rosrun listereo listereo_train --model_config "$model_yaml" \
   --output_dir "$out/train" --gt_topic /kitti/camera_color_left/depth_gt \
   --batch_size 4 --crop_width 352 --crop_height 368 --learning_rate 3e-4 --epochs 40 --lr_milestones "[25]" \
   --checkpoint_every 100 --val_bags "$out/data/val_999.bag" --val_max_frames 3 --seed 7 --threads 1 \
