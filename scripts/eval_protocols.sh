@@ -4,14 +4,14 @@
 # (core/holdout.h), nearest fill, IP-Basic, SGBM and a LiStereo checkpoint (anchored, as the node
 # runs it, and the network alone) in one listereo_eval run per table, scored as the KITTI devkit does.
 #   scripts/eval_protocols.sh [OUT] [CHECKPOINT]     (default out/eval_protocols, models/listereo_lite.pt)
-# SEEN="kitti_object.bag,kitti_0023.bag" names the bags the checkpoint saw in training (the shipped model saw
-# none: models/MODEL.md); the reports mark each frame seen or unseen. COMPARE=OTHER.pt adds another checkpoint's
+# SEEN="kitti_object.bag,kitti_0023.bag" (the default: the shipped model saw both, models/MODEL.md) names the bags
+# the checkpoint saw in training; the reports mark each frame seen or unseen. COMPARE=OTHER.pt adds another checkpoint's
 # rows (anchored and alone) to every table, measured in the same run. Needs the build (make build).
 set -euo pipefail
 out=$(mkdir -p "${1:-$(dirname "$0")/../out/eval_protocols}" && cd "${1:-$(dirname "$0")/../out/eval_protocols}" && pwd)
 source "$(dirname "$0")/ros_env.sh" "${LISTEREO_EVAL_PORT:-11575}"
 model=$(realpath "${2:-$root/models/listereo_lite.pt}")
-seen=${SEEN-}
+seen=${SEEN-kitti_object.bag,kitti_0023.bag}
 data="$root/test/data"
 methods="nearest,ip_basic,sgbm,listereo:$model,listereo_raw:$model"
 if [ -n "${COMPARE:-}" ]; then
