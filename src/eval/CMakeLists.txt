@@ -59,3 +59,9 @@ if(CATKIN_ENABLE_TESTING AND TARGET listereo_sim_tool)
     ARGS bag:=${test_bag} out:=${CMAKE_CURRENT_BINARY_DIR}/eval_online_report
     DEPENDENCIES test_eval_online listereo_test_bag listereo_eval_node listereo_nodelets)
 endif()
+# The published confidence ranks the error, on a synthetic street with the shipped model.
+if(CATKIN_ENABLE_TESTING AND TARGET listereo_sim AND TARGET listereo_net)
+  catkin_add_gtest(test_eval_confidence_synthetic ${PROJECT_SOURCE_DIR}/test/eval/test_confidence_synthetic.cpp)
+  target_link_libraries(test_eval_confidence_synthetic listereo_net listereo_sim gtest_main)
+  target_compile_definitions(test_eval_confidence_synthetic PRIVATE LISTEREO_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
+endif()

@@ -4,7 +4,6 @@
 #include <stdexcept>
 #include <thread>
 
-#include "listereo/net/disparity_regression.h"
 #include "listereo/net/memory_tuning.h"
 #include "listereo/net/preprocessing.h"
 
@@ -23,6 +22,15 @@ torch::Device resolveDevice(const std::string& name) {
     }
   }
   throw std::invalid_argument("device '" + name + "' is not one of cpu, cuda, cuda:N, auto");
+}
+
+torch::Tensor depthSpreadConfidence(const torch::Tensor& probabilities, const torch::Tensor& bins,
+                                    const torch::Tensor& focal_baseline, double d_max) {
+  const torch::Tensor fb = focal_baseline.to(probabilities.options()).view({-1, 1, 1, 1});
+  const torch::Tensor z = fb / torch::max(bins.to(probabilities.options()).view({1, -1, 1, 1}), fb / d_max);  // [m]
+  const torch::Tensor mean = (probabilities * z).sum(1, /*keepdim=*/true);
+  const torch::Tensor spread = (probabilities * (z - mean).square()).sum(1, /*keepdim=*/true).clamp_min(0).sqrt();
+  return 1.0 / (1.0 + spread / kConfidenceSpread);
 }
 
 Engine::Engine(const std::string& checkpoint_path, const EngineOptions& options) {
@@ -89,7 +97,7 @@ void Engine::infer(const cv::Mat& left, const cv::Mat& right, const cv::Mat& spa
       model_->forward(networkInput(left_, left_dev_), c.stereo ? networkInput(right_, right_dev_) : torch::Tensor(),
                       networkInput(sparse_, sparse_dev_), focal_baseline_);
   const torch::Tensor confidence = model_->toInputSize(
-      distributionConfidence(net.probabilities, net.disparity_lowres, model_->bins()), size.height, size.width);
+      depthSpreadConfidence(net.probabilities, model_->bins(), focal_baseline_, c.d_max), size.height, size.width);
   tensorToMat(net.depth, out.depth);
   tensorToMat(net.disparity, out.disparity);
   tensorToMat(confidence, out.confidence);
