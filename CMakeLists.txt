@@ -11,7 +11,7 @@ endif()
 find_package(catkin REQUIRED COMPONENTS
   roscpp nodelet pluginlib std_msgs sensor_msgs stereo_msgs
   image_transport cv_bridge tf2_ros tf2_eigen tf2_msgs message_filters rosbag
-  pcl_conversions diagnostic_updater rosgraph_msgs message_generation)
+  diagnostic_updater rosgraph_msgs message_generation dynamic_reconfigure)
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 find_package(yaml-cpp REQUIRED)
@@ -20,12 +20,15 @@ find_package(Torch REQUIRED)
 
 add_message_files(FILES FusionStats.msg)
 generate_messages(DEPENDENCIES std_msgs)
+# The nodelet's run-time parameters (ListereoNodeConfig.h; the values are checked by the node's schema).
+generate_dynamic_reconfigure_options(cfg/ListereoNode.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES listereo_core
   CATKIN_DEPENDS roscpp nodelet pluginlib message_runtime std_msgs sensor_msgs stereo_msgs image_transport
-    cv_bridge tf2_ros tf2_eigen tf2_msgs message_filters rosbag pcl_conversions diagnostic_updater rosgraph_msgs
+    cv_bridge tf2_ros tf2_eigen tf2_msgs message_filters rosbag diagnostic_updater rosgraph_msgs
+    dynamic_reconfigure
   DEPENDS OpenCV)
 
 # Where the bundled fixtures live (tests, bench, demo); tools take --data to override.

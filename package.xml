@@ -25,10 +25,10 @@
   <depend>tf2_eigen</depend>
   <depend>tf2_msgs</depend>
   <depend>diagnostic_updater</depend>
+  <depend>dynamic_reconfigure</depend>
   <depend>message_filters</depend>
   <depend>rosbag</depend>
-  <depend>pcl_conversions</depend>
-  <depend>libpcl-all-dev</depend>
+  <depend>libpcl-all-dev</depend>  <!-- PCL io: listereo_bench's cloud_* cases (docs/BENCHMARKS.md, "Cloud files") -->
   <depend>eigen</depend>
   <depend>libopencv-dev</depend>  <!-- `opencv` is no rosdep key -->
   <depend>yaml-cpp</depend>

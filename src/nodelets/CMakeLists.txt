@@ -9,7 +9,7 @@ add_library(listereo_nodelets dense_depth_nodelet.cpp dense_depth_processor.cpp 
 target_include_directories(listereo_nodelets PRIVATE ${catkin_INCLUDE_DIRS}
   ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 target_link_libraries(listereo_nodelets listereo_ros listereo_net ${catkin_LIBRARIES})
-add_dependencies(listereo_nodelets ${PROJECT_NAME}_generate_messages_cpp)
+add_dependencies(listereo_nodelets ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 target_compile_options(listereo_nodelets PRIVATE -Wall -Wextra)
 
 # listereo_node: the nodelet in its own process, for users who do not run a manager.
@@ -54,11 +54,14 @@ if(CATKIN_ENABLE_TESTING)
     input_checks.cpp input_watchdog.cpp sky_fallback.cpp)
   target_include_directories(test_nodelets_input_checks PRIVATE ${PROJECT_SOURCE_DIR}/src/nodelets)
   target_link_libraries(test_nodelets_input_checks listereo_core gtest_main)
-  foreach(t pipeline_health transport_check)
+  foreach(t pipeline_health transport_check reconfigure)
     catkin_add_gtest(test_nodelets_${t} ${PROJECT_SOURCE_DIR}/test/nodelets/test_${t}.cpp)
     target_include_directories(test_nodelets_${t} PRIVATE ${PROJECT_SOURCE_DIR}/src/nodelets ${catkin_INCLUDE_DIRS})
     target_link_libraries(test_nodelets_${t} listereo_nodelets gtest_main)
+    target_compile_definitions(test_nodelets_${t} PRIVATE LISTEREO_TEST_DATA="${LISTEREO_DATA_DIR}"
+      LISTEREO_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
   endforeach()
+  target_include_directories(test_nodelets_reconfigure PRIVATE ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 
   # The rostest needs a network of the lite shape; its weights are the initialisation (the
   # test checks plumbing and conventions, not accuracy).

@@ -1,16 +1,24 @@
 // listereo/DenseDepthNodelet: left/right rectified images + camera_info + a Velodyne cloud (or a
 // sparse depth image) -> LiStereo dense depth, disparity, confidence, an XYZRGB cloud and stats.
 // Inference runs in a worker thread fed by a one-slot latest-frame queue (see LatestSlot).
+
+// First: the generated ListereoNodeConfig.h names ros::NodeHandle inside namespace listereo, where this
+// package's listereo::ros (declared by the headers below) would hide ::ros.
+#include "parameter_server.h"
+
 #include <array>
 #include <atomic>
 #include <chrono>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <thread>
 
+#include <boost/thread/recursive_mutex.hpp>
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <diagnostic_updater/publisher.h>
+#include <dynamic_reconfigure/server.h>
 #include <image_transport/image_transport.h>
 #include <image_transport/subscriber_filter.h>
 #include <message_filters/subscriber.h>
@@ -30,7 +38,6 @@
 #include "input_checks.h"
 #include "input_watchdog.h"
 #include "output_messages.h"
-#include "parameter_server.h"
 #include "pipeline_health.h"
 #include "transport_check.h"
 
@@ -70,6 +77,10 @@ class DenseDepthNodelet : public nodelet::Nodelet {
                const nodelets::DenseDepthResult& r, FusionStats& stats);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
   void watchInputs(const ::ros::TimerEvent&);
+  /// dynamic_reconfigure: the new values through the start-up checks (checkReconfiguration); a refused
+  /// request is reported and answered with the running values.
+  void reconfigure(ListereoNodeConfig& config, std::uint32_t level);
+  void applyReconfiguration();  // worker thread, between frames
   /// True at most once per `period` for each problem key, so that different problems are each
   /// reported while a repeated one is throttled (ROS's *_THROTTLE throttles per call site).
   bool throttle(const std::string& key, double period = 5.0);
@@ -81,6 +92,14 @@ class DenseDepthNodelet : public nodelet::Nodelet {
   double points_max_range_ = 80.0;
   ::ros::SubscribeOptions sub_options_;
   std::string transport_;
+  // Run-time parameters (dynamic_reconfigure): the values in force, the last accepted request, and
+  // the settings the worker takes up before its next frame.
+  nodelets::ParamValues running_params_;
+  ListereoNodeConfig accepted_config_ = ListereoNodeConfig::__getDefault__();
+  std::mutex settings_mutex_;
+  std::optional<nodelets::NodeParameters> pending_settings_;
+  boost::recursive_mutex reconfigure_mutex_;
+  std::unique_ptr<dynamic_reconfigure::Server<ListereoNodeConfig>> reconfigure_server_;
 
   std::unique_ptr<image_transport::ImageTransport> it_;
   std::unique_ptr<nodelets::DenseDepthProcessor> processor_;
@@ -137,8 +156,9 @@ void DenseDepthNodelet::onInit() {
   it_ = std::make_unique<image_transport::ImageTransport>(nh);
 
   // Parameters: every value checked before anything starts (node_parameters.h).
+  running_params_ = nodelets::privateParameters(pnh);
   const nodelets::ParameterReport checked =
-      nodelets::checkNodeParameters(nodelets::privateParameters(pnh), std::thread::hardware_concurrency());
+      nodelets::checkNodeParameters(running_params_, std::thread::hardware_concurrency());
   for (const std::string& w : checked.warnings) NODELET_WARN("%s", w.c_str());
   if (!checked.ok()) {
     std::string all;
@@ -213,7 +233,43 @@ void DenseDepthNodelet::onInit() {
       nh.createWallTimer(::ros::WallDuration(1.0), [this](const ::ros::WallTimerEvent&) { diagnostics_->force_update(); });
 
   watchdog_timer_ = nh.createTimer(::ros::Duration(1.0), &DenseDepthNodelet::watchInputs, this);
+  // Starts from the values on the parameter server (those just checked) and calls reconfigure() once.
+  reconfigure_server_ = std::make_unique<dynamic_reconfigure::Server<ListereoNodeConfig>>(reconfigure_mutex_, pnh);
+  reconfigure_server_->setCallback(
+      [this](ListereoNodeConfig& config, std::uint32_t level) { reconfigure(config, level); });
   worker_ = std::thread(&DenseDepthNodelet::workerLoop, this);
+}
+
+void DenseDepthNodelet::reconfigure(ListereoNodeConfig& config, std::uint32_t) {
+  const nodelets::ParamValues changes = nodelets::paramValuesOf(config);
+  const nodelets::ParameterReport checked =
+      nodelets::checkReconfiguration(running_params_, changes, std::thread::hardware_concurrency());
+  if (!checked.ok()) {
+    for (const std::string& e : checked.errors) NODELET_ERROR("reconfiguration refused, keeping the running values: %s", e.c_str());
+    config = accepted_config_;  // the server answers and publishes what runs
+    return;
+  }
+  for (const auto& [name, value] : changes) running_params_[name] = value;
+  accepted_config_ = config;
+  {
+    std::lock_guard<std::mutex> lock(settings_mutex_);
+    pending_settings_ = checked.values;
+  }
+  std::lock_guard<std::mutex> lock(stats_mutex_);
+  health_->setThresholds(checked.values.health);
+}
+
+void DenseDepthNodelet::applyReconfiguration() {
+  std::optional<nodelets::NodeParameters> p;
+  {
+    std::lock_guard<std::mutex> lock(settings_mutex_);
+    p.swap(pending_settings_);
+  }
+  if (!p) return;
+  processor_->setPipeline(p->pipeline);
+  processor_->setMaskSaturated(p->mask_saturated);
+  decimation_ = p->points_decimation;
+  points_max_range_ = p->points_max_range;
 }
 
 void DenseDepthNodelet::connectCb() {
@@ -354,6 +410,7 @@ bool DenseDepthNodelet::lookupExtrinsic(const std::string& lidar_frame, const st
 }
 
 void DenseDepthNodelet::processSet(const InputSet& in) {
+  applyReconfiguration();
   FusionStats stats;
   stats.header = in.left->header;
   stats.sync_wait_ms = static_cast<float>((in.received.toSec() - in.left->header.stamp.toSec()) * 1e3);
@@ -365,8 +422,12 @@ void DenseDepthNodelet::processSet(const InputSet& in) {
   }
   const auto t_conversion = Clock::now();
 
-  const cv::Mat left = stage("left image", [&] { return listereo::ros::colorImageFromMsg(*in.left); });
-  const cv::Mat right = stage("right image", [&] { return listereo::ros::colorImageFromMsg(*in.right); });
+  // bgr8 images are the messages' own bytes (cv_bridge::toCvShare), held by `in` until the outputs are out.
+  const cv_bridge::CvImageConstPtr left_image = stage("left image", [&] { return listereo::ros::colorImageShare(in.left); });
+  const cv_bridge::CvImageConstPtr right_image =
+      stage("right image", [&] { return listereo::ros::colorImageShare(in.right); });
+  const cv::Mat& left = left_image->image;
+  const cv::Mat& right = right_image->image;
   const StereoCamera camera = stage("camera_info", [&] {
     return listereo::ros::stereoCameraFromInfos(*in.left_info, *in.right_info);
   });

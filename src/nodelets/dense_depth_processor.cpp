@@ -22,6 +22,12 @@ DenseDepthProcessor::DenseDepthProcessor(std::unique_ptr<net::Engine> engine, Pr
   if (!engine_) throw std::invalid_argument("DenseDepthProcessor: no engine");
 }
 
+void DenseDepthProcessor::setPipeline(const PipelineOptions& pipeline) {
+  projection_ = pipeline.projection;
+  above_scan_ = pipeline.mask_above_scan;
+  engine_->setAnchored(pipeline.anchoring.enabled);
+}
+
 const DenseDepthResult& DenseDepthProcessor::process(const cv::Mat& left, const cv::Mat& right,
                                                      const PointBuffer& points, const Eigen::Isometry3d& T_cam_lidar,
                                                      const StereoCamera& camera) {

@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
+#include "listereo/core/pipeline_options.h"
 #include "listereo/core/projection.h"
 #include "listereo/core/scan_coverage.h"
 #include "listereo/core/stereo_camera.h"
@@ -52,6 +53,9 @@ class DenseDepthProcessor {
   /// Publish NaN (not d_max) where the network saturates (blankSaturatedDepth); off by default: the
   /// evaluation counts a NaN as a miss, and d_max is close for most saturated pixels (README, "Depth range").
   void setMaskSaturated(bool mask) { mask_saturated_ = mask; }
+  /// From the next frame on: the projection ranges, the LiDAR anchoring and the mask above the scan
+  /// (the node's run-time parameters); the sync part is the synchronizer's, fixed at start-up.
+  void setPipeline(const PipelineOptions& pipeline);
 
   const net::Engine& engine() const { return *engine_; }
   const ProjectionOptions& projection() const { return projection_; }

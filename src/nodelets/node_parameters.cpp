@@ -1,5 +1,6 @@
 #include "node_parameters.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -171,6 +172,31 @@ ParameterReport checkNodeParameters(const ParamValues& given, unsigned cores) {
                               " is ignored (a typo? known: " +
                               joined(std::vector<std::string>(r.known().begin(), r.known().end())) + ")");
   }
+  return report;
+}
+
+const std::vector<std::string>& runtimeParameterKeys() {
+  static const std::vector<std::string> keys = {
+      "lidar_anchoring",     "mask_above_scan",     "mask_above_scan_margin",     "mask_saturated",
+      "points_decimation",   "points_max_range",    "min_range",                  "max_range",
+      "min_depth",           "diagnostic_window",   "diagnostic_min_rate",        "diagnostic_max_rate",
+      "diagnostic_warn_drop_ratio", "diagnostic_error_drop_ratio", "diagnostic_warn_latency",
+      "diagnostic_error_latency"};
+  return keys;
+}
+
+ParameterReport checkReconfiguration(const ParamValues& running, const ParamValues& changes, unsigned cores) {
+  ParamValues merged = running;
+  std::vector<std::string> fixed;
+  const std::vector<std::string>& runtime = runtimeParameterKeys();
+  for (const auto& [name, value] : changes) {
+    if (std::find(runtime.begin(), runtime.end(), name) == runtime.end())
+      fixed.push_back("~" + name + " = " + value.describe() + ": cannot change while the node runs (run-time keys: " +
+                      joined(runtime) + ")");
+    else merged[name] = value;
+  }
+  ParameterReport report = checkNodeParameters(merged, cores);
+  report.errors.insert(report.errors.begin(), fixed.begin(), fixed.end());
   return report;
 }
 

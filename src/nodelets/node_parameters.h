@@ -64,4 +64,16 @@ struct ParameterReport {
 /// (PipelineOptions::problems), threads bounded by `cores`, and a warning per unknown top-level key.
 ParameterReport checkNodeParameters(const ParamValues& given, unsigned cores);
 
+/// The keys that may change while the node runs (dynamic_reconfigure, cfg/ListereoNode.cfg): those
+/// read per frame (anchoring, masks, projection ranges, the cloud's decimation and range) or per
+/// diagnostic (its thresholds). The others (model, device, threads, sync, inputs, transport, tf)
+/// build the node at start-up and stay fixed.
+const std::vector<std::string>& runtimeParameterKeys();
+
+/// A reconfiguration: `changes` over `running` (the values the node runs with), checked as a
+/// whole by checkNodeParameters, so a new value meets the same checks as at start-up (min_range
+/// below max_range included). A key of `changes` outside runtimeParameterKeys is an error too.
+/// Not ok(): the node keeps `running`.
+ParameterReport checkReconfiguration(const ParamValues& running, const ParamValues& changes, unsigned cores);
+
 }  // namespace listereo::nodelets

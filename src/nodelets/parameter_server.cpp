@@ -1,5 +1,6 @@
 #include "parameter_server.h"
 
+#include <boost/any.hpp>
 #include <ros/param.h>
 #include <xmlrpcpp/XmlRpcValue.h>
 
@@ -24,6 +25,19 @@ ParamValues privateParameters(const ::ros::NodeHandle& pnh) {
       default: p.s = "a value of another type"; break;
     }
     out[full.substr(prefix.size())] = p;
+  }
+  return out;
+}
+
+ParamValues paramValuesOf(const ListereoNodeConfig& config) {
+  ParamValues out;
+  for (const auto& d : ListereoNodeConfig::__getParamDescriptions__()) {
+    boost::any v;
+    d->getValue(config, v);
+    if (d->type == "bool") out[d->name] = ParamValue::of(boost::any_cast<bool>(v));
+    else if (d->type == "int") out[d->name] = ParamValue::of(boost::any_cast<int>(v));
+    else if (d->type == "double") out[d->name] = ParamValue::of(boost::any_cast<double>(v));
+    else out[d->name] = ParamValue::of(boost::any_cast<std::string>(v));
   }
   return out;
 }

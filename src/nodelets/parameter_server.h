@@ -3,6 +3,9 @@
 
 #include <ros/node_handle.h>
 
+// Generated from cfg/ListereoNode.cfg. Include this header before any listereo::ros one: the generated
+// code names ros::NodeHandle inside namespace listereo.
+#include "listereo/ListereoNodeConfig.h"
 #include "node_parameters.h"
 
 namespace listereo::nodelets {
@@ -10,5 +13,9 @@ namespace listereo::nodelets {
 /// Every parameter under `pnh`'s namespace, by its name relative to it ("queue_size",
 /// "compressed/format").
 ParamValues privateParameters(const ::ros::NodeHandle& pnh);
+
+/// A dynamic_reconfigure request (cfg/ListereoNode.cfg) as ParamValues, every key of the cfg with
+/// its type, for checkReconfiguration.
+ParamValues paramValuesOf(const ListereoNodeConfig& config);
 
 }  // namespace listereo::nodelets

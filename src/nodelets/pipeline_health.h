@@ -43,6 +43,8 @@ class PipelineHealth {
                       Clock::time_point now = Clock::now());
 
   const HealthThresholds& thresholds() const { return t_; }
+  /// New thresholds from the next assess() on (the node's dynamic_reconfigure); the window's frames are kept.
+  void setThresholds(const HealthThresholds& t) { t_ = t; }
 
  private:
   void forget(Clock::time_point now);

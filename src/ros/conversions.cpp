@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include <cv_bridge/cv_bridge.h>
 #include <opencv2/imgproc.hpp>
 #include <sensor_msgs/distortion_models.h>
 #include <sensor_msgs/image_encodings.h>
@@ -23,6 +24,13 @@ std::string imageName(const sensor_msgs::Image& msg) {
   return "image (frame " + (msg.header.frame_id.empty() ? std::string("?") : msg.header.frame_id) + ")";
 }
 
+bool hostIsBigEndian() {
+  const std::uint16_t one = 1;
+  std::uint8_t first = 0;
+  std::memcpy(&first, &one, 1);
+  return first == 0;
+}
+
 /// A Mat header over the message bytes after checking that step and data hold the image. Every
 /// size is computed in 64 bits from 32-bit fields, so no product can wrap around.
 cv::Mat viewOf(const sensor_msgs::Image& msg, int cv_type) {
@@ -37,17 +45,15 @@ cv::Mat viewOf(const sensor_msgs::Image& msg, int cv_type) {
                                      std::to_string(CV_ELEM_SIZE(cv_type)) + " bytes for " + msg.encoding);
   require(msg.step % CV_ELEM_SIZE1(cv_type) == 0,
           imageName(msg) + ": step " + std::to_string(msg.step) + " is not a multiple of the channel size");
-  require(msg.data.size() >= image_bytes, imageName(msg) + ": data has " + std::to_string(msg.data.size()) +
+  // Exactly, as sensor_msgs/Image defines it (and cv_bridge requires).
+  require(msg.data.size() == image_bytes, imageName(msg) + ": data has " + std::to_string(msg.data.size()) +
                                               " bytes, expected step*height = " + std::to_string(image_bytes));
+  // cv_bridge does not swap bytes: a 16- or 32-bit image in the other byte order would be misread.
+  require(CV_ELEM_SIZE1(cv_type) == 1 || static_cast<bool>(msg.is_bigendian) == hostIsBigEndian(),
+          imageName(msg) + ": " + msg.encoding + " data in the other byte order (is_bigendian " +
+              std::to_string(msg.is_bigendian) + ") is not supported");
   return cv::Mat(static_cast<int>(msg.height), static_cast<int>(msg.width), cv_type,
                  const_cast<std::uint8_t*>(msg.data.data()), msg.step);
-}
-
-bool hostIsBigEndian() {
-  const std::uint16_t one = 1;
-  std::uint8_t first = 0;
-  std::memcpy(&first, &one, 1);
-  return first == 0;
 }
 
 const sensor_msgs::PointField* findField(const sensor_msgs::PointCloud2& cloud, const std::string& name) {
@@ -123,27 +129,53 @@ sensor_msgs::CameraInfo cameraInfoFromStereo(const StereoCamera& camera, bool ri
   return info;
 }
 
-cv::Mat colorImageFromMsg(const sensor_msgs::Image& msg) {
-  cv::Mat bgr;
-  if (msg.encoding == enc::BGR8) {
-    viewOf(msg, CV_8UC3).copyTo(bgr);
-  } else if (msg.encoding == enc::RGB8) {
-    cv::cvtColor(viewOf(msg, CV_8UC3), bgr, cv::COLOR_RGB2BGR);
-  } else if (msg.encoding == enc::MONO8) {
-    cv::cvtColor(viewOf(msg, CV_8UC1), bgr, cv::COLOR_GRAY2BGR);
-  } else {
-    throw std::invalid_argument(imageName(msg) + ": encoding \"" + msg.encoding +
-                                "\" is not supported for colour images (expected bgr8, rgb8 or mono8)");
+namespace {
+
+// The encodings cv_bridge turns into bgr8 (cv_bridge::toCvShare's colour conversions).
+const char* const kColourEncodings =
+    "bgr8 (shared), rgb8, bgra8, rgba8, mono8, yuv422, bayer_rggb8, bayer_bggr8, bayer_gbrg8, bayer_grbg8, "
+    "and the 16-bit bgr16, rgb16, bgra16, rgba16, mono16, bayer_*16 (scaled by 255/65535)";
+
+// cv_bridge's bgr8 image of `msg`, after the size checks cv_bridge does not make (viewOf): its own
+// bytes for bgr8 (tracked by `owner`, may be null while `msg` outlives the result), converted otherwise.
+cv_bridge::CvImageConstPtr bgrShare(const sensor_msgs::Image& msg, const boost::shared_ptr<void const>& owner) {
+  const bool colour = enc::isColor(msg.encoding) || enc::isMono(msg.encoding) || enc::isBayer(msg.encoding) ||
+                      msg.encoding == enc::YUV422;
+  require(colour, imageName(msg) + ": encoding \"" + msg.encoding + "\" is not supported for colour images (expected " +
+                      kColourEncodings + ")");
+  viewOf(msg, cv_bridge::getCvType(msg.encoding));
+  try {
+    return cv_bridge::toCvShare(msg, owner, enc::BGR8);
+  } catch (const std::exception& e) {  // cv_bridge::Exception, cv::Exception
+    throw std::invalid_argument(imageName(msg) + ": cv_bridge cannot convert \"" + msg.encoding + "\" to bgr8: " + e.what());
   }
-  return bgr;
+}
+
+}  // namespace
+
+cv_bridge::CvImageConstPtr colorImageShare(const sensor_msgs::ImageConstPtr& msg) {
+  require(msg != nullptr, "colour image: no message");
+  return bgrShare(*msg, msg);
+}
+
+cv::Mat colorImageFromMsg(const sensor_msgs::Image& msg) {
+  const cv_bridge::CvImageConstPtr bgr = bgrShare(msg, nullptr);
+  const bool shared = bgr->image.data == msg.data.data();
+  return shared ? bgr->image.clone() : bgr->image;
 }
 
 cv::Mat depthImageFromMsg(const sensor_msgs::Image& msg) {
-  require(msg.encoding == enc::TYPE_32FC1, imageName(msg) + ": encoding \"" + msg.encoding +
-                                               "\" is not supported for depth images (expected 32FC1, metres)");
-  require(static_cast<bool>(msg.is_bigendian) == hostIsBigEndian(),
-          imageName(msg) + ": 32FC1 data in the other byte order is not supported");
-  cv::Mat depth = viewOf(msg, CV_32FC1).clone();
+  const bool metres = msg.encoding == enc::TYPE_32FC1, millimetres = msg.encoding == enc::TYPE_16UC1;
+  require(metres || millimetres, imageName(msg) + ": encoding \"" + msg.encoding +
+                                     "\" is not supported for depth images (expected 32FC1 [m] or 16UC1 [mm], REP 118)");
+  viewOf(msg, metres ? CV_32FC1 : CV_16UC1);
+  cv::Mat depth;
+  try {  // cv_bridge's view in the message's own encoding
+    const cv::Mat view = cv_bridge::toCvShare(msg, nullptr)->image;
+    view.convertTo(depth, CV_32FC1, metres ? 1.0 : 1e-3);  // a copy in metres either way
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(imageName(msg) + ": cv_bridge cannot read \"" + msg.encoding + "\": " + e.what());
+  }
   for (int r = 0; r < depth.rows; ++r) {
     float* row = depth.ptr<float>(r);
     for (int c = 0; c < depth.cols; ++c)
@@ -155,32 +187,20 @@ cv::Mat depthImageFromMsg(const sensor_msgs::Image& msg) {
 sensor_msgs::Image colorImageToMsg(const cv::Mat& bgr, const std_msgs::Header& header) {
   require(bgr.type() == CV_8UC3, "colour image must be CV_8UC3 (BGR)");
   sensor_msgs::Image msg;
-  msg.header = header;
-  msg.height = static_cast<std::uint32_t>(bgr.rows);
-  msg.width = static_cast<std::uint32_t>(bgr.cols);
-  msg.encoding = enc::BGR8;
-  msg.is_bigendian = false;
-  msg.step = msg.width * 3;
-  msg.data.resize(static_cast<std::size_t>(msg.step) * msg.height);
-  for (int r = 0; r < bgr.rows; ++r) std::memcpy(&msg.data[r * msg.step], bgr.ptr(r), msg.step);
+  cv_bridge::CvImage(header, enc::BGR8, bgr).toImageMsg(msg);
   return msg;
 }
 
 sensor_msgs::Image depthImageToMsg(const cv::Mat& depth, const std_msgs::Header& header) {
   require(depth.type() == CV_32FC1, "depth image must be CV_32FC1 [m]");
   sensor_msgs::Image msg;
-  msg.header = header;
-  msg.height = static_cast<std::uint32_t>(depth.rows);
-  msg.width = static_cast<std::uint32_t>(depth.cols);
-  msg.encoding = enc::TYPE_32FC1;
-  msg.is_bigendian = hostIsBigEndian();
-  msg.step = msg.width * 4;
-  msg.data.resize(static_cast<std::size_t>(msg.step) * msg.height);
-  const float nan = std::numeric_limits<float>::quiet_NaN();
-  for (int r = 0; r < depth.rows; ++r) {
-    const float* in = depth.ptr<float>(r);
-    float* out = reinterpret_cast<float*>(&msg.data[r * msg.step]);
-    for (int c = 0; c < depth.cols; ++c) out[c] = (std::isfinite(in[c]) && in[c] > 0.f) ? in[c] : nan;
+  cv_bridge::CvImage(header, enc::TYPE_32FC1, depth).toImageMsg(msg);
+  // In the message's own bytes: NaN where there is no measurement (0, negative, NaN or Inf).
+  cv::Mat out(depth.rows, depth.cols, CV_32FC1, msg.data.data(), msg.step);
+  for (int r = 0; r < out.rows; ++r) {
+    float* row = out.ptr<float>(r);
+    for (int c = 0; c < out.cols; ++c)
+      if (!(std::isfinite(row[c]) && row[c] > 0.f)) row[c] = std::numeric_limits<float>::quiet_NaN();
   }
   return msg;
 }

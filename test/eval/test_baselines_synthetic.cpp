@@ -6,6 +6,7 @@
 
 #include "listereo/core/metrics.h"
 #include "listereo/eval/evaluator.h"
+#include "common/synthetic_street.h"
 #include "listereo/sim/generator.h"
 
 using namespace listereo;
@@ -13,20 +14,9 @@ using namespace listereo::eval;
 
 namespace {
 
-const sim::Generator& street() {
-  static const sim::Generator gen([] {
-    sim::SimConfig cfg;
-    cfg.seed = 11;
-    cfg.frames = 2;
-    return cfg;
-  }());
-  return gen;
-}
+const sim::Generator& street() { return test::syntheticStreet(11, 2).generator; }
 
-const sim::SimFrame& frame(int i) {
-  static const std::vector<sim::SimFrame> frames = {street().frame(0), street().frame(1)};
-  return frames.at(i);
-}
+const sim::SimFrame& frame(int i) { return test::syntheticStreet(11, 2).frames.at(i); }
 
 // A method and the floor, both scored on the ground-truth pixels the method predicts: misses
 // are by design for some (SGBM's occlusions, IP-Basic without extrapolation above the scan).

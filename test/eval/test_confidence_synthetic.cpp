@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "listereo/net/engine.h"
+#include "common/synthetic_street.h"
 #include "listereo/sim/generator.h"
 
 using namespace listereo;
@@ -16,20 +17,9 @@ using namespace listereo::net;
 
 namespace {
 
-const sim::Generator& street() {
-  static const sim::Generator gen([] {
-    sim::SimConfig cfg;
-    cfg.seed = 1000;
-    cfg.frames = 1;
-    return cfg;
-  }());
-  return gen;
-}
+const sim::Generator& street() { return test::syntheticStreet(1000, 1).generator; }
 
-const sim::SimFrame& frame() {
-  static const sim::SimFrame f = street().frame(0);
-  return f;
-}
+const sim::SimFrame& frame() { return test::syntheticStreet(1000, 1).frames.front(); }
 
 // [m] MAE of `depth` against the ground truth in each confidence quartile, lowest confidence first.
 std::vector<double> maeByConfidenceQuartile(const cv::Mat& depth, const cv::Mat& confidence, const cv::Mat& gt) {

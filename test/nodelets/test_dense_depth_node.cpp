@@ -11,6 +11,7 @@
 #include <mutex>
 
 #include <opencv2/imgcodecs.hpp>
+#include <dynamic_reconfigure/Reconfigure.h>
 #include <nodelet/loader.h>
 #include <ros/console.h>
 #include <ros/network.h>
@@ -483,6 +484,63 @@ TEST_F(DenseDepthNodeTest, ARepeatedSetIsProcessedOnce) {
   EXPECT_TRUE(waitFor([&] { return reported("was processed already: skipping its repeat", since); }));
   ::ros::WallDuration(1.0).sleep();
   EXPECT_EQ(count.load(), 1);
+}
+
+// dynamic_reconfigure: lidar_anchoring off changes the published depth at the returns from the next frame;
+// a value the start-up checks refuse is refused here too, and the node answers with its running values.
+TEST_F(DenseDepthNodeTest, ReconfigureChangesTheNextFrame) {
+  Latest<sensor_msgs::Image> depth, sparse;
+  auto s1 = nh_->subscribe("/listereo/depth/image", 1, &Latest<sensor_msgs::Image>::cb, &depth);
+  auto s2 = nh_->subscribe("/listereo/sparse_depth/image", 1, &Latest<sensor_msgs::Image>::cb, &sparse);
+  ASSERT_TRUE(waitFor([] { return pub_left_.getNumSubscribers() > 0 && pub_cloud_.getNumSubscribers() > 0; }, 10.0));
+  broadcastTf();
+  ::ros::WallDuration(0.5).sleep();
+  auto frame = [&] {
+    const ::ros::Time t = nextStamp();
+    publish(good_, t);
+    EXPECT_TRUE(waitFor([&] {
+      return depth.get() && depth.get()->header.stamp == t && sparse.get() && sparse.get()->header.stamp == t;
+    }));
+    return std::make_pair(listereo::ros::depthImageFromMsg(*depth.get()), listereo::ros::depthImageFromMsg(*sparse.get()));
+  };
+  auto set = [](const std::string& name, auto value) {
+    dynamic_reconfigure::Reconfigure srv;
+    if constexpr (std::is_same_v<decltype(value), bool>) {
+      dynamic_reconfigure::BoolParameter p;
+      p.name = name;
+      p.value = value;
+      srv.request.config.bools.push_back(p);
+    } else {
+      dynamic_reconfigure::DoubleParameter p;
+      p.name = name;
+      p.value = value;
+      srv.request.config.doubles.push_back(p);
+    }
+    EXPECT_TRUE(::ros::service::call("/listereo/dense_depth/set_parameters", srv)) << name;
+    return srv.response.config;
+  };
+  ASSERT_TRUE(::ros::service::waitForService("/listereo/dense_depth/set_parameters", 10000));
+  const auto [anchored, returns_depth] = frame();
+  const cv::Mat returns = returns_depth > 0;
+  const double anchored_error = cv::norm(anchored, returns_depth, cv::NORM_L1, returns);
+
+  set("lidar_anchoring", false);
+  const auto [raw, unused] = frame();
+  // The rostest's network is untrained (lite_init.pt): alone, it is far from the returns.
+  EXPECT_GT(cv::norm(raw, returns_depth, cv::NORM_L1, returns), 2 * anchored_error);
+  bool anchoring = true;
+  EXPECT_TRUE(::ros::param::get("/listereo/dense_depth/lidar_anchoring", anchoring));
+  EXPECT_FALSE(anchoring) << "the parameter server holds the value in force";
+
+  const ::ros::Time since = ::ros::Time::now();
+  const dynamic_reconfigure::Config answer = set("min_range", 500.0);  // above max_range (120 m)
+  for (const auto& d : answer.doubles)
+    if (d.name == "min_range") EXPECT_EQ(d.value, 2.5) << "answered with the running value";
+  EXPECT_TRUE(waitFor([&] { return reported("reconfiguration refused, keeping the running values: ~min_range = 500", since); }, 5.0));
+  set("lidar_anchoring", true);
+  const auto [again, unused2] = frame();
+  EXPECT_NEAR(cv::norm(again, returns_depth, cv::NORM_L1, returns), anchored_error, 1e-3 * anchored_error + 1e-3)
+      << "anchored again, with min_range as before";
 }
 
 namespace {

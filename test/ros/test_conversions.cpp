@@ -1,10 +1,14 @@
 // ros <-> core conversions: encodings, clouds without copies, camera_info, stamps.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <map>
 #include <cstring>
 #include <limits>
 
+#include <boost/make_shared.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "listereo/ros/conversions.h"
@@ -48,8 +52,9 @@ TEST(Conversions, ColourEncodings) {
   EXPECT_EQ(from_grey.at<cv::Vec3b>(2, 3), cv::Vec3b::all(grey.at<std::uint8_t>(2, 3)));
   EXPECT_EQ(cv::norm(colorImageFromMsg(colorImageToMsg(bgr, {})), bgr, cv::NORM_INF), 0.0);
 
-  std::string msg = test::errorOf([&] { colorImageFromMsg(imageMsg(bgr, "bgra8")); });
-  EXPECT_NE(msg.find("encoding \"bgra8\" is not supported for colour images"), std::string::npos) << msg;
+  std::string msg = test::errorOf([&] { colorImageFromMsg(imageMsg(bgr, "8UC3")); });
+  EXPECT_NE(msg.find("encoding \"8UC3\" is not supported for colour images (expected bgr8 (shared), rgb8"),
+            std::string::npos) << msg;
   sensor_msgs::Image shortData = imageMsg(bgr, "bgr8");
   shortData.data.resize(10);
   msg = test::errorOf([&] { colorImageFromMsg(shortData); });
@@ -57,6 +62,70 @@ TEST(Conversions, ColourEncodings) {
   sensor_msgs::Image shortStep = imageMsg(bgr, "bgr8");
   shortStep.step = 7;
   EXPECT_NE(test::errorOf([&] { colorImageFromMsg(shortStep); }).find("step 7 is less than"), std::string::npos);
+}
+
+// cv_bridge: bgr8 without a copy (padded rows too), every colour encoding it converts, and a message naming
+// the encoding for the others.
+TEST(Conversions, ColourThroughCvBridge) {
+  cv::Mat bgr(6, 8, CV_8UC3);
+  cv::randu(bgr, cv::Scalar::all(0), cv::Scalar::all(255));
+  for (std::uint32_t pad : {0u, 5u}) {
+    const auto shared = boost::make_shared<sensor_msgs::Image>(imageMsg(bgr, "bgr8", pad));
+    const cv_bridge::CvImageConstPtr view = colorImageShare(shared);
+    EXPECT_EQ(view->image.data, shared->data.data()) << "bgr8 is the message's own bytes (pad " << pad << ")";
+    EXPECT_EQ(cv::norm(view->image, bgr, cv::NORM_INF), 0.0);
+    EXPECT_NE(colorImageFromMsg(*shared).data, shared->data.data()) << "colorImageFromMsg copies";
+  }
+  auto expectBgr = [&](const cv::Mat& m, const std::string& encoding) {
+    const auto msg = boost::make_shared<sensor_msgs::Image>(imageMsg(m, encoding));
+    const cv::Mat out = colorImageShare(msg)->image;
+    ASSERT_EQ(out.type(), CV_8UC3) << encoding;
+    EXPECT_EQ(cv::norm(out, bgr, cv::NORM_INF), 0.0) << encoding;
+  };
+  // 8 and 16 bits (v * 257, which 255/65535 scales back to v), in every channel order.
+  cv::Mat wide;
+  bgr.convertTo(wide, CV_16UC3, 257);
+  const std::vector<std::pair<int, std::string>> orders = {
+      {-1, "bgr"}, {cv::COLOR_BGR2RGB, "rgb"}, {cv::COLOR_BGR2BGRA, "bgra"}, {cv::COLOR_BGR2RGBA, "rgba"}};
+  for (const auto& [code, order] : orders)
+    for (const cv::Mat* source : {&bgr, &wide}) {
+      cv::Mat m;  // a new buffer: cvtColor into a header of *source would convert the source itself
+      if (code >= 0) cv::cvtColor(*source, m, code);
+      else m = *source;
+      expectBgr(m, order + (source == &bgr ? "8" : "16"));
+    }
+  const cv::Mat grey16(4, 6, CV_16UC1, cv::Scalar(70 * 257));
+  const auto mono16 = boost::make_shared<sensor_msgs::Image>(imageMsg(grey16, "mono16"));
+  EXPECT_EQ(colorImageShare(mono16)->image.at<cv::Vec3b>(1, 2), cv::Vec3b::all(70));
+
+  // Bayer, 8 and 16 bits: a uniform colour (B, G, R) = (50, 100, 200) seen through each pattern.
+  const std::map<std::string, std::array<int, 4>> patterns = {  // channel (0 B, 1 G, 2 R) of the 2x2 cell
+      {"rggb", {2, 1, 1, 0}}, {"bggr", {0, 1, 1, 2}}, {"gbrg", {1, 0, 2, 1}}, {"grbg", {1, 2, 0, 1}}};
+  const int level[3] = {50, 100, 200};
+  for (const auto& [name, cell] : patterns)
+    for (int bits : {8, 16}) {
+      cv::Mat raw(8, 8, bits == 8 ? CV_8UC1 : CV_16UC1);
+      for (int r = 0; r < raw.rows; ++r)
+        for (int c = 0; c < raw.cols; ++c) {
+          const int v = level[cell[(r % 2) * 2 + c % 2]];
+          if (bits == 8) raw.at<std::uint8_t>(r, c) = static_cast<std::uint8_t>(v);
+          else raw.at<std::uint16_t>(r, c) = static_cast<std::uint16_t>(v * 257);
+        }
+      const std::string encoding = "bayer_" + name + std::to_string(bits);
+      const cv::Mat out = colorImageShare(boost::make_shared<sensor_msgs::Image>(imageMsg(raw, encoding)))->image;
+      ASSERT_EQ(out.type(), CV_8UC3) << encoding;
+      EXPECT_EQ(out.at<cv::Vec3b>(3, 4), cv::Vec3b(50, 100, 200)) << encoding << " (debayered, an inner pixel)";
+    }
+  // yuv422 (UYVY): grey 128 is U = V = 128, Y = 128.
+  const cv::Mat uyvy(4, 6, CV_8UC2, cv::Scalar(128, 128));
+  const cv::Mat from_yuv = colorImageShare(boost::make_shared<sensor_msgs::Image>(imageMsg(uyvy, "yuv422")))->image;
+  EXPECT_LE(cv::norm(from_yuv, cv::Mat(4, 6, CV_8UC3, cv::Scalar::all(128)), cv::NORM_INF), 2.0);
+
+  for (const std::string encoding : {"32FC1", "16UC1", "8UC1", "64FC3", "jpeg"}) {
+    sensor_msgs::Image other = imageMsg(cv::Mat(2, 2, CV_8UC4, cv::Scalar::all(1)), encoding);
+    const std::string what = test::errorOf([&] { colorImageFromMsg(other); });
+    EXPECT_NE(what.find("encoding \"" + encoding + "\" is not supported for colour images"), std::string::npos) << what;
+  }
 }
 
 TEST(Conversions, DepthFollowsTheCoreConvention) {
@@ -73,9 +142,30 @@ TEST(Conversions, DepthFollowsTheCoreConvention) {
   const sensor_msgs::Image out = depthImageToMsg(back, {});
   EXPECT_TRUE(std::isnan(reinterpret_cast<const float*>(out.data.data())[0]));
   EXPECT_EQ(cv::norm(depthImageFromMsg(out), back, cv::NORM_INF), 0.0);
-  cv::Mat mm(2, 3, CV_16UC1, cv::Scalar(1000));
-  const std::string msg = test::errorOf([&] { depthImageFromMsg(imageMsg(mm, "16UC1")); });
-  EXPECT_NE(msg.find("encoding \"16UC1\" is not supported for depth images (expected 32FC1"), std::string::npos)
+  // 16UC1 in millimetres (REP 118), 0 = none.
+  cv::Mat mm(2, 3, CV_16UC1, cv::Scalar(1500));
+  mm.at<std::uint16_t>(1, 1) = 0;
+  const cv::Mat from_mm = depthImageFromMsg(imageMsg(mm, "16UC1"));
+  EXPECT_FLOAT_EQ(from_mm.at<float>(0, 0), 1.5f);
+  EXPECT_EQ(from_mm.at<float>(1, 1), 0.f);
+  // The other byte order is refused (cv_bridge would not swap it), for 16-bit colour too.
+  sensor_msgs::Image big = imageMsg(cv::Mat(1, 2, CV_32FC1, cv::Scalar(2.5f)), "32FC1");
+  big.is_bigendian = true;
+  std::string what = test::errorOf([&] { depthImageFromMsg(big); });
+  EXPECT_NE(what.find("32FC1 data in the other byte order (is_bigendian 1) is not supported"), std::string::npos) << what;
+  sensor_msgs::Image big16 = imageMsg(cv::Mat(2, 2, CV_16UC3, cv::Scalar::all(1)), "bgr16");
+  big16.is_bigendian = true;
+  what = test::errorOf([&] { colorImageFromMsg(big16); });
+  EXPECT_NE(what.find("bgr16 data in the other byte order"), std::string::npos) << what;
+  // Trailing bytes after step*height are malformed (sensor_msgs/Image; cv_bridge refuses them too).
+  sensor_msgs::Image longer = imageMsg(d, "32FC1");
+  longer.data.resize(longer.data.size() + 4);
+  what = test::errorOf([&] { depthImageFromMsg(longer); });
+  EXPECT_NE(what.find("data has 28 bytes, expected step*height = 24"), std::string::npos) << what;
+  const cv::Mat mono(2, 3, CV_8UC1, cv::Scalar(10));
+  const std::string msg = test::errorOf([&] { depthImageFromMsg(imageMsg(mono, "mono8")); });
+  EXPECT_NE(msg.find("encoding \"mono8\" is not supported for depth images (expected 32FC1 [m] or 16UC1 [mm]"),
+            std::string::npos)
       << msg;
 }
 

@@ -73,15 +73,18 @@ class Fuzzer {
   }
 
   sensor_msgs::Image image() {
-    static const char* encodings[] = {"bgr8", "rgb8", "mono8", "32FC1", "16UC1", ""};
+    // The node's own and cv_bridge's conversions: 16-bit, bayer (debayered) and yuv422 too.
+    static const char* encodings[] = {"bgr8", "rgb8", "mono8", "32FC1", "16UC1", "", "bayer_grbg16", "yuv422", "rgba16"};
     sensor_msgs::Image m;
-    m.encoding = encodings[pick(6)];
+    m.encoding = encodings[pick(9)];
     const bool plausible = pick(3) == 0;
     m.width = plausible ? static_cast<std::uint32_t>(pick(32)) : size32();
     m.height = plausible ? static_cast<std::uint32_t>(pick(32)) : size32();
     m.step = plausible ? m.width * static_cast<std::uint32_t>(1 + pick(4)) * (coin() ? 1 : 4) : size32();
     m.is_bigendian = pick(8) == 0;
     m.data = bytes(plausible ? 4096 : 256);
+    // Half the plausible ones hold exactly step*height bytes, as a driver sends them.
+    if (plausible && coin() && std::uint64_t{m.step} * m.height <= 4096) m.data.resize(std::size_t{m.step} * m.height);
     return m;
   }
 

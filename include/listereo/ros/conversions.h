@@ -8,6 +8,7 @@
 #include <string>
 
 #include <Eigen/Geometry>
+#include <cv_bridge/cv_bridge.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <opencv2/core.hpp>
 #include <ros/time.h>
@@ -40,13 +41,20 @@ sensor_msgs::CameraInfo cameraInfoFromStereo(const StereoCamera& camera, bool ri
 
 // ---- images ------------------------------------------------------------------------------
 
-/// A colour image as CV_8UC3 BGR (always a copy). Accepts bgr8, rgb8 and mono8 (grey is
-/// replicated to three channels). @throws std::invalid_argument for any other encoding or a
-/// message whose step/data do not match its size.
+/// A colour image as CV_8UC3 BGR through cv_bridge, sharing `msg`: for bgr8 the message's own bytes
+/// (cv_bridge::toCvShare, no copy; the result keeps `msg` alive and must not be written), for the other
+/// colour encodings a conversion: rgb8, bgra8, rgba8, mono8 (grey in three channels), yuv422, the four
+/// bayer patterns (debayered) and the 16-bit bgr16, rgb16, bgra16, rgba16, mono16, bayer_*16 (scaled
+/// by 255/65535). @throws std::invalid_argument naming the encoding for a non-colour one (32FC1, 8UC3,
+/// 16UC1, ...), or for a message whose step/data do not match its size (checked before cv_bridge reads it).
+cv_bridge::CvImageConstPtr colorImageShare(const sensor_msgs::ImageConstPtr& msg);
+
+/// The same as a copy that does not refer to `msg` (bag readers, tools).
 cv::Mat colorImageFromMsg(const sensor_msgs::Image& msg);
 
-/// A 32FC1 depth image [m] as CV_32FC1 in the core convention: NaN, Inf and values <= 0
-/// (REP 118's "no measurement") become 0. @throws std::invalid_argument for other encodings.
+/// A depth image [m] as CV_32FC1 (a copy) in the core convention: 32FC1 in metres or 16UC1 in
+/// millimetres (REP 118, depth_image_proc's two encodings) in the host's byte order; NaN, Inf and
+/// values <= 0 ("no measurement") become 0. @throws std::invalid_argument naming any other encoding.
 cv::Mat depthImageFromMsg(const sensor_msgs::Image& msg);
 
 /// CV_8UC3 BGR -> bgr8. @throws std::invalid_argument for another Mat type.

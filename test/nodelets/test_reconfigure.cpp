@@ -1,0 +1,111 @@
+// dynamic_reconfigure (cfg/ListereoNode.cfg) against the node's parameter schema (node_parameters.h), and
+// a reconfigured DenseDepthProcessor: the next frame follows the new values.
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "dense_depth_processor.h"
+#include "listereo/core/kitti_calib.h"
+#include "listereo/core/kitti_io.h"
+#include "listereo/core/projection.h"
+#include "net/net_test_utils.h"
+#include "node_parameters.h"
+#include "parameter_server.h"
+
+using namespace listereo;
+using namespace listereo::nodelets;
+
+namespace {
+
+std::string joinedErrors(const ParameterReport& r) {
+  std::string all;
+  for (const auto& e : r.errors) all += e + " | ";
+  return all;
+}
+
+}  // namespace
+
+// One list of run-time keys: the cfg declares exactly the schema's, with the schema's types and defaults.
+TEST(Reconfigure, TheCfgDeclaresTheSchemasRuntimeKeysWithItsDefaults) {
+  const ParamValues cfg = paramValuesOf(ListereoNodeConfig::__getDefault__());
+  std::set<std::string> cfg_keys, schema_keys(runtimeParameterKeys().begin(), runtimeParameterKeys().end());
+  for (const auto& [name, value] : cfg) cfg_keys.insert(name);
+  EXPECT_EQ(cfg_keys, schema_keys);
+  // Each cfg default, given alone, is accepted (its type fits) and gives the schema's default settings.
+  const NodeParameters defaults = checkNodeParameters({}, 8).values;
+  for (const auto& [name, value] : cfg) {
+    const ParameterReport r = checkNodeParameters({{name, value}}, 8);
+    ASSERT_TRUE(r.ok()) << name << ": " << joinedErrors(r);
+    const NodeParameters& p = r.values;
+    EXPECT_EQ(describe(p.pipeline), describe(defaults.pipeline)) << name;
+    EXPECT_EQ(p.points_decimation, defaults.points_decimation) << name;
+    EXPECT_EQ(p.points_max_range, defaults.points_max_range) << name;
+    EXPECT_EQ(p.mask_saturated, defaults.mask_saturated) << name;
+    EXPECT_EQ(p.health.window, defaults.health.window) << name;
+    EXPECT_EQ(p.health.min_rate, defaults.health.min_rate) << name;
+    EXPECT_EQ(p.health.max_rate, defaults.health.max_rate) << name;
+    EXPECT_EQ(p.health.warn_drop_ratio, defaults.health.warn_drop_ratio) << name;
+    EXPECT_EQ(p.health.error_drop_ratio, defaults.health.error_drop_ratio) << name;
+    EXPECT_EQ(p.health.warn_latency, defaults.health.warn_latency) << name;
+    EXPECT_EQ(p.health.error_latency, defaults.health.error_latency) << name;
+  }
+}
+
+// The same checks as at start-up, over the running values; a start-up-only key cannot be changed.
+TEST(Reconfigure, NewValuesMeetTheStartUpChecks) {
+  const ParamValues running = {{"model", ParamValue::of("/m.pt")}, {"max_range", ParamValue::of(60.0)}};
+  const ParameterReport ok = checkReconfiguration(running, {{"lidar_anchoring", ParamValue::of(false)},
+                                                            {"points_decimation", ParamValue::of(4)}}, 8);
+  ASSERT_TRUE(ok.ok()) << joinedErrors(ok);
+  EXPECT_FALSE(ok.values.pipeline.anchoring.enabled);
+  EXPECT_EQ(ok.values.points_decimation, 4);
+  EXPECT_EQ(ok.values.pipeline.projection.max_range, 60.0) << "the running values stay";
+  EXPECT_EQ(ok.values.model, "/m.pt");
+
+  // min_range is checked against the running max_range (60 m), as PipelineOptions::problems does at start-up.
+  const ParameterReport range = checkReconfiguration(running, {{"min_range", ParamValue::of(70.0)}}, 8);
+  ASSERT_EQ(range.errors.size(), 1u) << joinedErrors(range);
+  EXPECT_EQ(range.errors[0], "~min_range = 70 and max_range = 60 [m]: min_range must be less than max_range "
+                             "(every LiDAR return would be dropped)");
+  EXPECT_FALSE(checkReconfiguration(running, {{"points_decimation", ParamValue::of(0)}}, 8).ok());
+  EXPECT_FALSE(checkReconfiguration(running, {{"diagnostic_warn_latency", ParamValue::of(9.0)}}, 8).ok())
+      << "WARN above the running ERROR latency (5 s)";
+
+  const ParameterReport fixed = checkReconfiguration(running, {{"queue_size", ParamValue::of(3)}}, 8);
+  ASSERT_EQ(fixed.errors.size(), 1u);
+  EXPECT_EQ(fixed.errors[0].rfind("~queue_size = 3: cannot change while the node runs (run-time keys: lidar_anchoring, ", 0), 0u)
+      << fixed.errors[0];
+}
+
+// What the node's worker does with an accepted reconfiguration: the next frame is computed with it.
+TEST(Reconfigure, TheProcessorFollowsTheNewPipeline) {
+  const std::string dir = std::string(LISTEREO_TEST_DATA) + "/kitti_object/";
+  const cv::Mat left = cv::imread(dir + "left.png", cv::IMREAD_COLOR), right = cv::imread(dir + "right.png", cv::IMREAD_COLOR);
+  const KittiStereoCalib calib = loadKittiObjectCalib(dir + "calib.txt", left.size());
+  const VelodyneScan scan = readVelodyneBin(dir + "lidar.bin");
+  const PointBuffer points = PointBuffer::fromFloats(scan.xyzi.data(), scan.size());
+  torch::manual_seed(0);  // an untrained network: far from the returns, so anchoring moves it a lot
+  PipelineOptions pipeline;
+  DenseDepthProcessor processor(
+      std::make_unique<net::Engine>(net::LiStereoNet(net::test::shippedConfig("lite")), net::EngineOptions{"cpu", 2}),
+      pipeline.projection, pipeline.mask_above_scan);
+
+  const DenseDepthResult& first = processor.process(left, right, points, calib.T_cam_velo, calib.camera);
+  const cv::Mat returns = first.sparse > 0, anchored = first.depth.clone(), sparse = first.sparse.clone();
+
+  pipeline.anchoring.enabled = false;
+  pipeline.projection.max_range = 20.0;
+  processor.setPipeline(pipeline);
+  const DenseDepthResult& second = processor.process(left, right, points, calib.T_cam_velo, calib.camera);
+  // At the first frame's returns that the new mask above the (shorter) scan keeps.
+  const cv::Mat kept = returns & (second.depth == second.depth);
+  ASSERT_GT(cv::countNonZero(kept), cv::countNonZero(returns) / 2);
+  const double raw_error = cv::norm(second.depth, sparse, cv::NORM_L1, kept);
+  EXPECT_GT(raw_error, 2 * cv::norm(anchored, sparse, cv::NORM_L1, kept)) << "lidar_anchoring off: the network's own depth at the returns";
+  double far = 0;
+  cv::minMaxLoc(second.sparse, nullptr, &far);
+  EXPECT_LE(far, 20.0) << "max_range 20 m: no farther return is projected";
+  EXPECT_LT(cv::countNonZero(second.sparse), cv::countNonZero(sparse));
+}
