@@ -51,6 +51,7 @@ using Clock = std::chrono::steady_clock;
 class DenseDepthNodelet : public nodelet::Nodelet {
  public:
   ~DenseDepthNodelet() override {
+    reconfigure_server_.reset();  // no reconfigure() while the members it touches go
     slot_.close();
     if (worker_.joinable()) worker_.join();
   }
@@ -234,7 +235,8 @@ void DenseDepthNodelet::onInit() {
 
   watchdog_timer_ = nh.createTimer(::ros::Duration(1.0), &DenseDepthNodelet::watchInputs, this);
   // Starts from the values on the parameter server (those just checked) and calls reconfigure() once.
-  reconfigure_server_ = std::make_unique<dynamic_reconfigure::Server<ListereoNodeConfig>>(reconfigure_mutex_, pnh);
+  reconfigure_server_ =
+      std::make_unique<dynamic_reconfigure::Server<ListereoNodeConfig>>(reconfigure_mutex_, pnh);
   reconfigure_server_->setCallback(
       [this](ListereoNodeConfig& config, std::uint32_t level) { reconfigure(config, level); });
   worker_ = std::thread(&DenseDepthNodelet::workerLoop, this);
@@ -245,7 +247,8 @@ void DenseDepthNodelet::reconfigure(ListereoNodeConfig& config, std::uint32_t) {
   const nodelets::ParameterReport checked =
       nodelets::checkReconfiguration(running_params_, changes, std::thread::hardware_concurrency());
   if (!checked.ok()) {
-    for (const std::string& e : checked.errors) NODELET_ERROR("reconfiguration refused, keeping the running values: %s", e.c_str());
+    for (const std::string& e : checked.errors)
+      NODELET_ERROR("reconfiguration refused, keeping the running values: %s", e.c_str());
     config = accepted_config_;  // the server answers and publishes what runs
     return;
   }
@@ -423,7 +426,8 @@ void DenseDepthNodelet::processSet(const InputSet& in) {
   const auto t_conversion = Clock::now();
 
   // bgr8 images are the messages' own bytes (cv_bridge::toCvShare), held by `in` until the outputs are out.
-  const cv_bridge::CvImageConstPtr left_image = stage("left image", [&] { return listereo::ros::colorImageShare(in.left); });
+  const cv_bridge::CvImageConstPtr left_image =
+      stage("left image", [&] { return listereo::ros::colorImageShare(in.left); });
   const cv_bridge::CvImageConstPtr right_image =
       stage("right image", [&] { return listereo::ros::colorImageShare(in.right); });
   const cv::Mat& left = left_image->image;
