@@ -11,7 +11,7 @@ endif()
 find_package(catkin REQUIRED COMPONENTS
   roscpp nodelet pluginlib std_msgs sensor_msgs stereo_msgs
   image_transport cv_bridge tf2_ros tf2_eigen tf2_msgs message_filters rosbag
-  diagnostic_updater rosgraph_msgs message_generation dynamic_reconfigure)
+  pcl_conversions diagnostic_updater rosgraph_msgs message_generation dynamic_reconfigure)
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 find_package(yaml-cpp REQUIRED)

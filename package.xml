@@ -28,7 +28,10 @@
   <depend>dynamic_reconfigure</depend>
   <depend>message_filters</depend>
   <depend>rosbag</depend>
-  <depend>libpcl-all-dev</depend>  <!-- PCL io: listereo_bench's cloud_* cases (docs/BENCHMARKS.md, "Cloud files") -->
+  <!-- PCL and pcl_conversions: listereo_bench's cloud_* and points_msg_* cases, the comparison that keeps the
+       hand-written PLY writer and points message (docs/BENCHMARKS.md, "Cloud files and the points message"). -->
+  <depend>pcl_conversions</depend>
+  <depend>libpcl-all-dev</depend>
   <depend>eigen</depend>
   <depend>libopencv-dev</depend>  <!-- `opencv` is no rosdep key -->
   <depend>yaml-cpp</depend>

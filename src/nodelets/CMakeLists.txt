@@ -33,6 +33,10 @@ target_link_libraries(listereo_init_model listereo_net)
 install(TARGETS listereo_nodelets
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+# The points message against pcl::PointCloud + pcl_conversions (docs/BENCHMARKS.md, "Cloud files ...").
+target_sources(listereo_bench PRIVATE ${PROJECT_SOURCE_DIR}/src/tools/bench/bench_points.cpp)
+target_include_directories(listereo_bench PRIVATE ${PROJECT_SOURCE_DIR}/src/nodelets ${catkin_INCLUDE_DIRS})
+target_link_libraries(listereo_bench listereo_nodelets)
 # listereo_latency_probe: stamp -> received latency of any stamped topic (scripts/bench_node.sh).
 find_package(nlohmann_json 3 REQUIRED)
 add_executable(listereo_latency_probe ${PROJECT_SOURCE_DIR}/src/tools/latency_probe_main.cpp)

@@ -21,7 +21,7 @@ install(TARGETS kitti_to_bag RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATIO
 # Bag write/read/import timings in listereo_bench (docs/BENCHMARKS.md, "ROS: bags").
 target_sources(listereo_bench PRIVATE ${PROJECT_SOURCE_DIR}/src/tools/bench/bench_ros.cpp)
 target_link_libraries(listereo_bench listereo_ros)
-# The demo's cloud files: the hand-written PLY writer against PCL's (docs/BENCHMARKS.md, "Cloud files").
+# The demo's cloud files: the hand-written PLY writer against PCL's (docs/BENCHMARKS.md, "Cloud files ...").
 find_package(PCL REQUIRED COMPONENTS common io)
 target_sources(listereo_bench PRIVATE ${PROJECT_SOURCE_DIR}/src/tools/bench/bench_cloud_io.cpp)
 target_include_directories(listereo_bench PRIVATE ${PCL_INCLUDE_DIRS})

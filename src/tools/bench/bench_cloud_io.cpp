@@ -13,10 +13,8 @@
 #include <pcl/point_types.h>
 
 #include "bench_registry.h"
-#include "listereo/core/kitti_folder.h"
-#include "listereo/core/nearest_fill.h"
+#include "dense_frame.h"
 #include "listereo/core/ply_io.h"
-#include "listereo/core/projection.h"
 
 namespace listereo::bench {
 namespace {
@@ -27,11 +25,8 @@ struct DemoCloud {
   OrganizedCloud cloud;
   fs::path dir = fs::temp_directory_path() / ("listereo_bench_cloud_" + std::to_string(::getpid()));
   explicit DemoCloud(const Context& ctx) {
-    const KittiObjectFrame o = loadKittiObjectFrame(listKittiObjectFrames(ctx.data_dir + "/kitti_object").front(), 0);
-    const cv::Mat sparse = projectToSparseDepth(PointBuffer::fromFloats(o.frame.scan.xyzi.data(), o.frame.scan.size()),
-                                                o.calib.T_cam_velo, o.calib.camera)
-                               .depth;
-    cloud = backProject(nearestFill(sparse), o.frame.left, o.calib.camera, 1, 80.f);
+    const DenseFrame f = denseKittiObjectFrame(ctx.data_dir);
+    cloud = backProject(f.depth, f.object.frame.left, f.object.calib.camera, 1, 80.f);
     fs::create_directories(dir);
   }
   ~DemoCloud() {
