@@ -25,8 +25,11 @@
   <depend>tf2_eigen</depend>
   <depend>tf2_msgs</depend>
   <depend>diagnostic_updater</depend>
+  <depend>dynamic_reconfigure</depend>
   <depend>message_filters</depend>
   <depend>rosbag</depend>
+  <!-- PCL and pcl_conversions: listereo_bench's cloud_* and points_msg_* cases, the comparison that keeps the
+       hand-written PLY writer and points message (docs/BENCHMARKS.md, "Cloud files and the points message"). -->
   <depend>pcl_conversions</depend>
   <depend>libpcl-all-dev</depend>
   <depend>eigen</depend>
