@@ -1,6 +1,7 @@
 #include "listereo/net/engine.h"
 
 #include <chrono>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
@@ -54,7 +55,15 @@ void Engine::setUp(const EngineOptions& options) {
   model_->eval();
   model_->to(device_);
   layout_ = InferenceLayout{options.channels_last, resolvePrecision(options.precision, device_)};
-  if (layout_.channels_last || layout_.precision != Precision::float32) model_ = inferenceCopy(model_, layout_);
+  if (options.double_buffered)
+    buffers_ = std::make_unique<DoubleBufferedModel>(model_, layout_);  // model_ stays as given
+  else if (layout_.channels_last || layout_.precision != Precision::float32)
+    model_ = inferenceCopy(model_, layout_);
+}
+
+void Engine::publish(const LiStereoNet& weights) {
+  if (!buffers_) throw std::logic_error("Engine::publish: the Engine was not made with double_buffered");
+  buffers_->publish(weights);
 }
 
 const torch::Tensor& Engine::networkInput(const torch::Tensor& cpu, torch::Tensor& buffer) {
@@ -93,11 +102,15 @@ void Engine::infer(const cv::Mat& left, const cv::Mat& right, const cv::Mat& spa
   focal_baseline_.fill_(camera.focalBaseline());
 
   torch::NoGradGuard no_grad;
+  // The whole frame on one copy: a publish() meanwhile changes the next frame's.
+  std::optional<DoubleBufferedModel::Lease> lease;
+  if (buffers_) lease.emplace(buffers_->acquire());
+  LiStereoNet& model = lease ? lease->model() : model_;
   const NetOutput net =
-      model_->forward(networkInput(left_, left_dev_), c.stereo ? networkInput(right_, right_dev_) : torch::Tensor(),
+      model->forward(networkInput(left_, left_dev_), c.stereo ? networkInput(right_, right_dev_) : torch::Tensor(),
                       networkInput(sparse_, sparse_dev_), focal_baseline_);
-  const torch::Tensor confidence = model_->toInputSize(
-      depthSpreadConfidence(net.probabilities, model_->bins(), focal_baseline_, c.d_max), size.height, size.width);
+  const torch::Tensor confidence = model->toInputSize(
+      depthSpreadConfidence(net.probabilities, model->bins(), focal_baseline_, c.d_max), size.height, size.width);
   tensorToMat(net.depth, out.depth);
   tensorToMat(net.disparity, out.disparity);
   tensorToMat(confidence, out.confidence);

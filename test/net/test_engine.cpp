@@ -1,9 +1,12 @@
 // Engine on the bundled real KITTI frame (with an untrained lite model: shapes, units, invariants; with the
 // shipped model: the fast layout and bfloat16 against the reference forward).
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -318,4 +321,93 @@ TEST(Engine, PrecisionIsResolvedAtRunTimeAndTheCallersModelIsLeftAsItIs) {
   EXPECT_FALSE(engine.model()->image_branch->stem->bn);
   EXPECT_TRUE(engine.model()->image_branch->stem->conv->weight.is_contiguous(torch::MemoryFormat::ChannelsLast));
   EXPECT_EQ(engine.model()->bins().scalar_type(), torch::kFloat32);
+}
+
+namespace {
+
+LiStereoNet tinySeeded(int seed) {
+  torch::manual_seed(seed);
+  return LiStereoNet(test::tinyConfig());
+}
+
+struct TinyFrame {
+  cv::Mat left, right, sparse;
+  StereoCamera camera;
+};
+
+TinyFrame tinyFrame() {
+  TinyFrame f;
+  cv::RNG rng(7);
+  f.left.create(32, 64, CV_8UC3);
+  f.right.create(32, 64, CV_8UC3);
+  rng.fill(f.left, cv::RNG::UNIFORM, 0, 255);
+  rng.fill(f.right, cv::RNG::UNIFORM, 0, 255);
+  f.sparse = cv::Mat::zeros(32, 64, CV_32FC1);
+  for (int i = 0; i < 100; ++i) f.sparse.at<float>(rng.uniform(0, 32), rng.uniform(0, 64)) = rng.uniform(2.f, 40.f);
+  f.camera.fx = f.camera.fy = 60;
+  f.camera.cx = 32;
+  f.camera.cy = 16;
+  f.camera.baseline = 0.54;
+  return f;
+}
+
+bool sameBits(const EngineOutput& a, const EngineOutput& b) {
+  return cv::norm(a.depth, b.depth, cv::NORM_INF) == 0 && cv::norm(a.confidence, b.confidence, cv::NORM_INF) == 0;
+}
+
+}  // namespace
+
+// Double buffered and not give the same bits on the same weights; a publish reaches the next frame, and
+// only a double-buffered Engine takes one.
+TEST(Engine, DoubleBufferedGivesTheSameBitsAndPublishedWeightsReachTheNextFrame) {
+  const TinyFrame f = tinyFrame();
+  LiStereoNet a = tinySeeded(1), b = tinySeeded(2);
+  for (const bool channels_last : {true, false}) {
+    EngineOptions options{"cpu", 1};
+    options.channels_last = channels_last;
+    Engine plain_a(a, options), plain_b(b, options);
+    options.double_buffered = true;
+    Engine buffered(a, options);
+    const EngineOutput ref_a = plain_a.infer(f.left, f.right, f.sparse, f.camera);
+    const EngineOutput ref_b = plain_b.infer(f.left, f.right, f.sparse, f.camera);
+    ASSERT_FALSE(sameBits(ref_a, ref_b));
+    EXPECT_TRUE(sameBits(buffered.infer(f.left, f.right, f.sparse, f.camera), ref_a)) << channels_last;
+    buffered.publish(b);
+    EXPECT_EQ(buffered.weightsVersion(), 1u);
+    EXPECT_TRUE(sameBits(buffered.infer(f.left, f.right, f.sparse, f.camera), ref_b)) << channels_last;
+    EXPECT_THROW(plain_a.publish(b), std::logic_error);
+    EXPECT_EQ(plain_a.weightsVersion(), 0u);
+  }
+}
+
+// A thread publishing two weight sets in turn while frames run: every frame is one set's, bit for bit.
+TEST(Engine, InferenceDuringPublishesNeverGivesAFrameOfMixedWeights) {
+  const TinyFrame f = tinyFrame();
+  LiStereoNet a = tinySeeded(1), b = tinySeeded(2);
+  EngineOptions options{"cpu", 1};
+  Engine plain_a(a, options), plain_b(b, options);
+  const EngineOutput ref_a = plain_a.infer(f.left, f.right, f.sparse, f.camera);
+  const EngineOutput ref_b = plain_b.infer(f.left, f.right, f.sparse, f.camera);
+  options.double_buffered = true;
+  Engine engine(a, options);
+  std::atomic<bool> done{false};
+  std::thread publisher([&] {
+    for (int i = 1; i <= 40; ++i) engine.publish(i % 2 ? b : a);
+    done = true;
+  });
+  int frames = 0, mixed = 0, of_b = 0;
+  EngineOutput out;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while ((!done || frames < 10) && std::chrono::steady_clock::now() < deadline) {
+    engine.infer(f.left, f.right, f.sparse, f.camera, out);
+    const bool is_a = sameBits(out, ref_a), is_b = sameBits(out, ref_b);
+    mixed += !is_a && !is_b;
+    of_b += is_b;
+    ++frames;
+  }
+  publisher.join();
+  EXPECT_TRUE(done);
+  EXPECT_EQ(mixed, 0) << "of " << frames << " frames";
+  EXPECT_GT(of_b, 0) << "no frame ran on the published weights";
+  EXPECT_EQ(engine.weightsVersion(), 40u);
 }

@@ -2,6 +2,8 @@
 /// @file Engine: runs a LiStereoNet on core images (cv::Mat) and returns depth, disparity and
 /// confidence maps. Device and thread count are chosen at run time; buffers are reused per frame.
 
+#include <cstdint>
+#include <memory>
 #include <string>
 
 #include <opencv2/core.hpp>
@@ -10,6 +12,7 @@
 #include "listereo/core/lidar_anchoring.h"
 #include "listereo/core/stereo_camera.h"
 #include "listereo/net/checkpoint.h"
+#include "listereo/net/double_buffered_model.h"
 #include "listereo/net/inference_copy.h"
 #include "listereo/net/listereo_net.h"
 
@@ -27,6 +30,9 @@ struct EngineOptions {
   /// Runs a copy of the network with BatchNorm folded into the convolutions and NHWC activations
   /// (oneDNN's fast path). false = the network as trained, NCHW: the reference the tests compare with.
   bool channels_last = true;
+  /// Runs on a DoubleBufferedModel, so that publish() can replace the weights between frames while
+  /// another thread infers (online adaptation). false = one copy, as before: the same output bits.
+  bool double_buffered = false;
 };
 
 /// One frame's result; all HxW CV_32FC1 at the input size.
@@ -56,7 +62,8 @@ torch::Tensor depthSpreadConfidence(const torch::Tensor& probabilities, const to
 /// @throws std::invalid_argument for another name, or CUDA asked for where LibTorch has none
 torch::Device resolveDevice(const std::string& name);
 
-/// Inference on one stereo + sparse-depth frame at a time (not thread-safe: one caller at a time).
+/// Inference on one stereo + sparse-depth frame at a time (not thread-safe: one caller at a time;
+/// with double_buffered, publish() may be called from another thread meanwhile).
 class Engine {
  public:
   /// Loads a checkpoint (see checkpoint.h). @throws CheckpointError, std::invalid_argument (device)
@@ -85,8 +92,16 @@ class Engine {
   void setAnchored(bool enabled) { anchoring_.enabled = enabled; }
   /// Config and metadata of the loaded checkpoint (default-constructed metadata for a given model).
   const CheckpointInfo& checkpoint() const { return info_; }
-  /// The network the Engine runs (the folded copy unless channels_last = false and float32).
+  /// The network the Engine runs (the folded copy unless channels_last = false and float32); with
+  /// double_buffered, the network it was given (as trained), which publish() does not change.
   LiStereoNet& model() { return model_; }
+  /// Makes `weights` (a network of the same config on the Engine's device, e.g. the online adapter's,
+  /// as trained: the Engine folds its own copy) the ones the next frames run on. A frame running
+  /// meanwhile ends on the weights it began with; only the caller waits (for frames begun before the
+  /// previous publish). @throws std::logic_error unless EngineOptions::double_buffered
+  void publish(const LiStereoNet& weights);
+  /// publish() calls so far (0 without double_buffered).
+  std::uint64_t weightsVersion() const { return buffers_ ? buffers_->version() : 0; }
   Precision precision() const { return layout_.precision; }
   bool channelsLast() const { return layout_.channels_last; }
 
@@ -96,6 +111,7 @@ class Engine {
   const torch::Tensor& networkInput(const torch::Tensor& cpu, torch::Tensor& buffer);
 
   LiStereoNet model_{nullptr};
+  std::unique_ptr<DoubleBufferedModel> buffers_;  // double_buffered: the copies frames run on
   CheckpointInfo info_;
   torch::Device device_ = torch::kCPU;
   int threads_ = 1;
