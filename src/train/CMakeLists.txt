@@ -20,6 +20,7 @@ add_library(listereo_train
   validation.cpp
   trainer.cpp
   adaptation.cpp
+  online_adapter.cpp
   command_line.cpp)
 target_include_directories(listereo_train PUBLIC ${PROJECT_SOURCE_DIR}/include)
 # listereo_eval is defined after this folder (CMake resolves the name at generation time).
@@ -47,7 +48,7 @@ install(TARGETS listereo_train listereo_train_bags
 install(TARGETS listereo_train_tool listereo_adapt RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  foreach(t config log batch trainer distributed adaptation)
+  foreach(t config log batch trainer distributed adaptation online_adapter)
     catkin_add_gtest(test_train_${t} ${PROJECT_SOURCE_DIR}/test/train/test_train_${t}.cpp)
     target_link_libraries(test_train_${t} listereo_train gtest_main)
     target_compile_definitions(test_train_${t} PRIVATE LISTEREO_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")

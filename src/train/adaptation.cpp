@@ -112,31 +112,44 @@ class Adapter::Impl {
     trainKeepingBatchNormStatistics(model);
     step_ = std::make_unique<TrainingStep>(model, config_, parallel_);
 
-    // The probe: the same crops every check, no augmentation, every return of the input.
-    TrainConfig probe = config_;
-    probe.augmentation = data::Augmentation{};
-    probe.los = 1.0;
+    device_ = device;
+    d_max_ = model->config().d_max;
     std::vector<data::TrainingSample> samples;
     const std::size_t n = std::min<std::size_t>(static_cast<std::size_t>(options.probe_samples), data_.size);
     for (std::size_t k = 0; k < n; ++k) {
       const std::size_t i = k * data_.size / n;
-      samples.push_back(prepareSample(data_.read(i), probe, 0, i));
+      samples.push_back(probeSample(data_.read(i), i));
     }
-    probe_ = makeBatch(samples, model->config().d_max, Supervision::kSelf).to(device);
+    probe_ = makeBatch(samples, d_max_, Supervision::kSelf).to(device_);
   }
 
   net::LiStereoNet& model() { return step_->model(); }
 
-  double probeError() {
-    net::LiStereoNet& m = model();
+  double probeError() { return error(model(), probe_); }
+
+  // A frame as the probe sees it: the same crop every check, no augmentation, every return of the input.
+  data::TrainingSample probeSample(const data::TrainingSample& stored, std::size_t index) const {
+    TrainConfig probe = config_;
+    probe.augmentation = data::Augmentation{};
+    probe.los = 1.0;
+    return prepareSample(stored, probe, 0, index);
+  }
+
+  double frameError(const data::TrainingSample& frame, net::LiStereoNet& m) {
+    return error(m, makeBatch({probeSample(frame, 0)}, d_max_, Supervision::kSelf).to(device_));
+  }
+
+  // L1 [m] of `m`'s depth (eval mode, no anchoring) on the batch's own returns; `m` is left in its mode.
+  static double error(net::LiStereoNet& m, const Batch& b) {
+    const bool training = m->is_training();
     double e = 0;
     {
       torch::NoGradGuard no_grad;
       m->eval();
-      const net::NetOutput out = m->forward(probe_.left, probe_.right, probe_.sparse_inverted, probe_.focal_baseline);
-      e = net::sparseDepthLoss(out.depth, probe_.depth_target).item<double>();
+      const net::NetOutput out = m->forward(b.left, b.right, b.sparse_inverted, b.focal_baseline);
+      e = net::sparseDepthLoss(out.depth, b.depth_target).item<double>();
     }
-    trainKeepingBatchNormStatistics(m);
+    if (training) trainKeepingBatchNormStatistics(m);
     return e;
   }
 
@@ -149,7 +162,12 @@ class Adapter::Impl {
     std::vector<data::TrainingSample> samples;
     for (std::size_t i : plan.batch(static_cast<std::size_t>(step % per_epoch)))
       samples.push_back(prepareSample(data_.read(i), config_, epoch, i));
-    const Batch batch = makeBatch(samples, model()->config().d_max, Supervision::kSelf).to(probe_.left.device());
+    return stepOn(samples);
+  }
+
+  // One optimiser step on these prepared samples.
+  StepLosses stepOn(const std::vector<data::TrainingSample>& samples) {
+    const Batch batch = makeBatch(samples, d_max_, Supervision::kSelf).to(device_);
     const StepLosses losses = step_->computeGradients(batch);
     if (std::isfinite(losses.total)) step_->apply(config_.learning_rate);  // constant: a few hundred steps
     return losses;
@@ -163,6 +181,8 @@ class Adapter::Impl {
   TrainConfig config_;
   std::unique_ptr<TrainingStep> step_;
   Batch probe_;
+  torch::Device device_ = torch::kCPU;
+  double d_max_ = 0;  // [m]
 };
 
 Adapter::Adapter(net::LiStereoNet model, AdaptationData data, AdaptationOptions options, std::ostream& log)
@@ -175,6 +195,16 @@ Adapter::~Adapter() = default;
 net::LiStereoNet& Adapter::model() { return impl_->model(); }
 
 double Adapter::probeError() { return impl_->probeError(); }
+
+StepLosses Adapter::step(const data::TrainingSample& frame, std::int64_t index) {
+  return impl_->stepOn({prepareSample(frame, impl_->config(), 0, static_cast<std::size_t>(index))});
+}
+
+double Adapter::errorOn(const data::TrainingSample& frame) { return impl_->frameError(frame, model()); }
+
+double Adapter::errorOn(const data::TrainingSample& frame, net::LiStereoNet& other) {
+  return impl_->frameError(frame, other);
+}
 
 AdaptationOutcome Adapter::run(const std::function<bool()>& stop_requested) {
   const auto t0 = Clock::now();
@@ -247,15 +277,20 @@ AdaptationOutcome Adapter::run(const std::function<bool()>& stop_requested) {
   return o;
 }
 
-AdaptationOutcome adaptCheckpoint(const std::string& init, const std::string& out, AdaptationData data,
-                                  const AdaptationOptions& options, const std::string& device, std::ostream& log,
-                                  const std::function<bool()>& stop_requested) {
+void refuseOverwritingTheStartingWeights(const std::string& init, const std::string& out) {
   namespace fs = std::filesystem;
   std::error_code ec_init, ec_out, ec_same;
   const fs::path a = fs::weakly_canonical(init, ec_init), b = fs::weakly_canonical(out, ec_out);
   if ((!ec_init && !ec_out && a == b) || fs::equivalent(init, out, ec_same))  // also through a link
     throw std::invalid_argument("the adapted weights would overwrite the starting weights " + init +
                                 ": give another output file");
+}
+
+AdaptationOutcome adaptCheckpoint(const std::string& init, const std::string& out, AdaptationData data,
+                                  const AdaptationOptions& options, const std::string& device, std::ostream& log,
+                                  const std::function<bool()>& stop_requested) {
+  namespace fs = std::filesystem;
+  refuseOverwritingTheStartingWeights(init, out);
   net::CheckpointInfo info;
   net::LiStereoNet model = net::loadModel(init, &info);
   model->to(net::resolveDevice(device));

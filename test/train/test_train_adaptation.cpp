@@ -15,9 +15,13 @@
 #include "listereo/train/data_parallel.h"
 #include "listereo/train/training_step.h"
 #include "train_test_util.h"
+#include "weights_test_util.h"
 
 using namespace listereo;
 using namespace listereo::train;
+using listereo::test::readAll;
+using listereo::test::sameWeights;
+using listereo::test::weightsOf;
 
 namespace {
 
@@ -40,25 +44,6 @@ AdaptationOptions quick(std::int64_t steps, double lr) {
   o.train.threads = 1;  // one thread: the same sums in the same order on every run
   o.train.precision = "float32";
   return o;
-}
-
-std::vector<torch::Tensor> weightsOf(net::LiStereoNet& m) {
-  std::vector<torch::Tensor> w;
-  for (const auto& p : m->parameters()) w.push_back(p.detach().clone());
-  for (const auto& b : m->buffers()) w.push_back(b.detach().clone());
-  return w;
-}
-
-bool sameWeights(const std::vector<torch::Tensor>& a, const std::vector<torch::Tensor>& b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    if (!torch::equal(a[i], b[i])) return false;
-  return true;
-}
-
-std::string readAll(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
 }  // namespace

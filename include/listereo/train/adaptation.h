@@ -22,6 +22,7 @@
 #include "listereo/eval/depth_method.h"
 #include "listereo/net/listereo_net.h"
 #include "listereo/train/train_config.h"
+#include "listereo/train/training_step.h"
 
 namespace listereo::train {
 
@@ -80,6 +81,13 @@ class Adapter {
 
   /// The probe's L1 [m]: the network's depth (eval mode, no anchoring) against the probe's own returns.
   double probeError();
+  /// One optimiser step on `frame` alone (cropped as the options say; `index` seeds the crop like a
+  /// sample's index), e.g. a frame a node just received. No guard: the caller checks (errorOn).
+  StepLosses step(const data::TrainingSample& frame, std::int64_t index);
+  /// The L1 [m] as probeError() on `frame`'s probe crop, of the adapted network or of `other` (a
+  /// network of the same config on the same device, e.g. the starting weights).
+  double errorOn(const data::TrainingSample& frame);
+  double errorOn(const data::TrainingSample& frame, net::LiStereoNet& other);
   net::LiStereoNet& model();
   const AdaptationOptions& options() const { return options_; }
 
@@ -89,6 +97,10 @@ class Adapter {
   AdaptationOptions options_;  ///< with the crop and batch as clamped to the data
   std::ostream& log_;
 };
+
+/// @throws std::invalid_argument when `out` is `init` or the same file through a link: adapted
+///         weights never overwrite the weights they started from (the shipped model).
+void refuseOverwritingTheStartingWeights(const std::string& init, const std::string& out);
 
 /// Loads the network of `init` (a checkpoint or a weights-only file) onto `device`, adapts it on
 /// `data` and writes it to `out` with net::saveWeights (atomically: a failed write leaves a previous
