@@ -27,3 +27,9 @@ diagnostic_warn_drop_ratio: 0.2  # dropped / (dropped + published) at or above: 
 diagnostic_error_drop_ratio: 0.5 # at or above: ERROR
 diagnostic_warn_latency: 1.0     # [s] mean left stamp -> outputs out, at or above: WARN
 diagnostic_error_latency: 5.0    # [s] at or above: ERROR
+# Online adaptation (README, "Adapting to your vehicle"): self-supervised steps in a background thread
+online_adaptation: false     # true: fine-tune the network on this vehicle's frames while the node runs
+adaptation_period: 10        # a step on every n-th synced frame
+adaptation_threads: 1        # LibTorch threads of the adapter thread
+adaptation_save_period: 300.0  # [s] between saves of the adapted weights (and one at shutdown)
+adaptation_output: ""        # the adapted weights' file; empty = not saved; never the model file

@@ -8,7 +8,7 @@ add_library(listereo_nodelets dense_depth_nodelet.cpp dense_depth_processor.cpp 
   pipeline_health.cpp transport_check.cpp)
 target_include_directories(listereo_nodelets PRIVATE ${catkin_INCLUDE_DIRS}
   ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
-target_link_libraries(listereo_nodelets listereo_ros listereo_net ${catkin_LIBRARIES})
+target_link_libraries(listereo_nodelets listereo_ros listereo_net listereo_train ${catkin_LIBRARIES})
 add_dependencies(listereo_nodelets ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 target_compile_options(listereo_nodelets PRIVATE -Wall -Wextra)
 

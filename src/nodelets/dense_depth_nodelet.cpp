@@ -35,6 +35,7 @@
 #include "listereo/core/latest_slot.h"
 #include "listereo/ros/conversions.h"
 #include "listereo/ros/stereo_lidar_sync.h"
+#include "listereo/train/online_adapter.h"
 #include "input_checks.h"
 #include "input_watchdog.h"
 #include "output_messages.h"
@@ -54,6 +55,7 @@ class DenseDepthNodelet : public nodelet::Nodelet {
     reconfigure_server_.reset();  // no reconfigure() while the members it touches go
     slot_.close();
     if (worker_.joinable()) worker_.join();
+    if (adapter_) adapter_->stop();  // saves the adapted weights; publishes into the Engine, so before it goes
   }
 
  private:
@@ -104,6 +106,7 @@ class DenseDepthNodelet : public nodelet::Nodelet {
 
   std::unique_ptr<image_transport::ImageTransport> it_;
   std::unique_ptr<nodelets::DenseDepthProcessor> processor_;
+  std::unique_ptr<train::OnlineAdapter> adapter_;  // online_adaptation: fine-tunes the Engine's weights
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
 
@@ -178,6 +181,7 @@ void DenseDepthNodelet::onInit() {
   engine_options.threads = param.threads;
   engine_options.anchoring.enabled = param.pipeline.anchoring.enabled;
   engine_options.precision = param.precision;
+  engine_options.double_buffered = param.online_adaptation;  // off: the single-copy Engine, as before
   try {
     processor_ = std::make_unique<nodelets::DenseDepthProcessor>(std::make_unique<net::Engine>(model, engine_options),
                                                                  param.pipeline.projection, param.pipeline.mask_above_scan);
@@ -187,6 +191,27 @@ void DenseDepthNodelet::onInit() {
   }
   NODELET_INFO("LiStereo model %s on %s%s", model.c_str(), processor_->engine().device().str().c_str(),
                engine_options.anchoring.enabled ? ", anchored to the LiDAR returns" : "");
+  if (param.online_adaptation) {
+    train::OnlineAdaptationOptions adaptation;
+    adaptation.adaptation.train.threads = 0;  // the adapter thread's count is adaptation_threads
+    adaptation.period = param.adaptation_period;
+    adaptation.threads = param.adaptation_threads;
+    adaptation.save_period_s = param.adaptation_save_period;
+    adaptation.output = param.adaptation_output;
+    adaptation.model_path = model;
+    adaptation.metadata = processor_->engine().checkpoint().metadata;
+    net::Engine& engine = processor_->engine();
+    try {
+      adapter_ = std::make_unique<train::OnlineAdapter>(
+          engine.model(), adaptation, [&engine](const net::LiStereoNet& w) { engine.publish(w); },
+          [this](const std::string& line) { NODELET_WARN_THROTTLE(10.0, "%s", line.c_str()); });
+    } catch (const std::exception& e) {
+      NODELET_FATAL("cannot start the online adaptation: %s", e.what());
+      throw;
+    }
+    NODELET_INFO("online adaptation: a step on every %d-th synced frame, %d thread(s), saved to %s", param.adaptation_period,
+                 param.adaptation_threads, param.adaptation_output.empty() ? "nowhere" : param.adaptation_output.c_str());
+  }
 
   // Inputs and sync
   lidar_is_cloud_ = param.lidar_input == "cloud";
@@ -478,6 +503,15 @@ void DenseDepthNodelet::processSet(const InputSet& in) {
     NODELET_WARN("no LiDAR return in this frame: depth is blanked above %s instead of the scan's top ring",
                  result->sky_fallback.c_str());
   publish(in, left, camera, *result, stats);
+  if (adapter_) {  // copies the frame when it takes it; never waits for the adapter
+    data::TrainingSample frame;
+    frame.stamp_ns = listereo::ros::nsFromRosTime(in.left->header.stamp);
+    frame.left = left;
+    frame.right = right;
+    frame.sparse = result->sparse;
+    frame.camera = camera;
+    adapter_->offer(frame);
+  }
 }
 
 void DenseDepthNodelet::publish(const InputSet& in, const cv::Mat& left_bgr, const StereoCamera& camera,
@@ -538,6 +572,20 @@ void DenseDepthNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& st
   stat.add("frames dropped", slot_.dropped());
   stat.add("last latency [ms]", last_latency_ms_);
   stat.add("device", processor_->engine().device().str());
+  if (adapter_) {
+    const train::OnlineAdapterState a = adapter_->state();
+    stat.add("adaptation steps", a.steps);
+    stat.add("adaptation last loss", a.last_loss);
+    stat.add("adaptation L1 on own LiDAR [m] (adapted / starting)", std::to_string(a.last_l1_m) + " / " +
+                                                                      std::to_string(a.start_l1_m));
+    stat.add("adaptation reverts", a.reverts);
+    stat.add("adaptation frames dropped", a.dropped);
+    stat.add("adaptation weights published", a.published);
+    stat.add("adaptation saves", a.saves);
+    stat.add("adaptation s/step", a.seconds_per_step);
+    if (!a.last_revert.empty()) stat.add("adaptation last revert", a.last_revert);
+    if (!a.last_error.empty()) stat.add("adaptation last error", a.last_error);
+  }
 }
 
 }  // namespace listereo

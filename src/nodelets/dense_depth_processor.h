@@ -58,6 +58,8 @@ class DenseDepthProcessor {
   void setPipeline(const PipelineOptions& pipeline);
 
   const net::Engine& engine() const { return *engine_; }
+  /// The Engine itself, e.g. for the online adapter to publish weights into (Engine::publish).
+  net::Engine& engine() { return *engine_; }
   const ProjectionOptions& projection() const { return projection_; }
 
  private:

@@ -147,6 +147,11 @@ ParameterReport checkNodeParameters(const ParamValues& given, unsigned cores) {
   r.real("diagnostic_warn_latency", p.health.warn_latency, true, " [s]");
   r.real("diagnostic_error_latency", p.health.error_latency, true, " [s]");
   r.real("diagnostic_window", p.health.window, true, " [s]");
+  r.boolean("online_adaptation", p.online_adaptation);
+  r.integer("adaptation_period", p.adaptation_period, 1, " (1 = every synced frame)");
+  r.integer("adaptation_threads", p.adaptation_threads, 1);
+  r.real("adaptation_save_period", p.adaptation_save_period, true, " [s]");
+  r.text("adaptation_output", p.adaptation_output);
 
   for (const std::string& e : p.pipeline.problems()) report.errors.push_back("~" + e);
   if (p.tf_timeout < 0) report.errors.push_back("~tf_timeout = " + number(p.tf_timeout) + " [s]: must be >= 0");
@@ -163,6 +168,17 @@ ParameterReport checkNodeParameters(const ParamValues& given, unsigned cores) {
                               std::to_string(available) + " cores present: using " + std::to_string(available));
     p.threads = available;
   }
+  if (p.adaptation_threads > available) {
+    report.warnings.push_back("~adaptation_threads = " + std::to_string(p.adaptation_threads) + " is more than the " +
+                              std::to_string(available) + " cores present: using " + std::to_string(available));
+    p.adaptation_threads = available;
+  }
+  if (!p.adaptation_output.empty() && p.adaptation_output == p.model)
+    report.errors.push_back("~adaptation_output = \"" + p.adaptation_output +
+                            "\": is the model file; the adapted weights never overwrite it: give another file");
+  if (p.online_adaptation && p.adaptation_output.empty())
+    report.warnings.push_back("~online_adaptation is on and ~adaptation_output is empty: the adapted weights are "
+                              "not saved");
 
   // Keys of other components in the private namespace: diagnostic_updater's period, and nested
   // names (image_transport plugins' own parameters).

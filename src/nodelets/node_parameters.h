@@ -51,6 +51,12 @@ struct NodeParameters {
   bool mask_saturated = false;  ///< NaN (not d_max) where the network's depth saturates
   /// The pipeline diagnostic (pipeline_health.h): rate, drop ratio and latency over a window of wall time.
   HealthThresholds health;
+  /// Online adaptation (train/online_adapter.h): self-supervised steps in a background thread.
+  bool online_adaptation = false;
+  int adaptation_period = 10;           ///< every n-th synced frame is taken for a step
+  int adaptation_threads = 1;           ///< intra-op threads of the adapter thread; at most the cores present
+  double adaptation_save_period = 300;  ///< [s] between saves of the adapted weights (and one at shutdown)
+  std::string adaptation_output;        ///< the adapted weights' file; empty = not saved; never the model file
 };
 
 struct ParameterReport {

@@ -127,3 +127,31 @@ TEST(NodeParameters, UnknownKeysAreWarnedAbout) {
   ASSERT_EQ(r.warnings.size(), 1u);
   EXPECT_EQ(r.warnings[0].rfind("unknown parameter ~queue_sise = 5 is ignored (a typo? known: ", 0), 0u) << r.warnings[0];
 }
+
+// Online adaptation: off by default; its period, threads and save period are checked, its threads bounded
+// by the cores, its output may not be the model file, and no output is a warning (nothing is saved).
+TEST(NodeParameters, OnlineAdaptationParameters) {
+  const ParameterReport none = checkNodeParameters({}, 8);
+  EXPECT_FALSE(none.values.online_adaptation);
+  EXPECT_EQ(none.values.adaptation_period, 10);
+  EXPECT_EQ(none.values.adaptation_threads, 1);
+  const ParameterReport bad = checkNodeParameters({{"adaptation_period", ParamValue::of(0)},
+                                                   {"adaptation_threads", ParamValue::of("two")},
+                                                   {"adaptation_save_period", ParamValue::of(0.0)},
+                                                   {"online_adaptation", ParamValue::of(1)}},
+                                                  8);
+  EXPECT_EQ(about(bad.errors, "adaptation_period"),
+            "~adaptation_period = 0: must be an integer >= 1 (1 = every synced frame)");
+  EXPECT_EQ(about(bad.errors, "adaptation_threads"), "~adaptation_threads = \"two\" (a string): must be an integer >= 1");
+  EXPECT_EQ(about(bad.errors, "adaptation_save_period"), "~adaptation_save_period = 0: must be a number > 0 [s]");
+  EXPECT_EQ(about(bad.errors, "online_adaptation"), "~online_adaptation = 1: must be true or false");
+  const ParameterReport same = checkNodeParameters(
+      {{"model", ParamValue::of("/m.pt")}, {"adaptation_output", ParamValue::of("/m.pt")}}, 8);
+  EXPECT_NE(about(same.errors, "adaptation_output").find("is the model file"), std::string::npos);
+  const ParameterReport on = checkNodeParameters(
+      {{"online_adaptation", ParamValue::of(true)}, {"adaptation_threads", ParamValue::of(64)}}, 4);
+  EXPECT_TRUE(on.ok());
+  EXPECT_EQ(on.values.adaptation_threads, 4);
+  EXPECT_NE(about(on.warnings, "adaptation_threads").find("more than the 4 cores"), std::string::npos);
+  EXPECT_NE(about(on.warnings, "online_adaptation").find("not saved"), std::string::npos);
+}
