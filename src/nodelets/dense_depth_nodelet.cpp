@@ -580,6 +580,7 @@ void DenseDepthNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& st
                                                                       std::to_string(a.start_l1_m));
     stat.add("adaptation reverts", a.reverts);
     stat.add("adaptation frames dropped", a.dropped);
+    stat.add("adaptation frames without LiDAR", a.without_lidar);
     stat.add("adaptation weights published", a.published);
     stat.add("adaptation saves", a.saves);
     stat.add("adaptation s/step", a.seconds_per_step);

@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <opencv2/core.hpp>
+
 #include "listereo/net/inference_copy.h"
 
 namespace listereo::train {
@@ -74,6 +76,11 @@ OnlineAdapter::~OnlineAdapter() { stop(); }
 bool OnlineAdapter::offer(const data::TrainingSample& frame) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (stopping_ || ++state_.offered % options_.period != 0) return false;
+  // Without returns the guard has nothing to judge the step by (its L1 is 0 for any weights).
+  if (frame.sparse.empty() || cv::countNonZero(frame.sparse > 0) == 0) {
+    ++state_.without_lidar;
+    return false;
+  }
   if (queue_.size() >= options_.queue_size) {
     ++state_.dropped;
     return false;

@@ -105,6 +105,11 @@ TEST(OnlineAdapter, AFullQueueDropsFramesAndNeverBlocks) {
   o.queue_size = 2;
   OnlineAdapter adapter(tinyNet(), o, [&](const net::LiStereoNet&) { released.wait(); }, {});
   EXPECT_FALSE(adapter.offer(plane(0)));  // frame 1 of 2
+  data::TrainingSample no_lidar = plane(1);
+  no_lidar.sparse.setTo(0);
+  EXPECT_FALSE(adapter.offer(no_lidar)) << "a frame without returns: the guard could not judge its step";
+  EXPECT_EQ(adapter.state().without_lidar, 1);
+  EXPECT_FALSE(adapter.offer(plane(0)));
   EXPECT_TRUE(adapter.offer(plane(1)));
   waitFor(adapter, [](const OnlineAdapterState& s) { return s.steps == 1; });  // now held in its publish
   const auto t0 = std::chrono::steady_clock::now();
@@ -115,7 +120,7 @@ TEST(OnlineAdapter, AFullQueueDropsFramesAndNeverBlocks) {
   release.set_value();
   adapter.stop();
   EXPECT_EQ(queued, 2);
-  EXPECT_EQ(s.offered, 10);
+  EXPECT_EQ(s.offered, 12);
   EXPECT_EQ(s.dropped, 2);
   EXPECT_EQ(s.steps, 1);
   EXPECT_LT(ms, 1000) << "offer() waited for the adapter";

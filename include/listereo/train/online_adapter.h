@@ -46,6 +46,7 @@ struct OnlineAdaptationOptions {
 struct OnlineAdapterState {
   std::int64_t offered = 0;    ///< frames offered
   std::int64_t dropped = 0;    ///< taken frames dropped: the queue was full
+  std::int64_t without_lidar = 0;  ///< period-th frames not taken: no LiDAR return to guard the step with
   std::int64_t steps = 0;      ///< optimiser steps since the start (reverted ones included)
   std::int64_t published = 0;  ///< weights handed to inference
   std::int64_t reverts = 0;    ///< times the guard put the starting weights back
@@ -73,8 +74,8 @@ class OnlineAdapter {
   /// stop()
   ~OnlineAdapter();
 
-  /// Counts the frame and, when it is a period-th one, copies it into the queue; never waits for the
-  /// adapter (a full queue drops the frame). Returns whether it was queued.
+  /// Counts the frame and, when it is a period-th one with LiDAR returns, copies it into the queue;
+  /// never waits for the adapter (a full queue drops the frame). Returns whether it was queued.
   bool offer(const data::TrainingSample& frame);
 
   /// Ends the thread after its current step; checks the weights and saves them when `output` is set
