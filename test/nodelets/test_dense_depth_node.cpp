@@ -8,9 +8,11 @@
 #include <atomic>
 #include <cmath>
 #include <deque>
+#include <fstream>
 #include <mutex>
 
 #include <opencv2/imgcodecs.hpp>
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <dynamic_reconfigure/Reconfigure.h>
 #include <nodelet/loader.h>
 #include <ros/console.h>
@@ -601,6 +603,53 @@ TEST_F(DenseDepthNodeTest, StartUpParametersAreCheckedAndThreadsBounded) {
   EXPECT_TRUE(capture.has(" cores present: using "));
   loader.clear();
   ::ros::console::deregister_appender(&capture);
+}
+
+// Online adaptation: a nodelet with online_adaptation:=true (loaded into this process, fed the test's frames)
+// publishes depth, reports its adapter's steps on /diagnostics and saves the adapted weights at shutdown.
+TEST_F(DenseDepthNodeTest, OnlineAdaptationStepsAreReportedAndSavedAtShutdown) {
+  std::string model;
+  ASSERT_TRUE(::ros::param::get("/listereo/dense_depth/model", model));
+  const std::string ns = "/online_test", name = ns + "/dense_depth";
+  const std::string out = ::testing::TempDir() + "online_adapted.pt";
+  std::remove(out.c_str());
+  ::ros::param::set(name + "/model", model);
+  ::ros::param::set(name + "/tf_timeout", 0.3);
+  ::ros::param::set(name + "/online_adaptation", true);
+  ::ros::param::set(name + "/adaptation_period", 1);
+  ::ros::param::set(name + "/adaptation_output", out);
+  const nodelet::M_string remap = {{ns + "/left/image_rect_color", names::kLeftImage},
+                                   {ns + "/right/image_rect_color", names::kRightImage},
+                                   {ns + "/left/camera_info", names::kLeftInfo},
+                                   {ns + "/right/camera_info", names::kRightInfo},
+                                   {ns + "/velodyne_points", names::kCloud}};
+  std::atomic<int> depth_frames{0};
+  std::atomic<long> steps{-1};
+  ::ros::Subscriber depth = nh_->subscribe<sensor_msgs::Image>(
+      ns + "/depth/image", 5, [&](const sensor_msgs::ImageConstPtr&) { ++depth_frames; });
+  ::ros::Subscriber diagnostics = nh_->subscribe<diagnostic_msgs::DiagnosticArray>(
+      "/diagnostics", 20, [&](const diagnostic_msgs::DiagnosticArrayConstPtr& a) {
+        for (const auto& status : a->status)
+          if (status.name.find("online_test") != std::string::npos)
+            for (const auto& kv : status.values)
+              if (kv.key == "adaptation steps") steps = std::stol(kv.value);
+      });
+  {
+    nodelet::Loader loader(false);
+    ASSERT_TRUE(loader.load(name, "listereo/DenseDepthNodelet", remap, {}));
+    broadcastTf();
+    ASSERT_TRUE(waitFor([&] { return depth.getNumPublishers() > 0; }));
+    // A frame a second until the adapter has taken a step and said so (a step of the lite model on a
+    // 1024x256 crop: about a frame's inference).
+    EXPECT_TRUE(waitFor([&] {
+      publish(good_, nextStamp());
+      ::ros::WallDuration(1.0).sleep();
+      return depth_frames > 0 && steps >= 1;
+    }, 180.0)) << depth_frames << " depth frames, " << steps << " adapter steps reported";
+    loader.clear();  // the nodelet's shutdown: the adapter checks and saves
+  }
+  EXPECT_TRUE(std::ifstream(out).good()) << "no adapted weights at " << out;
+  std::remove(out.c_str());
 }
 
 int main(int argc, char** argv) {
