@@ -26,6 +26,15 @@ torch::Tensor distributionConfidence(const torch::Tensor& probabilities, const t
   return (probabilities * near).sum(1, /*keepdim=*/true).clamp(0.0, 1.0);
 }
 
+torch::Tensor depthSpreadConfidence(const torch::Tensor& probabilities, const torch::Tensor& bins,
+                                    const torch::Tensor& focal_baseline, double d_max) {
+  const torch::Tensor fb = focal_baseline.to(probabilities.options()).view({-1, 1, 1, 1});
+  const torch::Tensor z = fb / torch::max(bins.to(probabilities.options()).view({1, -1, 1, 1}), fb / d_max);  // [m]
+  const torch::Tensor mean = (probabilities * z).sum(1, /*keepdim=*/true);
+  const torch::Tensor spread = (probabilities * (z - mean).square()).sum(1, /*keepdim=*/true).clamp_min(0).sqrt();
+  return 1.0 / (1.0 + spread / kConfidenceSpread);
+}
+
 torch::Tensor invertSparseDepth(const torch::Tensor& depth, double d_max) {
   return torch::where(depth > 0, d_max - depth.clamp_max(d_max), torch::zeros_like(depth));
 }

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "listereo/net/disparity_regression.h"
 #include "listereo/net/memory_tuning.h"
 #include "listereo/net/preprocessing.h"
 
@@ -23,15 +24,6 @@ torch::Device resolveDevice(const std::string& name) {
     }
   }
   throw std::invalid_argument("device '" + name + "' is not one of cpu, cuda, cuda:N, auto");
-}
-
-torch::Tensor depthSpreadConfidence(const torch::Tensor& probabilities, const torch::Tensor& bins,
-                                    const torch::Tensor& focal_baseline, double d_max) {
-  const torch::Tensor fb = focal_baseline.to(probabilities.options()).view({-1, 1, 1, 1});
-  const torch::Tensor z = fb / torch::max(bins.to(probabilities.options()).view({1, -1, 1, 1}), fb / d_max);  // [m]
-  const torch::Tensor mean = (probabilities * z).sum(1, /*keepdim=*/true);
-  const torch::Tensor spread = (probabilities * (z - mean).square()).sum(1, /*keepdim=*/true).clamp_min(0).sqrt();
-  return 1.0 / (1.0 + spread / kConfidenceSpread);
 }
 
 Engine::Engine(const std::string& checkpoint_path, const EngineOptions& options) {

@@ -24,12 +24,13 @@ FillFusionOutput FillFusionImpl::forward(const torch::Tensor& network, const tor
   // Disparities enter in [0, 1] (/ max_disparity), as the image does.
   const double unit = 1.0 / max_disparity;
   const auto format = image.suggest_memory_format();
-  const torch::Tensor x =
-      torch::cat({image.to(network.scalar_type()), network * unit, fill.mean * unit, fill.nearest * unit, fill.level / std::max(levels, 1),
-                  fill.filled, (fill.mean - network) * fill.filled * unit, (fill.nearest - network) * fill.filled * unit},
-                 1)
-          .to(conv1->conv->weight.scalar_type())
-          .contiguous(format);
+  const torch::Tensor x = torch::cat({image.to(network.scalar_type()), network * unit, fill.mean * unit,
+                                      fill.nearest * unit, fill.level / std::max(levels, 1), fill.filled,
+                                      (fill.mean - network) * fill.filled * unit,
+                                      (fill.nearest - network) * fill.filled * unit},
+                                     1)
+                               .to(conv1->conv->weight.scalar_type())
+                               .contiguous(format);
   namespace F = torch::nn::functional;
   torch::Tensor z = F::interpolate(logits->forward(conv2->forward(conv1->forward(x))).to(network.scalar_type()),
                                    F::InterpolateFuncOptions()

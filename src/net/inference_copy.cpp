@@ -7,6 +7,8 @@
 
 #include <ATen/CPUGeneratorImpl.h>
 
+#include "listereo/net/weight_transfer.h"
+
 namespace listereo::net {
 
 bool cpuHasBfloat16() {
@@ -66,10 +68,9 @@ LiStereoNet inferenceCopy(const LiStereoNet& model, const InferenceLayout& layou
   torch::NoGradGuard no_grad;
   const torch::Device device = model->bins().device();
   copy->to(device);
-  auto from_params = model->named_parameters(), to_params = copy->named_parameters();
-  for (auto& p : to_params) p.value().copy_(from_params[p.key()]);
-  auto from_buffers = model->named_buffers(), to_buffers = copy->named_buffers();
-  for (auto& b : to_buffers) b.value().copy_(from_buffers[b.key()]);
+  const WeightTransfer transfer = copyMatchingWeights(model, copy);
+  if (!transfer.kept.empty() || !transfer.dropped.empty())  // the same config: every tensor has its twin
+    throw std::logic_error("inferenceCopy: the network's tensors do not match its own config's");
   copy->eval();
   if (layout.channels_last) foldAll(*copy);
   const auto format = layout.channels_last ? torch::MemoryFormat::ChannelsLast : torch::MemoryFormat::Contiguous;

@@ -171,11 +171,11 @@ NetOutput LiStereoNetImpl::forward(const torch::Tensor& left, const torch::Tenso
         lidarDisparity(sparse_inverted, focal_baseline, config_.d_max, config_.maxDisparity(), 1).disparity;
     FillFusionOutput fused = fill_fusion->forward(out.disparity, left, lidar_full);
     out.disparity_network = out.disparity;
+    out.depth_network = disparityToDepth(out.disparity_network, focal_baseline, config_.d_max);
     out.fill_weights = fused.weights;
     out.disparity = fused.disparity;
   }
   out.depth = disparityToDepth(out.disparity, focal_baseline, config_.d_max);
-  if (fill_fusion) out.depth_network = disparityToDepth(out.disparity_network, focal_baseline, config_.d_max);
   return out;
 }
 

@@ -20,7 +20,7 @@ void transfer(const Dict& from, Dict to, const std::string& kind, WeightTransfer
 
 }  // namespace
 
-WeightTransfer copyMatchingWeights(LiStereoNet& from, LiStereoNet& to) {
+WeightTransfer copyMatchingWeights(const LiStereoNet& from, LiStereoNet& to) {
   torch::NoGradGuard no_grad;
   WeightTransfer report;
   transfer(from->named_parameters(), to->named_parameters(), "parameter", report);

@@ -71,14 +71,13 @@ StepLosses TrainingStep::computeGradients(const Batch& batch, bool stop_requeste
   // crashes on NaN coordinates. The step then reports NaN losses (every rank still joins the all-reduce).
   const double nan = std::numeric_limits<double>::quiet_NaN();
   double total = nan, depth = nan, photometric = nan, smooth = nan;
-  const bool fused = out.disparity_network.defined();
-  if (torch::isfinite(out.disparity).all().item<bool>() &&
-      (!fused || torch::isfinite(out.disparity_network).all().item<bool>())) {
+  // (With the fill fusion the output is a softmax-weighted sum over the network's disparity: non-finite when it is.)
+  if (torch::isfinite(out.disparity).all().item<bool>()) {
     // The losses in float32 on the NCHW images (grid_sample, SSIM): only the network runs NHWC.
     const net::LossTerms terms =
         net::totalLoss(out.disparity, out.depth, batch.left, batch.right, batch.depth_target, weights_);
     torch::Tensor objective = terms.total;
-    if (fused) {
+    if (out.disparity_network.defined()) {
       // The network's own output keeps the paper's loss beside the fused one: once the fill fusion trusts the
       // fills, the network would otherwise get almost no gradient where they reach (a gate starving what it gates).
       objective = objective + net::totalLoss(out.disparity_network, out.depth_network, batch.left, batch.right,

@@ -8,6 +8,7 @@
 #include <iostream>
 #include <vector>
 
+#include "listereo/net/disparity_regression.h"
 #include "listereo/net/engine.h"
 #include "common/synthetic_street.h"
 #include "listereo/sim/generator.h"

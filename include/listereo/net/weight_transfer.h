@@ -17,6 +17,6 @@ struct WeightTransfer {
 };
 
 /// Copies `from`'s tensors into `to` by name where the shapes agree.
-WeightTransfer copyMatchingWeights(LiStereoNet& from, LiStereoNet& to);
+WeightTransfer copyMatchingWeights(const LiStereoNet& from, LiStereoNet& to);
 
 }  // namespace listereo::net
