@@ -14,19 +14,19 @@ if(CATKIN_ENABLE_TESTING)
 endif()
 
 # LiStereo checkpoints as methods, and the tools (offline and online evaluation).
-if(TARGET listereo_net AND TARGET listereo_ros AND TARGET listereo_sim)
+if(TARGET listereo_net AND TARGET listereo_rosio AND TARGET listereo_sim)
   target_sources(listereo_eval PRIVATE listereo_method.cpp)
   target_link_libraries(listereo_eval PUBLIC listereo_net)
 
   add_executable(listereo_eval_tool ${PROJECT_SOURCE_DIR}/src/tools/eval_main.cpp)
   set_target_properties(listereo_eval_tool PROPERTIES OUTPUT_NAME listereo_eval)
   target_include_directories(listereo_eval_tool PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(listereo_eval_tool listereo_eval listereo_ros listereo_sim listereo_train)
+  target_link_libraries(listereo_eval_tool listereo_eval listereo_rosio listereo_sim listereo_train)
 
   add_executable(listereo_eval_node ${PROJECT_SOURCE_DIR}/src/tools/eval_node_main.cpp)
   target_include_directories(listereo_eval_node PRIVATE ${catkin_INCLUDE_DIRS}
     ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
-  target_link_libraries(listereo_eval_node listereo_ros listereo_core nlohmann_json::nlohmann_json ${catkin_LIBRARIES})
+  target_link_libraries(listereo_eval_node listereo_rosio listereo_core nlohmann_json::nlohmann_json ${catkin_LIBRARIES})
   add_dependencies(listereo_eval_node ${PROJECT_NAME}_generate_messages_cpp)
 
   install(TARGETS listereo_eval_tool listereo_eval_node RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
@@ -59,7 +59,7 @@ if(CATKIN_ENABLE_TESTING AND TARGET listereo_sim_tool)
   catkin_add_executable_with_gtest(test_eval_online ${PROJECT_SOURCE_DIR}/test/eval/test_eval_online.cpp)
   target_include_directories(test_eval_online PRIVATE ${catkin_INCLUDE_DIRS})
   target_compile_definitions(test_eval_online PRIVATE LISTEREO_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
-  target_link_libraries(test_eval_online listereo_eval listereo_ros nlohmann_json::nlohmann_json ${catkin_LIBRARIES} gtest)
+  target_link_libraries(test_eval_online listereo_eval listereo_rosio nlohmann_json::nlohmann_json ${catkin_LIBRARIES} gtest)
   add_dependencies(test_eval_online listereo_test_bag listereo_eval_node listereo_nodelets)
   add_dependencies(tests test_eval_online)  # a rostest's node is not part of `make tests` by itself
   add_rostest(${PROJECT_SOURCE_DIR}/test/eval/eval_online.test

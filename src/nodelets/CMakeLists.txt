@@ -1,5 +1,5 @@
-# listereo_nodelets: the dense-depth nodelet (the only ROS node code besides src/ros).
-if(NOT TARGET listereo_net OR NOT TARGET listereo_ros)
+# listereo_nodelets: the dense-depth nodelet (the only ROS node code besides src/rosio).
+if(NOT TARGET listereo_net OR NOT TARGET listereo_rosio)
   return()
 endif()
 
@@ -8,7 +8,7 @@ add_library(listereo_nodelets dense_depth_nodelet.cpp dense_depth_processor.cpp 
   pipeline_health.cpp transport_check.cpp)
 target_include_directories(listereo_nodelets PRIVATE ${catkin_INCLUDE_DIRS}
   ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
-target_link_libraries(listereo_nodelets listereo_ros listereo_net listereo_train ${catkin_LIBRARIES})
+target_link_libraries(listereo_nodelets listereo_rosio listereo_net listereo_train ${catkin_LIBRARIES})
 add_dependencies(listereo_nodelets ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 target_compile_options(listereo_nodelets PRIVATE -Wall -Wextra)
 
@@ -19,7 +19,7 @@ target_link_libraries(listereo_node ${catkin_LIBRARIES})
 
 add_executable(listereo_demo_recorder ${PROJECT_SOURCE_DIR}/src/tools/demo_recorder_main.cpp)
 target_include_directories(listereo_demo_recorder PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(listereo_demo_recorder listereo_ros ${catkin_LIBRARIES})
+target_link_libraries(listereo_demo_recorder listereo_rosio ${catkin_LIBRARIES})
 
 add_executable(listereo_replay_monitor ${PROJECT_SOURCE_DIR}/src/tools/replay_monitor_main.cpp)
 target_include_directories(listereo_replay_monitor PRIVATE ${catkin_INCLUDE_DIRS}
@@ -83,7 +83,7 @@ if(CATKIN_ENABLE_TESTING)
     DEPENDENCIES test_dense_depth_node listereo_nodelets listereo_test_model)
   target_include_directories(test_dense_depth_node PRIVATE ${catkin_INCLUDE_DIRS}
     ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
-  target_link_libraries(test_dense_depth_node listereo_ros listereo_eval ${catkin_LIBRARIES} gtest)
+  target_link_libraries(test_dense_depth_node listereo_rosio listereo_eval ${catkin_LIBRARIES} gtest)
   target_compile_definitions(test_dense_depth_node PRIVATE LISTEREO_TEST_DATA="${LISTEREO_DATA_DIR}"
                              LISTEREO_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
   add_dependencies(test_dense_depth_node listereo_nodelets listereo_test_model ${PROJECT_NAME}_generate_messages_cpp)

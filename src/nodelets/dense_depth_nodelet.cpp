@@ -2,10 +2,6 @@
 // sparse depth image) -> LiStereo dense depth, disparity, confidence, an XYZRGB cloud and stats.
 // Inference runs in a worker thread fed by a one-slot latest-frame queue (see LatestSlot).
 
-// First: the generated ListereoNodeConfig.h names ros::NodeHandle inside namespace listereo, where this
-// package's listereo::ros (declared by the headers below) would hide ::ros.
-#include "parameter_server.h"
-
 #include <array>
 #include <atomic>
 #include <chrono>
@@ -33,12 +29,13 @@
 #include "dense_depth_processor.h"
 #include "listereo/FusionStats.h"
 #include "listereo/core/latest_slot.h"
-#include "listereo/ros/conversions.h"
-#include "listereo/ros/stereo_lidar_sync.h"
+#include "listereo/rosio/conversions.h"
+#include "listereo/rosio/stereo_lidar_sync.h"
 #include "listereo/train/online_adapter.h"
 #include "input_checks.h"
 #include "input_watchdog.h"
 #include "output_messages.h"
+#include "parameter_server.h"
 #include "pipeline_health.h"
 #include "transport_check.h"
 
@@ -64,7 +61,7 @@ class DenseDepthNodelet : public nodelet::Nodelet {
     ImageConstPtr left, right, sparse;
     CameraInfoConstPtr left_info, right_info;
     PointCloud2ConstPtr cloud;
-    ::ros::Time received;  // when the synchronizer completed the set (ROS time: sim time during replay)
+    ros::Time received;  // when the synchronizer completed the set (ROS time: sim time during replay)
   };
 
   void onInit() override;
@@ -74,12 +71,12 @@ class DenseDepthNodelet : public nodelet::Nodelet {
   void unsubscribe();
   void workerLoop();
   void processSet(const InputSet& in);
-  bool lookupExtrinsic(const std::string& lidar_frame, const std::string& camera_frame, const ::ros::Time& stamp,
+  bool lookupExtrinsic(const std::string& lidar_frame, const std::string& camera_frame, const ros::Time& stamp,
                        Eigen::Isometry3d& T_cam_lidar);
   void publish(const InputSet& in, const cv::Mat& left_bgr, const StereoCamera& camera,
                const nodelets::DenseDepthResult& r, FusionStats& stats);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
-  void watchInputs(const ::ros::TimerEvent&);
+  void watchInputs(const ros::TimerEvent&);
   /// dynamic_reconfigure: the new values through the start-up checks (checkReconfiguration); a refused
   /// request is reported and answered with the running values.
   void reconfigure(ListereoNodeConfig& config, std::uint32_t level);
@@ -90,10 +87,10 @@ class DenseDepthNodelet : public nodelet::Nodelet {
 
   // Parameters
   bool lidar_is_cloud_ = true;
-  ::ros::Duration tf_timeout_;
+  ros::Duration tf_timeout_;
   int decimation_ = 2;
   double points_max_range_ = 80.0;
-  ::ros::SubscribeOptions sub_options_;
+  ros::SubscribeOptions sub_options_;
   std::string transport_;
   // Run-time parameters (dynamic_reconfigure): the values in force, the last accepted request, and
   // the settings the worker takes up before its next frame.
@@ -111,26 +108,26 @@ class DenseDepthNodelet : public nodelet::Nodelet {
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
 
   // Inputs (created while someone listens to an output)
-  ::ros::NodeHandle in_nh_;
-  ::ros::SubscriberStatusCallback connect_cb_;
+  ros::NodeHandle in_nh_;
+  ros::SubscriberStatusCallback connect_cb_;
   std::mutex connect_mutex_;
   bool subscribed_ = false;
-  listereo::ros::SyncPolicy sync_policy_;
+  listereo::rosio::SyncPolicy sync_policy_;
   image_transport::SubscriberFilter sub_left_, sub_right_, sub_sparse_;
   message_filters::Subscriber<sensor_msgs::CameraInfo> sub_left_info_, sub_right_info_;
   message_filters::Subscriber<sensor_msgs::PointCloud2> sub_cloud_;
-  std::unique_ptr<listereo::ros::StereoLidarSync<sensor_msgs::PointCloud2>> cloud_sync_;
-  std::unique_ptr<listereo::ros::StereoLidarSync<sensor_msgs::Image>> sparse_sync_;
+  std::unique_ptr<listereo::rosio::StereoLidarSync<sensor_msgs::PointCloud2>> cloud_sync_;
+  std::unique_ptr<listereo::rosio::StereoLidarSync<sensor_msgs::Image>> sparse_sync_;
 
   // Outputs
   image_transport::CameraPublisher pub_depth_;
   image_transport::Publisher pub_confidence_, pub_sparse_;
-  ::ros::Publisher pub_disparity_, pub_points_, pub_stats_;
+  ros::Publisher pub_disparity_, pub_points_, pub_stats_;
   std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
   std::unique_ptr<diagnostic_updater::TimeStampStatus> depth_stamp_;
   std::unique_ptr<nodelets::PipelineHealth> health_;  // rate, drops, latency in wall time (guarded by stats_mutex_)
   std::string transport_error_;                        // set when the requested image transport is missing
-  ::ros::WallTimer diagnostics_timer_;
+  ros::WallTimer diagnostics_timer_;
 
   // Worker
   LatestSlot<InputSet> slot_;
@@ -141,11 +138,11 @@ class DenseDepthNodelet : public nodelet::Nodelet {
   std::uint64_t frames_done_ = 0;
 
   std::mutex throttle_mutex_;
-  std::map<std::string, ::ros::WallTime> last_report_;
+  std::map<std::string, ros::WallTime> last_report_;
 
   // Input watchdog: when inputs arrive but never synchronize, say which one is missing.
   std::unique_ptr<nodelets::InputWatchdog> watchdog_;
-  ::ros::Timer watchdog_timer_;
+  ros::Timer watchdog_timer_;
   nodelets::RepeatFilter repeats_;  // worker thread only
 
   // Cached per (lidar frame, camera frame) when the transform is static (a rigid LiDAR-camera mount)
@@ -154,8 +151,8 @@ class DenseDepthNodelet : public nodelet::Nodelet {
 };
 
 void DenseDepthNodelet::onInit() {
-  ::ros::NodeHandle& nh = getNodeHandle();
-  ::ros::NodeHandle& pnh = getPrivateNodeHandle();
+  ros::NodeHandle& nh = getNodeHandle();
+  ros::NodeHandle& pnh = getPrivateNodeHandle();
   in_nh_ = nh;
   it_ = std::make_unique<image_transport::ImageTransport>(nh);
 
@@ -215,9 +212,9 @@ void DenseDepthNodelet::onInit() {
 
   // Inputs and sync
   lidar_is_cloud_ = param.lidar_input == "cloud";
-  sync_policy_ = listereo::ros::SyncPolicy::from(param.pipeline.sync);
+  sync_policy_ = listereo::rosio::SyncPolicy::from(param.pipeline.sync);
   transport_ = param.image_transport;
-  tf_timeout_ = ::ros::Duration(param.tf_timeout);
+  tf_timeout_ = ros::Duration(param.tf_timeout);
   extrinsic_static_ = param.static_extrinsic;
   decimation_ = param.points_decimation;
   points_max_range_ = param.points_max_range;
@@ -256,9 +253,9 @@ void DenseDepthNodelet::onInit() {
   diagnostics_->add(*depth_stamp_);
   // Wall timer and force_update: under /clock, ROS timers and Updater::update() stop with the bag.
   diagnostics_timer_ =
-      nh.createWallTimer(::ros::WallDuration(1.0), [this](const ::ros::WallTimerEvent&) { diagnostics_->force_update(); });
+      nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->force_update(); });
 
-  watchdog_timer_ = nh.createTimer(::ros::Duration(1.0), &DenseDepthNodelet::watchInputs, this);
+  watchdog_timer_ = nh.createTimer(ros::Duration(1.0), &DenseDepthNodelet::watchInputs, this);
   // Starts from the values on the parameter server (those just checked) and calls reconfigure() once.
   reconfigure_server_ =
       std::make_unique<dynamic_reconfigure::Server<ListereoNodeConfig>>(reconfigure_mutex_, pnh);
@@ -311,12 +308,12 @@ void DenseDepthNodelet::connectCb() {
 
 void DenseDepthNodelet::connectSync() {
   auto enqueue = [this](InputSet s) {
-    s.received = ::ros::Time::now();
-    watchdog_->synchronized(::ros::WallTime::now().toSec());
+    s.received = ros::Time::now();
+    watchdog_->synchronized(ros::WallTime::now().toSec());
     slot_.put(std::move(s));
   };
   // Arrival times per input, for the watchdog that names a missing input.
-  auto stamp_input = [this](int i) { watchdog_->received(static_cast<std::size_t>(i), ::ros::WallTime::now().toSec()); };
+  auto stamp_input = [this](int i) { watchdog_->received(static_cast<std::size_t>(i), ros::WallTime::now().toSec()); };
   sub_left_.registerCallback(boost::function<void(const ImageConstPtr&)>([=](const ImageConstPtr&) { stamp_input(0); }));
   sub_left_info_.registerCallback(
       boost::function<void(const CameraInfoConstPtr&)>([=](const CameraInfoConstPtr&) { stamp_input(1); }));
@@ -326,7 +323,7 @@ void DenseDepthNodelet::connectSync() {
   if (lidar_is_cloud_) {
     sub_cloud_.registerCallback(
         boost::function<void(const PointCloud2ConstPtr&)>([=](const PointCloud2ConstPtr&) { stamp_input(4); }));
-    cloud_sync_ = std::make_unique<listereo::ros::StereoLidarSync<sensor_msgs::PointCloud2>>(sync_policy_);
+    cloud_sync_ = std::make_unique<listereo::rosio::StereoLidarSync<sensor_msgs::PointCloud2>>(sync_policy_);
     cloud_sync_->connectInput(sub_left_, sub_left_info_, sub_right_, sub_right_info_, sub_cloud_);
     cloud_sync_->registerCallback([enqueue](const ImageConstPtr& l, const CameraInfoConstPtr& li, const ImageConstPtr& r,
                                             const CameraInfoConstPtr& ri, const PointCloud2ConstPtr& c) {
@@ -334,7 +331,7 @@ void DenseDepthNodelet::connectSync() {
     });
   } else {
     sub_sparse_.registerCallback(boost::function<void(const ImageConstPtr&)>([=](const ImageConstPtr&) { stamp_input(4); }));
-    sparse_sync_ = std::make_unique<listereo::ros::StereoLidarSync<sensor_msgs::Image>>(sync_policy_);
+    sparse_sync_ = std::make_unique<listereo::rosio::StereoLidarSync<sensor_msgs::Image>>(sync_policy_);
     sparse_sync_->connectInput(sub_left_, sub_left_info_, sub_right_, sub_right_info_, sub_sparse_);
     sparse_sync_->registerCallback([enqueue](const ImageConstPtr& l, const CameraInfoConstPtr& li,
                                              const ImageConstPtr& r, const CameraInfoConstPtr& ri,
@@ -345,7 +342,7 @@ void DenseDepthNodelet::connectSync() {
 void DenseDepthNodelet::subscribe() {
   // transport_ is ~image_transport as checked in onInit: the hints must not read the parameter again
   // (their default parameter name), or a missing plugin would be asked for after all.
-  const image_transport::TransportHints hints(transport_, ::ros::TransportHints(), getPrivateNodeHandle(),
+  const image_transport::TransportHints hints(transport_, ros::TransportHints(), getPrivateNodeHandle(),
                                               "listereo_unused_image_transport");
   const std::uint32_t q = sync_policy_.queue_size;
   sub_left_.subscribe(*it_, "left/image_rect_color", q, hints);
@@ -371,7 +368,7 @@ void DenseDepthNodelet::unsubscribe() {
 
 bool DenseDepthNodelet::throttle(const std::string& key, double period) {
   std::lock_guard<std::mutex> lock(throttle_mutex_);
-  const ::ros::WallTime now = ::ros::WallTime::now();
+  const ros::WallTime now = ros::WallTime::now();
   if (last_report_.size() > 256) last_report_.clear();  // keys come from messages: keep the map bounded
   auto it = last_report_.find(key);
   if (it != last_report_.end() && (now - it->second).toSec() < period) return false;
@@ -409,13 +406,13 @@ void DenseDepthNodelet::workerLoop() {
   }
 }
 
-void DenseDepthNodelet::watchInputs(const ::ros::TimerEvent&) {
-  const std::string problem = watchdog_->check(::ros::WallTime::now().toSec());
+void DenseDepthNodelet::watchInputs(const ros::TimerEvent&) {
+  const std::string problem = watchdog_->check(ros::WallTime::now().toSec());
   if (!problem.empty() && throttle("sync", 10.0)) NODELET_WARN("%s", problem.c_str());
 }
 
 bool DenseDepthNodelet::lookupExtrinsic(const std::string& lidar_frame, const std::string& camera_frame,
-                                        const ::ros::Time& stamp, Eigen::Isometry3d& T_cam_lidar) {
+                                        const ros::Time& stamp, Eigen::Isometry3d& T_cam_lidar) {
   const auto key = std::make_pair(lidar_frame, camera_frame);
   if (extrinsic_static_) {
     const auto it = extrinsic_cache_.find(key);
@@ -442,8 +439,8 @@ void DenseDepthNodelet::processSet(const InputSet& in) {
   FusionStats stats;
   stats.header = in.left->header;
   stats.sync_wait_ms = static_cast<float>((in.received.toSec() - in.left->header.stamp.toSec()) * 1e3);
-  const ::ros::Time& lidar_stamp = in.cloud ? in.cloud->header.stamp : in.sparse->header.stamp;
-  if (repeats_.repeated(listereo::ros::nsFromRosTime(in.left->header.stamp), listereo::ros::nsFromRosTime(lidar_stamp))) {
+  const ros::Time& lidar_stamp = in.cloud ? in.cloud->header.stamp : in.sparse->header.stamp;
+  if (repeats_.repeated(listereo::rosio::nsFromRosTime(in.left->header.stamp), listereo::rosio::nsFromRosTime(lidar_stamp))) {
     if (throttle("repeat"))
       NODELET_WARN("the set at %.3f was processed already: skipping its repeat (same stamps)", lidar_stamp.toSec());
     return;
@@ -452,13 +449,13 @@ void DenseDepthNodelet::processSet(const InputSet& in) {
 
   // bgr8 images are the messages' own bytes (cv_bridge::toCvShare), held by `in` until the outputs are out.
   const cv_bridge::CvImageConstPtr left_image =
-      stage("left image", [&] { return listereo::ros::colorImageShare(in.left); });
+      stage("left image", [&] { return listereo::rosio::colorImageShare(in.left); });
   const cv_bridge::CvImageConstPtr right_image =
-      stage("right image", [&] { return listereo::ros::colorImageShare(in.right); });
+      stage("right image", [&] { return listereo::rosio::colorImageShare(in.right); });
   const cv::Mat& left = left_image->image;
   const cv::Mat& right = right_image->image;
   const StereoCamera camera = stage("camera_info", [&] {
-    return listereo::ros::stereoCameraFromInfos(*in.left_info, *in.right_info);
+    return listereo::rosio::stereoCameraFromInfos(*in.left_info, *in.right_info);
   });
   stage("image size", [&] {
     if (left.size() != camera.size || right.size() != camera.size)
@@ -470,7 +467,7 @@ void DenseDepthNodelet::processSet(const InputSet& in) {
 
   const nodelets::DenseDepthResult* result = nullptr;
   if (in.cloud) {
-    const PointBuffer points = stage("cloud", [&] { return listereo::ros::pointBufferFromCloud(*in.cloud); });
+    const PointBuffer points = stage("cloud", [&] { return listereo::rosio::pointBufferFromCloud(*in.cloud); });
     // Before any tf lookup: tf2 would print an error on every poll of a lookup with a bad id.
     stage("frame_id", [&] {
       for (const auto& [what, id] : {std::make_pair("cloud", in.cloud->header.frame_id),
@@ -493,7 +490,7 @@ void DenseDepthNodelet::processSet(const InputSet& in) {
                    "put no LiDAR depth into the image: this frame's depth comes from stereo alone",
                    c.total, c.non_finite, c.out_of_range, c.behind, c.outside_image);
   } else {
-    const cv::Mat sparse = stage("sparse depth", [&] { return listereo::ros::depthImageFromMsg(*in.sparse); });
+    const cv::Mat sparse = stage("sparse depth", [&] { return listereo::rosio::depthImageFromMsg(*in.sparse); });
     stats.conversion_ms = std::chrono::duration<float, std::milli>(Clock::now() - t_conversion).count();
     result = stage("sparse depth", [&] { return &processor_->processSparse(left, right, sparse, camera); });
     if (const std::string problem = nodelets::sparseDepthProblem(sparse); !problem.empty() && throttle("empty sparse"))
@@ -505,7 +502,7 @@ void DenseDepthNodelet::processSet(const InputSet& in) {
   publish(in, left, camera, *result, stats);
   if (adapter_) {  // copies the frame when it takes it; never waits for the adapter
     data::TrainingSample frame;
-    frame.stamp_ns = listereo::ros::nsFromRosTime(in.left->header.stamp);
+    frame.stamp_ns = listereo::rosio::nsFromRosTime(in.left->header.stamp);
     frame.left = left;
     frame.right = right;
     frame.sparse = result->sparse;
@@ -520,11 +517,11 @@ void DenseDepthNodelet::publish(const InputSet& in, const cv::Mat& left_bgr, con
   auto msSince = [](Clock::time_point t) { return std::chrono::duration<float, std::milli>(Clock::now() - t).count(); };
   const std_msgs::Header& header = in.left->header;  // every output carries the left image's stamp and frame
   if (pub_depth_.getNumSubscribers()) {
-    pub_depth_.publish(listereo::ros::depthImageToMsg(r.depth, header), *in.left_info);
+    pub_depth_.publish(listereo::rosio::depthImageToMsg(r.depth, header), *in.left_info);
     depth_stamp_->tick(header.stamp);
   }
   if (pub_confidence_.getNumSubscribers()) pub_confidence_.publish(nodelets::floatImageMsg(r.confidence, header));
-  if (pub_sparse_.getNumSubscribers()) pub_sparse_.publish(listereo::ros::depthImageToMsg(r.sparse, header));
+  if (pub_sparse_.getNumSubscribers()) pub_sparse_.publish(listereo::rosio::depthImageToMsg(r.sparse, header));
   stats.depth_msg_ms = msSince(t0);
   const auto t_disparity = Clock::now();
   if (pub_disparity_.getNumSubscribers())
@@ -549,7 +546,7 @@ void DenseDepthNodelet::publish(const InputSet& in, const cv::Mat& left_bgr, con
   pub_stats_.publish(stats);
 
   std::lock_guard<std::mutex> lock(stats_mutex_);
-  last_latency_ms_ = (::ros::Time::now() - header.stamp).toSec() * 1e3;  // left stamp -> all outputs out
+  last_latency_ms_ = (ros::Time::now() - header.stamp).toSec() * 1e3;  // left stamp -> all outputs out
   last_saturated_fraction_ = r.saturated_fraction;
   health_->published(last_latency_ms_ * 1e-3);
   ++frames_done_;

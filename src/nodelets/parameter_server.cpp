@@ -6,15 +6,15 @@
 
 namespace listereo::nodelets {
 
-ParamValues privateParameters(const ::ros::NodeHandle& pnh) {
+ParamValues privateParameters(const ros::NodeHandle& pnh) {
   ParamValues out;
   std::vector<std::string> names;
-  if (!::ros::param::getParamNames(names)) return out;
+  if (!ros::param::getParamNames(names)) return out;
   const std::string prefix = pnh.getNamespace() + "/";
   for (const std::string& full : names) {
     if (full.compare(0, prefix.size(), prefix) != 0) continue;
     XmlRpc::XmlRpcValue v;
-    if (!::ros::param::get(full, v)) continue;
+    if (!ros::param::get(full, v)) continue;
     ParamValue p;
     switch (v.getType()) {
       case XmlRpc::XmlRpcValue::TypeBoolean: p = ParamValue::of(static_cast<bool>(v)); break;

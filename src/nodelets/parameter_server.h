@@ -3,8 +3,7 @@
 
 #include <ros/node_handle.h>
 
-// Generated from cfg/ListereoNode.cfg. Include this header before any listereo::ros one: the generated
-// code names ros::NodeHandle inside namespace listereo.
+// Generated from cfg/ListereoNode.cfg (dynamic_reconfigure).
 #include "listereo/ListereoNodeConfig.h"
 #include "node_parameters.h"
 
@@ -12,7 +11,7 @@ namespace listereo::nodelets {
 
 /// Every parameter under `pnh`'s namespace, by its name relative to it ("queue_size",
 /// "compressed/format").
-ParamValues privateParameters(const ::ros::NodeHandle& pnh);
+ParamValues privateParameters(const ros::NodeHandle& pnh);
 
 /// A dynamic_reconfigure request (cfg/ListereoNode.cfg) as ParamValues, every key of the cfg with
 /// its type, for checkReconfiguration.

@@ -27,12 +27,12 @@ target_sources(listereo_bench PRIVATE ${PROJECT_SOURCE_DIR}/src/tools/bench/benc
   ${PROJECT_SOURCE_DIR}/src/tools/bench/bench_upsampling.cpp)
 target_link_libraries(listereo_bench listereo_sim)
 
-# The tool writes bags through listereo_ros (src/ros), which is configured after this folder:
+# The tool writes bags through listereo_rosio (src/rosio), which is configured after this folder:
 # link it by name when that layer is present.
-if(EXISTS ${PROJECT_SOURCE_DIR}/src/ros/kitti_bag_writer.cpp)
+if(EXISTS ${PROJECT_SOURCE_DIR}/src/rosio/kitti_bag_writer.cpp)
   add_executable(listereo_sim_tool ${PROJECT_SOURCE_DIR}/src/tools/sim_main.cpp)
   set_target_properties(listereo_sim_tool PROPERTIES OUTPUT_NAME listereo_sim)
-  target_link_libraries(listereo_sim_tool listereo_sim listereo_ros)
+  target_link_libraries(listereo_sim_tool listereo_sim listereo_rosio)
   install(TARGETS listereo_sim_tool RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()
 
@@ -45,10 +45,10 @@ if(CATKIN_ENABLE_TESTING)
   endforeach()
 endif()
 
-# The bag test drives the tool and reads its bag with the rosbag API (needs listereo_ros).
+# The bag test drives the tool and reads its bag with the rosbag API (needs listereo_rosio).
 if(CATKIN_ENABLE_TESTING AND TARGET listereo_sim_tool)
   catkin_add_gtest(test_sim_bag ${PROJECT_SOURCE_DIR}/test/sim/test_sim_bag.cpp)
-  target_link_libraries(test_sim_bag listereo_sim listereo_ros gtest_main)
+  target_link_libraries(test_sim_bag listereo_sim listereo_rosio gtest_main)
   target_compile_definitions(test_sim_bag PRIVATE LISTEREO_SIM_TOOL="$<TARGET_FILE:listereo_sim_tool>")
   add_dependencies(test_sim_bag listereo_sim_tool)
 endif()

@@ -20,7 +20,7 @@
 #include "listereo/core/kitti_io.h"
 #include "listereo/core/ply_io.h"
 #include "listereo/core/visualization.h"
-#include "listereo/ros/conversions.h"
+#include "listereo/rosio/conversions.h"
 
 namespace {
 
@@ -29,7 +29,7 @@ using sensor_msgs::Image;
 
 class Recorder {
  public:
-  Recorder(::ros::NodeHandle& nh, ::ros::NodeHandle& pnh) : sync_(Policy(20)) {
+  Recorder(ros::NodeHandle& nh, ros::NodeHandle& pnh) : sync_(Policy(20)) {
     out_ = pnh.param<std::string>("out", "out/demo/frames");
     max_frames_ = pnh.param("max_frames", 3);
     std::filesystem::create_directories(out_);
@@ -41,8 +41,8 @@ class Recorder {
     sync_.registerCallback(boost::bind(&Recorder::onFrame, this, boost::placeholders::_1, boost::placeholders::_2,
                                        boost::placeholders::_3, boost::placeholders::_4));
     const double idle = pnh.param("idle_timeout", 15.0);
-    timer_ = nh.createWallTimer(::ros::WallDuration(0.5), [this, idle](const ::ros::WallTimerEvent&) {
-      if (frames_ > 0 && (::ros::WallTime::now() - last_).toSec() > idle) ::ros::shutdown();
+    timer_ = nh.createWallTimer(ros::WallDuration(0.5), [this, idle](const ros::WallTimerEvent&) {
+      if (frames_ > 0 && (ros::WallTime::now() - last_).toSec() > idle) ros::shutdown();
     });
   }
   int frames() const { return frames_; }
@@ -52,11 +52,11 @@ class Recorder {
 
   void onFrame(const sensor_msgs::ImageConstPtr& left_msg, const sensor_msgs::CameraInfoConstPtr& info,
                const sensor_msgs::ImageConstPtr& depth_msg, const sensor_msgs::ImageConstPtr& sparse_msg) {
-    last_ = ::ros::WallTime::now();
+    last_ = ros::WallTime::now();
     try {
-      const cv::Mat left = listereo::ros::colorImageFromMsg(*left_msg);
-      const cv::Mat depth = listereo::ros::depthImageFromMsg(*depth_msg);
-      const cv::Mat sparse = listereo::ros::depthImageFromMsg(*sparse_msg);
+      const cv::Mat left = listereo::rosio::colorImageFromMsg(*left_msg);
+      const cv::Mat depth = listereo::rosio::depthImageFromMsg(*depth_msg);
+      const cv::Mat sparse = listereo::rosio::depthImageFromMsg(*sparse_msg);
       listereo::StereoCamera cam;
       cam.fx = info->P[0];
       cam.fy = info->P[5];
@@ -92,8 +92,8 @@ class Recorder {
 
   std::string out_;
   int max_frames_ = 3, frames_ = 0;
-  ::ros::WallTime last_;
-  ::ros::WallTimer timer_;
+  ros::WallTime last_;
+  ros::WallTimer timer_;
   message_filters::Subscriber<Image> left_, depth_, sparse_;
   message_filters::Subscriber<CameraInfo> info_;
   message_filters::Synchronizer<Policy> sync_;
@@ -102,10 +102,10 @@ class Recorder {
 }  // namespace
 
 int main(int argc, char** argv) {
-  ::ros::init(argc, argv, "listereo_demo_recorder");
-  ::ros::NodeHandle nh, pnh("~");
+  ros::init(argc, argv, "listereo_demo_recorder");
+  ros::NodeHandle nh, pnh("~");
   Recorder recorder(nh, pnh);
-  ::ros::spin();
+  ros::spin();
   ROS_INFO("recorded %d frames", recorder.frames());
   return recorder.frames() > 0 ? 0 : 1;
 }

@@ -20,7 +20,7 @@
 #include "listereo/eval/evaluator.h"
 #include "listereo/eval/listereo_method.h"
 #include "listereo/eval/report.h"
-#include "listereo/ros/bag_frame_reader.h"
+#include "listereo/rosio/bag_frame_reader.h"
 #include "listereo/sim/generator.h"
 #include "listereo/train/adaptation.h"
 
@@ -164,13 +164,13 @@ std::string forEachFrame(const Args& args, const FrameCallback& add) {
     source = "synthetic street, seed " + std::to_string(cfg.seed) + ", " + std::to_string(cfg.frames) + " frames";
   }
   if (!args.bags.empty()) {
-    listereo::ros::BagReaderOptions ro;
+    listereo::rosio::BagReaderOptions ro;
     ro.max_frames = args.max_frames;
-    ro.sync = listereo::ros::SyncPolicy::from(args.options.pipeline.sync);
-    ro.lidar = args.lidar == "cloud"          ? listereo::ros::LidarInput::kCloud
-               : args.lidar == "sparse_depth" ? listereo::ros::LidarInput::kSparseDepth
-                                              : listereo::ros::LidarInput::kAuto;
-    const listereo::ros::BagFrameReader reader(ro);
+    ro.sync = listereo::rosio::SyncPolicy::from(args.options.pipeline.sync);
+    ro.lidar = args.lidar == "cloud"          ? listereo::rosio::LidarInput::kCloud
+               : args.lidar == "sparse_depth" ? listereo::rosio::LidarInput::kSparseDepth
+                                              : listereo::rosio::LidarInput::kAuto;
+    const listereo::rosio::BagFrameReader reader(ro);
     for (const auto& bag : args.bags) {
       std::size_t n = 0;
       const std::string name = std::filesystem::path(bag).filename().string();

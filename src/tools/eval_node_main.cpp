@@ -20,13 +20,13 @@
 #include "listereo/FusionStats.h"
 #include "listereo/core/metrics.h"
 #include "listereo/core/statistics.h"
-#include "listereo/ros/conversions.h"
+#include "listereo/rosio/conversions.h"
 
 namespace {
 
 class OnlineEvaluator {
  public:
-  explicit OnlineEvaluator(::ros::NodeHandle& nh, ::ros::NodeHandle& pnh) {
+  explicit OnlineEvaluator(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
     out_ = pnh.param<std::string>("out", "out/eval_online");
     method_ = pnh.param<std::string>("method", "listereo");
     depth_sub_ = nh.subscribe("depth", 5, &OnlineEvaluator::onDepth, this);
@@ -34,9 +34,9 @@ class OnlineEvaluator {
     stats_sub_ = nh.subscribe("stats", 20, &OnlineEvaluator::onStats, this);
     const double idle = pnh.param("idle_timeout", 10.0);
     if (idle > 0)
-      idle_timer_ = nh.createWallTimer(::ros::WallDuration(0.5), [this, idle](const ::ros::WallTimerEvent&) {
+      idle_timer_ = nh.createWallTimer(ros::WallDuration(0.5), [this, idle](const ros::WallTimerEvent&) {
         std::lock_guard<std::mutex> lock(mutex_);
-        if (depth_frames_ > 0 && (::ros::WallTime::now() - last_depth_).toSec() > idle) ::ros::shutdown();
+        if (depth_frames_ > 0 && (ros::WallTime::now() - last_depth_).toSec() > idle) ros::shutdown();
       });
   }
 
@@ -77,8 +77,8 @@ class OnlineEvaluator {
   void onDepth(const sensor_msgs::ImageConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
     ++depth_frames_;
-    last_depth_ = ::ros::WallTime::now();
-    latencies_ms_.push_back((::ros::Time::now() - msg->header.stamp).toSec() * 1e3);
+    last_depth_ = ros::WallTime::now();
+    latencies_ms_.push_back((ros::Time::now() - msg->header.stamp).toSec() * 1e3);
     depth_[msg->header.stamp] = msg;
     while (depth_.size() > 50) depth_.erase(depth_.begin());
     tryScore(msg->header.stamp);
@@ -90,11 +90,11 @@ class OnlineEvaluator {
   }
 
   // Depth and ground truth carry the left image's stamp: score when both are here.
-  void tryScore(const ::ros::Time& stamp) {
+  void tryScore(const ros::Time& stamp) {
     const auto d = depth_.find(stamp), g = gt_.find(stamp);
     if (d == depth_.end() || g == gt_.end()) return;
     try {
-      acc_.add(listereo::ros::depthImageFromMsg(*d->second), listereo::ros::depthImageFromMsg(*g->second));
+      acc_.add(listereo::rosio::depthImageFromMsg(*d->second), listereo::rosio::depthImageFromMsg(*g->second));
     } catch (const std::exception& e) {
       ROS_ERROR_THROTTLE(5.0, "cannot score the frame at %.3f: %s", stamp.toSec(), e.what());
     }
@@ -104,23 +104,23 @@ class OnlineEvaluator {
 
   std::mutex mutex_;
   std::string out_, method_;
-  ::ros::Subscriber depth_sub_, gt_sub_, stats_sub_;
-  std::map<::ros::Time, sensor_msgs::ImageConstPtr> depth_, gt_;
+  ros::Subscriber depth_sub_, gt_sub_, stats_sub_;
+  std::map<ros::Time, sensor_msgs::ImageConstPtr> depth_, gt_;
   listereo::DepthMetricsAccumulator acc_;
   std::vector<double> latencies_ms_;
   std::size_t depth_frames_ = 0;
   std::uint64_t dropped_ = 0;
-  ::ros::WallTime last_depth_;
-  ::ros::WallTimer idle_timer_;
+  ros::WallTime last_depth_;
+  ros::WallTimer idle_timer_;
 };
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  ::ros::init(argc, argv, "listereo_eval_node");
-  ::ros::NodeHandle nh, pnh("~");
+  ros::init(argc, argv, "listereo_eval_node");
+  ros::NodeHandle nh, pnh("~");
   OnlineEvaluator evaluator(nh, pnh);
-  ::ros::spin();  // until SIGINT / rosnode kill / the end of the replay
+  ros::spin();  // until SIGINT / rosnode kill / the end of the replay
   evaluator.writeReport();
   return 0;
 }

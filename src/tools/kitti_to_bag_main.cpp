@@ -1,5 +1,5 @@
 // kitti_to_bag: KITTI raw drives, depth-completion annotations and object frames to bags with
-// the kitti2bag layout (listereo::ros::importKitti*), plus the paper's random split of the
+// the kitti2bag layout (listereo::rosio::importKitti*), plus the paper's random split of the
 // depth-completion validation set into frame lists.
 #include <chrono>
 #include <csignal>
@@ -11,11 +11,11 @@
 #include <string>
 #include <vector>
 
-#include "listereo/ros/kitti_import.h"
+#include "listereo/rosio/kitti_import.h"
 
 namespace fs = std::filesystem;
 using namespace listereo;
-using namespace listereo::ros;
+using namespace listereo::rosio;
 
 namespace {
 

@@ -28,7 +28,7 @@ namespace {
 
 class LatencyProbe {
  public:
-  LatencyProbe(::ros::NodeHandle& nh, ::ros::NodeHandle& pnh) {
+  LatencyProbe(ros::NodeHandle& nh, ros::NodeHandle& pnh) {
     out_ = pnh.param<std::string>("out", "latency.json");
     skip_ = pnh.param("skip", 3);
     duration_ = pnh.param("duration", 0.0);
@@ -60,7 +60,7 @@ class LatencyProbe {
 
  private:
   void onInput(const sensor_msgs::ImageConstPtr& msg) {
-    const ::ros::WallTime wall = ::ros::WallTime::now();
+    const ros::WallTime wall = ros::WallTime::now();
     std::lock_guard<std::mutex> lock(mutex_);
     ++inputs_;
     input_arrival_[msg->header.stamp] = wall;
@@ -69,8 +69,8 @@ class LatencyProbe {
 
   template <class M>
   void onMessage(const boost::shared_ptr<const M>& msg) {
-    const ::ros::Time now = ::ros::Time::now();
-    const ::ros::WallTime wall = ::ros::WallTime::now();
+    const ros::Time now = ros::Time::now();
+    const ros::WallTime wall = ros::WallTime::now();
     std::lock_guard<std::mutex> lock(mutex_);
     if (received_++ == 0) first_ = wall;
     last_ = wall;
@@ -84,28 +84,28 @@ class LatencyProbe {
                           input_sub_.getTopic().c_str());
       }
     }
-    if (duration_ > 0 && (wall - first_).toSec() > duration_) ::ros::shutdown();
+    if (duration_ > 0 && (wall - first_).toSec() > duration_) ros::shutdown();
   }
 
   std::mutex mutex_;
   std::string out_, topic_;
   int skip_ = 3;
   double duration_ = 0;
-  ::ros::Subscriber sub_, input_sub_;
-  std::map<::ros::Time, ::ros::WallTime> input_arrival_;
+  ros::Subscriber sub_, input_sub_;
+  std::map<ros::Time, ros::WallTime> input_arrival_;
   std::vector<double> latencies_ms_;
   std::size_t received_ = 0, inputs_ = 0;
-  ::ros::WallTime first_, last_;
+  ros::WallTime first_, last_;
 };
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  ::ros::init(argc, argv, "listereo_latency_probe");
-  ::ros::NodeHandle nh, pnh("~");
+  ros::init(argc, argv, "listereo_latency_probe");
+  ros::NodeHandle nh, pnh("~");
   try {
     LatencyProbe probe(nh, pnh);
-    ::ros::spin();
+    ros::spin();
     probe.write();
   } catch (const std::exception& e) {
     ROS_FATAL("listereo_latency_probe: %s", e.what());

@@ -20,9 +20,9 @@
 
 namespace {
 
-std::set<::ros::Time> leftStamps(const std::string& bag_path, const std::string& topic) {
+std::set<ros::Time> leftStamps(const std::string& bag_path, const std::string& topic) {
   rosbag::Bag bag(bag_path, rosbag::bagmode::Read);
-  std::set<::ros::Time> stamps;
+  std::set<ros::Time> stamps;
   for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(topic)))
     if (const auto image = m.instantiate<sensor_msgs::Image>()) stamps.insert(image->header.stamp);
   return stamps;
@@ -31,12 +31,12 @@ std::set<::ros::Time> leftStamps(const std::string& bag_path, const std::string&
 }  // namespace
 
 int main(int argc, char** argv) {
-  ::ros::init(argc, argv, "listereo_replay_monitor");
-  ::ros::NodeHandle nh, pnh("~");
+  ros::init(argc, argv, "listereo_replay_monitor");
+  ros::NodeHandle nh, pnh("~");
   const std::string bag = pnh.param<std::string>("bag", "");
   const std::string left_topic = pnh.param<std::string>("left_topic", "/kitti/camera_color_left/image_raw");
   const double idle_timeout = pnh.param("idle_timeout", 30.0), startup_timeout = pnh.param("startup_timeout", 120.0);
-  std::set<::ros::Time> expected;
+  std::set<ros::Time> expected;
   try {
     expected = leftStamps(bag, left_topic);
   } catch (const std::exception& e) {
@@ -47,23 +47,23 @@ int main(int argc, char** argv) {
     ROS_FATAL("replay: the bag '%s' has no sensor_msgs/Image on %s (set left_topic)", bag.c_str(), left_topic.c_str());
     return 1;
   }
-  const ::ros::Time last = *expected.rbegin();
+  const ros::Time last = *expected.rbegin();
   std::size_t out = 0;
   bool done = false;
-  ::ros::WallTime last_progress = ::ros::WallTime::now();
-  const ::ros::Subscriber sub = nh.subscribe<listereo::FusionStats>(
+  ros::WallTime last_progress = ros::WallTime::now();
+  const ros::Subscriber sub = nh.subscribe<listereo::FusionStats>(
       "stats", 10, [&](const listereo::FusionStatsConstPtr& s) {
         if (!expected.count(s->header.stamp)) return;  // a looping player's or another source's frame
         ++out;
-        last_progress = ::ros::WallTime::now();
+        last_progress = ros::WallTime::now();
         if (s->header.stamp == last) done = true;
       });
   ROS_INFO("replay: %zu frames in %s; waiting for the outputs of the last (%.3f)", expected.size(), bag.c_str(),
            last.toSec());
-  ::ros::WallRate spin_rate(20);
-  while (::ros::ok() && !done) {
-    ::ros::spinOnce();
-    const double idle = (::ros::WallTime::now() - last_progress).toSec();
+  ros::WallRate spin_rate(20);
+  while (ros::ok() && !done) {
+    ros::spinOnce();
+    const double idle = (ros::WallTime::now() - last_progress).toSec();
     if (idle > (out ? idle_timeout : startup_timeout)) {
       ROS_ERROR("replay: %zu of %zu frames out, none for %.0f s; the last frame (%.3f) never came out (with "
                 "approximate_sync:=true a bag's last set waits for a later message that never comes)",

@@ -8,7 +8,7 @@
 #include <memory>
 #include <unistd.h>
 
-#include "listereo/ros/kitti_bag.h"
+#include "listereo/rosio/kitti_bag.h"
 #include "listereo/sim/generator.h"
 #include "listereo/sim/kitti_folder_writer.h"
 #include "listereo/sim/sim_command_line.h"
@@ -20,10 +20,10 @@ namespace {
 volatile std::sig_atomic_t g_interrupted = 0;
 void onSignal(int) { g_interrupted = 1; }
 
-ros::BagCompression compression(const std::string& name) {
-  if (name == "lz4") return ros::BagCompression::kLz4;
-  if (name == "bz2") return ros::BagCompression::kBz2;
-  return ros::BagCompression::kNone;
+rosio::BagCompression compression(const std::string& name) {
+  if (name == "lz4") return rosio::BagCompression::kLz4;
+  if (name == "bz2") return rosio::BagCompression::kBz2;
+  return rosio::BagCompression::kNone;
 }
 
 }  // namespace
@@ -50,12 +50,12 @@ int main(int argc, char** argv) {
               << "; street of " << static_cast<int>(s.x_end - s.x_begin) << " m: " << s.buildings << " buildings, "
               << s.parked_cars << " parked and " << s.moving_cars << " moving cars, " << s.trees << " trees ("
               << s.primitives.size() << " primitives)\n";
-    std::unique_ptr<ros::KittiBagWriter> bag;
+    std::unique_ptr<rosio::KittiBagWriter> bag;
     std::unique_ptr<sim::KittiFolderWriter> folder;
     if (!cl.bag_path.empty()) {
       const std::filesystem::path parent = std::filesystem::path(cl.bag_path).parent_path();
       if (!parent.empty()) std::filesystem::create_directories(parent);
-      bag = std::make_unique<ros::KittiBagWriter>(cl.bag_path, generator.calib(), compression(cl.compression));
+      bag = std::make_unique<rosio::KittiBagWriter>(cl.bag_path, generator.calib(), compression(cl.compression));
     }
     if (!cl.kitti_dir.empty())
       folder = std::make_unique<sim::KittiFolderWriter>(cl.kitti_dir, sim::kittiDriveName(cl.config), generator.calib(),

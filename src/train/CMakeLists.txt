@@ -2,8 +2,8 @@
 # step, data-parallel gradients over c10d, logs and plots, validation, checkpoints and resume.
 # listereo_train_bags: the samples of bags (the ROS bag reader into the data layer's cache).
 # The tool listereo_train (src/tools/train_main.cpp) joins the two.
-if(NOT TARGET listereo_net OR NOT TARGET listereo_ros OR NOT EXISTS ${PROJECT_SOURCE_DIR}/src/eval/CMakeLists.txt)
-  message(STATUS "listereo: training layer skipped (needs listereo_net, listereo_ros and listereo_eval)")
+if(NOT TARGET listereo_net OR NOT TARGET listereo_rosio OR NOT EXISTS ${PROJECT_SOURCE_DIR}/src/eval/CMakeLists.txt)
+  message(STATUS "listereo: training layer skipped (needs listereo_net, listereo_rosio and listereo_eval)")
   return()
 endif()
 
@@ -32,7 +32,7 @@ endif()
 target_compile_options(listereo_train PRIVATE -Wall -Wextra)
 
 add_library(listereo_train_bags bag_samples.cpp)
-target_link_libraries(listereo_train_bags PUBLIC listereo_data PRIVATE listereo_ros)
+target_link_libraries(listereo_train_bags PUBLIC listereo_data PRIVATE listereo_rosio)
 target_compile_options(listereo_train_bags PRIVATE -Wall -Wextra)
 
 add_executable(listereo_train_tool ${PROJECT_SOURCE_DIR}/src/tools/train_main.cpp)
@@ -61,7 +61,7 @@ if(CATKIN_ENABLE_TESTING)
   # The tool as a subprocess, on bags the test writes with the ros layer.
   catkin_add_gtest(test_train_tool ${PROJECT_SOURCE_DIR}/test/train/test_train_tool.cpp)
   target_include_directories(test_train_tool PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(test_train_tool listereo_train listereo_ros gtest_main)
+  target_link_libraries(test_train_tool listereo_train listereo_rosio gtest_main)
   target_compile_definitions(test_train_tool PRIVATE LISTEREO_TRAIN_TOOL="$<TARGET_FILE:listereo_train_tool>"
     LISTEREO_ADAPT_TOOL="$<TARGET_FILE:listereo_adapt>")
   add_dependencies(test_train_tool listereo_train_tool listereo_adapt)

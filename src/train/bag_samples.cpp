@@ -9,7 +9,7 @@
 
 #include "listereo/data/sample_cache.h"
 #include "listereo/data/training_sample.h"
-#include "listereo/ros/bag_frame_reader.h"
+#include "listereo/rosio/bag_frame_reader.h"
 
 namespace listereo::train {
 namespace {
@@ -19,8 +19,8 @@ namespace fs = std::filesystem;
 // Bump when the way a frame becomes a sample changes: old caches are then rebuilt.
 constexpr const char* kSampleFormat = "listereo-training-samples 2";  // 2: rings
 
-ros::BagReaderOptions readerOptions(const TrainConfig& c, BagRole role) {
-  ros::BagReaderOptions o;
+rosio::BagReaderOptions readerOptions(const TrainConfig& c, BagRole role) {
+  rosio::BagReaderOptions o;
   o.topics.left_image = c.left_image_topic;
   o.topics.left_info = c.left_info_topic;
   o.topics.right_image = c.right_image_topic;
@@ -30,10 +30,10 @@ ros::BagReaderOptions readerOptions(const TrainConfig& c, BagRole role) {
   o.topics.depth_gt = role == BagRole::kValidation ? c.val_gt_topic
                      : role == BagRole::kTraining   ? c.gt_topic
                                                     : "";  // "" = none
-  o.lidar = c.lidar_input == "cloud"          ? ros::LidarInput::kCloud
-            : c.lidar_input == "sparse_depth" ? ros::LidarInput::kSparseDepth
-                                              : ros::LidarInput::kAuto;
-  o.sync = ros::SyncPolicy::from(c.pipeline_options.sync);
+  o.lidar = c.lidar_input == "cloud"          ? rosio::LidarInput::kCloud
+            : c.lidar_input == "sparse_depth" ? rosio::LidarInput::kSparseDepth
+                                              : rosio::LidarInput::kAuto;
+  o.sync = rosio::SyncPolicy::from(c.pipeline_options.sync);
   o.max_frames = static_cast<std::size_t>(c.max_frames);
   return o;
 }
@@ -45,7 +45,7 @@ std::string cacheDir(const TrainConfig& c) { return c.cache_dir.empty() ? c.outp
 }  // namespace
 
 std::string bagCacheKey(const std::string& bag, const TrainConfig& c, BagRole role) {
-  const ros::BagReaderOptions o = readerOptions(c, role);
+  const rosio::BagReaderOptions o = readerOptions(c, role);
   const ProjectionOptions p = projectionOptions(c);
   std::ostringstream key;
   key.precision(17);
@@ -73,7 +73,7 @@ BagSamples loadBagSamples(const std::vector<std::string>& bags, const TrainConfi
 
 void addBagSamples(BagSamples& result, const std::vector<std::string>& bags, const TrainConfig& config, BagRole role,
                    std::ostream& out, const std::function<bool()>& stop_requested) {
-  const ros::BagFrameReader reader(readerOptions(config, role));
+  const rosio::BagFrameReader reader(readerOptions(config, role));
   const ProjectionOptions projection = projectionOptions(config);
   const bool need_gt = role == BagRole::kTraining && config.supervised();
   std::vector<std::pair<std::string, std::size_t>> listed;  // this call's bags, for the description

@@ -13,7 +13,7 @@
 #include "listereo/core/pipeline_options.h"
 #include "listereo/eval/evaluator.h"
 #include "listereo/eval/listereo_method.h"
-#include "listereo/ros/bag_frame_reader.h"
+#include "listereo/rosio/bag_frame_reader.h"
 
 namespace fs = std::filesystem;
 using namespace listereo;
@@ -21,7 +21,7 @@ using namespace listereo;
 namespace {
 std::string param(const std::string& name) {
   std::string v;
-  if (!::ros::param::get("~" + name, v)) throw std::runtime_error("missing parameter ~" + name);
+  if (!ros::param::get("~" + name, v)) throw std::runtime_error("missing parameter ~" + name);
   return v;
 }
 }  // namespace
@@ -46,7 +46,7 @@ TEST(EvalOnline, OfflineAndOnlineAgreeWithinOnePercent) {
   methods.push_back(eval::makeLiStereoMethod(model, "cpu", 0, options.pipeline.anchoring.enabled,
                                              options.pipeline.mask_above_scan));
   eval::Evaluator offline(std::move(methods), options);
-  const listereo::ros::BagFrameReader reader;
+  const listereo::rosio::BagFrameReader reader;
   reader.read(bag, [&](const StereoLidarFrame& f, const KittiStereoCalib& calib) { offline.addFrame(f, calib); });
   ASSERT_EQ(offline.protocols(), std::vector<eval::Protocol>{eval::Protocol::GroundTruth});
   const eval::MethodSummary s = offline.summary().at(0);
@@ -62,7 +62,7 @@ TEST(EvalOnline, OfflineAndOnlineAgreeWithinOnePercent) {
 
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
-  ::ros::init(argc, argv, "test_eval_online");
-  ::ros::NodeHandle nh;
+  ros::init(argc, argv, "test_eval_online");
+  ros::NodeHandle nh;
   return RUN_ALL_TESTS();
 }

@@ -35,12 +35,12 @@
 #include "listereo/core/pipeline_options.h"
 #include "listereo/core/scan_coverage.h"
 #include "listereo/eval/evaluator.h"
-#include "listereo/ros/bag_frame_reader.h"
-#include "listereo/ros/conversions.h"
-#include "listereo/ros/kitti_bag.h"
+#include "listereo/rosio/bag_frame_reader.h"
+#include "listereo/rosio/conversions.h"
+#include "listereo/rosio/kitti_bag.h"
 
 using namespace listereo;
-namespace names = listereo::ros::kitti_names;
+namespace names = listereo::rosio::kitti_names;
 
 namespace {
 
@@ -53,7 +53,7 @@ struct InputMsgs {
   sensor_msgs::CameraInfo left_info, right_info;
   sensor_msgs::PointCloud2 cloud;
 
-  void stamp(const ::ros::Time& t) {
+  void stamp(const ros::Time& t) {
     left.header.stamp = right.header.stamp = left_info.header.stamp = right_info.header.stamp = cloud.header.stamp = t;
   }
 };
@@ -76,7 +76,7 @@ struct Latest {
 class DenseDepthNodeTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    nh_ = new ::ros::NodeHandle;
+    nh_ = new ros::NodeHandle;
     writeAndReadBag();
     pub_left_ = nh_->advertise<sensor_msgs::Image>(names::kLeftImage, 5);
     pub_right_ = nh_->advertise<sensor_msgs::Image>(names::kRightImage, 5);
@@ -84,7 +84,7 @@ class DenseDepthNodeTest : public ::testing::Test {
     pub_right_info_ = nh_->advertise<sensor_msgs::CameraInfo>(names::kRightInfo, 5);
     pub_cloud_ = nh_->advertise<sensor_msgs::PointCloud2>(names::kCloud, 5);
     rosout_ = nh_->subscribe("/rosout", 100, &DenseDepthNodeTest::onLog);
-    spinner_ = new ::ros::AsyncSpinner(2);
+    spinner_ = new ros::AsyncSpinner(2);
     spinner_->start();
   }
 
@@ -98,7 +98,7 @@ class DenseDepthNodeTest : public ::testing::Test {
     const KittiStereoCalib calib = loadKittiObjectCalib(kFrame + "calib.txt", f.left.size());
     const std::string path = ::testing::TempDir() + "nodelet_replay.bag";
     {
-      listereo::ros::KittiBagWriter writer(path, calib);
+      listereo::rosio::KittiBagWriter writer(path, calib);
       writer.write(f);
       writer.close();
     }
@@ -111,8 +111,8 @@ class DenseDepthNodeTest : public ::testing::Test {
       if (m.getTopic() == names::kCloud) good_.cloud = *m.instantiate<sensor_msgs::PointCloud2>();
       if (m.getTopic() == names::kTfStatic) tf_static_ = *m.instantiate<tf2_msgs::TFMessage>();
     }
-    camera_ = StereoCamera::fromProjections(listereo::ros::projectionFromCameraInfo(good_.left_info),
-                                            listereo::ros::projectionFromCameraInfo(good_.right_info),
+    camera_ = StereoCamera::fromProjections(listereo::rosio::projectionFromCameraInfo(good_.left_info),
+                                            listereo::rosio::projectionFromCameraInfo(good_.right_info),
                                             calib.camera.size, calib.camera.size);
   }
 
@@ -128,7 +128,7 @@ class DenseDepthNodeTest : public ::testing::Test {
   }
 
   // Publishes one set; `skip_right_info` leaves that input out.
-  static void publish(InputMsgs m, const ::ros::Time& stamp, bool skip_right_info = false) {
+  static void publish(InputMsgs m, const ros::Time& stamp, bool skip_right_info = false) {
     m.stamp(stamp);
     pub_left_info_.publish(m.left_info);
     if (!skip_right_info) pub_right_info_.publish(m.right_info);
@@ -137,18 +137,18 @@ class DenseDepthNodeTest : public ::testing::Test {
     pub_left_.publish(m.left);
   }
 
-  static ::ros::Time nextStamp() {
+  static ros::Time nextStamp() {
     static double t = 1317000001.0;
     t += 1.0;  // far beyond max_interval: sets never mix
-    return ::ros::Time(t);
+    return ros::Time(t);
   }
 
   template <class Pred>
   static bool waitFor(Pred pred, double timeout = kWait) {
-    const ::ros::WallTime end = ::ros::WallTime::now() + ::ros::WallDuration(timeout);
-    while (::ros::WallTime::now() < end) {
+    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout);
+    while (ros::WallTime::now() < end) {
       if (pred()) return true;
-      ::ros::WallDuration(0.02).sleep();
+      ros::WallDuration(0.02).sleep();
     }
     return false;
   }
@@ -157,15 +157,15 @@ class DenseDepthNodeTest : public ::testing::Test {
   // crashed nodes listed, so only the process answers whether it is alive. 0 when it does not answer.
   static int pidOf(const std::string& node) {
     XmlRpc::XmlRpcValue args, result, payload;
-    args[0] = ::ros::this_node::getName();
+    args[0] = ros::this_node::getName();
     args[1] = node;
-    if (!::ros::master::execute("lookupNode", args, result, payload, false)) return 0;
+    if (!ros::master::execute("lookupNode", args, result, payload, false)) return 0;
     std::string host;
     std::uint32_t port = 0;
-    if (!::ros::network::splitURI(static_cast<std::string>(payload), host, port)) return 0;
+    if (!ros::network::splitURI(static_cast<std::string>(payload), host, port)) return 0;
     XmlRpc::XmlRpcClient client(host.c_str(), static_cast<int>(port), "/");
     XmlRpc::XmlRpcValue req, res;
-    req[0] = ::ros::this_node::getName();
+    req[0] = ros::this_node::getName();
     if (!client.execute("getPid", req, res) || res.getType() != XmlRpc::XmlRpcValue::TypeArray || res.size() < 3 ||
         static_cast<int>(res[0]) != 1)
       return 0;
@@ -175,7 +175,7 @@ class DenseDepthNodeTest : public ::testing::Test {
   static bool alive(int pid) { return pid > 0 && ::kill(pid, 0) == 0; }
 
   // The node's report (WARN or worse) containing `text`, since `since` (wall clock of the log).
-  static bool reported(const std::string& text, const ::ros::Time& after_stamp) {
+  static bool reported(const std::string& text, const ros::Time& after_stamp) {
     std::lock_guard<std::mutex> l(log_mutex_);
     for (const auto& log : logs_)
       if (log.level >= rosgraph_msgs::Log::WARN && log.msg.find(text) != std::string::npos &&
@@ -184,10 +184,10 @@ class DenseDepthNodeTest : public ::testing::Test {
     return false;
   }
 
-  static ::ros::NodeHandle* nh_;
-  static ::ros::AsyncSpinner* spinner_;
-  static ::ros::Publisher pub_left_, pub_right_, pub_left_info_, pub_right_info_, pub_cloud_;
-  static ::ros::Subscriber rosout_;
+  static ros::NodeHandle* nh_;
+  static ros::AsyncSpinner* spinner_;
+  static ros::Publisher pub_left_, pub_right_, pub_left_info_, pub_right_info_, pub_cloud_;
+  static ros::Subscriber rosout_;
   static InputMsgs good_;
   static tf2_msgs::TFMessage tf_static_;
   static StereoCamera camera_;
@@ -195,11 +195,11 @@ class DenseDepthNodeTest : public ::testing::Test {
   static std::deque<rosgraph_msgs::Log> logs_;
 };
 
-::ros::NodeHandle* DenseDepthNodeTest::nh_;
-::ros::AsyncSpinner* DenseDepthNodeTest::spinner_;
-::ros::Publisher DenseDepthNodeTest::pub_left_, DenseDepthNodeTest::pub_right_, DenseDepthNodeTest::pub_left_info_,
+ros::NodeHandle* DenseDepthNodeTest::nh_;
+ros::AsyncSpinner* DenseDepthNodeTest::spinner_;
+ros::Publisher DenseDepthNodeTest::pub_left_, DenseDepthNodeTest::pub_right_, DenseDepthNodeTest::pub_left_info_,
     DenseDepthNodeTest::pub_right_info_, DenseDepthNodeTest::pub_cloud_;
-::ros::Subscriber DenseDepthNodeTest::rosout_;
+ros::Subscriber DenseDepthNodeTest::rosout_;
 InputMsgs DenseDepthNodeTest::good_;
 tf2_msgs::TFMessage DenseDepthNodeTest::tf_static_;
 StereoCamera DenseDepthNodeTest::camera_;
@@ -211,13 +211,13 @@ std::deque<rosgraph_msgs::Log> DenseDepthNodeTest::logs_;
 // Runs first (gtest keeps declaration order): nothing subscribes to an output yet.
 TEST_F(DenseDepthNodeTest, LazySubscription) {
   // Let the node come up and connect to our publishers if it (wrongly) would.
-  ASSERT_TRUE(waitFor([] { return ::ros::master::check(); }, 10.0));
-  ::ros::WallDuration(3.0).sleep();
+  ASSERT_TRUE(waitFor([] { return ros::master::check(); }, 10.0));
+  ros::WallDuration(3.0).sleep();
   EXPECT_EQ(pub_left_.getNumSubscribers(), 0u) << "the node subscribed to its inputs with no output subscriber";
   EXPECT_EQ(pub_cloud_.getNumSubscribers(), 0u);
 
   Latest<sensor_msgs::Image> depth;
-  ::ros::Subscriber sub = nh_->subscribe("/listereo/depth/image", 1, &Latest<sensor_msgs::Image>::cb, &depth);
+  ros::Subscriber sub = nh_->subscribe("/listereo/depth/image", 1, &Latest<sensor_msgs::Image>::cb, &depth);
   EXPECT_TRUE(waitFor([] { return pub_left_.getNumSubscribers() > 0 && pub_cloud_.getNumSubscribers() > 0; }, 10.0))
       << "a subscriber to depth/image did not start the input subscription";
   sub.shutdown();
@@ -240,9 +240,9 @@ TEST_F(DenseDepthNodeTest, ReplayedFrameGivesConsistentOutputs) {
   auto s7 = nh_->subscribe("/listereo/stats", 1, &Latest<FusionStats>::cb, &stats);
   ASSERT_TRUE(waitFor([] { return pub_left_.getNumSubscribers() > 0 && pub_cloud_.getNumSubscribers() > 0; }, 10.0));
   broadcastTf();
-  ::ros::WallDuration(0.5).sleep();
+  ros::WallDuration(0.5).sleep();
 
-  const ::ros::Time t = nextStamp();
+  const ros::Time t = nextStamp();
   publish(good_, t);
   auto all = [&] {
     for (auto p : {depth.get(), confidence.get(), sparse.get()})
@@ -268,9 +268,9 @@ TEST_F(DenseDepthNodeTest, ReplayedFrameGivesConsistentOutputs) {
   EXPECT_EQ(d.image.encoding, "32FC1");
   EXPECT_EQ(static_cast<int>(d.valid_window.width), W);
   EXPECT_GT(d.max_disparity, d.min_disparity);
-  const cv::Mat dm = listereo::ros::depthImageFromMsg(d.image);  // same layout; 0 where not valid
-  const cv::Mat zm = listereo::ros::depthImageFromMsg(*depth.get());
-  const cv::Mat cm = listereo::ros::depthImageFromMsg(*confidence.get());
+  const cv::Mat dm = listereo::rosio::depthImageFromMsg(d.image);  // same layout; 0 where not valid
+  const cv::Mat zm = listereo::rosio::depthImageFromMsg(*depth.get());
+  const cv::Mat cm = listereo::rosio::depthImageFromMsg(*confidence.get());
   int checked = 0;
   for (int r = 0; r < H; r += 7)
     for (int c = 0; c < W; c += 7) {
@@ -289,7 +289,7 @@ TEST_F(DenseDepthNodeTest, ReplayedFrameGivesConsistentOutputs) {
   EXPECT_EQ(pc.header.frame_id, names::kLeftFrame);
   EXPECT_EQ(pc.fields.size(), 4u);
 
-  const cv::Mat sm = listereo::ros::depthImageFromMsg(*sparse.get());
+  const cv::Mat sm = listereo::rosio::depthImageFromMsg(*sparse.get());
   EXPECT_GT(cv::countNonZero(sm), 15000);  // ~17.8k returns of this scan fall into the image
   EXPECT_EQ(stats.get()->lidar_points_in_image, static_cast<std::uint32_t>(cv::countNonZero(sm)));
   EXPECT_GT(stats.get()->network_ms, 0.f);
@@ -327,11 +327,11 @@ TEST_F(DenseDepthNodeTest, OfflineEvaluatorSeesTheNodesSparseDepth) {
   auto sub = nh_->subscribe("/listereo/sparse_depth/image", 1, &Latest<sensor_msgs::Image>::cb, &sparse);
   ASSERT_TRUE(waitFor([] { return pub_left_.getNumSubscribers() > 0 && pub_cloud_.getNumSubscribers() > 0; }, 10.0));
   broadcastTf();
-  ::ros::WallDuration(0.5).sleep();
-  const ::ros::Time t = nextStamp();
+  ros::WallDuration(0.5).sleep();
+  const ros::Time t = nextStamp();
   publish(good_, t);
   ASSERT_TRUE(waitFor([&] { return sparse.get() && sparse.get()->header.stamp == t; }));
-  const cv::Mat node = listereo::ros::depthImageFromMsg(*sparse.get());
+  const cv::Mat node = listereo::rosio::depthImageFromMsg(*sparse.get());
 
   // What a method sees in listereo_eval (default protocol on a frame without ground truth: pixels:0.2).
   struct Recorder : eval::DepthMethod {
@@ -350,7 +350,7 @@ TEST_F(DenseDepthNodeTest, OfflineEvaluatorSeesTheNodesSparseDepth) {
   eval::EvalOptions options;
   options.pipeline = loadPipelineOptions(std::string(LISTEREO_CONFIG_DIR) + "/pipeline.yaml");
   eval::Evaluator evaluator(std::move(methods), options);
-  listereo::ros::BagFrameReader(listereo::ros::BagReaderOptions{})
+  listereo::rosio::BagFrameReader(listereo::rosio::BagReaderOptions{})
       .read(::testing::TempDir() + "nodelet_replay.bag",
             [&](const StereoLidarFrame& f, const KittiStereoCalib& calib) { evaluator.addFrame(f, calib); });
   ASSERT_EQ(evaluator.frames(), 1u);
@@ -367,7 +367,7 @@ TEST_F(DenseDepthNodeTest, BadInputMatrix) {
   auto sub = nh_->subscribe("/listereo/depth/image", 1, &Latest<sensor_msgs::Image>::cb, &depth);
   ASSERT_TRUE(waitFor([] { return pub_left_.getNumSubscribers() > 0 && pub_cloud_.getNumSubscribers() > 0; }, 10.0));
   broadcastTf();
-  ::ros::WallDuration(0.5).sleep();
+  ros::WallDuration(0.5).sleep();
 
   const int pid = pidOf("/listereo/dense_depth");
   ASSERT_TRUE(alive(pid)) << "no process answers for /listereo/dense_depth";
@@ -445,8 +445,8 @@ TEST_F(DenseDepthNodeTest, BadInputMatrix) {
     SCOPED_TRACE(c.name);
     InputMsgs bad = good_;
     c.spoil(bad);
-    const ::ros::Time t_bad = nextStamp();
-    const ::ros::Time since = ::ros::Time::now();
+    const ros::Time t_bad = nextStamp();
+    const ros::Time since = ros::Time::now();
     // The watchdog case needs inputs to keep arriving without ever synchronizing, for more sets than the
     // synchronizer's queue (10 in config/listereo.yaml) and longer than its 3 s window.
     const int repeats = c.skip_right_info ? 40 : 1;
@@ -458,7 +458,7 @@ TEST_F(DenseDepthNodeTest, BadInputMatrix) {
     EXPECT_TRUE(seen) << "no WARN/ERROR containing '" << c.report << "'";
     if (!c.also.empty()) EXPECT_TRUE(waitFor([&] { return reported(c.also, since); }, 5.0)) << c.also;
 
-    const ::ros::Time t_good = nextStamp();
+    const ros::Time t_good = nextStamp();
     publish(good_, t_good);
     EXPECT_TRUE(waitFor([&] { return depth.get() && depth.get()->header.stamp == t_good; }))
         << "the good frame after the bad one was not processed";
@@ -472,19 +472,19 @@ TEST_F(DenseDepthNodeTest, BadInputMatrix) {
 TEST_F(DenseDepthNodeTest, ARepeatedSetIsProcessedOnce) {
   Latest<FusionStats> stats;
   std::atomic<int> count{0};
-  const ::ros::Time t = nextStamp();
+  const ros::Time t = nextStamp();
   auto sub = nh_->subscribe<FusionStats>("/listereo/stats", 10, [&](const listereo::FusionStatsConstPtr& m) {
     if (m->header.stamp == t) ++count;
   });
   ASSERT_TRUE(waitFor([] { return pub_left_.getNumSubscribers() > 0 && pub_cloud_.getNumSubscribers() > 0; }, 10.0));
   broadcastTf();
-  ::ros::WallDuration(0.5).sleep();
-  const ::ros::Time since = ::ros::Time::now();
+  ros::WallDuration(0.5).sleep();
+  const ros::Time since = ros::Time::now();
   publish(good_, t);
   ASSERT_TRUE(waitFor([&] { return count.load() == 1; }));
   publish(good_, t);
   EXPECT_TRUE(waitFor([&] { return reported("was processed already: skipping its repeat", since); }));
-  ::ros::WallDuration(1.0).sleep();
+  ros::WallDuration(1.0).sleep();
   EXPECT_EQ(count.load(), 1);
 }
 
@@ -496,14 +496,14 @@ TEST_F(DenseDepthNodeTest, ReconfigureChangesTheNextFrame) {
   auto s2 = nh_->subscribe("/listereo/sparse_depth/image", 1, &Latest<sensor_msgs::Image>::cb, &sparse);
   ASSERT_TRUE(waitFor([] { return pub_left_.getNumSubscribers() > 0 && pub_cloud_.getNumSubscribers() > 0; }, 10.0));
   broadcastTf();
-  ::ros::WallDuration(0.5).sleep();
+  ros::WallDuration(0.5).sleep();
   auto frame = [&] {
-    const ::ros::Time t = nextStamp();
+    const ros::Time t = nextStamp();
     publish(good_, t);
     EXPECT_TRUE(waitFor([&] {
       return depth.get() && depth.get()->header.stamp == t && sparse.get() && sparse.get()->header.stamp == t;
     }));
-    return std::make_pair(listereo::ros::depthImageFromMsg(*depth.get()), listereo::ros::depthImageFromMsg(*sparse.get()));
+    return std::make_pair(listereo::rosio::depthImageFromMsg(*depth.get()), listereo::rosio::depthImageFromMsg(*sparse.get()));
   };
   auto set = [](const std::string& name, auto value) {
     dynamic_reconfigure::Reconfigure srv;
@@ -518,10 +518,10 @@ TEST_F(DenseDepthNodeTest, ReconfigureChangesTheNextFrame) {
       p.value = value;
       srv.request.config.doubles.push_back(p);
     }
-    EXPECT_TRUE(::ros::service::call("/listereo/dense_depth/set_parameters", srv)) << name;
+    EXPECT_TRUE(ros::service::call("/listereo/dense_depth/set_parameters", srv)) << name;
     return srv.response.config;
   };
-  ASSERT_TRUE(::ros::service::waitForService("/listereo/dense_depth/set_parameters", 10000));
+  ASSERT_TRUE(ros::service::waitForService("/listereo/dense_depth/set_parameters", 10000));
   const auto [anchored, returns_depth] = frame();
   const cv::Mat returns = returns_depth > 0;
   const double anchored_error = cv::norm(anchored, returns_depth, cv::NORM_L1, returns);
@@ -531,10 +531,10 @@ TEST_F(DenseDepthNodeTest, ReconfigureChangesTheNextFrame) {
   // The rostest's network is untrained (lite_init.pt): alone, it is far from the returns.
   EXPECT_GT(cv::norm(raw, returns_depth, cv::NORM_L1, returns), 2 * anchored_error);
   bool anchoring = true;
-  EXPECT_TRUE(::ros::param::get("/listereo/dense_depth/lidar_anchoring", anchoring));
+  EXPECT_TRUE(ros::param::get("/listereo/dense_depth/lidar_anchoring", anchoring));
   EXPECT_FALSE(anchoring) << "the parameter server holds the value in force";
 
-  const ::ros::Time since = ::ros::Time::now();
+  const ros::Time since = ros::Time::now();
   const dynamic_reconfigure::Config answer = set("min_range", 500.0);  // above max_range (120 m)
   for (const auto& d : answer.doubles)
     if (d.name == "min_range") EXPECT_EQ(d.value, 2.5) << "answered with the running value";
@@ -548,10 +548,10 @@ TEST_F(DenseDepthNodeTest, ReconfigureChangesTheNextFrame) {
 namespace {
 
 // Everything this process logs, as rosconsole formats it (the nodelet loaded in-process below logs here).
-struct LogCapture : ::ros::console::LogAppender {
+struct LogCapture : ros::console::LogAppender {
   std::mutex m;
   std::vector<std::string> lines;
-  void log(::ros::console::Level, const char* str, const char*, const char*, int) override {
+  void log(ros::console::Level, const char* str, const char*, const char*, int) override {
     std::lock_guard<std::mutex> l(m);
     lines.emplace_back(str);
   }
@@ -569,21 +569,21 @@ struct LogCapture : ::ros::console::LogAppender {
 // manager would) so that its start-up messages are read where they are logged.
 TEST_F(DenseDepthNodeTest, StartUpParametersAreCheckedAndThreadsBounded) {
   std::string model;
-  ASSERT_TRUE(::ros::param::get("/listereo/dense_depth/model", model));
+  ASSERT_TRUE(ros::param::get("/listereo/dense_depth/model", model));
   LogCapture capture;
-  ::ros::console::register_appender(&capture);
+  ros::console::register_appender(&capture);
   nodelet::Loader loader(false);
 
   const std::string bad = "/params_test/bad";
-  ::ros::param::set(bad + "/model", model);
-  ::ros::param::set(bad + "/threads", std::string("abc"));
-  ::ros::param::set(bad + "/approximate_sync", std::string("yes"));
-  ::ros::param::set(bad + "/lidar_input", std::string("velodyne"));
-  ::ros::param::set(bad + "/min_range", 50);
-  ::ros::param::set(bad + "/max_range", 10);
-  ::ros::param::set(bad + "/points_decimation", 0);
-  ::ros::param::set(bad + "/queue_size", -5);
-  ::ros::param::set(bad + "/queue_sise", 5);
+  ros::param::set(bad + "/model", model);
+  ros::param::set(bad + "/threads", std::string("abc"));
+  ros::param::set(bad + "/approximate_sync", std::string("yes"));
+  ros::param::set(bad + "/lidar_input", std::string("velodyne"));
+  ros::param::set(bad + "/min_range", 50);
+  ros::param::set(bad + "/max_range", 10);
+  ros::param::set(bad + "/points_decimation", 0);
+  ros::param::set(bad + "/queue_size", -5);
+  ros::param::set(bad + "/queue_sise", 5);
   EXPECT_FALSE(loader.load(bad, "listereo/DenseDepthNodelet", {}, {})) << "started with invalid parameters";
   for (const char* text : {"invalid parameter ~threads = \"abc\" (a string): must be an integer >= 0",
                            "invalid parameter ~approximate_sync = \"yes\" (a string): must be true or false",
@@ -594,30 +594,30 @@ TEST_F(DenseDepthNodeTest, StartUpParametersAreCheckedAndThreadsBounded) {
     EXPECT_TRUE(capture.has(text)) << text;
 
   const std::string many = "/params_test/many_threads";
-  ::ros::param::set(many + "/model", model);
-  ::ros::param::set(many + "/threads", 100000);
-  const ::ros::WallTime t0 = ::ros::WallTime::now();
+  ros::param::set(many + "/model", model);
+  ros::param::set(many + "/threads", 100000);
+  const ros::WallTime t0 = ros::WallTime::now();
   EXPECT_TRUE(loader.load(many, "listereo/DenseDepthNodelet", {}, {}));
-  EXPECT_LT((::ros::WallTime::now() - t0).toSec(), 60.0);
+  EXPECT_LT((ros::WallTime::now() - t0).toSec(), 60.0);
   EXPECT_TRUE(capture.has("~threads = 100000 is more than the ")) << "no message about the bounded threads";
   EXPECT_TRUE(capture.has(" cores present: using "));
   loader.clear();
-  ::ros::console::deregister_appender(&capture);
+  ros::console::deregister_appender(&capture);
 }
 
 // Online adaptation: a nodelet with online_adaptation:=true (loaded into this process, fed the test's frames)
 // publishes depth, reports its adapter's steps on /diagnostics and saves the adapted weights at shutdown.
 TEST_F(DenseDepthNodeTest, OnlineAdaptationStepsAreReportedAndSavedAtShutdown) {
   std::string model;
-  ASSERT_TRUE(::ros::param::get("/listereo/dense_depth/model", model));
+  ASSERT_TRUE(ros::param::get("/listereo/dense_depth/model", model));
   const std::string ns = "/online_test", name = ns + "/dense_depth";
   const std::string out = ::testing::TempDir() + "online_adapted.pt";
   std::remove(out.c_str());
-  ::ros::param::set(name + "/model", model);
-  ::ros::param::set(name + "/tf_timeout", 0.3);
-  ::ros::param::set(name + "/online_adaptation", true);
-  ::ros::param::set(name + "/adaptation_period", 1);
-  ::ros::param::set(name + "/adaptation_output", out);
+  ros::param::set(name + "/model", model);
+  ros::param::set(name + "/tf_timeout", 0.3);
+  ros::param::set(name + "/online_adaptation", true);
+  ros::param::set(name + "/adaptation_period", 1);
+  ros::param::set(name + "/adaptation_output", out);
   const nodelet::M_string remap = {{ns + "/left/image_rect_color", names::kLeftImage},
                                    {ns + "/right/image_rect_color", names::kRightImage},
                                    {ns + "/left/camera_info", names::kLeftInfo},
@@ -625,9 +625,9 @@ TEST_F(DenseDepthNodeTest, OnlineAdaptationStepsAreReportedAndSavedAtShutdown) {
                                    {ns + "/velodyne_points", names::kCloud}};
   std::atomic<int> depth_frames{0};
   std::atomic<long> steps{-1};
-  ::ros::Subscriber depth = nh_->subscribe<sensor_msgs::Image>(
+  ros::Subscriber depth = nh_->subscribe<sensor_msgs::Image>(
       ns + "/depth/image", 5, [&](const sensor_msgs::ImageConstPtr&) { ++depth_frames; });
-  ::ros::Subscriber diagnostics = nh_->subscribe<diagnostic_msgs::DiagnosticArray>(
+  ros::Subscriber diagnostics = nh_->subscribe<diagnostic_msgs::DiagnosticArray>(
       "/diagnostics", 20, [&](const diagnostic_msgs::DiagnosticArrayConstPtr& a) {
         for (const auto& status : a->status)
           if (status.name.find("online_test") != std::string::npos)
@@ -643,7 +643,7 @@ TEST_F(DenseDepthNodeTest, OnlineAdaptationStepsAreReportedAndSavedAtShutdown) {
     // 1024x256 crop: about a frame's inference).
     EXPECT_TRUE(waitFor([&] {
       publish(good_, nextStamp());
-      ::ros::WallDuration(1.0).sleep();
+      ros::WallDuration(1.0).sleep();
       return depth_frames > 0 && steps >= 1;
     }, 180.0)) << depth_frames << " depth frames, " << steps << " adapter steps reported";
     loader.clear();  // the nodelet's shutdown: the adapter checks and saves
@@ -654,6 +654,6 @@ TEST_F(DenseDepthNodeTest, OnlineAdaptationStepsAreReportedAndSavedAtShutdown) {
 
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
-  ::ros::init(argc, argv, "test_dense_depth_node");
+  ros::init(argc, argv, "test_dense_depth_node");
   return RUN_ALL_TESTS();
 }

@@ -22,7 +22,7 @@ StereoCamera camera() {
 std_msgs::Header header() {
   std_msgs::Header h;
   h.frame_id = "camera_color_left";
-  h.stamp = ::ros::Time(12, 34);
+  h.stamp = ros::Time(12, 34);
   return h;
 }
 

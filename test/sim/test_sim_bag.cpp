@@ -17,13 +17,13 @@
 #include <tf2_msgs/TFMessage.h>
 
 #include "listereo/core/projection.h"
-#include "listereo/ros/bag_frame_reader.h"
-#include "listereo/ros/conversions.h"
-#include "listereo/ros/kitti_bag.h"
+#include "listereo/rosio/bag_frame_reader.h"
+#include "listereo/rosio/conversions.h"
+#include "listereo/rosio/kitti_bag.h"
 #include "listereo/sim/generator.h"
 
 namespace fs = std::filesystem;
-namespace names = listereo::ros::kitti_names;
+namespace names = listereo::rosio::kitti_names;
 using namespace listereo;
 
 namespace {
@@ -81,7 +81,7 @@ TEST(SimBag, ToolWritesTheKittiTopicsAndTheyAgree) {
   };
   const auto left_info = first(names::kLeftInfo).instantiate<sensor_msgs::CameraInfo>();
   const auto right_info = first(names::kRightInfo).instantiate<sensor_msgs::CameraInfo>();
-  const StereoCamera camera = listereo::ros::stereoCameraFromInfos(*left_info, *right_info);
+  const StereoCamera camera = listereo::rosio::stereoCameraFromInfos(*left_info, *right_info);
   EXPECT_EQ(camera.size, cv::Size(621, 188));
   EXPECT_NEAR(camera.baseline, 0.54, 1e-9);
   EXPECT_EQ(left_info->header.frame_id, names::kLeftFrame);
@@ -105,10 +105,10 @@ TEST(SimBag, ToolWritesTheKittiTopicsAndTheyAgree) {
     EXPECT_EQ(cloud->header.frame_id, names::kVeloFrame);
     EXPECT_EQ(gt_msg->encoding, "32FC1");
     EXPECT_EQ(cloud->header.stamp, gt_msg->header.stamp);
-    const LidarScan scan = listereo::ros::lidarScanFromCloud(*cloud);
+    const LidarScan scan = listereo::rosio::lidarScanFromCloud(*cloud);
     ASSERT_EQ(scan.ring.size(), scan.size()) << "the cloud carries the ring field";
-    const cv::Mat gt = listereo::ros::depthImageFromMsg(*gt_msg);
-    const SparseDepth sparse = projectToSparseDepth(listereo::ros::pointBufferFromCloud(*cloud), T_cam_velo, camera);
+    const cv::Mat gt = listereo::rosio::depthImageFromMsg(*gt_msg);
+    const SparseDepth sparse = projectToSparseDepth(listereo::rosio::pointBufferFromCloud(*cloud), T_cam_velo, camera);
     constexpr float kTol = 0.05f + 3 * 0.02f;  // 5 cm + 3 sigma of the HDL-64E preset
     for (int r = 1; r + 1 < gt.rows; ++r)
       for (int c = 1; c + 1 < gt.cols; ++c) {
@@ -127,7 +127,7 @@ TEST(SimBag, ToolWritesTheKittiTopicsAndTheyAgree) {
   EXPECT_GE(matched, 0.99 * checked) << matched << " of " << checked;
 
   // The project's reader gets the same rig and every frame.
-  const StereoLidarSequence seq = listereo::ros::BagFrameReader().readSequence(bag_path.string());
+  const StereoLidarSequence seq = listereo::rosio::BagFrameReader().readSequence(bag_path.string());
   EXPECT_EQ(seq.frames.size(), static_cast<std::size_t>(kFrames));
   EXPECT_LT((seq.calib.T_cam_velo.matrix() - T_cam_velo.matrix()).cwiseAbs().maxCoeff(), 1e-6);
   fs::remove_all(dir);

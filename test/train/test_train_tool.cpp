@@ -15,15 +15,14 @@
 #include <tf2_msgs/TFMessage.h>
 
 #include "listereo/net/checkpoint.h"
-#include "listereo/ros/conversions.h"
-#include "listereo/ros/kitti_bag.h"
+#include "listereo/rosio/conversions.h"
+#include "listereo/rosio/kitti_bag.h"
 #include "listereo/train/training_log.h"
 #include "train_test_util.h"
 
 using namespace listereo;
 namespace fs = std::filesystem;
-namespace names = listereo::ros::kitti_names;
-namespace lros = listereo::ros;
+namespace names = listereo::rosio::kitti_names;
 
 namespace {
 
@@ -102,7 +101,7 @@ StereoLidarFrame frameOf(const data::TrainingSample& s) {
 
 void writePlaneBag(const std::string& path, int frames, bool with_gt, int first_seed) {
   const data::TrainingSample first = test::planeSample(first_seed, 8.0, with_gt);
-  lros::KittiBagWriter writer(path, rigOf(first));
+  rosio::KittiBagWriter writer(path, rigOf(first));
   for (int i = 0; i < frames; ++i) writer.write(frameOf(test::planeSample(first_seed + i, 8.0 + (i * 5) % 13, with_gt)));
   writer.close();
 }
@@ -112,21 +111,21 @@ void writeUnsyncedBag(const std::string& path) {
   const data::TrainingSample s = test::planeSample(0, 10.0, false);
   rosbag::Bag bag(path, rosbag::bagmode::Write);
   tf2_msgs::TFMessage tf;
-  const ::ros::Time t0 = lros::rosTimeFromNs(s.stamp_ns);
-  tf.transforms.push_back(lros::transformMsg(Eigen::Isometry3d::Identity(), names::kLeftFrame, names::kVeloFrame, t0));
+  const ros::Time t0 = rosio::rosTimeFromNs(s.stamp_ns);
+  tf.transforms.push_back(rosio::transformMsg(Eigen::Isometry3d::Identity(), names::kLeftFrame, names::kVeloFrame, t0));
   bag.write(names::kTfStatic, t0, tf);
   for (int i = 0; i < 3; ++i) {
     std_msgs::Header h;
-    h.stamp = lros::rosTimeFromNs(s.stamp_ns + i * 100'000'000LL);
+    h.stamp = rosio::rosTimeFromNs(s.stamp_ns + i * 100'000'000LL);
     h.frame_id = names::kLeftFrame;
-    bag.write(names::kLeftImage, h.stamp, lros::colorImageToMsg(s.left, h));
-    bag.write(names::kLeftInfo, h.stamp, lros::cameraInfoFromStereo(s.camera, false, h));
-    bag.write(names::kRightImage, h.stamp, lros::colorImageToMsg(s.right, h));
-    bag.write(names::kRightInfo, h.stamp, lros::cameraInfoFromStereo(s.camera, true, h));
+    bag.write(names::kLeftImage, h.stamp, rosio::colorImageToMsg(s.left, h));
+    bag.write(names::kLeftInfo, h.stamp, rosio::cameraInfoFromStereo(s.camera, false, h));
+    bag.write(names::kRightImage, h.stamp, rosio::colorImageToMsg(s.right, h));
+    bag.write(names::kRightInfo, h.stamp, rosio::cameraInfoFromStereo(s.camera, true, h));
     std_msgs::Header late = h;
-    late.stamp = lros::rosTimeFromNs(s.stamp_ns + i * 100'000'000LL + 40'000'000LL);
+    late.stamp = rosio::rosTimeFromNs(s.stamp_ns + i * 100'000'000LL + 40'000'000LL);
     late.frame_id = names::kVeloFrame;
-    bag.write(names::kCloud, late.stamp, lros::cloudFromLidarScan(scanOf(s), late));
+    bag.write(names::kCloud, late.stamp, rosio::cloudFromLidarScan(scanOf(s), late));
   }
   bag.close();
 }

@@ -1,6 +1,6 @@
 #pragma once
 /// @file Training and validation samples from bags: frames from the project's bag reader
-/// (ros::BagFrameReader, the nodelet's sync rules), sparse depth from core's projection, stored
+/// (rosio::BagFrameReader, the nodelet's sync rules), sparse depth from core's projection, stored
 /// in the decoded-sample cache. A bag is decoded only when its cache is missing or stale: the
 /// cache key holds the bag's identity (path, size, mtime) and every reader and projection setting.
 

@@ -8,9 +8,9 @@
 
 #include "bench_registry.h"
 #include "listereo/core/kitti_folder.h"
-#include "listereo/ros/bag_frame_reader.h"
-#include "listereo/ros/kitti_bag.h"
-#include "listereo/ros/kitti_import.h"
+#include "listereo/rosio/bag_frame_reader.h"
+#include "listereo/rosio/kitti_bag.h"
+#include "listereo/rosio/kitti_import.h"
 
 namespace listereo::bench {
 namespace {
@@ -28,17 +28,17 @@ struct Scratch {
 };
 
 KittiObjectFrame objectFrame(const Context& ctx) {
-  return loadKittiObjectFrame(listKittiObjectFrames(ctx.data_dir + "/kitti_object").front(), ros::kObjectStamp0);
+  return loadKittiObjectFrame(listKittiObjectFrames(ctx.data_dir + "/kitti_object").front(), rosio::kObjectStamp0);
 }
 
 Result writeFrame(const Context& ctx) {
   const Scratch scratch;
   KittiObjectFrame o = objectFrame(ctx);
-  ros::KittiBagWriter writer((scratch.dir / "write.bag").string(), o.calib);
+  rosio::KittiBagWriter writer((scratch.dir / "write.bag").string(), o.calib);
   Result r;
   r.name = "bag_write_kitti_object_frame";
   r.times_ms = timeRuns(ctx.runs, [&] {
-    o.frame.stamp_ns += ros::kObjectPeriod;
+    o.frame.stamp_ns += rosio::kObjectPeriod;
     writer.write(o.frame);
   });
   writer.close();
@@ -53,11 +53,11 @@ Result readFrames(const Context& ctx) {
   const std::string bag = (scratch.dir / "read.bag").string();
   KittiObjectFrame o = objectFrame(ctx);
   {
-    ros::KittiBagWriter writer(bag, o.calib);
-    for (int k = 0; k < kFrames; ++k, o.frame.stamp_ns += ros::kObjectPeriod) writer.write(o.frame);
+    rosio::KittiBagWriter writer(bag, o.calib);
+    for (int k = 0; k < kFrames; ++k, o.frame.stamp_ns += rosio::kObjectPeriod) writer.write(o.frame);
     writer.close();
   }
-  const ros::BagFrameReader reader;
+  const rosio::BagFrameReader reader;
   std::size_t frames = 0;
   Result r;
   r.name = "bag_read_kitti_object_10_frames";
@@ -75,7 +75,7 @@ Result importDrive(const Context& ctx) {
   Result r;
   r.name = "kitti_import_drive_0023_7_frames";
   r.times_ms = timeRuns(std::max(1, ctx.runs / 5), [&] {
-    ros::importKittiRawDrive(drive, (scratch.dir / "0023.bag").string());
+    rosio::importKittiRawDrive(drive, (scratch.dir / "0023.bag").string());
   }, 1);
   r.add("frames_per_run", static_cast<double>(drive.frames.size()));
   r.add("median_ms_per_frame", percentile(r.times_ms, 0.5) / drive.frames.size());

@@ -11,11 +11,11 @@
 #include <boost/make_shared.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "listereo/ros/conversions.h"
+#include "listereo/rosio/conversions.h"
 #include "test_util.h"
 
 using namespace listereo;
-using namespace listereo::ros;
+using namespace listereo::rosio;
 
 namespace {
 
@@ -273,7 +273,7 @@ TEST(Conversions, CameraInfoRoundTrip) {
 
 TEST(Conversions, StampsAreExact) {
   const std::int64_t ns = 1317043079287203584;
-  const ::ros::Time t = rosTimeFromNs(ns);
+  const ros::Time t = rosTimeFromNs(ns);
   EXPECT_EQ(t.sec, 1317043079u);
   EXPECT_EQ(t.nsec, 287203584u);
   EXPECT_EQ(nsFromRosTime(t), ns);

@@ -8,10 +8,10 @@
 #include <rosbag/exceptions.h>
 #include <tf2_msgs/TFMessage.h>
 
-#include "listereo/ros/conversions.h"
-#include "listereo/ros/kitti_bag.h"
+#include "listereo/rosio/conversions.h"
+#include "listereo/rosio/kitti_bag.h"
 
-namespace listereo::ros {
+namespace listereo::rosio {
 namespace {
 
 namespace fs = std::filesystem;
@@ -22,12 +22,12 @@ constexpr const char* kCallerId = "/listereo_kitti_bag_writer";
 /// The connection header rosbag stores for a latched topic, so that `rosbag play` republishes
 /// /tf_static latched, as tf2_ros's static broadcaster does.
 template <class M>
-boost::shared_ptr<::ros::M_string> latchedConnectionHeader(const std::string& topic) {
-  auto h = boost::make_shared<::ros::M_string>();
+boost::shared_ptr<ros::M_string> latchedConnectionHeader(const std::string& topic) {
+  auto h = boost::make_shared<ros::M_string>();
   (*h)["topic"] = topic;
-  (*h)["type"] = ::ros::message_traits::datatype<M>();
-  (*h)["md5sum"] = ::ros::message_traits::md5sum<M>();
-  (*h)["message_definition"] = ::ros::message_traits::definition<M>();
+  (*h)["type"] = ros::message_traits::datatype<M>();
+  (*h)["md5sum"] = ros::message_traits::md5sum<M>();
+  (*h)["message_definition"] = ros::message_traits::definition<M>();
   (*h)["callerid"] = kCallerId;
   (*h)["latching"] = "1";
   return h;
@@ -50,7 +50,7 @@ void requireImage(const cv::Mat& m, int type, const cv::Size& size, const std::s
                                 std::to_string(type) + " (calib.camera.size)");
 }
 
-std_msgs::Header header(const std::string& frame_id, const ::ros::Time& stamp, std::uint32_t seq) {
+std_msgs::Header header(const std::string& frame_id, const ros::Time& stamp, std::uint32_t seq) {
   std_msgs::Header h;
   h.frame_id = frame_id;
   h.stamp = stamp;
@@ -68,7 +68,7 @@ struct KittiBagWriter::Impl {
   std::size_t frames = 0;
   std::int64_t last_stamp_ns = 0;
 
-  void writeStaticTransforms(const ::ros::Time& stamp) {
+  void writeStaticTransforms(const ros::Time& stamp) {
     tf2_msgs::TFMessage tf;
     tf.transforms.push_back(transformMsg(calib.T_cam_velo, names::kLeftFrame, names::kVeloFrame, stamp));
     Eigen::Isometry3d T_left_right = Eigen::Isometry3d::Identity();
@@ -122,7 +122,7 @@ void KittiBagWriter::write(const StereoLidarFrame& frame) {
     throw std::invalid_argument("KittiBagWriter: frame " + std::to_string(d.frames) + " has stamp " +
                                 std::to_string(frame.stamp_ns) + " ns; stamps must be positive and increasing (previous " +
                                 std::to_string(d.last_stamp_ns) + " ns)");
-  const ::ros::Time stamp = rosTimeFromNs(frame.stamp_ns);
+  const ros::Time stamp = rosTimeFromNs(frame.stamp_ns);
   const auto seq = static_cast<std::uint32_t>(d.frames);
   // Convert everything first: a malformed scan must not leave half a frame in the bag.
   const auto left_header = header(names::kLeftFrame, stamp, seq);
@@ -175,4 +175,4 @@ const std::string& KittiBagWriter::path() const { return impl_->path; }
 
 const KittiStereoCalib& KittiBagWriter::calibration() const { return impl_->calib; }
 
-}  // namespace listereo::ros
+}  // namespace listereo::rosio

@@ -11,11 +11,11 @@
 #include <random>
 
 #include "listereo/core/projection.h"
-#include "listereo/ros/conversions.h"
+#include "listereo/rosio/conversions.h"
 #include "test_util.h"
 
 using namespace listereo;
-using namespace listereo::ros;
+using namespace listereo::rosio;
 
 namespace {
 

@@ -1,4 +1,4 @@
-#include "listereo/ros/kitti_import.h"
+#include "listereo/rosio/kitti_import.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <map>
 #include <stdexcept>
 
-namespace listereo::ros {
+namespace listereo::rosio {
 namespace {
 
 namespace fs = std::filesystem;
@@ -126,4 +126,4 @@ std::vector<ImportReport> importKittiSplits(const std::string& raw_root, const s
   return reports;
 }
 
-}  // namespace listereo::ros
+}  // namespace listereo::rosio

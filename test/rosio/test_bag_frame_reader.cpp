@@ -11,14 +11,14 @@
 #include <tf2_msgs/TFMessage.h>
 
 #include "listereo/core/kitti_calib.h"
-#include "listereo/ros/bag_frame_reader.h"
-#include "listereo/ros/conversions.h"
-#include "listereo/ros/kitti_bag.h"
+#include "listereo/rosio/bag_frame_reader.h"
+#include "listereo/rosio/conversions.h"
+#include "listereo/rosio/kitti_bag.h"
 #include "test_util.h"
 
 using namespace listereo;
-using namespace listereo::ros;
-namespace names = listereo::ros::kitti_names;
+using namespace listereo::rosio;
+namespace names = listereo::rosio::kitti_names;
 
 namespace {
 
@@ -61,7 +61,7 @@ Eigen::Isometry3d translationX(double x) {
 }
 
 sensor_msgs::CameraInfo kitti2bagInfo(const CalibFile& cam, const std::string& n, const std::string& frame,
-                                      const ::ros::Time& stamp) {
+                                      const ros::Time& stamp) {
   sensor_msgs::CameraInfo info;
   info.header.frame_id = frame;
   info.header.stamp = stamp;
@@ -100,9 +100,9 @@ Eigen::Isometry3d writeKitti2bagBag(const std::string& path, int n, std::vector<
   rosbag::Bag bag(path, rosbag::bagmode::Write);
   const cv::Size size(1242, 375);
   for (int k = 0; k < n; ++k) {
-    const ::ros::Time t_left = rosTimeFromNs(kStamp0 + k * kStep);
-    const ::ros::Time t_right = rosTimeFromNs(kStamp0 + k * kStep - 485120);
-    const ::ros::Time t_velo = rosTimeFromNs(kStamp0 + k * kStep + 6557456);
+    const ros::Time t_left = rosTimeFromNs(kStamp0 + k * kStep);
+    const ros::Time t_right = rosTimeFromNs(kStamp0 + k * kStep - 485120);
+    const ros::Time t_velo = rosTimeFromNs(kStamp0 + k * kStep + 6557456);
     tf2_msgs::TFMessage tf_static;
     tf_static.transforms = {transformMsg(T_base_imu, "base_link", "imu_link", t_left),
                             transformMsg(T_velo_imu.inverse(), "imu_link", names::kVeloFrame, t_left),
@@ -126,7 +126,7 @@ Eigen::Isometry3d writeKitti2bagBag(const std::string& path, int n, std::vector<
 
     for (int side = 0; side < 2; ++side) {
       const bool right = side == 1;
-      const ::ros::Time t = right ? t_right : t_left;
+      const ros::Time t = right ? t_right : t_left;
       const std::string frame_id = right ? names::kRightFrame : names::kLeftFrame;
       std_msgs::Header h;
       h.stamp = t;
@@ -193,7 +193,7 @@ TEST(BagFrameReader, BagTimesFarFromTheStampsDoNotMatter) {
   {
     rosbag::Bag in(dir / "ours.bag", rosbag::bagmode::Read), out(dir / "rerecorded.bag", rosbag::bagmode::Write);
     for (const rosbag::MessageInstance& m : rosbag::View(in))
-      out.write(m.getTopic(), m.getTime() + ::ros::Duration(4e8), m, m.getConnectionHeader());
+      out.write(m.getTopic(), m.getTime() + ros::Duration(4e8), m, m.getConnectionHeader());
   }
   const auto read = readAll(dir / "rerecorded.bag");
   ASSERT_EQ(read.size(), 4u);

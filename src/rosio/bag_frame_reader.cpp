@@ -1,4 +1,4 @@
-#include "listereo/ros/bag_frame_reader.h"
+#include "listereo/rosio/bag_frame_reader.h"
 
 #include <algorithm>
 #include <cmath>
@@ -20,9 +20,9 @@
 #include <tf2_msgs/TFMessage.h>
 
 #include "bag_message_filter.h"
-#include "listereo/ros/conversions.h"
+#include "listereo/rosio/conversions.h"
 
-namespace listereo::ros {
+namespace listereo::rosio {
 namespace {
 
 using sensor_msgs::CameraInfo;
@@ -53,8 +53,8 @@ class Attachments {
   void add(const sensor_msgs::ImageConstPtr& msg) { queue_.push_back(msg); }
 
   /// The image nearest to `stamp` within `tolerance` [s]; images older than the window are dropped.
-  sensor_msgs::ImageConstPtr take(const ::ros::Time& stamp, double tolerance) {
-    const ::ros::Duration tol(tolerance);
+  sensor_msgs::ImageConstPtr take(const ros::Time& stamp, double tolerance) {
+    const ros::Duration tol(tolerance);
     while (!queue_.empty() && queue_.front()->header.stamp + tol < stamp) queue_.pop_front();
     sensor_msgs::ImageConstPtr best;
     double best_dt = tolerance;
@@ -72,7 +72,7 @@ class Attachments {
   std::deque<sensor_msgs::ImageConstPtr> queue_;
 };
 
-std::string describe(const ::ros::Time& t) {
+std::string describe(const ros::Time& t) {
   std::ostringstream s;
   s << t.sec << "." << std::setw(9) << std::setfill('0') << t.nsec << " s";
   return s.str();
@@ -113,7 +113,7 @@ class BagCalibration {
  private:
   Eigen::Isometry3d lidarPose(const std::string& camera_frame, const std::string& lidar_frame, bool required) {
     try {
-      return tf2::transformToEigen(buffer_.lookupTransform(camera_frame, lidar_frame, ::ros::Time(0)));
+      return tf2::transformToEigen(buffer_.lookupTransform(camera_frame, lidar_frame, ros::Time(0)));
     } catch (const tf2::TransformException& e) {
       // A bag of projected depth images needs no LiDAR pose; one with clouds cannot do without.
       if (!required) return Eigen::Isometry3d::Identity();
@@ -123,7 +123,7 @@ class BagCalibration {
   }
 
   std::string path_;
-  tf2::BufferCore buffer_{::ros::Duration(10)};
+  tf2::BufferCore buffer_{ros::Duration(10)};
   bool valid_ = false;
   CameraInfo left_, right_;
   std::string lidar_frame_;
@@ -162,7 +162,7 @@ void requireTopic(const std::map<std::string, std::set<std::string>>& types, con
 }
 
 template <class M>
-boost::shared_ptr<M> flushMessage(const ::ros::Time& stamp) {
+boost::shared_ptr<M> flushMessage(const ros::Time& stamp) {
   auto m = boost::make_shared<M>();
   m->header.stamp = stamp;
   return m;
@@ -191,7 +191,7 @@ class BagPass {
     rosbag::View view(bag_, rosbag::TopicQuery(topics));
     // Header stamps, not bag times, decide when a set has waited long enough for its attachments:
     // a bag re-recorded from a replay has bag times years after its stamps.
-    const ::ros::Duration hold(kRecordLatency + o_.attach_tolerance);
+    const ros::Duration hold(kRecordLatency + o_.attach_tolerance);
     for (const rosbag::MessageInstance& m : view) {
       const std::string& topic = m.getTopic();
       if (topic == t.left_image) feed(0, left_, m);
@@ -204,13 +204,13 @@ class BagPass {
       if (last_stamp_.toSec() > hold.toSec() && !finalize(callback, last_stamp_ - hold)) return;
     }
     // ApproximateTime holds the last set until it sees later messages: send empty ones far later.
-    flush_after_ = last_stamp_ + ::ros::Duration(kFlushGap);
+    flush_after_ = last_stamp_ + ros::Duration(kFlushGap);
     left_.add(flushMessage<Image>(flush_after_), flush_after_);
     left_info_.add(flushMessage<CameraInfo>(flush_after_), flush_after_);
     right_.add(flushMessage<Image>(flush_after_), flush_after_);
     right_info_.add(flushMessage<CameraInfo>(flush_after_), flush_after_);
     lidar_.add(flushMessage<Lidar>(flush_after_), flush_after_);
-    finalize(callback, ::ros::TIME_MAX);
+    finalize(callback, ros::TIME_MAX);
   }
 
  private:
@@ -253,11 +253,11 @@ class BagPass {
   }
 
   /// Hands on the pending sets older than `until`; false once max_frames is reached.
-  bool finalize(const BagFrameReader::FrameCallback& callback, const ::ros::Time& until) {
+  bool finalize(const BagFrameReader::FrameCallback& callback, const ros::Time& until) {
     while (!pending_.empty() && pending_.front().left->header.stamp < until) {
       SyncedSet s = std::move(pending_.front());
       pending_.pop_front();
-      const ::ros::Time stamp = s.left->header.stamp;
+      const ros::Time stamp = s.left->header.stamp;
       if (attach_sparse_) s.depth_sparse = sparse_.take(stamp, o_.attach_tolerance);
       if (attach_gt_) s.depth_gt = gt_.take(stamp, o_.attach_tolerance);
       deliver(s, callback);
@@ -267,7 +267,7 @@ class BagPass {
   }
 
   void deliver(const SyncedSet& s, const BagFrameReader::FrameCallback& callback) {
-    const ::ros::Time stamp = s.left->header.stamp;
+    const ros::Time stamp = s.left->header.stamp;
     const std::string lidar_frame = s.cloud ? s.cloud->header.frame_id : o_.lidar_frame;
     const KittiStereoCalib& calib = calibration_.get(*s.left_info, *s.right_info, lidar_frame, s.cloud != nullptr);
     StereoLidarFrame frame;
@@ -309,7 +309,7 @@ class BagPass {
   StereoLidarSync<Lidar> sync_;
   std::deque<SyncedSet> pending_;
   Attachments sparse_, gt_;
-  ::ros::Time last_stamp_, flush_after_;
+  ros::Time last_stamp_, flush_after_;
 };
 
 std::string policyText(const SyncPolicy& p) {
@@ -392,4 +392,4 @@ StereoLidarSequence BagFrameReader::readSequence(const std::string& path) const 
   return seq;
 }
 
-}  // namespace listereo::ros
+}  // namespace listereo::rosio

@@ -1,4 +1,4 @@
-#include "listereo/ros/kitti_split.h"
+#include "listereo/rosio/kitti_split.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -10,7 +10,7 @@
 #include <regex>
 #include <stdexcept>
 
-namespace listereo::ros {
+namespace listereo::rosio {
 namespace {
 
 namespace fs = std::filesystem;
@@ -122,4 +122,4 @@ std::vector<std::vector<KittiFrameRef>> randomSplit(std::vector<KittiFrameRef> f
   return parts;
 }
 
-}  // namespace listereo::ros
+}  // namespace listereo::rosio

@@ -15,13 +15,13 @@
 #include <tf2_eigen/tf2_eigen.h>
 #include <tf2_msgs/TFMessage.h>
 
-#include "listereo/ros/conversions.h"
-#include "listereo/ros/kitti_bag.h"
+#include "listereo/rosio/conversions.h"
+#include "listereo/rosio/kitti_bag.h"
 #include "test_util.h"
 
 using namespace listereo;
-using namespace listereo::ros;
-namespace names = listereo::ros::kitti_names;
+using namespace listereo::rosio;
+namespace names = listereo::rosio::kitti_names;
 namespace fs = std::filesystem;
 
 namespace {

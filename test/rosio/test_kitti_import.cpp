@@ -16,14 +16,14 @@
 
 #include "listereo/core/kitti_io.h"
 #include "listereo/core/projection.h"
-#include "listereo/ros/bag_frame_reader.h"
-#include "listereo/ros/conversions.h"
-#include "listereo/ros/kitti_import.h"
+#include "listereo/rosio/bag_frame_reader.h"
+#include "listereo/rosio/conversions.h"
+#include "listereo/rosio/kitti_import.h"
 #include "test_util.h"
 
 using namespace listereo;
-using namespace listereo::ros;
-namespace names = listereo::ros::kitti_names;
+using namespace listereo::rosio;
+namespace names = listereo::rosio::kitti_names;
 namespace fs = std::filesystem;
 
 namespace {
@@ -119,7 +119,7 @@ TEST(KittiImport, ObjectFrameCloudProjectsThroughTheBagsTfAndCameraInfo) {
   ASSERT_TRUE(left_info && right_info && cloud);
   EXPECT_EQ(nsFromRosTime(cloud->header.stamp), kObjectStamp0);
   const Eigen::Isometry3d T = tf2::transformToEigen(
-      tf.lookupTransform(left_info->header.frame_id, cloud->header.frame_id, ::ros::Time(0)));
+      tf.lookupTransform(left_info->header.frame_id, cloud->header.frame_id, ros::Time(0)));
   const SparseDepth from_bag =
       projectToSparseDepth(pointBufferFromCloud(*cloud), T, stereoCameraFromInfos(*left_info, *right_info));
 

@@ -10,10 +10,10 @@
 #include <vector>
 
 #include "listereo/core/frame.h"
-#include "listereo/ros/kitti_bag.h"
-#include "listereo/ros/stereo_lidar_sync.h"
+#include "listereo/rosio/kitti_bag.h"
+#include "listereo/rosio/stereo_lidar_sync.h"
 
-namespace listereo::ros {
+namespace listereo::rosio {
 
 /// Topic names; the defaults are kitti2bag's (kitti_bag.h).
 struct BagTopics {
@@ -86,4 +86,4 @@ class BagFrameReader {
   BagReaderOptions options_;
 };
 
-}  // namespace listereo::ros
+}  // namespace listereo::rosio

@@ -6,16 +6,16 @@
 #include <message_filters/simple_filter.h>
 #include <ros/message_event.h>
 
-namespace listereo::ros {
+namespace listereo::rosio {
 
 template <class M>
 class BagMessageFilter : public message_filters::SimpleFilter<M> {
  public:
   /// Passes one message on; `receipt_time` is its bag time (an event built without it would
   /// call ros::Time::now(), which needs a running ROS time).
-  void add(const boost::shared_ptr<const M>& msg, const ::ros::Time& receipt_time) {
-    this->signalMessage(::ros::MessageEvent<const M>(msg, boost::shared_ptr<::ros::M_string>(), receipt_time));
+  void add(const boost::shared_ptr<const M>& msg, const ros::Time& receipt_time) {
+    this->signalMessage(ros::MessageEvent<const M>(msg, boost::shared_ptr<ros::M_string>(), receipt_time));
   }
 };
 
-}  // namespace listereo::ros
+}  // namespace listereo::rosio

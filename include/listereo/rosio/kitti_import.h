@@ -10,10 +10,10 @@
 #include <vector>
 
 #include "listereo/core/kitti_folder.h"
-#include "listereo/ros/kitti_bag.h"
-#include "listereo/ros/kitti_split.h"
+#include "listereo/rosio/kitti_bag.h"
+#include "listereo/rosio/kitti_split.h"
 
-namespace listereo::ros {
+namespace listereo::rosio {
 
 /// Object frames carry no time: frame k of a bag is stamped kObjectStamp0 + k * kObjectPeriod [ns].
 inline constexpr std::int64_t kObjectStamp0 = 1000000000;  ///< 1 s after the epoch (0 means "latest" to tf)
@@ -65,4 +65,4 @@ std::vector<ImportReport> importKittiSplits(const std::string& raw_root, const s
                                             const std::string& out_dir, const KittiRawOptions& raw_options = {},
                                             const KittiImportOptions& options = {});
 
-}  // namespace listereo::ros
+}  // namespace listereo::rosio

@@ -20,7 +20,7 @@
 
 #include "listereo/core/pipeline_options.h"
 
-namespace listereo::ros {
+namespace listereo::rosio {
 
 /// How the five inputs are matched (the nodelet's parameters `approximate_sync`, `queue_size`,
 /// `max_interval`, as in image_pipeline).
@@ -56,7 +56,7 @@ class StereoLidarSync {
     if (policy.approximate) {
       approximate_ = std::make_unique<message_filters::Synchronizer<Approximate>>(Approximate(policy.queue_size));
       if (policy.max_interval > 0)
-        approximate_->getPolicy()->setMaxIntervalDuration(::ros::Duration(policy.max_interval));
+        approximate_->getPolicy()->setMaxIntervalDuration(ros::Duration(policy.max_interval));
     } else {
       exact_ = std::make_unique<message_filters::Synchronizer<Exact>>(Exact(policy.queue_size));
     }
@@ -92,4 +92,4 @@ class StereoLidarSync {
   std::unique_ptr<message_filters::Synchronizer<Exact>> exact_;
 };
 
-}  // namespace listereo::ros
+}  // namespace listereo::rosio

@@ -7,7 +7,7 @@
 
 #include "listereo/core/frame.h"
 
-namespace listereo::ros {
+namespace listereo::rosio {
 
 /// kitti2bag's names (what replay.launch expects by default), plus the depth-completion topics of this package.
 namespace kitti_names {
@@ -66,4 +66,4 @@ class KittiBagWriter {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace listereo::ros
+}  // namespace listereo::rosio

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace listereo::ros {
+namespace listereo::rosio {
 
 /// One stereo frame of a raw drive (image_02/image_03 file number `frame`).
 struct KittiFrameRef {
@@ -41,4 +41,4 @@ std::vector<KittiFrameRef> listAnnotatedFrames(const std::string& root);
 std::vector<std::vector<KittiFrameRef>> randomSplit(std::vector<KittiFrameRef> frames,
                                                     const std::vector<std::size_t>& sizes, std::uint64_t seed);
 
-}  // namespace listereo::ros
+}  // namespace listereo::rosio

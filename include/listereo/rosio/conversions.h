@@ -21,7 +21,7 @@
 #include "listereo/core/projection.h"
 #include "listereo/core/stereo_camera.h"
 
-namespace listereo::ros {
+namespace listereo::rosio {
 
 // ---- camera_info -------------------------------------------------------------------------
 
@@ -85,12 +85,12 @@ sensor_msgs::PointCloud2 cloudFromLidarScan(const LidarScan& scan, const std_msg
 
 /// [ns since the epoch] <-> ros::Time, exact. @throws std::invalid_argument for negative or
 /// out-of-range stamps.
-::ros::Time rosTimeFromNs(std::int64_t stamp_ns);
-std::int64_t nsFromRosTime(const ::ros::Time& t);
+ros::Time rosTimeFromNs(std::int64_t stamp_ns);
+std::int64_t nsFromRosTime(const ros::Time& t);
 
 /// T (p_parent = T * p_child) as a TransformStamped from `parent` to `child`. The rotation is
 /// the nearest orthonormal one (calibration files print rotations with ~7 digits).
 geometry_msgs::TransformStamped transformMsg(const Eigen::Isometry3d& T_parent_child, const std::string& parent,
-                                             const std::string& child, const ::ros::Time& stamp);
+                                             const std::string& child, const ros::Time& stamp);
 
-}  // namespace listereo::ros
+}  // namespace listereo::rosio

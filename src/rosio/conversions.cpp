@@ -1,4 +1,4 @@
-#include "listereo/ros/conversions.h"
+#include "listereo/rosio/conversions.h"
 
 #include <cmath>
 #include <cstring>
@@ -11,7 +11,7 @@
 #include <sensor_msgs/image_encodings.h>
 #include <tf2_eigen/tf2_eigen.h>
 
-namespace listereo::ros {
+namespace listereo::rosio {
 namespace {
 
 namespace enc = sensor_msgs::image_encodings;
@@ -289,19 +289,19 @@ sensor_msgs::PointCloud2 cloudFromLidarScan(const LidarScan& scan, const std_msg
   return cloud;
 }
 
-::ros::Time rosTimeFromNs(std::int64_t stamp_ns) {
+ros::Time rosTimeFromNs(std::int64_t stamp_ns) {
   constexpr std::int64_t kNs = 1000000000;
   require(stamp_ns >= 0 && stamp_ns / kNs <= std::numeric_limits<std::uint32_t>::max(),
           "stamp " + std::to_string(stamp_ns) + " ns is outside the range of ros::Time");
-  return ::ros::Time(static_cast<std::uint32_t>(stamp_ns / kNs), static_cast<std::uint32_t>(stamp_ns % kNs));
+  return ros::Time(static_cast<std::uint32_t>(stamp_ns / kNs), static_cast<std::uint32_t>(stamp_ns % kNs));
 }
 
-std::int64_t nsFromRosTime(const ::ros::Time& t) {
+std::int64_t nsFromRosTime(const ros::Time& t) {
   return static_cast<std::int64_t>(t.sec) * 1000000000 + t.nsec;
 }
 
 geometry_msgs::TransformStamped transformMsg(const Eigen::Isometry3d& T_parent_child, const std::string& parent,
-                                             const std::string& child, const ::ros::Time& stamp) {
+                                             const std::string& child, const ros::Time& stamp) {
   geometry_msgs::TransformStamped t = tf2::eigenToTransform(T_parent_child);  // rotation(): nearest rotation
   t.header.frame_id = parent;
   t.header.stamp = stamp;
@@ -309,4 +309,4 @@ geometry_msgs::TransformStamped transformMsg(const Eigen::Isometry3d& T_parent_c
   return t;
 }
 
-}  // namespace listereo::ros
+}  // namespace listereo::rosio
