@@ -341,10 +341,52 @@ TEST(Checkpoint, EditedMetadataIsRefused) {
   for (const auto& p : {path, edited}) std::remove(p.c_str());
 }
 
-// Files of format 1 (the shipped model among them) keep loading: their digest covers the weights.
-TEST(Checkpoint, TheShippedFormatOneModelStillLoads) {
-  const std::string shipped = std::string(LISTEREO_CONFIG_DIR) + "/../models/listereo_lite.pt";
+// Format 1 as it was written before format 2 (the shipped model until 16 Dec 2026): a digest over the
+// weights' names and bytes only (64-bit FNV-1a, written out here independently of checkpoint.cpp),
+// optimizer state as a nested archive. Such files keep loading, and a changed weight is still refused.
+uint64_t formatOneDigest(const torch::nn::Module& m) {
+  uint64_t h = 1469598103934665603ull;
+  auto mix = [&h](const void* data, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ static_cast<const unsigned char*>(data)[i]) * 1099511628211ull;
+  };
+  auto add = [&mix](const std::string& name, const torch::Tensor& t) {
+    mix(name.data(), name.size());
+    const torch::Tensor c = t.detach().contiguous();
+    mix(c.data_ptr(), c.numel() * c.element_size());
+  };
+  for (const auto& p : m.named_parameters()) add(p.key(), p.value());
+  for (const auto& b : m.named_buffers()) add(b.key(), b.value());
+  return h;
+}
+
+std::string writeFormatOne(const std::string& name, LiStereoNet& net, uint64_t digest) {
+  torch::serialize::OutputArchive a;
+  a.write("format", c10::IValue(std::string("listereo-checkpoint")));
+  a.write("format_version", c10::IValue(int64_t{1}));
+  a.write("config", c10::IValue(net->config().toYaml()));
+  for (const char* key : {"meta_data", "meta_date", "meta_revision"}) a.write(key, c10::IValue(std::string("v1")));
+  a.write("meta_steps", c10::IValue(int64_t{7}));
+  a.write("meta_epoch", c10::IValue(int64_t{1}));
+  a.write("has_optimizer", c10::IValue(int64_t{0}));
+  a.write("content_digest", c10::IValue(static_cast<int64_t>(digest)));
+  torch::serialize::OutputArchive weights;
+  net->save(weights);
+  a.write("model", weights);
+  const std::string path = tempPath(name);
+  a.save_to(path);
+  return path;
+}
+
+TEST(Checkpoint, FormatOneFilesStillLoad) {
+  TrainedNet trained(2);
+  const std::string path = writeFormatOne("format1.pt", trained.net, formatOneDigest(*trained.net));
   CheckpointInfo info;
-  EXPECT_NO_THROW(loadModel(shipped, &info));
-  EXPECT_EQ(info.config.name, "lite");
+  LiStereoNet loaded = loadModel(path, &info);
+  EXPECT_EQ(info.metadata.steps, 7);
+  EXPECT_FALSE(info.has_optimizer);
+  EXPECT_TRUE(torch::equal(outputOf(trained.net), outputOf(loaded)));
+
+  const std::string wrong = writeFormatOne("format1_wrong.pt", trained.net, formatOneDigest(*trained.net) ^ 1);
+  expectError([&] { loadModel(wrong); }, "is corrupt: its weights do not match their stored digest");
+  for (const auto& p : {path, wrong}) std::remove(p.c_str());
 }

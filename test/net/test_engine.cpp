@@ -229,20 +229,21 @@ const std::string kShippedModel = std::string(LISTEREO_MODEL_DIR) + "/listereo_l
 // NCHW float32) with the shipped model on the real frame, anchored as the node runs it. Only the order
 // of the sums differs: at most 0.01 % of the depth anywhere (measured 16 Dec: 7.6e-6). The confidence
 // (the mass within +-1 bin of the soft argmax) jumps where the soft argmax crosses a bin's edge: 0.01.
-// The shipped training checkpoint (an old file, with Adam state) rewritten as a weights-only file: no
-// optimizer state inside, a smaller file, the same metadata and bit-identical Engine maps (a 99x301
-// window of the real frame keeps it fast).
-TEST(Engine, WeightsOnlyFileOfTheShippedModelGivesIdenticalMaps) {
+// The shipped model is a weights-only file (no optimizer state) that keeps its training record, and
+// writing it again with saveWeights gives bit-identical Engine maps (a 99x301 window of the real frame
+// keeps it fast).
+TEST(Engine, TheShippedModelIsAWeightsOnlyFile) {
   CheckpointInfo info;
   LiStereoNet shipped = loadModel(kShippedModel, &info);
-  ASSERT_TRUE(info.has_optimizer) << "the shipped file is expected to be a training checkpoint";
+  EXPECT_FALSE(info.has_optimizer) << "models/listereo_lite.pt must hold weights only";
+  EXPECT_GT(info.metadata.steps, 0);
+  EXPECT_NE(info.metadata.data.find("kitti_0023.bag"), std::string::npos) << "what it was trained on is recorded";
   const std::string path = testing::TempDir() + "/listereo_weights_only.pt";
   saveWeights(path, shipped, info.metadata);
   const CheckpointInfo written = readCheckpointInfo(path);
   EXPECT_FALSE(written.has_optimizer);
   EXPECT_EQ(written.metadata.data, info.metadata.data);
   EXPECT_EQ(written.metadata.steps, info.metadata.steps);
-  EXPECT_LT(std::filesystem::file_size(path), std::filesystem::file_size(kShippedModel) / 2);
 
   const cv::Rect window(400, 250, 301, 99);
   StereoCamera camera = kittiFrame().camera;
