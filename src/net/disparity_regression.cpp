@@ -19,13 +19,6 @@ torch::Tensor disparityToDepth(const torch::Tensor& disparity, const torch::Tens
   return fb / torch::max(disparity, fb / d_max);
 }
 
-torch::Tensor distributionConfidence(const torch::Tensor& probabilities, const torch::Tensor& disparity,
-                                     const torch::Tensor& bins) {
-  const double spacing = bins.size(0) > 1 ? (bins[1] - bins[0]).item<double>() : 1.0;
-  const torch::Tensor near = (bins.view({1, -1, 1, 1}) - disparity).abs() <= spacing * (1.0 + 1e-4);
-  return (probabilities * near).sum(1, /*keepdim=*/true).clamp(0.0, 1.0);
-}
-
 torch::Tensor depthSpreadConfidence(const torch::Tensor& probabilities, const torch::Tensor& bins,
                                     const torch::Tensor& focal_baseline, double d_max) {
   const torch::Tensor fb = focal_baseline.to(probabilities.options()).view({-1, 1, 1, 1});

@@ -53,28 +53,12 @@ TEST(DisparityRegression, SoftArgmaxOfOneHotIsThatDisparity) {
     p.select(1, k).fill_(1.0);
     const torch::Tensor d = softArgmax(p, bins);
     EXPECT_TRUE(torch::allclose(d, torch::full({1, 1, 2, 3}, static_cast<float>(k)))) << k;
-    EXPECT_TRUE(torch::allclose(distributionConfidence(p, d, bins), torch::ones({1, 1, 2, 3})));
   }
   // Coarser bins (the lite model): bin k is k * 4 px.
   c.disparity_bins = 49;
   torch::Tensor p = torch::zeros({1, 49, 1, 1});
   p[0][10] = 1.0;
   EXPECT_FLOAT_EQ(softArgmax(p, disparityBins(c)).item<float>(), 40.f);
-}
-
-TEST(DisparityRegression, ConfidenceIsLowForSpreadDistributions) {
-  const torch::Tensor bins = disparityBins(ModelConfig{});
-  const torch::Tensor uniform = torch::full({1, 193, 1, 1}, 1.0 / 193);
-  const torch::Tensor conf = distributionConfidence(uniform, softArgmax(uniform, bins), bins);
-  EXPECT_NEAR(conf.item<float>(), 3.0 / 193, 1e-4);  // mean 96 px: bins 95, 96, 97
-  torch::Tensor bimodal = torch::zeros({1, 193, 1, 1});
-  bimodal[0][20] = 0.5;
-  bimodal[0][120] = 0.5;
-  EXPECT_LT(distributionConfidence(bimodal, softArgmax(bimodal, bins), bins).item<float>(), 0.01);
-  torch::Tensor peaked = torch::zeros({1, 193, 1, 1});
-  peaked[0][50] = 0.8;
-  peaked[0][51] = 0.2;
-  EXPECT_NEAR(distributionConfidence(peaked, softArgmax(peaked, bins), bins).item<float>(), 1.0, 1e-5);
 }
 
 TEST(DisparityRegression, DepthIsFocalBaselineOverDisparity) {

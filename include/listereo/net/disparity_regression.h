@@ -20,14 +20,6 @@ torch::Tensor softArgmax(const torch::Tensor& probabilities, const torch::Tensor
 /// @param disparity [B, 1, H, W] [px];  @param focal_baseline [B] f*B [px*m] per sample
 torch::Tensor disparityToDepth(const torch::Tensor& disparity, const torch::Tensor& focal_baseline, double d_max);
 
-/// Confidence in [0, 1]: the probability mass of the bins within one bin spacing of the soft
-/// argmax, i.e. sum_k p_k [|d_k - d| <= spacing]. 1 for a distribution concentrated there, about
-/// 3/K for a uniform one, low for a spread-out or multi-modal one (where the mean lies between modes).
-/// @param probabilities [B, K, h, w];  @param disparity [B, 1, h, w] its soft argmax [px]
-/// @param bins [K] [px];  @return [B, 1, h, w]
-torch::Tensor distributionConfidence(const torch::Tensor& probabilities, const torch::Tensor& disparity,
-                                     const torch::Tensor& bins);
-
 /// [m] the depth spread at which depthSpreadConfidence is 1/2.
 constexpr double kConfidenceSpread = 1.0;
 
@@ -35,7 +27,7 @@ constexpr double kConfidenceSpread = 1.0;
 /// sigma_z [m] (standard deviation) of the depth the output distribution puts on its bins,
 /// z_k = f*B / max(d_k, f*B / d_max). 1 for one depth, 1/2 at 1 m, towards 0 for a wide or multi-modal
 /// distribution. In metres, not pixels or bins: a bin (4 px for the lite model) is centimetres near
-/// the car and tens of metres far away, so the mass near the soft argmax (distributionConfidence) is
+/// the car and tens of metres far away, so the mass near the soft argmax (the earlier confidence) is
 /// highest far away, where the error is largest; the spread in metres ranks the error
 /// (test_eval_confidence_synthetic: the MAE falls over its quartiles).
 /// @param probabilities [B, K, h, w];  @param bins [K] [px];  @param focal_baseline [B] f*B [px*m]
