@@ -1,6 +1,9 @@
 # listereo_eval: ROS-free scoring of depth-completion methods (baselines, LiStereo) and reports.
+# baselines/: the classical methods LiStereo is scored against (nearest fill, IP-Basic, SGBM).
 find_package(nlohmann_json 3 REQUIRED)
-add_library(listereo_eval evaluator.cpp report.cpp baseline_methods.cpp)
+add_library(listereo_eval evaluator.cpp report.cpp baseline_methods.cpp
+  baselines/nearest_fill.cpp baselines/ip_basic.cpp baselines/sgbm_stereo.cpp)
+target_link_libraries(listereo_bench listereo_eval)  # bench_baselines.cpp, bench_upsampling.cpp (src/tools)
 target_link_libraries(listereo_eval PUBLIC listereo_core PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(listereo_eval PRIVATE -Wall -Wextra)
 install(TARGETS listereo_eval
@@ -8,6 +11,9 @@ install(TARGETS listereo_eval
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_eval_baselines ${PROJECT_SOURCE_DIR}/test/eval/test_baselines.cpp)
+  target_link_libraries(test_eval_baselines listereo_eval gtest_main)
+  target_compile_definitions(test_eval_baselines PRIVATE LISTEREO_TEST_DATA="${LISTEREO_DATA_DIR}")
   catkin_add_gtest(test_eval_evaluator ${PROJECT_SOURCE_DIR}/test/eval/test_evaluator.cpp)
   target_link_libraries(test_eval_evaluator listereo_eval gtest_main nlohmann_json::nlohmann_json)
   target_compile_definitions(test_eval_evaluator PRIVATE LISTEREO_TEST_DATA="${LISTEREO_DATA_DIR}")

@@ -7,8 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "listereo/core/ip_basic.h"
 #include "listereo/core/kitti_io.h"
+#include "listereo/eval/baselines/ip_basic.h"
 #include "listereo/eval/evaluator.h"
 #include "listereo/eval/report.h"
 

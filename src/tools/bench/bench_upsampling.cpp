@@ -11,8 +11,8 @@
 #include "bench_registry.h"
 #include "listereo/core/kitti_calib.h"
 #include "listereo/core/metrics.h"
-#include "listereo/core/nearest_fill.h"
-#include "listereo/core/sgbm_stereo.h"
+#include "listereo/eval/baselines/nearest_fill.h"
+#include "listereo/eval/baselines/sgbm_stereo.h"
 #include "listereo/sim/generator.h"
 
 namespace listereo::bench {
@@ -80,9 +80,9 @@ Result kittiObject(const Context& ctx) {
   const cv::Mat left = cv::imread(dir + "left.png"), right = cv::imread(dir + "right.png");
   if (left.empty() || right.empty()) throw std::runtime_error("cannot read the images in " + dir);
   const KittiStereoCalib calib = loadKittiObjectCalib(dir + "calib.txt", left.size());
-  const StereoResult sgbm = sgbmStereo(left, right, calib.camera);
+  const eval::StereoResult sgbm = eval::sgbmStereo(left, right, calib.camera);
   const cv::Rect crop = divisibleCrop(left.size());
-  const cv::Mat dense = nearestFill(sgbm.disparity)(crop).clone();
+  const cv::Mat dense = eval::nearestFill(sgbm.disparity)(crop).clone();
   Result r;
   r.name = "net_lowres_cost_kitti_object";
   r.threads = 1;

@@ -5,8 +5,8 @@
 #include <string>
 
 #include "listereo/core/kitti_folder.h"
-#include "listereo/core/nearest_fill.h"
 #include "listereo/core/projection.h"
+#include "listereo/eval/baselines/nearest_fill.h"
 
 namespace listereo::bench {
 
@@ -22,7 +22,7 @@ inline DenseFrame denseKittiObjectFrame(const std::string& data_dir) {
       projectToSparseDepth(PointBuffer::fromFloats(scan.xyzi.data(), scan.size()), f.object.calib.T_cam_velo,
                            f.object.calib.camera)
           .depth;
-  f.depth = nearestFill(sparse);
+  f.depth = eval::nearestFill(sparse);
   return f;
 }
 

@@ -5,7 +5,7 @@
 
 #include "listereo/core/stereo_camera.h"
 
-namespace listereo {
+namespace listereo::eval {
 
 /// Parameters of cv::StereoSGBM; the defaults are the usual KITTI settings for colour input.
 struct SgbmOptions {
@@ -32,4 +32,4 @@ struct StereoResult {
 StereoResult sgbmStereo(const cv::Mat& left, const cv::Mat& right, const StereoCamera& camera,
                         const SgbmOptions& options = {});
 
-}  // namespace listereo
+}  // namespace listereo::eval

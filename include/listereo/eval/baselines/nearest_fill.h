@@ -4,10 +4,10 @@
 
 #include <opencv2/core.hpp>
 
-namespace listereo {
+namespace listereo::eval {
 
 /// @param sparse_depth CV_32FC1 [m], 0 = none. @return CV_32FC1 [m], dense unless the input is empty
 /// (then all 0). "Nearest" by OpenCV's 5x5 chamfer distance (its Voronoi labels), close to Euclidean.
 cv::Mat nearestFill(const cv::Mat& sparse_depth);
 
-}  // namespace listereo
+}  // namespace listereo::eval

@@ -8,15 +8,16 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "listereo/core/ip_basic.h"
 #include "listereo/core/kitti_calib.h"
 #include "listereo/core/kitti_io.h"
 #include "listereo/core/metrics.h"
-#include "listereo/core/nearest_fill.h"
 #include "listereo/core/projection.h"
-#include "listereo/core/sgbm_stereo.h"
+#include "listereo/eval/baselines/ip_basic.h"
+#include "listereo/eval/baselines/nearest_fill.h"
+#include "listereo/eval/baselines/sgbm_stereo.h"
 
 using namespace listereo;
+using namespace listereo::eval;
 
 namespace {
 

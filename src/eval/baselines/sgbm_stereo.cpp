@@ -1,4 +1,4 @@
-#include "listereo/core/sgbm_stereo.h"
+#include "listereo/eval/baselines/sgbm_stereo.h"
 
 #include <stdexcept>
 
@@ -6,7 +6,7 @@
 
 #include "listereo/core/depth_conversions.h"
 
-namespace listereo {
+namespace listereo::eval {
 
 StereoResult sgbmStereo(const cv::Mat& left, const cv::Mat& right, const StereoCamera& camera,
                         const SgbmOptions& o) {
@@ -33,4 +33,4 @@ StereoResult sgbmStereo(const cv::Mat& left, const cv::Mat& right, const StereoC
   return r;
 }
 
-}  // namespace listereo
+}  // namespace listereo::eval

@@ -1,11 +1,11 @@
-#include "listereo/core/nearest_fill.h"
+#include "listereo/eval/baselines/nearest_fill.h"
 
 #include <stdexcept>
 #include <vector>
 
 #include <opencv2/imgproc.hpp>
 
-namespace listereo {
+namespace listereo::eval {
 
 cv::Mat nearestFill(const cv::Mat& sparse_depth) {
   if (sparse_depth.type() != CV_32FC1) throw std::invalid_argument("nearestFill: expected CV_32FC1 depth [m]");
@@ -26,4 +26,4 @@ cv::Mat nearestFill(const cv::Mat& sparse_depth) {
   return out;
 }
 
-}  // namespace listereo
+}  // namespace listereo::eval
