@@ -28,12 +28,12 @@
 
 #include "dense_depth_processor.h"
 #include "listereo/FusionStats.h"
-#include "listereo/core/latest_slot.h"
 #include "listereo/rosio/conversions.h"
 #include "listereo/rosio/stereo_lidar_sync.h"
 #include "listereo/train/online_adapter.h"
 #include "input_checks.h"
 #include "input_watchdog.h"
+#include "latest_slot.h"
 #include "output_messages.h"
 #include "parameter_server.h"
 #include "pipeline_health.h"
@@ -130,7 +130,7 @@ class DenseDepthNodelet : public nodelet::Nodelet {
   ros::WallTimer diagnostics_timer_;
 
   // Worker
-  LatestSlot<InputSet> slot_;
+  nodelets::LatestSlot<InputSet> slot_;
   std::thread worker_;
   std::mutex stats_mutex_;
   double last_latency_ms_ = 0;

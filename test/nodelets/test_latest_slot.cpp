@@ -5,9 +5,9 @@
 #include <thread>
 #include <vector>
 
-#include "listereo/core/latest_slot.h"
+#include "latest_slot.h"
 
-using listereo::LatestSlot;
+using listereo::nodelets::LatestSlot;
 
 TEST(LatestSlot, NewerValueReplacesTheWaitingOneAndCountsADrop) {
   LatestSlot<int> slot;
