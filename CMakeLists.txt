@@ -15,8 +15,10 @@ find_package(catkin REQUIRED COMPONENTS
 find_package(Eigen3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)
 find_package(yaml-cpp REQUIRED)
-# Here, not in src/net: imported targets are directory-scoped, and later layers link listereo_net.
+# Here, not in a layer's folder: imported targets are directory-scoped, and later layers and the
+# tools link listereo_net (Torch) and use nlohmann_json.
 find_package(Torch REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 add_message_files(FILES FusionStats.msg)
 generate_messages(DEPENDENCIES std_msgs)
@@ -34,17 +36,13 @@ catkin_package(
 # Where the bundled fixtures live (tests, bench, demo); tools take --data to override.
 set(LISTEREO_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/test/data")
 
-# One folder per layer (README, "Layout"); each owns its library, tools and tests.
-# Order matters: later layers add their benchmarks to listereo_bench (defined in src/tools).
-# Test helpers shared by the layers (test/common).
-include_directories(${PROJECT_SOURCE_DIR}/test)
-add_subdirectory(src/core)
-add_subdirectory(src/tools)
-foreach(layer net sim rosio data train eval nodelets)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${layer}/CMakeLists.txt)
-    add_subdirectory(src/${layer})
-  endif()
+# One folder per layer (README, "Layout"), each with its library and tests, in dependency order:
+# a layer links only the layers before it. The executables (thin main()s and listereo_bench,
+# which holds every layer's benchmarks) come last, in src/tools, so each may link any layer.
+foreach(layer core data net rosio sim eval train nodelets)
+  add_subdirectory(src/${layer})
 endforeach()
+add_subdirectory(src/tools)
 
 install(DIRECTORY include/listereo/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 # The share folder is what the tools and launch files find at run time (core/package_paths.h):

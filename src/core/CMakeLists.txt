@@ -33,6 +33,7 @@ if(CATKIN_ENABLE_TESTING)
   foreach(t ${core_tests})
     catkin_add_gtest(test_core_${t} ${PROJECT_SOURCE_DIR}/test/core/test_${t}.cpp)
     target_link_libraries(test_core_${t} listereo_core gtest_main pthread)
+    target_include_directories(test_core_${t} PRIVATE ${PROJECT_SOURCE_DIR}/test)  # common/
     target_compile_definitions(test_core_${t} PRIVATE LISTEREO_TEST_DATA="${LISTEREO_DATA_DIR}"
                                LISTEREO_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
   endforeach()

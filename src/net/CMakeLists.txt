@@ -39,8 +39,3 @@ if(CATKIN_ENABLE_TESTING)
       LISTEREO_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config" LISTEREO_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
   endforeach()
 endif()
-
-# Benchmarks of this layer, compiled into listereo_bench (src/tools).
-target_sources(listereo_bench PRIVATE ${PROJECT_SOURCE_DIR}/src/tools/bench/bench_net.cpp
-  ${PROJECT_SOURCE_DIR}/src/tools/bench/bench_conv_peak.cpp)
-target_link_libraries(listereo_bench listereo_net)

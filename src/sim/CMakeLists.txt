@@ -23,19 +23,6 @@ install(TARGETS listereo_sim
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 
-target_sources(listereo_bench PRIVATE ${PROJECT_SOURCE_DIR}/src/tools/bench/bench_sim.cpp
-  ${PROJECT_SOURCE_DIR}/src/tools/bench/bench_upsampling.cpp)
-target_link_libraries(listereo_bench listereo_sim)
-
-# The tool writes bags through listereo_rosio (src/rosio), which is configured after this folder:
-# link it by name when that layer is present.
-if(EXISTS ${PROJECT_SOURCE_DIR}/src/rosio/kitti_bag_writer.cpp)
-  add_executable(listereo_sim_tool ${PROJECT_SOURCE_DIR}/src/tools/sim_main.cpp)
-  set_target_properties(listereo_sim_tool PROPERTIES OUTPUT_NAME listereo_sim)
-  target_link_libraries(listereo_sim_tool listereo_sim listereo_rosio)
-  install(TARGETS listereo_sim_tool RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-endif()
-
 if(CATKIN_ENABLE_TESTING)
   set(sim_tests geometry scene ground_truth determinism kitti_folder)
   foreach(t ${sim_tests})
@@ -43,10 +30,9 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(test_sim_${t} listereo_sim gtest_main)
     target_compile_definitions(test_sim_${t} PRIVATE LISTEREO_TEST_DATA="${LISTEREO_DATA_DIR}")
   endforeach()
-endif()
+  target_include_directories(test_sim_scene PRIVATE ${PROJECT_SOURCE_DIR}/test)  # common/error_of.h
 
-# The bag test drives the tool and reads its bag with the rosbag API (needs listereo_rosio).
-if(CATKIN_ENABLE_TESTING AND TARGET listereo_sim_tool)
+  # The bag test drives the tool (src/tools) and reads its bag with the rosbag API.
   catkin_add_gtest(test_sim_bag ${PROJECT_SOURCE_DIR}/test/sim/test_sim_bag.cpp)
   target_link_libraries(test_sim_bag listereo_sim listereo_rosio gtest_main)
   target_compile_definitions(test_sim_bag PRIVATE LISTEREO_SIM_TOOL="$<TARGET_FILE:listereo_sim_tool>")
