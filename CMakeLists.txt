@@ -34,7 +34,7 @@ catkin_package(
   DEPENDS OpenCV)
 
 # Where the bundled fixtures live (tests, bench, demo); tools take --data to override.
-set(LISTEREO_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/test/data")
+set(LISTEREO_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/test/fixtures")
 
 # One folder per layer (README, "Layout"), each with its library and tests, in dependency order:
 # a layer links only the layers before it. The executables (thin main()s and listereo_bench,
@@ -49,7 +49,7 @@ install(DIRECTORY include/listereo/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINA
 # launch files, configs (with the rviz config), the shipped model and the bundled KITTI frames
 # (listereo_project's and listereo_bench's default input, the demo's bags), in the source layout.
 install(DIRECTORY launch config models DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-install(DIRECTORY test/data DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/test)
+install(DIRECTORY test/fixtures DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/test)
 catkin_install_python(PROGRAMS nodes/listereo_rviz DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # Package-level checks (scripts/): package.xml's keys resolve with rosdep on Debian; catkin_lint

@@ -23,7 +23,7 @@ prefix="$tmp/install"
 cmake --install "$build" --prefix "$prefix" >"$tmp/install.log" 2>&1 || { cat "$tmp/install.log" >&2; fail "cmake --install failed"; }
 share="$prefix/share/listereo"
 for f in package.xml nodelet_plugins.xml launch/listereo.launch launch/replay.launch config/listereo.yaml \
-         config/listereo.rviz models/listereo_lite.pt test/data/kitti_object/lidar.bin; do
+         config/listereo.rviz models/listereo_lite.pt test/fixtures/kitti_object/lidar.bin; do
   [ -e "$share/$f" ] || fail "not installed: share/listereo/$f"
 done
 for exe in kitti_to_bag listereo_sim listereo_train listereo_adapt listereo_eval listereo_eval_node listereo_node listereo_project \
@@ -52,7 +52,7 @@ run "$prefix/lib/listereo/listereo_train" --print-config >/dev/null 2>"$tmp/trai
 run "$prefix/lib/listereo/listereo_adapt" --help >/dev/null 2>"$tmp/adapt.log" ||
   { cat "$tmp/adapt.log" >&2; fail "installed listereo_adapt --help failed"; }
 
-run "$prefix/lib/listereo/kitti_to_bag" object "$share/test/data/kitti_object" -o "$tmp/frame.bag" >"$tmp/bag.log" 2>&1 ||
+run "$prefix/lib/listereo/kitti_to_bag" object "$share/test/fixtures/kitti_object" -o "$tmp/frame.bag" >"$tmp/bag.log" 2>&1 ||
   { cat "$tmp/bag.log" >&2; fail "installed kitti_to_bag failed"; }
 
 # Started without the shell function: $! is then the process itself (env execs it), which cleanup kills.

@@ -7,7 +7,7 @@ set -euo pipefail
 out=$(mkdir -p "${1:-$(dirname "$0")/../out/demo}" && cd "${1:-$(dirname "$0")/../out/demo}" && pwd)
 source "$(dirname "$0")/ros_env.sh" "${LISTEREO_DEMO_PORT:-11571}"
 model="${LISTEREO_MODEL:-$root/models/listereo_lite.pt}"
-data="$root/test/data"
+data="$root/test/fixtures"
 [ -f "$model" ] || { echo "demo: no model at $model (set LISTEREO_MODEL)"; exit 1; }
 
 echo "== 1/4 bags from the bundled KITTI frames and a synthetic sequence"

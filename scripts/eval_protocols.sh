@@ -12,7 +12,7 @@ out=$(mkdir -p "${1:-$(dirname "$0")/../out/eval_protocols}" && cd "${1:-$(dirna
 source "$(dirname "$0")/ros_env.sh" "${LISTEREO_EVAL_PORT:-11575}"
 model=$(realpath "${2:-$root/models/listereo_lite.pt}")
 seen=${SEEN-kitti_object.bag,kitti_0023.bag}
-data="$root/test/data"
+data="$root/test/fixtures"
 methods="nearest,ip_basic,sgbm,listereo:$model,listereo_raw:$model"
 if [ -n "${COMPARE:-}" ]; then
   other=$(realpath "$COMPARE")

@@ -11,7 +11,7 @@ source "$(dirname "$0")/ros_env.sh" "${LISTEREO_RVIZ_PORT:-11573}"
 work=$(mkdir -p "$root/out/rviz" && cd "$root/out/rviz" && pwd)
 bag="${1:-$work/kitti_object.bag}"
 png="${2:-$root/docs/rviz_replay.png}"
-[ -f "$bag" ] || rosrun listereo kitti_to_bag object "$root/test/data/kitti_object" -o "$bag"
+[ -f "$bag" ] || rosrun listereo kitti_to_bag object "$root/test/fixtures/kitti_object" -o "$bag"
 
 display=:${LISTEREO_XVFB_DISPLAY:-97}
 Xvfb "$display" -screen 0 1280x800x24 -nolisten tcp >"$work/xvfb.log" 2>&1 &

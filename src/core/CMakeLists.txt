@@ -29,7 +29,7 @@ install(TARGETS listereo_core
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  set(core_tests stereo_camera projection depth_conversions kitti_calib kitti_io metrics interpolate_background pipeline_options holdout real_geometry sparsity plot ply_io lidar_anchoring scan_coverage statistics visualization package_paths)
+  set(core_tests stereo_camera projection depth_conversions kitti_calib kitti_io metrics interpolate_background pipeline_options holdout real_geometry sparsity plot ply_io kitti_folder lidar_anchoring scan_coverage statistics visualization package_paths)
   foreach(t ${core_tests})
     catkin_add_gtest(test_core_${t} ${PROJECT_SOURCE_DIR}/test/core/test_${t}.cpp)
     target_link_libraries(test_core_${t} listereo_core gtest_main pthread)

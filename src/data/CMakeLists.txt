@@ -19,9 +19,8 @@ install(TARGETS listereo_data
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  # The data layer's tests live with the trainer's in test/train (test/data holds fixtures).
   foreach(t sampling epoch_order sample_cache augmentation)
-    catkin_add_gtest(test_data_${t} ${PROJECT_SOURCE_DIR}/test/train/test_data_${t}.cpp)
+    catkin_add_gtest(test_data_${t} ${PROJECT_SOURCE_DIR}/test/data/test_data_${t}.cpp)
     target_link_libraries(test_data_${t} listereo_data gtest_main)
     target_compile_definitions(test_data_${t} PRIVATE LISTEREO_TEST_DATA="${LISTEREO_DATA_DIR}")
   endforeach()

@@ -20,7 +20,7 @@ if(CATKIN_ENABLE_TESTING)
     catkin_add_gtest(test_rosio_${t} ${PROJECT_SOURCE_DIR}/test/rosio/test_${t}.cpp)
     target_link_libraries(test_rosio_${t} listereo_rosio gtest_main)
     target_compile_definitions(test_rosio_${t} PRIVATE LISTEREO_TEST_DATA="${LISTEREO_DATA_DIR}")
-    target_include_directories(test_rosio_${t} PRIVATE ${PROJECT_SOURCE_DIR}/test)  # rosio/test_util.h, common/
+    target_include_directories(test_rosio_${t} PRIVATE ${PROJECT_SOURCE_DIR}/test)  # common/test_util.h
   endforeach()
   # The importer's test also runs the tool (src/tools).
   catkin_add_gtest(test_rosio_kitti_import ${PROJECT_SOURCE_DIR}/test/rosio/test_kitti_import.cpp)
@@ -29,9 +29,4 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_rosio_kitti_import PRIVATE LISTEREO_TEST_DATA="${LISTEREO_DATA_DIR}"
     KITTI_TO_BAG="$<TARGET_FILE:kitti_to_bag>")
   add_dependencies(test_rosio_kitti_import kitti_to_bag)
-  # The KITTI folder reader/writer is core (ROS-free); its test lives here with the importer's.
-  catkin_add_gtest(test_rosio_kitti_folder ${PROJECT_SOURCE_DIR}/test/rosio/test_kitti_folder.cpp)
-  target_link_libraries(test_rosio_kitti_folder listereo_core gtest_main)
-  target_compile_definitions(test_rosio_kitti_folder PRIVATE LISTEREO_TEST_DATA="${LISTEREO_DATA_DIR}")
-  target_include_directories(test_rosio_kitti_folder PRIVATE ${PROJECT_SOURCE_DIR}/test)
 endif()

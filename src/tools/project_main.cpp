@@ -1,6 +1,6 @@
 // listereo_project: projects one KITTI object-format frame (calib.txt, left.png, lidar.bin)
 // into the left camera and writes the sparse depth as a KITTI 16-bit PNG plus coloured views.
-// With no arguments it uses the bundled real frame (test/data/kitti_object).
+// With no arguments it uses the bundled real frame (test/fixtures/kitti_object).
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -42,7 +42,7 @@ int main(int argc, char** argv) {
     else return usage();
   }
   try {
-    if (frame.empty()) frame = packageFile("test/data/kitti_object");
+    if (frame.empty()) frame = packageFile("test/fixtures/kitti_object");
     if (config.empty()) config = packageFile("config/pipeline.yaml");
     const ProjectionOptions options = loadPipelineOptions(config).projection;
 

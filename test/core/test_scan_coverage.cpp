@@ -89,7 +89,7 @@ TEST(ScanCoverage, RejectsBadInput) {
 }
 
 TEST(ScanCoverage, OnARealKittiScanItHidesTheSkyAndNoReturn) {
-  // KITTI raw 2011_09_26_drive_0023, frame 0: the HDL-64's projected scan (test/data/kitti_raw).
+  // KITTI raw 2011_09_26_drive_0023, frame 0: the HDL-64's projected scan (test/fixtures/kitti_raw).
   const cv::Mat sparse = readDepthPng(std::string(LISTEREO_TEST_DATA) +
                                       "/kitti_raw/2011_09_26/2011_09_26_drive_0023_sync/proj_depth/velodyne_raw/"
                                       "image_02/0000000005.png");

@@ -12,7 +12,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "listereo/rosio/conversions.h"
-#include "test_util.h"
+#include "common/test_util.h"
 
 using namespace listereo;
 using namespace listereo::rosio;

@@ -17,7 +17,7 @@
 
 #include "listereo/rosio/conversions.h"
 #include "listereo/rosio/kitti_bag.h"
-#include "test_util.h"
+#include "common/test_util.h"
 
 using namespace listereo;
 using namespace listereo::rosio;

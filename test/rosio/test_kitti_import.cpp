@@ -19,7 +19,7 @@
 #include "listereo/rosio/bag_frame_reader.h"
 #include "listereo/rosio/conversions.h"
 #include "listereo/rosio/kitti_import.h"
-#include "test_util.h"
+#include "common/test_util.h"
 
 using namespace listereo;
 using namespace listereo::rosio;

@@ -12,7 +12,7 @@
 
 #include "listereo/core/projection.h"
 #include "listereo/rosio/conversions.h"
-#include "test_util.h"
+#include "common/test_util.h"
 
 using namespace listereo;
 using namespace listereo::rosio;

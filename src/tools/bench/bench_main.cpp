@@ -1,7 +1,7 @@
 // listereo_bench: runs the registered benchmarks and prints one JSON object per line.
 //   listereo_bench --list              names and descriptions
 //   listereo_bench [NAME...]           the named ones (a trailing * matches a prefix); all by default
-//   options: --runs N (default 50), --data DIR (default: the package's test/data)
+//   options: --runs N (default 50), --data DIR (default: the package's test/fixtures)
 #include <cstdlib>
 #include <iostream>
 #include <string>
@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
       return usage(argv[0]);
     }
   }
-  if (ctx.data_dir.empty()) ctx.data_dir = listereo::packageFile("test/data");  // the package's (run-time lookup)
+  if (ctx.data_dir.empty()) ctx.data_dir = listereo::packageFile("test/fixtures");  // the package's (run-time lookup)
   if (list) {
     for (const auto& b : registry()) std::cout << b.name << "\t" << b.description << "\n";
     return 0;

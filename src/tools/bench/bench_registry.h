@@ -12,7 +12,7 @@
 namespace listereo::bench {
 
 struct Context {
-  std::string data_dir;  ///< the bundled fixtures (test/data)
+  std::string data_dir;  ///< the bundled fixtures (test/fixtures)
   int runs = 50;         ///< timed repetitions (after warm-up)
 };
 

@@ -9,7 +9,7 @@
 
 #include "listereo/core/kitti_folder.h"
 #include "listereo/core/kitti_io.h"
-#include "test_util.h"
+#include "common/test_util.h"
 
 using namespace listereo;
 namespace fs = std::filesystem;

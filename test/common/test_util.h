@@ -1,5 +1,5 @@
 #pragma once
-// Helpers shared by the ros-layer tests: a self-deleting temporary folder, the message of an
+// Helpers shared by the core and rosio tests: a self-deleting temporary folder, the message of an
 // exception, and a small synthetic rig.
 
 #include <atomic>
