@@ -97,29 +97,29 @@ Eigen::Isometry3d kittiCamFromVelo(const StereoCamera& camera, const Eigen::Matr
   return T;
 }
 
-KittiStereoCalib loadKittiRawCalib(const std::string& cam_to_cam_path, const std::string& velo_to_cam_path) {
+StereoLidarRig loadKittiRawCalib(const std::string& cam_to_cam_path, const std::string& velo_to_cam_path) {
   const CalibFile cam = CalibFile::load(cam_to_cam_path);
   const CalibFile velo = CalibFile::load(velo_to_cam_path);
   const auto s2 = cam.numbers("S_rect_02", 2), s3 = cam.numbers("S_rect_03", 2);
   const cv::Size size2(static_cast<int>(std::lround(s2[0])), static_cast<int>(std::lround(s2[1])));
   const cv::Size size3(static_cast<int>(std::lround(s3[0])), static_cast<int>(std::lround(s3[1])));
-  KittiStereoCalib c;
+  StereoLidarRig c;
   c.camera = StereoCamera::fromProjections(cam.matrix3x4("P_rect_02"), cam.matrix3x4("P_rect_03"), size2, size3);
   const auto t = velo.numbers("T", 3);
   const Eigen::Isometry3d T_cam0_velo =
       isometryFromRt(velo.matrix3x3("R"), Eigen::Vector3d(t[0], t[1], t[2]), velo_to_cam_path + ": R");
-  c.T_cam_velo = kittiCamFromVelo(c.camera, cam.matrix3x3("R_rect_00"), T_cam0_velo);
+  c.T_cam_lidar = kittiCamFromVelo(c.camera, cam.matrix3x3("R_rect_00"), T_cam0_velo);
   return c;
 }
 
-KittiStereoCalib loadKittiObjectCalib(const std::string& calib_path, const cv::Size& image_size) {
+StereoLidarRig loadKittiObjectCalib(const std::string& calib_path, const cv::Size& image_size) {
   const CalibFile f = CalibFile::load(calib_path);
-  KittiStereoCalib c;
+  StereoLidarRig c;
   c.camera = StereoCamera::fromProjections(f.matrix3x4("P2"), f.matrix3x4("P3"), image_size, image_size);
   const Eigen::Matrix<double, 3, 4> tr = f.matrix3x4("Tr_velo_to_cam");
   const Eigen::Isometry3d T_cam0_velo =
       isometryFromRt(tr.leftCols<3>(), tr.col(3), calib_path + ": Tr_velo_to_cam");
-  c.T_cam_velo = kittiCamFromVelo(c.camera, f.matrix3x3("R0_rect"), T_cam0_velo);
+  c.T_cam_lidar = kittiCamFromVelo(c.camera, f.matrix3x3("R0_rect"), T_cam0_velo);
   return c;
 }
 

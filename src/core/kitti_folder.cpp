@@ -207,7 +207,7 @@ KittiRawDrive openKittiRawDrive(const std::string& drive_dir, const KittiRawOpti
     if (!fs::is_regular_file(calib_dir / f))
       throw std::runtime_error("KITTI raw drive " + d.name + ": calibration file " + (calib_dir / f).string() +
                                " does not exist (give the date folder with --calib-dir)");
-  d.calib = loadKittiRawCalib((calib_dir / "calib_cam_to_cam.txt").string(), (calib_dir / "calib_velo_to_cam.txt").string());
+  d.rig = loadKittiRawCalib((calib_dir / "calib_cam_to_cam.txt").string(), (calib_dir / "calib_velo_to_cam.txt").string());
 
   requireDir(dir / "image_02" / "data", "KITTI raw drive " + d.name);
   requireDir(dir / "image_03" / "data", "KITTI raw drive " + d.name);
@@ -251,10 +251,10 @@ StereoLidarFrame loadKittiRawFrame(const KittiRawDrive& d, int index) {
     throw std::runtime_error("KITTI raw drive " + d.name + " has no frame " + frameName(index, ""));
   StereoLidarFrame f;
   f.stamp_ns = d.stamps.at(static_cast<std::size_t>(index));
-  const cv::Size size = d.calib.camera.size;
+  const cv::Size size = d.rig.camera.size;
   f.left = readColor(d.framePath("image_02/data", index, ".png"), size, "S_rect_02");
   f.right = readColor(d.framePath("image_03/data", index, ".png"), size, "S_rect_03");
-  if (d.has_scans) f.scan.xyzi = readVelodyneBin(d.framePath("velodyne_points/data", index, ".bin")).xyzi;
+  if (d.has_scans) f.scan = readVelodyneBin(d.framePath("velodyne_points/data", index, ".bin"));
   const auto annotation = [&](const std::string& folder) {
     const fs::path p = fs::path(folder) / frameName(index, ".png");
     return (!folder.empty() && fs::is_regular_file(p)) ? readDepth(p.string(), size) : cv::Mat();
@@ -265,7 +265,7 @@ StereoLidarFrame loadKittiRawFrame(const KittiRawDrive& d, int index) {
 }
 
 void writeKittiRawDrive(const std::string& date_dir, const std::string& drive_name, const StereoLidarSequence& seq) {
-  const StereoCamera& cam = seq.calib.camera;
+  const StereoCamera& cam = seq.rig.camera;
   const bool scans = !seq.frames.empty() && seq.frames.front().scan.size() > 0;
   for (std::size_t k = 0; k < seq.frames.size(); ++k) {
     if (seq.frames[k].left.empty() || seq.frames[k].right.empty())
@@ -291,7 +291,7 @@ void writeKittiRawDrive(const std::string& date_dir, const std::string& drive_na
             "\nP_rect_02: " + rowMajor(P2) + "\n" +
             "S_rect_03: " + numbers(size, 2) + "\nR_rect_03: " + rowMajor(Eigen::Matrix3d::Identity()) +
             "\nP_rect_03: " + rowMajor(P3) + "\n");
-  Eigen::Isometry3d T_cam0_velo = seq.calib.T_cam_velo;
+  Eigen::Isometry3d T_cam0_velo = seq.rig.T_cam_lidar;
   T_cam0_velo.pretranslate(-cam.left_offset);
   writeText(date / "calib_velo_to_cam.txt", "calib_time: written by listereo\nR: " +
                                                 rowMajor(T_cam0_velo.linear()) + "\nT: " +
@@ -306,7 +306,7 @@ void writeKittiRawDrive(const std::string& date_dir, const std::string& drive_na
     writeImage(drive / "image_03/data" / frameName(i, ".png"), f.right);
     if (scans) {
       fs::create_directories(drive / "velodyne_points/data");
-      VelodyneScan bin;
+      LidarScan bin;
       bin.xyzi = f.scan.xyzi;
       writeVelodyneBin((drive / "velodyne_points/data" / frameName(i, ".bin")).string(), bin);
     }
@@ -354,9 +354,9 @@ KittiObjectFrame loadKittiObjectFrame(const KittiObjectFiles& files, std::int64_
   KittiObjectFrame o;
   o.frame.stamp_ns = stamp_ns;
   o.frame.left = readColor(files.left, {}, "");
-  o.calib = loadKittiObjectCalib(files.calib, o.frame.left.size());
+  o.rig = loadKittiObjectCalib(files.calib, o.frame.left.size());
   o.frame.right = readColor(files.right, o.frame.left.size(), "the left image " + files.left);
-  o.frame.scan.xyzi = readVelodyneBin(files.velodyne).xyzi;
+  o.frame.scan = readVelodyneBin(files.velodyne);
   return o;
 }
 

@@ -39,7 +39,7 @@ void writePng16(const std::string& path, const cv::Mat& value, const char* what)
 
 }  // namespace
 
-VelodyneScan readVelodyneBin(const std::string& path) {
+LidarScan readVelodyneBin(const std::string& path) {
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw std::runtime_error("cannot open Velodyne scan " + path);
   const std::streamoff bytes = in.tellg();
@@ -47,7 +47,7 @@ VelodyneScan readVelodyneBin(const std::string& path) {
   if (bytes % kPointBytes != 0)
     throw std::runtime_error(path + ": size " + std::to_string(bytes) +
                              " bytes is not a multiple of 16 (x, y, z, reflectance float32): truncated or not a KITTI .bin");
-  VelodyneScan scan;
+  LidarScan scan;
   scan.xyzi.resize(static_cast<std::size_t>(bytes / sizeof(float)));
   in.seekg(0);
   if (!in.read(reinterpret_cast<char*>(scan.xyzi.data()), bytes))
@@ -55,7 +55,7 @@ VelodyneScan readVelodyneBin(const std::string& path) {
   return scan;
 }
 
-void writeVelodyneBin(const std::string& path, const VelodyneScan& scan) {
+void writeVelodyneBin(const std::string& path, const LidarScan& scan) {
   std::ofstream out(path, std::ios::binary);
   out.write(reinterpret_cast<const char*>(scan.xyzi.data()),
             static_cast<std::streamsize>(scan.xyzi.size() * sizeof(float)));

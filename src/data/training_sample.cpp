@@ -29,16 +29,16 @@ void requireDepth(const cv::Mat& m, const cv::Size& size, const char* what, std:
 
 }  // namespace
 
-TrainingSample makeTrainingSample(const StereoLidarFrame& frame, const KittiStereoCalib& calib,
+TrainingSample makeTrainingSample(const StereoLidarFrame& frame, const StereoLidarRig& rig,
                                   const ProjectionOptions& projection) {
-  const cv::Size size = calib.camera.size;
+  const cv::Size size = rig.camera.size;
   requireImage(frame.left, size, "left image", frame.stamp_ns);
   requireImage(frame.right, size, "right image", frame.stamp_ns);
   TrainingSample s;
   s.stamp_ns = frame.stamp_ns;
   s.left = frame.left;
   s.right = frame.right;
-  s.camera = calib.camera;
+  s.camera = rig.camera;
   if (!(s.focalBaseline() > 0))
     throw std::invalid_argument("training sample at stamp " + std::to_string(frame.stamp_ns) +
                                 ": f*B must be positive (check the right camera_info P(0,3))");
@@ -50,7 +50,7 @@ TrainingSample makeTrainingSample(const StereoLidarFrame& frame, const KittiSter
     ProjectionOptions with_ring = projection;
     with_ring.with_intensity = true;
     const SparseDepth projected =
-        projectToSparseDepth(PointBuffer::fromFloats(xyzr.data(), frame.scan.size()), calib.T_cam_velo, calib.camera,
+        projectToSparseDepth(PointBuffer::fromFloats(xyzr.data(), frame.scan.size()), rig.T_cam_lidar, rig.camera,
                              with_ring);
     s.sparse = projected.depth;
     projected.intensity.convertTo(s.rings, CV_16UC1);

@@ -14,23 +14,23 @@
 namespace listereo::eval {
 namespace {
 
-cv::Mat sparseOf(const StereoLidarFrame& f, const KittiStereoCalib& calib, const ProjectionOptions& opt) {
+cv::Mat sparseOf(const StereoLidarFrame& f, const StereoLidarRig& rig, const ProjectionOptions& opt) {
   if (!f.scan.xyzi.empty())
-    return projectToSparseDepth(PointBuffer::fromFloats(f.scan.xyzi.data(), f.scan.size()), calib.T_cam_velo,
-                                calib.camera, opt)
+    return projectToSparseDepth(PointBuffer::fromFloats(f.scan.xyzi.data(), f.scan.size()), rig.T_cam_lidar,
+                                rig.camera, opt)
         .depth;
   if (!f.depth_sparse.empty()) return f.depth_sparse;
   throw std::invalid_argument("frame has neither a LiDAR scan nor a sparse depth image");
 }
 
 // The input a method gets and the withheld returns, by the frame's hold-out.
-HeldOutSplit splitOf(const StereoLidarFrame& f, const KittiStereoCalib& calib, const HoldoutSpec& spec,
+HeldOutSplit splitOf(const StereoLidarFrame& f, const StereoLidarRig& rig, const HoldoutSpec& spec,
                      const ProjectionOptions& projection, RingSplitInfo& rings) {
-  if (!spec.needsScan()) return holdOut(sparseOf(f, calib, projection), spec);
+  if (!spec.needsScan()) return holdOut(sparseOf(f, rig, projection), spec);
   if (f.scan.xyzi.empty())
     throw std::invalid_argument("hold-out " + spec.str() + " withholds laser rings, but the frame has no scan, only a " +
                                 "sparse depth image: use rows:K or pixels:F for such data");
-  return holdOutRings(f.scan, spec, calib.T_cam_velo, calib.camera, projection, &rings);
+  return holdOutRings(f.scan, spec, rig.T_cam_lidar, rig.camera, projection, &rings);
 }
 
 // |pred - target| [m] at the target pixels, coloured (0 m blue ... >= 5 m red), dilated to be visible.
@@ -68,9 +68,9 @@ HoldoutSpec holdoutOf(const StereoLidarFrame& frame, const EvalOptions& options)
   return frame.depth_gt.empty() ? options.held_out : HoldoutSpec::parse("none");
 }
 
-cv::Mat methodInput(const StereoLidarFrame& frame, const KittiStereoCalib& calib, const EvalOptions& options) {
+cv::Mat methodInput(const StereoLidarFrame& frame, const StereoLidarRig& rig, const EvalOptions& options) {
   RingSplitInfo rings;
-  return splitOf(frame, calib, holdoutOf(frame, options), options.pipeline.projection, rings).input;
+  return splitOf(frame, rig, holdoutOf(frame, options), options.pipeline.projection, rings).input;
 }
 
 const char* protocolName(Protocol p) { return p == Protocol::GroundTruth ? "ground_truth" : "held_out_lidar"; }
@@ -89,8 +89,8 @@ Evaluator::Evaluator(std::vector<std::unique_ptr<DepthMethod>> methods, EvalOpti
     if (!(los > 0 && los <= 1)) throw std::invalid_argument("Evaluator: LoS must be in (0, 1], got " + std::to_string(los));
 }
 
-void Evaluator::addFrame(const StereoLidarFrame& frame, const KittiStereoCalib& calib, const FrameSource& source) {
-  const cv::Size size = calib.camera.size;
+void Evaluator::addFrame(const StereoLidarFrame& frame, const StereoLidarRig& rig, const FrameSource& source) {
+  const cv::Size size = rig.camera.size;
   if (frame.left.size() != size || frame.right.size() != size)
     throw std::invalid_argument("frame images are not the calibrated size " + std::to_string(size.width) + "x" +
                                 std::to_string(size.height));
@@ -104,7 +104,7 @@ void Evaluator::addFrame(const StereoLidarFrame& frame, const KittiStereoCalib& 
   info.holdout = holdoutOf(frame, options_);
   info.seen_in_training = std::find(options_.seen_in_training.begin(), options_.seen_in_training.end(), source.name) !=
                           options_.seen_in_training.end();
-  const HeldOutSplit split = splitOf(frame, calib, info.holdout, options_.pipeline.projection, info.rings);
+  const HeldOutSplit split = splitOf(frame, rig, info.holdout, options_.pipeline.projection, info.rings);
   const cv::Mat available = split.input, target = has_gt ? frame.depth_gt : split.target;
   info.target_pixels = static_cast<std::size_t>(cv::countNonZero(target > 0));
   if (info.target_pixels == 0)
@@ -125,7 +125,7 @@ void Evaluator::addFrame(const StereoLidarFrame& frame, const KittiStereoCalib& 
     for (const auto& g : options_.gap_bins) gap_targets.push_back(targetWithin(target, gap_px, g));
     for (auto& m : methods_) {
       const auto t0 = std::chrono::steady_clock::now();
-      const cv::Mat pred = m->complete({frame.left, frame.right, input, calib.camera});
+      const cv::Mat pred = m->complete({frame.left, frame.right, input, rig.camera});
       const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       if (pred.type() != CV_32FC1 || pred.size() != size)
         throw std::runtime_error("method " + m->name() + " returned an image of the wrong type or size");

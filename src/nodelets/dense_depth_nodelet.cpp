@@ -481,7 +481,7 @@ void DenseDepthNodelet::processSet(const InputSet& in) {
     if (!lookupExtrinsic(in.cloud->header.frame_id, in.left->header.frame_id, in.cloud->header.stamp, T_cam_lidar))
       return;
     stats.tf_ms = std::chrono::duration<float, std::milli>(Clock::now() - t_tf).count();
-    result = &processor_->process(left, right, points, T_cam_lidar, camera);
+    result = &processor_->process(left, right, points, StereoLidarRig{camera, T_cam_lidar});
     const ProjectionCounts& c = result->counts;
     if (c.total == 0 && throttle("empty cloud"))
       NODELET_WARN("empty cloud (0 points): this frame's depth comes from stereo alone");

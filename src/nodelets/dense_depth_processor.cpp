@@ -29,14 +29,13 @@ void DenseDepthProcessor::setPipeline(const PipelineOptions& pipeline) {
 }
 
 const DenseDepthResult& DenseDepthProcessor::process(const cv::Mat& left, const cv::Mat& right,
-                                                     const PointBuffer& points, const Eigen::Isometry3d& T_cam_lidar,
-                                                     const StereoCamera& camera) {
+                                                     const PointBuffer& points, const StereoLidarRig& rig) {
   const auto t0 = Clock::now();
-  projectToSparseDepth(points, T_cam_lidar, camera, projection_, sparse_buffer_);
+  projectToSparseDepth(points, rig.T_cam_lidar, rig.camera, projection_, sparse_buffer_);
   result_.timings.projection_ms = msSince(t0);
   result_.counts = sparse_buffer_.counts;
   result_.sparse = sparse_buffer_.depth;
-  infer(left, right, camera, horizonRow(camera, T_cam_lidar));
+  infer(left, right, rig.camera, horizonRow(rig.camera, rig.T_cam_lidar));
   return result_;
 }
 

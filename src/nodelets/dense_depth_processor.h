@@ -12,6 +12,7 @@
 #include "listereo/core/projection.h"
 #include "listereo/core/scan_coverage.h"
 #include "listereo/core/stereo_camera.h"
+#include "listereo/core/stereo_lidar_rig.h"
 #include "listereo/net/engine.h"
 #include "sky_fallback.h"
 
@@ -41,10 +42,10 @@ class DenseDepthProcessor {
   DenseDepthProcessor(std::unique_ptr<net::Engine> engine, ProjectionOptions projection,
                       AboveScanMaskOptions above_scan = {});
 
-  /// Projects `points` (p_cam = T_cam_lidar * p_lidar) into the left camera, then infers.
+  /// Projects `points` (p_cam = rig.T_cam_lidar * p_lidar) into the left camera, then infers.
   /// @throws std::invalid_argument for images that do not match the camera size.
   const DenseDepthResult& process(const cv::Mat& left, const cv::Mat& right, const PointBuffer& points,
-                                  const Eigen::Isometry3d& T_cam_lidar, const StereoCamera& camera);
+                                  const StereoLidarRig& rig);
 
   /// The same for data whose LiDAR comes as a sparse depth image (CV_32FC1 [m], 0 = none).
   const DenseDepthResult& processSparse(const cv::Mat& left, const cv::Mat& right, const cv::Mat& sparse,

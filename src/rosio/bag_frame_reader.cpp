@@ -79,10 +79,10 @@ std::string describe(const ros::Time& t) {
 }
 
 /// The calibration of one bag: cameras from camera_info (cached while P and size do not
-/// change), T_cam_velo from its static transforms.
-class BagCalibration {
+/// change), T_cam_lidar from its static transforms.
+class BagRig {
  public:
-  BagCalibration(rosbag::Bag& bag, const std::string& path, const std::string& tf_topic) : path_(path) {
+  BagRig(rosbag::Bag& bag, const std::string& path, const std::string& tf_topic) : path_(path) {
     rosbag::View view(bag, rosbag::TopicQuery(tf_topic));
     for (const rosbag::MessageInstance& m : view) {
       const auto tf = m.instantiate<tf2_msgs::TFMessage>();
@@ -91,23 +91,23 @@ class BagCalibration {
     }
   }
 
-  const KittiStereoCalib& get(const CameraInfo& left, const CameraInfo& right, const std::string& lidar_frame,
+  const StereoLidarRig& get(const CameraInfo& left, const CameraInfo& right, const std::string& lidar_frame,
                               bool lidar_pose_required) {
     if (!valid_ || left.P != left_.P || right.P != right_.P || left.width != left_.width ||
         left.height != left_.height || right.width != right_.width || right.height != right_.height ||
         lidar_frame != lidar_frame_ || left.header.frame_id != left_.header.frame_id) {
       try {
-        calib_.camera = stereoCameraFromInfos(left, right);
+        rig_.camera = stereoCameraFromInfos(left, right);
       } catch (const std::invalid_argument& e) {
         throw std::runtime_error("bag " + path_ + ": " + e.what());
       }
-      calib_.T_cam_velo = lidarPose(left.header.frame_id, lidar_frame, lidar_pose_required);
+      rig_.T_cam_lidar = lidarPose(left.header.frame_id, lidar_frame, lidar_pose_required);
       left_ = left;
       right_ = right;
       lidar_frame_ = lidar_frame;
       valid_ = true;
     }
-    return calib_;
+    return rig_;
   }
 
  private:
@@ -127,7 +127,7 @@ class BagCalibration {
   bool valid_ = false;
   CameraInfo left_, right_;
   std::string lidar_frame_;
-  KittiStereoCalib calib_;
+  StereoLidarRig rig_;
 };
 
 /// topic -> datatypes of its connections.
@@ -175,7 +175,7 @@ class BagPass {
   BagPass(const BagReaderOptions& options, const std::string& path, rosbag::Bag& bag, const std::string& lidar_topic,
           bool attach_sparse, bool attach_gt, BagReadSummary& summary)
       : o_(options), path_(path), bag_(bag), lidar_topic_(lidar_topic), attach_sparse_(attach_sparse),
-        attach_gt_(attach_gt), summary_(summary), calibration_(bag, path, options.topics.tf_static),
+        attach_gt_(attach_gt), summary_(summary), bag_rig_(bag, path, options.topics.tf_static),
         sync_(options.sync) {
     sync_.connectInput(left_, left_info_, right_, right_info_, lidar_);
     sync_.registerCallback([this](const sensor_msgs::ImageConstPtr& l, const sensor_msgs::CameraInfoConstPtr& li,
@@ -269,31 +269,31 @@ class BagPass {
   void deliver(const SyncedSet& s, const BagFrameReader::FrameCallback& callback) {
     const ros::Time stamp = s.left->header.stamp;
     const std::string lidar_frame = s.cloud ? s.cloud->header.frame_id : o_.lidar_frame;
-    const KittiStereoCalib& calib = calibration_.get(*s.left_info, *s.right_info, lidar_frame, s.cloud != nullptr);
+    const StereoLidarRig& rig = bag_rig_.get(*s.left_info, *s.right_info, lidar_frame, s.cloud != nullptr);
     StereoLidarFrame frame;
     frame.stamp_ns = nsFromRosTime(stamp);
     try {
       frame.left = colorImageFromMsg(*s.left);
       frame.right = colorImageFromMsg(*s.right);
-      requireSize(frame.left, calib, "left image");
-      requireSize(frame.right, calib, "right image");
+      requireSize(frame.left, rig, "left image");
+      requireSize(frame.right, rig, "right image");
       if (s.cloud) frame.scan = lidarScanFromCloud(*s.cloud);
       if (s.depth_sparse) frame.depth_sparse = depthImageFromMsg(*s.depth_sparse);
       if (s.depth_gt) frame.depth_gt = depthImageFromMsg(*s.depth_gt);
-      if (!frame.depth_sparse.empty()) requireSize(frame.depth_sparse, calib, "sparse depth image");
-      if (!frame.depth_gt.empty()) requireSize(frame.depth_gt, calib, "ground-truth depth image");
+      if (!frame.depth_sparse.empty()) requireSize(frame.depth_sparse, rig, "sparse depth image");
+      if (!frame.depth_gt.empty()) requireSize(frame.depth_gt, rig, "ground-truth depth image");
     } catch (const std::invalid_argument& e) {
       throw std::runtime_error("bag " + path_ + ", frame at " + describe(stamp) + ": " + e.what());
     }
     ++summary_.frames;
-    callback(frame, calib);
+    callback(frame, rig);
   }
 
-  static void requireSize(const cv::Mat& m, const KittiStereoCalib& calib, const std::string& what) {
-    if (m.size() != calib.camera.size)
+  static void requireSize(const cv::Mat& m, const StereoLidarRig& rig, const std::string& what) {
+    if (m.size() != rig.camera.size)
       throw std::invalid_argument(what + " is " + std::to_string(m.cols) + "x" + std::to_string(m.rows) +
-                                  " but camera_info says " + std::to_string(calib.camera.size.width) + "x" +
-                                  std::to_string(calib.camera.size.height));
+                                  " but camera_info says " + std::to_string(rig.camera.size.width) + "x" +
+                                  std::to_string(rig.camera.size.height));
   }
 
   const BagReaderOptions& o_;
@@ -302,7 +302,7 @@ class BagPass {
   std::string lidar_topic_;
   bool attach_sparse_, attach_gt_;
   BagReadSummary& summary_;
-  BagCalibration calibration_;
+  BagRig bag_rig_;
   BagMessageFilter<Image> left_, right_;
   BagMessageFilter<CameraInfo> left_info_, right_info_;
   BagMessageFilter<Lidar> lidar_;
@@ -385,8 +385,8 @@ std::vector<BagReadSummary> BagFrameReader::read(const std::vector<std::string>&
 
 StereoLidarSequence BagFrameReader::readSequence(const std::string& path) const {
   StereoLidarSequence seq;
-  read(path, [&](const StereoLidarFrame& f, const KittiStereoCalib& calib) {
-    if (seq.frames.empty()) seq.calib = calib;
+  read(path, [&](const StereoLidarFrame& f, const StereoLidarRig& rig) {
+    if (seq.frames.empty()) seq.rig = rig;
     seq.frames.push_back(f);
   });
   return seq;

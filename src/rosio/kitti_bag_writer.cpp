@@ -47,7 +47,7 @@ void requireImage(const cv::Mat& m, int type, const cv::Size& size, const std::s
     throw std::invalid_argument("KittiBagWriter: " + what + " is " + std::to_string(m.cols) + "x" +
                                 std::to_string(m.rows) + " type " + std::to_string(m.type()) + ", expected " +
                                 std::to_string(size.width) + "x" + std::to_string(size.height) + " type " +
-                                std::to_string(type) + " (calib.camera.size)");
+                                std::to_string(type) + " (rig.camera.size)");
 }
 
 std_msgs::Header header(const std::string& frame_id, const ros::Time& stamp, std::uint32_t seq) {
@@ -62,7 +62,7 @@ std_msgs::Header header(const std::string& frame_id, const ros::Time& stamp, std
 
 struct KittiBagWriter::Impl {
   std::string path, partial_path;
-  KittiStereoCalib calib;
+  StereoLidarRig rig;
   rosbag::Bag bag;
   bool open = false;
   std::size_t frames = 0;
@@ -70,13 +70,13 @@ struct KittiBagWriter::Impl {
 
   void writeStaticTransforms(const ros::Time& stamp) {
     tf2_msgs::TFMessage tf;
-    tf.transforms.push_back(transformMsg(calib.T_cam_velo, names::kLeftFrame, names::kVeloFrame, stamp));
+    tf.transforms.push_back(transformMsg(rig.T_cam_lidar, names::kLeftFrame, names::kVeloFrame, stamp));
     Eigen::Isometry3d T_left_right = Eigen::Isometry3d::Identity();
-    T_left_right.translation() = Eigen::Vector3d(calib.camera.baseline, 0, 0);  // right camera at +x
+    T_left_right.translation() = Eigen::Vector3d(rig.camera.baseline, 0, 0);  // right camera at +x
     tf.transforms.push_back(transformMsg(T_left_right, names::kLeftFrame, names::kRightFrame, stamp));
     // REP 105's vehicle frame, at the Velodyne with its axes (x forward, z up): base_link is the root,
     // so rviz and the tools can use it as the fixed frame. (KITTI's Velodyne is 1.73 m above the road.)
-    tf.transforms.push_back(transformMsg(calib.T_cam_velo.inverse(), names::kBaseFrame, names::kLeftFrame, stamp));
+    tf.transforms.push_back(transformMsg(rig.T_cam_lidar.inverse(), names::kBaseFrame, names::kLeftFrame, stamp));
     bag.write(names::kTfStatic, stamp, tf, latchedConnectionHeader<tf2_msgs::TFMessage>(names::kTfStatic));
   }
 
@@ -92,12 +92,12 @@ struct KittiBagWriter::Impl {
   }
 };
 
-KittiBagWriter::KittiBagWriter(const std::string& path, const KittiStereoCalib& calib, BagCompression compression)
+KittiBagWriter::KittiBagWriter(const std::string& path, const StereoLidarRig& rig, BagCompression compression)
     : impl_(std::make_unique<Impl>()) {
   impl_->path = path;
   impl_->partial_path = path + ".partial";
-  impl_->calib = calib;
-  if (calib.camera.fx <= 0 || calib.camera.size.empty() || calib.camera.baseline <= 0)
+  impl_->rig = rig;
+  if (rig.camera.fx <= 0 || rig.camera.size.empty() || rig.camera.baseline <= 0)
     throw std::invalid_argument("KittiBagWriter: calibration has no camera (fx, size and baseline must be positive)");
   try {
     impl_->bag.open(impl_->partial_path, rosbag::bagmode::Write);
@@ -113,7 +113,7 @@ KittiBagWriter::~KittiBagWriter() { impl_->discard(); }
 void KittiBagWriter::write(const StereoLidarFrame& frame) {
   Impl& d = *impl_;
   if (!d.open) throw std::logic_error("KittiBagWriter::write after close() of " + d.path);
-  const cv::Size size = d.calib.camera.size;
+  const cv::Size size = d.rig.camera.size;
   requireImage(frame.left, CV_8UC3, size, "left image");
   requireImage(frame.right, CV_8UC3, size, "right image");
   if (!frame.depth_sparse.empty()) requireImage(frame.depth_sparse, CV_32FC1, size, "depth_sparse");
@@ -135,9 +135,9 @@ void KittiBagWriter::write(const StereoLidarFrame& frame) {
 
   try {
     if (d.frames == 0) d.writeStaticTransforms(stamp);
-    d.bag.write(names::kLeftInfo, stamp, cameraInfoFromStereo(d.calib.camera, false, left_header));
+    d.bag.write(names::kLeftInfo, stamp, cameraInfoFromStereo(d.rig.camera, false, left_header));
     d.bag.write(names::kLeftImage, stamp, colorImageToMsg(frame.left, left_header));
-    d.bag.write(names::kRightInfo, stamp, cameraInfoFromStereo(d.calib.camera, true, right_header));
+    d.bag.write(names::kRightInfo, stamp, cameraInfoFromStereo(d.rig.camera, true, right_header));
     d.bag.write(names::kRightImage, stamp, colorImageToMsg(frame.right, right_header));
     if (frame.scan.size() > 0) d.bag.write(names::kCloud, stamp, cloud);
     if (!frame.depth_sparse.empty())
@@ -173,6 +173,6 @@ std::size_t KittiBagWriter::framesWritten() const { return impl_->frames; }
 
 const std::string& KittiBagWriter::path() const { return impl_->path; }
 
-const KittiStereoCalib& KittiBagWriter::calibration() const { return impl_->calib; }
+const StereoLidarRig& KittiBagWriter::rig() const { return impl_->rig; }
 
 }  // namespace listereo::rosio

@@ -12,12 +12,12 @@ namespace {
 namespace fs = std::filesystem;
 
 /// Same rig up to the digits a calibration file prints.
-bool sameCalibration(const KittiStereoCalib& a, const KittiStereoCalib& b) {
+bool sameRig(const StereoLidarRig& a, const StereoLidarRig& b) {
   const StereoCamera &x = a.camera, &y = b.camera;
   constexpr double kTol = 1e-9;
   return x.size == y.size && std::abs(x.fx - y.fx) < kTol && std::abs(x.fy - y.fy) < kTol &&
          std::abs(x.cx - y.cx) < kTol && std::abs(x.cy - y.cy) < kTol && std::abs(x.baseline - y.baseline) < kTol &&
-         std::abs(x.doffs - y.doffs) < kTol && (a.T_cam_velo.matrix() - b.T_cam_velo.matrix()).cwiseAbs().maxCoeff() < kTol;
+         std::abs(x.doffs - y.doffs) < kTol && (a.T_cam_lidar.matrix() - b.T_cam_lidar.matrix()).cwiseAbs().maxCoeff() < kTol;
 }
 
 void count(const StereoLidarFrame& f, ImportReport& r) {
@@ -49,7 +49,7 @@ ImportReport importKittiRawDrive(const KittiRawDrive& drive, const std::string& 
 
   ImportReport r;
   r.bag = bag_path;
-  KittiBagWriter writer(bag_path, drive.calib, options.compression);
+  KittiBagWriter writer(bag_path, drive.rig, options.compression);
   for (const int i : selected) {
     const StereoLidarFrame f = loadKittiRawFrame(drive, i);
     try {
@@ -72,11 +72,11 @@ ImportReport importKittiObjectFrames(const std::vector<KittiObjectFiles>& frames
   KittiObjectFrame first = loadKittiObjectFrame(frames.front(), kObjectStamp0);
   ImportReport r;
   r.bag = bag_path;
-  KittiBagWriter writer(bag_path, first.calib, options.compression);
+  KittiBagWriter writer(bag_path, first.rig, options.compression);
   for (std::size_t k = 0; k < frames.size(); ++k) {
     const KittiObjectFrame o =
         k == 0 ? std::move(first) : loadKittiObjectFrame(frames[k], kObjectStamp0 + static_cast<std::int64_t>(k) * kObjectPeriod);
-    if (k > 0 && !sameCalibration(o.calib, writer.calibration()))
+    if (k > 0 && !sameRig(o.rig, writer.rig()))
       throw std::runtime_error("KITTI object frame " + frames[k].id + " (" + frames[k].calib +
                                ") has another calibration than frame " + frames.front().id +
                                ": a bag holds one rig, write these frames to separate bags");

@@ -32,7 +32,7 @@ void SimConfig::validate() const {
 
 Generator::Generator(const SimConfig& config) : config_(config) {
   config_.validate();
-  calib_ = kittiLikeRig(config_.camera);
+  rig_ = kittiLikeRig(config_.camera);
   Rng rng(hashMix(config_.seed, kTrajectory));
   trajectory_.speed = rng.uniform(6, 12);
   trajectory_.sway_amplitude = rng.uniform(0.05, 0.25);
@@ -58,7 +58,7 @@ SimFrame Generator::frame(int index) const {
                             std::to_string(config_.frames) + ")");
   const double t = index / config_.rate_hz;
   const SceneSnapshot snapshot(scene_, t);
-  const StereoCamera& cam = calib_.camera;
+  const StereoCamera& cam = rig_.camera;
   SimFrame out;
   out.T_world_cam = trajectory_.cameraPose(t);
 
@@ -74,17 +74,17 @@ SimFrame Generator::frame(int index) const {
   render.noise_key = hashMix(config_.seed, static_cast<std::uint64_t>(index), kRightNoise);
   renderView(snapshot, right, render, out.frame.right);
 
-  const Eigen::Isometry3d T_world_velo = out.T_world_cam * calib_.T_cam_velo;  // p_world = T_wc * T_cv * p_velo
-  out.frame.scan = scanLidar(snapshot, config_.lidar, T_world_velo,
+  const Eigen::Isometry3d T_world_lidar = out.T_world_cam * rig_.T_cam_lidar;  // p_world = T_wc * T_cl * p_lidar
+  out.frame.scan = scanLidar(snapshot, config_.lidar, T_world_lidar,
                              hashMix(config_.seed, static_cast<std::uint64_t>(index), kLidarNoise), config_.threads);
   ProjectionOptions projection;
   projection.min_range = config_.lidar.min_range;
   projection.max_range = config_.lidar.max_range;
   out.frame.depth_sparse =
-      projectToSparseDepth(PointBuffer::fromFloats(out.frame.scan.xyzi.data(), out.frame.scan.size()), calib_.T_cam_velo,
+      projectToSparseDepth(PointBuffer::fromFloats(out.frame.scan.xyzi.data(), out.frame.scan.size()), rig_.T_cam_lidar,
                            cam, projection)
           .depth;
-  out.depth_semi_dense = semiDenseGroundTruth(out.depth_dense, cam, calib_.T_cam_velo, config_.lidar, config_.threads);
+  out.depth_semi_dense = semiDenseGroundTruth(out.depth_dense, cam, rig_.T_cam_lidar, config_.lidar, config_.threads);
   out.frame.depth_gt = config_.ground_truth == GroundTruth::Dense ? out.depth_dense : out.depth_semi_dense;
   out.frame.stamp_ns = stamp(index);
   return out;

@@ -60,8 +60,8 @@ void writePng(const std::string& path, const cv::Mat& image) {
 
 }  // namespace
 
-void writeKittiRawCalib(const std::string& date_dir, const KittiStereoCalib& calib) {
-  const StereoCamera& cam = calib.camera;
+void writeKittiRawCalib(const std::string& date_dir, const StereoLidarRig& rig) {
+  const StereoCamera& cam = rig.camera;
   const Eigen::Matrix3d K = cam.K();
   Eigen::Matrix3d K_right = K;
   K_right(0, 2) = cam.cx - cam.doffs;
@@ -93,10 +93,10 @@ void writeKittiRawCalib(const std::string& date_dir, const KittiStereoCalib& cal
   if (!c.flush()) throw std::runtime_error("cannot write " + date_dir + "/calib_cam_to_cam.txt");
 
   // KITTI's chain is p_cam2 = R_rect_00 * (R p_velo + T) + left_offset; here R_rect_00 = I.
-  const Eigen::Vector3d T = calib.T_cam_velo.translation() - cam.left_offset;
+  const Eigen::Vector3d T = rig.T_cam_lidar.translation() - cam.left_offset;
   std::ofstream v = openText(date_dir + "/calib_velo_to_cam.txt");
   v << "calib_time: synthetic (listereo_sim)\n"
-    << "R: " << numbers(rowMajor(calib.T_cam_velo.linear())) << "\n"
+    << "R: " << numbers(rowMajor(rig.T_cam_lidar.linear())) << "\n"
     << "T: " << numbers({T.x(), T.y(), T.z()}) << "\n"
     << "delta_f: " << numbers({0, 0}) << "\n"
     << "delta_c: " << numbers({0, 0}) << "\n";
@@ -104,8 +104,8 @@ void writeKittiRawCalib(const std::string& date_dir, const KittiStereoCalib& cal
 }
 
 KittiFolderWriter::KittiFolderWriter(const std::string& date_dir, const std::string& drive,
-                                     const KittiStereoCalib& calib, double rate_hz)
-    : calib_(calib), drive_dir_(date_dir + "/" + drive) {
+                                     const StereoLidarRig& rig, double rate_hz)
+    : rig_(rig), drive_dir_(date_dir + "/" + drive) {
   if (drive.empty() || drive.find('/') != std::string::npos)
     throw std::invalid_argument("KittiFolderWriter: drive name \"" + drive + "\" must be one non-empty folder name");
   if (!(rate_hz > 0)) throw std::invalid_argument("KittiFolderWriter: rate_hz must be positive");
@@ -116,7 +116,7 @@ KittiFolderWriter::KittiFolderWriter(const std::string& date_dir, const std::str
     fs::create_directories(drive_dir_ + "/" + sub, ec);
     if (ec) throw std::runtime_error("cannot create " + drive_dir_ + "/" + sub + ": " + ec.message());
   }
-  writeKittiRawCalib(date_dir, calib_);
+  writeKittiRawCalib(date_dir, rig_);
   stamps_left_ = openText(drive_dir_ + "/image_02/timestamps.txt");
   stamps_right_ = openText(drive_dir_ + "/image_03/timestamps.txt");
   stamps_velo_ = openText(drive_dir_ + "/velodyne_points/timestamps.txt");
@@ -133,7 +133,7 @@ KittiFolderWriter::~KittiFolderWriter() {
 }
 
 void KittiFolderWriter::write(const StereoLidarFrame& f) {
-  const cv::Size size = calib_.camera.size;
+  const cv::Size size = rig_.camera.size;
   requireImage(f.left, CV_8UC3, size, "left image");
   requireImage(f.right, CV_8UC3, size, "right image");
   if (!f.depth_sparse.empty()) requireImage(f.depth_sparse, CV_32FC1, size, "depth_sparse");
@@ -142,7 +142,7 @@ void KittiFolderWriter::write(const StereoLidarFrame& f) {
   writePng(drive_dir_ + "/image_02/data/" + png, f.left);
   writePng(drive_dir_ + "/image_03/data/" + png, f.right);
   if (!f.scan.xyzi.empty()) {
-    VelodyneScan scan;
+    LidarScan scan;
     scan.xyzi = f.scan.xyzi;
     writeVelodyneBin(drive_dir_ + "/velodyne_points/data/" + frameName(frames_, ".bin"), scan);
   }

@@ -48,16 +48,16 @@ void CameraOptions::validate() const {
   if (!std::isfinite(cx) || !std::isfinite(cy)) fail("principal point must be finite");
 }
 
-KittiStereoCalib kittiLikeRig(const CameraOptions& cam) {
+StereoLidarRig kittiLikeRig(const CameraOptions& cam) {
   cam.validate();
   ProjectionMatrix P2, P3;
   P2 << cam.fx, 0, cam.cx, cam.fx * kKittiCam2Offset, 0, cam.fx, cam.cy, 0, 0, 0, 1, 0;
   P3 = P2;
   P3(0, 3) = cam.fx * (kKittiCam2Offset - cam.baseline);
-  KittiStereoCalib calib;
-  calib.camera = StereoCamera::fromProjections(P2, P3, cam.size, cam.size);
-  calib.T_cam_velo = kittiCamFromVelo(calib.camera, Eigen::Matrix3d::Identity(), kittiCam0FromVelo());
-  return calib;
+  StereoLidarRig rig;
+  rig.camera = StereoCamera::fromProjections(P2, P3, cam.size, cam.size);
+  rig.T_cam_lidar = kittiCamFromVelo(rig.camera, Eigen::Matrix3d::Identity(), kittiCam0FromVelo());
+  return rig;
 }
 
 Eigen::Isometry3d Trajectory::cameraPose(double t) const {

@@ -143,7 +143,7 @@ std::vector<std::unique_ptr<eval::DepthMethod>> makeMethods(const Args& a) {
   return m;
 }
 
-using FrameCallback = std::function<void(const StereoLidarFrame&, const KittiStereoCalib&, const eval::FrameSource&)>;
+using FrameCallback = std::function<void(const StereoLidarFrame&, const StereoLidarRig&, const eval::FrameSource&)>;
 
 // Every frame of the synthetic sequence and the bags, in order; returns what they were (for the report).
 std::string forEachFrame(const Args& args, const FrameCallback& add) {
@@ -158,7 +158,7 @@ std::string forEachFrame(const Args& args, const FrameCallback& add) {
     const sim::Generator gen(cfg);
     const std::string name = "synthetic seed " + std::to_string(cfg.seed);
     for (int i = 0; i < gen.frameCount(); ++i) {
-      add(gen.frame(i).frame, gen.calib(), {name, static_cast<std::size_t>(i)});
+      add(gen.frame(i).frame, gen.rig(), {name, static_cast<std::size_t>(i)});
       progress(i + 1, name);
     }
     source = "synthetic street, seed " + std::to_string(cfg.seed) + ", " + std::to_string(cfg.frames) + " frames";
@@ -175,8 +175,8 @@ std::string forEachFrame(const Args& args, const FrameCallback& add) {
       std::size_t n = 0;
       const std::string name = std::filesystem::path(bag).filename().string();
       try {
-        reader.read(bag, [&](const StereoLidarFrame& f, const KittiStereoCalib& calib) {
-          add(f, calib, {name, n});
+        reader.read(bag, [&](const StereoLidarFrame& f, const StereoLidarRig& rig) {
+          add(f, rig, {name, n});
           progress(++n, bag);
         });
       } catch (const std::exception& e) {
@@ -203,11 +203,11 @@ void addAdaptedMethods(Args& args) {
   if (std::none_of(args.methods.begin(), args.methods.end(), network))
     throw std::invalid_argument("--adapt needs a listereo:CHECKPOINT or listereo_raw:CHECKPOINT method to adapt");
   std::vector<data::TrainingSample> samples;
-  const std::string source = forEachFrame(args, [&](const StereoLidarFrame& f, const KittiStereoCalib& calib,
+  const std::string source = forEachFrame(args, [&](const StereoLidarFrame& f, const StereoLidarRig& rig,
                                                     const eval::FrameSource&) {
     try {
-      const cv::Mat input = eval::methodInput(f, calib, args.options);
-      samples.push_back(train::adaptationSample({f.left, f.right, input, calib.camera}));
+      const cv::Mat input = eval::methodInput(f, rig, args.options);
+      samples.push_back(train::adaptationSample({f.left, f.right, input, rig.camera}));
     } catch (const std::invalid_argument&) {
       // not scorable either: the scoring pass reports it (or stops)
     }
@@ -253,9 +253,9 @@ int main(int argc, char** argv) {
     std::size_t skipped = 0;
     // One frame that cannot be scored (a malformed message, a frame without a target) stops the run,
     // or, with --skip-bad-frames, is reported and left out.
-    auto add = [&](const StereoLidarFrame& f, const KittiStereoCalib& calib, const eval::FrameSource& src) {
+    auto add = [&](const StereoLidarFrame& f, const StereoLidarRig& rig, const eval::FrameSource& src) {
       try {
-        evaluator.addFrame(f, calib, src);
+        evaluator.addFrame(f, rig, src);
       } catch (const std::invalid_argument& e) {
         if (!args.skip_bad_frames)
           throw std::runtime_error(src.name + " frame " + std::to_string(src.index) + ": " + e.what() +

@@ -48,10 +48,10 @@ int main(int argc, char** argv) {
 
     const cv::Mat left = cv::imread(frame + "/left.png", cv::IMREAD_COLOR);
     if (left.empty()) throw std::runtime_error("cannot read " + frame + "/left.png");
-    const KittiStereoCalib calib = loadKittiObjectCalib(frame + "/calib.txt", left.size());
-    const VelodyneScan scan = readVelodyneBin(frame + "/lidar.bin");
+    const StereoLidarRig rig = loadKittiObjectCalib(frame + "/calib.txt", left.size());
+    const LidarScan scan = readVelodyneBin(frame + "/lidar.bin");
     const SparseDepth sparse =
-        projectToSparseDepth(PointBuffer::fromFloats(scan.xyzi.data(), scan.size()), calib.T_cam_velo, calib.camera, options);
+        projectToSparseDepth(PointBuffer::fromFloats(scan.xyzi.data(), scan.size()), rig.T_cam_lidar, rig.camera, options);
 
     fs::create_directories(out_dir);
     writeDepthPng(out_dir + "/sparse_depth.png", sparse.depth);
@@ -59,8 +59,8 @@ int main(int argc, char** argv) {
     cv::imwrite(out_dir + "/sparse_overlay.png", overlaySparseDepth(left, sparse.depth));
 
     const ProjectionCounts& c = sparse.counts;
-    std::cout << "camera: fx=" << calib.camera.fx << " px, baseline=" << calib.camera.baseline << " m, "
-              << calib.camera.size.width << "x" << calib.camera.size.height << "\n"
+    std::cout << "camera: fx=" << rig.camera.fx << " px, baseline=" << rig.camera.baseline << " m, "
+              << rig.camera.size.width << "x" << rig.camera.size.height << "\n"
               << "points: " << c.total << " total, " << c.in_image << " in the image, " << c.occluded
               << " occluded, " << c.behind << " behind the camera, " << c.outside_image << " outside the image, "
               << c.out_of_range << " out of range, " << c.non_finite << " non-finite\n"

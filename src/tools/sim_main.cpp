@@ -55,10 +55,10 @@ int main(int argc, char** argv) {
     if (!cl.bag_path.empty()) {
       const std::filesystem::path parent = std::filesystem::path(cl.bag_path).parent_path();
       if (!parent.empty()) std::filesystem::create_directories(parent);
-      bag = std::make_unique<rosio::KittiBagWriter>(cl.bag_path, generator.calib(), compression(cl.compression));
+      bag = std::make_unique<rosio::KittiBagWriter>(cl.bag_path, generator.rig(), compression(cl.compression));
     }
     if (!cl.kitti_dir.empty())
-      folder = std::make_unique<sim::KittiFolderWriter>(cl.kitti_dir, sim::kittiDriveName(cl.config), generator.calib(),
+      folder = std::make_unique<sim::KittiFolderWriter>(cl.kitti_dir, sim::kittiDriveName(cl.config), generator.rig(),
                                                         cl.config.rate_hz);
     const bool tty = isatty(STDERR_FILENO);
     const auto start = std::chrono::steady_clock::now();

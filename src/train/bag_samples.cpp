@@ -87,14 +87,14 @@ void addBagSamples(BagSamples& result, const std::vector<std::string>& bags, con
     bool rebuilt = false;
     const auto producer = [&](const data::SampleCache::Sink& sink) {
       out << "decoding " << bag << " into " << file << " ..." << std::endl;
-      reader.read(bag, [&](const StereoLidarFrame& frame, const KittiStereoCalib& calib) {
+      reader.read(bag, [&](const StereoLidarFrame& frame, const StereoLidarRig& rig) {
         if (stop_requested()) throw std::runtime_error("interrupted while decoding " + bag);
         ++frames;
         if (need_gt && frame.depth_gt.empty()) {
           ++skipped;
           return;
         }
-        sink(data::makeTrainingSample(frame, calib, projection));
+        sink(data::makeTrainingSample(frame, rig, projection));
       });
       if (frames == skipped)
         throw std::runtime_error("bag " + bag + ": none of its " + std::to_string(frames) +

@@ -53,9 +53,9 @@ std::vector<ValidationRecord> validate(net::LiStereoNet& model, const data::Samp
       frame.right = s.right;
       frame.depth_sparse = s.sparse;
       frame.depth_gt = s.gt;
-      KittiStereoCalib calib;
-      calib.camera = s.camera;
-      evaluator.addFrame(frame, calib);
+      StereoLidarRig rig;
+      rig.camera = s.camera;
+      evaluator.addFrame(frame, rig);
     }
     for (const auto& m : evaluator.summary())
       out.push_back({0, 0, m.method, protocolsOf(evaluator), m.frames, m.mean});

@@ -126,10 +126,10 @@ TEST(Baselines, RealKittiFrameWithHeldOutLidar) {
   // 80 % of the returns in, 20 % held out for scoring (fixed seed): every baseline gives finite
   // errors, and the complete ones beat nothing-at-all by far.
   const cv::Mat left = cv::imread(kFrame + "left.png"), right = cv::imread(kFrame + "right.png");
-  const auto calib = loadKittiObjectCalib(kFrame + "calib.txt", left.size());
+  const auto rig = loadKittiObjectCalib(kFrame + "calib.txt", left.size());
   const auto scan = readVelodyneBin(kFrame + "lidar.bin");
   const cv::Mat sparse =
-      projectToSparseDepth(PointBuffer::fromFloats(scan.xyzi.data(), scan.size()), calib.T_cam_velo, calib.camera).depth;
+      projectToSparseDepth(PointBuffer::fromFloats(scan.xyzi.data(), scan.size()), rig.T_cam_lidar, rig.camera).depth;
   cv::Mat input = sparse.clone(), held = cv::Mat::zeros(sparse.size(), CV_32FC1);
   std::mt19937 rng(42);
   for (int r = 0; r < sparse.rows; ++r)
@@ -140,7 +140,7 @@ TEST(Baselines, RealKittiFrameWithHeldOutLidar) {
       }
   const DepthMetrics nn = computeDepthMetrics(nearestFill(input), held);
   const DepthMetrics ip = computeDepthMetrics(ipBasicComplete(input), held);
-  const DepthMetrics sgbm = computeDepthMetrics(sgbmStereo(left, right, calib.camera).depth, held);
+  const DepthMetrics sgbm = computeDepthMetrics(sgbmStereo(left, right, rig.camera).depth, held);
   EXPECT_GT(nn.pixels, 3000u);
   for (const auto* m : {&nn, &ip, &sgbm}) {
     EXPECT_TRUE(std::isfinite(m->rmse_mm));
@@ -151,7 +151,7 @@ TEST(Baselines, RealKittiFrameWithHeldOutLidar) {
   EXPECT_GT(sgbm.coverage, 0.6);
   // SGBM leaves pixels invalid: the devkit's fill scores them from their row, below the full-miss figure.
   const DepthMetrics sgbm_strict =
-      computeDepthMetrics(sgbmStereo(left, right, calib.camera).depth, held, {}, MissPolicy::kAsError);
+      computeDepthMetrics(sgbmStereo(left, right, rig.camera).depth, held, {}, MissPolicy::kAsError);
   EXPECT_LT(sgbm.rmse_mm, 0.9 * sgbm_strict.rmse_mm);
   EXPECT_DOUBLE_EQ(sgbm.coverage, sgbm_strict.coverage);
   std::cout << "held-out RMSE [mm]: nn " << nn.rmse_mm << ", ip-basic " << ip.rmse_mm << ", sgbm " << sgbm.rmse_mm

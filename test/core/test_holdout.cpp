@@ -121,14 +121,14 @@ TEST(ScanRings, RealKittiScanHasItsSixtyFourRingsInScanOrder) {
 TEST(Holdout, RingSplitOfTheRealScanWithholdsWholeRingsAndSharesNoPixel) {
   const LidarScan scan = realScan();
   const cv::Size size(1242, 375);
-  const KittiStereoCalib calib = loadKittiObjectCalib(kFrame + "calib.txt", size);
+  const StereoLidarRig rig = loadKittiObjectCalib(kFrame + "calib.txt", size);
   ProjectionOptions proj;
   proj.min_range = 2.5;
   const ScanRings rings = assignRings(scan);
   for (const char* text : {"rings:4", "rings:2", "input-rings:4"}) {
     const HoldoutSpec spec = HoldoutSpec::parse(text);
     RingSplitInfo info;
-    const HeldOutSplit split = holdOutRings(scan, spec, calib.T_cam_velo, calib.camera, proj, &info);
+    const HeldOutSplit split = holdOutRings(scan, spec, rig.T_cam_lidar, rig.camera, proj, &info);
     EXPECT_EQ(cv::countNonZero((split.input > 0) & (split.target > 0)), 0) << text;
     EXPECT_GT(cv::countNonZero(split.target > 0), 3000) << text;
     EXPECT_EQ(info.rings, rings.count);
@@ -143,7 +143,7 @@ TEST(Holdout, RingSplitOfTheRealScanWithholdsWholeRingsAndSharesNoPixel) {
         if (rings.ring[i] == k) pts.insert(pts.end(), &scan.xyzi[4 * i], &scan.xyzi[4 * i] + 4);
       withheld += pts.size() / 4;
       const cv::Mat ring =
-          projectToSparseDepth(PointBuffer::fromFloats(pts.data(), pts.size() / 4), calib.T_cam_velo, calib.camera, proj)
+          projectToSparseDepth(PointBuffer::fromFloats(pts.data(), pts.size() / 4), rig.T_cam_lidar, rig.camera, proj)
               .depth;
       const cv::Mat lost = (ring > 0) & (split.target == 0);
       EXPECT_EQ(cv::countNonZero(lost & (split.input == 0)), 0) << text << " ring " << k;
@@ -156,11 +156,11 @@ TEST(Holdout, RingSplitOfTheRealScanWithholdsWholeRingsAndSharesNoPixel) {
       if (rings.ring[i] >= 0 && !spec.withholdsRing(rings.ring[i]))
         kept.insert(kept.end(), &scan.xyzi[4 * i], &scan.xyzi[4 * i] + 4);
     const cv::Mat input =
-        projectToSparseDepth(PointBuffer::fromFloats(kept.data(), kept.size() / 4), calib.T_cam_velo, calib.camera, proj)
+        projectToSparseDepth(PointBuffer::fromFloats(kept.data(), kept.size() / 4), rig.T_cam_lidar, rig.camera, proj)
             .depth;
     EXPECT_EQ(cv::countNonZero(input != split.input), 0) << text;
   }
-  EXPECT_THROW(holdOutRings(scan, HoldoutSpec::parse("rows:4"), calib.T_cam_velo, calib.camera, proj),
+  EXPECT_THROW(holdOutRings(scan, HoldoutSpec::parse("rows:4"), rig.T_cam_lidar, rig.camera, proj),
                std::invalid_argument);
 }
 

@@ -37,7 +37,7 @@ TEST(KittiCalib, Raw20110926FocalLengthAndBaseline) {
   EXPECT_NEAR(c.camera.baseline, 0.532, 1e-3);
   EXPECT_EQ(c.camera.size, cv::Size(1242, 375));
   // The Velodyne sits ~0.27 m behind and ~0.08 m above camera 0; camera 2 is 6 cm to its left.
-  const Eigen::Vector3d velo_in_cam = c.T_cam_velo.translation();
+  const Eigen::Vector3d velo_in_cam = c.T_cam_lidar.translation();
   EXPECT_NEAR(velo_in_cam.z(), -0.27, 0.02);
   EXPECT_NEAR(velo_in_cam.y(), -0.08, 0.02);
 }
@@ -47,7 +47,7 @@ TEST(KittiCalib, ObjectCalibEqualsRawCalibOfTheSameDay) {
   const auto obj = loadKittiObjectCalib(kObjectCalib, cv::Size(1242, 375));
   EXPECT_NEAR(obj.camera.fx, raw.camera.fx, 1e-9);
   EXPECT_NEAR(obj.camera.baseline, raw.camera.baseline, 1e-9);
-  EXPECT_LT((obj.T_cam_velo.matrix() - raw.T_cam_velo.matrix()).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_LT((obj.T_cam_lidar.matrix() - raw.T_cam_lidar.matrix()).cwiseAbs().maxCoeff(), 1e-6);
 }
 
 TEST(KittiCalib, ParsesNonNumericEntriesLazily) {

@@ -20,7 +20,7 @@ const std::string kData = LISTEREO_TEST_DATA;
 }  // namespace
 
 TEST(KittiIo, ReadsTheRealObjectScan) {
-  const VelodyneScan scan = readVelodyneBin(kData + "/kitti_object/lidar.bin");
+  const LidarScan scan = readVelodyneBin(kData + "/kitti_object/lidar.bin");
   EXPECT_EQ(scan.size(), 103344u);
   // Reflectance is in [0, 1]; coordinates within the HDL-64E's reach.
   for (std::size_t i = 0; i < scan.size(); ++i) {
@@ -31,7 +31,7 @@ TEST(KittiIo, ReadsTheRealObjectScan) {
 }
 
 TEST(KittiIo, BinRoundTrip) {
-  VelodyneScan scan;
+  LidarScan scan;
   scan.xyzi = {1, 2, 3, 0.5f, -4, 5, -6, 0.25f};
   const std::string path = ::testing::TempDir() + "scan.bin";
   writeVelodyneBin(path, scan);

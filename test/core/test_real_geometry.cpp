@@ -1,4 +1,4 @@
-// Real-data check of the whole geometry chain (calib.txt -> StereoCamera + T_cam_velo ->
+// Real-data check of the whole geometry chain (calib.txt -> StereoCamera + T_cam_lidar ->
 // projection -> disparity): a LiDAR point that lands on left pixel (u, v) with depth z must see
 // the same surface at (u - f*B/z, v) in the right image. If the baseline sign, the extrinsic or
 // the camera offsets were wrong, another horizontal offset would match better.
@@ -22,8 +22,8 @@ const std::string kFrame = std::string(LISTEREO_TEST_DATA) + "/kitti_object/";
 
 struct Frame {
   cv::Mat left, right;  // CV_32FC1 grey [0,255]
-  KittiStereoCalib calib;
-  VelodyneScan scan;
+  StereoLidarRig rig;
+  LidarScan scan;
 };
 
 const Frame& frame() {
@@ -32,7 +32,7 @@ const Frame& frame() {
     cv::Mat l = cv::imread(kFrame + "left.png", cv::IMREAD_GRAYSCALE), r = cv::imread(kFrame + "right.png", cv::IMREAD_GRAYSCALE);
     l.convertTo(fr.left, CV_32F);
     r.convertTo(fr.right, CV_32F);
-    fr.calib = loadKittiObjectCalib(kFrame + "calib.txt", l.size());
+    fr.rig = loadKittiObjectCalib(kFrame + "calib.txt", l.size());
     fr.scan = readVelodyneBin(kFrame + "lidar.bin");
     return fr;
   }();
@@ -51,10 +51,10 @@ struct Profile {
   std::size_t pixels = 0;       // LiDAR pixels in the left image
 };
 
-Profile photometricProfile(const StereoCamera& cam, const Eigen::Isometry3d& T_cam_velo) {
+Profile photometricProfile(const StereoCamera& cam, const Eigen::Isometry3d& T_cam_lidar) {
   const Frame& f = frame();
   const SparseDepth sparse =
-      projectToSparseDepth(PointBuffer::fromFloats(f.scan.xyzi.data(), f.scan.size()), T_cam_velo, cam);
+      projectToSparseDepth(PointBuffer::fromFloats(f.scan.xyzi.data(), f.scan.size()), T_cam_lidar, cam);
   Profile p;
   p.pixels = sparse.counts.in_image;
   for (int offset = -3; offset <= 3; ++offset) {
@@ -76,8 +76,8 @@ Profile photometricProfile(const StereoCamera& cam, const Eigen::Isometry3d& T_c
 
 // The calibration is right when 0 px is the best offset, clearly better than +-3 px, over the
 // ~17k scan points that fall in the image (SOURCE.md: 17,382 inside both images).
-::testing::AssertionResult geometryConsistent(const StereoCamera& cam, const Eigen::Isometry3d& T_cam_velo) {
-  const Profile p = photometricProfile(cam, T_cam_velo);
+::testing::AssertionResult geometryConsistent(const StereoCamera& cam, const Eigen::Isometry3d& T_cam_lidar) {
+  const Profile p = photometricProfile(cam, T_cam_lidar);
   std::ostringstream s;
   s << p.pixels << " LiDAR pixels; error by offset:";
   for (const auto& [o, e] : p.error) s << " " << o << ":" << e;
@@ -92,20 +92,20 @@ Profile photometricProfile(const StereoCamera& cam, const Eigen::Isometry3d& T_c
 }  // namespace
 
 TEST(RealGeometry, ObjectFrameWarpsBestAtZeroOffset) {
-  const auto& c = frame().calib;
-  const auto result = geometryConsistent(c.camera, c.T_cam_velo);
+  const auto& c = frame().rig;
+  const auto result = geometryConsistent(c.camera, c.T_cam_lidar);
   EXPECT_TRUE(result);
   std::cout << result.message() << std::endl;
 }
 
 TEST(RealGeometry, FlippedBaselineSignIsDetected) {
-  StereoCamera flipped = frame().calib.camera;
+  StereoCamera flipped = frame().rig.camera;
   flipped.baseline = -flipped.baseline;
-  EXPECT_FALSE(geometryConsistent(flipped, frame().calib.T_cam_velo));
+  EXPECT_FALSE(geometryConsistent(flipped, frame().rig.T_cam_lidar));
 }
 
 TEST(RealGeometry, TransposedExtrinsicIsDetected) {
-  Eigen::Isometry3d T = frame().calib.T_cam_velo;
+  Eigen::Isometry3d T = frame().rig.T_cam_lidar;
   T.linear() = T.linear().transpose().eval();
-  EXPECT_FALSE(geometryConsistent(frame().calib.camera, T));
+  EXPECT_FALSE(geometryConsistent(frame().rig.camera, T));
 }

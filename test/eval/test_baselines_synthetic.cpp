@@ -27,7 +27,7 @@ struct OwnPixels {
 
 OwnPixels onOwnPixels(const std::string& name, int i) {
   const sim::SimFrame& f = frame(i);
-  const MethodInput in{f.frame.left, f.frame.right, f.frame.depth_sparse, street().calib().camera};
+  const MethodInput in{f.frame.left, f.frame.right, f.frame.depth_sparse, street().rig().camera};
   const cv::Mat pred = makeBaseline(name)->complete(in), nearest = makeBaseline("nearest")->complete(in);
   cv::Mat gt = f.frame.depth_gt.clone();
   gt.setTo(0, ~(pred > 0));
@@ -41,7 +41,7 @@ TEST(SyntheticBaselines, EveryErrorIsFiniteAndScoredOnTheGroundTruth) {
   std::vector<std::unique_ptr<DepthMethod>> methods;
   for (const auto& n : baselineNames()) methods.push_back(makeBaseline(n));
   Evaluator ev(std::move(methods), {});
-  for (int i = 0; i < 2; ++i) ev.addFrame(frame(i).frame, street().calib());
+  for (int i = 0; i < 2; ++i) ev.addFrame(frame(i).frame, street().rig());
   EXPECT_EQ(ev.protocols(), std::vector<Protocol>{Protocol::GroundTruth});
   ASSERT_EQ(ev.summary().size(), baselineNames().size());
   for (const auto& m : ev.summary()) {

@@ -44,7 +44,7 @@ std::vector<double> quartilesOf(bool anchored) {
   static Engine engine(std::string(LISTEREO_MODEL_DIR) + "/listereo_lite.pt", EngineOptions{"cpu", 2});
   engine.setAnchored(anchored);
   const StereoLidarFrame& f = frame().frame;
-  const EngineOutput out = engine.infer(f.left, f.right, f.depth_sparse, street().calib().camera);
+  const EngineOutput out = engine.infer(f.left, f.right, f.depth_sparse, street().rig().camera);
   double lo, hi;
   cv::minMaxLoc(out.confidence, &lo, &hi);
   EXPECT_GT(lo, 0.0);

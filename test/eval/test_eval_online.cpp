@@ -47,7 +47,7 @@ TEST(EvalOnline, OfflineAndOnlineAgreeWithinOnePercent) {
                                              options.pipeline.mask_above_scan));
   eval::Evaluator offline(std::move(methods), options);
   const listereo::rosio::BagFrameReader reader;
-  reader.read(bag, [&](const StereoLidarFrame& f, const KittiStereoCalib& calib) { offline.addFrame(f, calib); });
+  reader.read(bag, [&](const StereoLidarFrame& f, const StereoLidarRig& rig) { offline.addFrame(f, rig); });
   ASSERT_EQ(offline.protocols(), std::vector<eval::Protocol>{eval::Protocol::GroundTruth});
   const eval::MethodSummary s = offline.summary().at(0);
 

@@ -22,7 +22,7 @@ const std::string kFrame = std::string(LISTEREO_TEST_DATA) + "/kitti_object/";
 
 struct RealFrame {
   StereoLidarFrame frame;
-  KittiStereoCalib calib;
+  StereoLidarRig rig;
 };
 
 const RealFrame& realFrame() {
@@ -30,8 +30,8 @@ const RealFrame& realFrame() {
     RealFrame r;
     r.frame.left = cv::imread(kFrame + "left.png");
     r.frame.right = cv::imread(kFrame + "right.png");
-    r.calib = loadKittiObjectCalib(kFrame + "calib.txt", r.frame.left.size());
-    r.frame.scan.xyzi = readVelodyneBin(kFrame + "lidar.bin").xyzi;
+    r.rig = loadKittiObjectCalib(kFrame + "calib.txt", r.frame.left.size());
+    r.frame.scan = readVelodyneBin(kFrame + "lidar.bin");
     return r;
   }();
   return f;
@@ -55,7 +55,7 @@ TEST(Evaluator, RealFrameHeldOutLidarAllBaselines) {
   EvalOptions opt;
   opt.los = {1.0, 0.1};
   Evaluator ev(methods({"nearest", "ip_basic", "ip_basic_noextrap", "sgbm"}), opt);
-  ev.addFrame(realFrame().frame, realFrame().calib);
+  ev.addFrame(realFrame().frame, realFrame().rig);
   ASSERT_EQ(ev.protocols(), std::vector<Protocol>{Protocol::HeldOutLidar});
   EXPECT_EQ(ev.records().size(), 8u);
   const auto s = ev.summary();
@@ -73,11 +73,11 @@ TEST(Evaluator, RealFrameHeldOutLidarAllBaselines) {
 TEST(Evaluator, GroundTruthProtocolScoresTheGroundTruth) {
   StereoLidarFrame f = realFrame().frame;
   const cv::Mat sparse = projectToSparseDepth(PointBuffer::fromFloats(f.scan.xyzi.data(), f.scan.size()),
-                                              realFrame().calib.T_cam_velo, realFrame().calib.camera)
+                                              realFrame().rig.T_cam_lidar, realFrame().rig.camera)
                              .depth;
   f.depth_gt = sparse.clone();  // the scan itself as "ground truth": nearest fill is then exact on it
   Evaluator ev(methods({"nearest"}), {});
-  ev.addFrame(f, realFrame().calib);
+  ev.addFrame(f, realFrame().rig);
   EXPECT_EQ(ev.protocols(), std::vector<Protocol>{Protocol::GroundTruth});
   EXPECT_NEAR(ev.summary()[0].mean.rmse_mm, 0.0, 1e-6);
   EXPECT_EQ(ev.summary()[0].mean.pixels, static_cast<std::size_t>(cv::countNonZero(sparse)));
@@ -87,13 +87,13 @@ TEST(Evaluator, GapBinsPartitionTheScoredPixelsByDistanceToTheInput) {
   // Dense "ground truth" from nearest fill of the scan: every pixel is scored, at every gap.
   StereoLidarFrame f = realFrame().frame;
   const cv::Mat sparse = projectToSparseDepth(PointBuffer::fromFloats(f.scan.xyzi.data(), f.scan.size()),
-                                              realFrame().calib.T_cam_velo, realFrame().calib.camera)
+                                              realFrame().rig.T_cam_lidar, realFrame().rig.camera)
                              .depth;
   f.depth_gt = ipBasicComplete(sparse);
   EvalOptions opt;
   opt.los = {0.3};  // a sparser input makes the far gaps populated
   Evaluator ev(methods({"nearest"}), opt);
-  ev.addFrame(f, realFrame().calib);
+  ev.addFrame(f, realFrame().rig);
   const MethodSummary& s = ev.summary()[0];
   ASSERT_EQ(s.gap_bins.size(), opt.gap_bins.size());
   std::size_t pixels = 0;
@@ -112,8 +112,8 @@ TEST(Evaluator, ReportFilesDecodeAndParse) {
   opt.los = {1.0, 0.3};
   opt.visualize_frames = 1;
   Evaluator ev(methods({"nearest", "ip_basic"}), opt);
-  ev.addFrame(realFrame().frame, realFrame().calib);
-  ev.addFrame(realFrame().frame, realFrame().calib);
+  ev.addFrame(realFrame().frame, realFrame().rig);
+  ev.addFrame(realFrame().frame, realFrame().rig);
   const std::string dir = ::testing::TempDir() + "listereo_report";
   fs::remove_all(dir);
   writeReport(dir, ev, "test frames");
@@ -158,7 +158,7 @@ TEST(Evaluator, RingHoldOutOnTheRealScanScoresTheWithheldRings) {
     opt.holdout = HoldoutSpec::parse(specs[i]);
     opt.seen_in_training = {"kitti_object.bag"};
     Evaluator ev(methods({"nearest", "sgbm"}), opt);
-    ev.addFrame(realFrame().frame, realFrame().calib, {"kitti_object.bag", 0});
+    ev.addFrame(realFrame().frame, realFrame().rig, {"kitti_object.bag", 0});
     ASSERT_EQ(ev.frameInfos().size(), 1u);
     const FrameInfo& f = ev.frameInfos()[0];
     EXPECT_EQ(f.holdout.str(), specs[i]);
@@ -186,13 +186,13 @@ TEST(Evaluator, RingHoldOutOnTheRealScanScoresTheWithheldRings) {
 TEST(Evaluator, HoldOutOnFramesWithGroundTruthThinsTheInputAndScoresTheGroundTruth) {
   StereoLidarFrame f = realFrame().frame;
   const cv::Mat sparse = projectToSparseDepth(PointBuffer::fromFloats(f.scan.xyzi.data(), f.scan.size()),
-                                              realFrame().calib.T_cam_velo, realFrame().calib.camera)
+                                              realFrame().rig.T_cam_lidar, realFrame().rig.camera)
                              .depth;
   f.depth_gt = sparse.clone();
   EvalOptions opt;
   opt.holdout = HoldoutSpec::parse("rings:2");
   Evaluator ev(methods({"nearest"}), opt);
-  ev.addFrame(f, realFrame().calib);
+  ev.addFrame(f, realFrame().rig);
   EXPECT_EQ(ev.frameInfos()[0].protocol, Protocol::GroundTruth);
   EXPECT_EQ(ev.frameInfos()[0].target_pixels, static_cast<std::size_t>(cv::countNonZero(sparse)));
   EXPECT_GT(ev.summary()[0].mean.rmse_mm, 100.0);  // no longer exact: half of the rings are not in the input
@@ -200,12 +200,12 @@ TEST(Evaluator, HoldOutOnFramesWithGroundTruthThinsTheInputAndScoresTheGroundTru
   StereoLidarFrame image_only = f;
   image_only.scan = {};
   image_only.depth_sparse = sparse;
-  EXPECT_THROW(ev.addFrame(image_only, realFrame().calib), std::invalid_argument);
+  EXPECT_THROW(ev.addFrame(image_only, realFrame().rig), std::invalid_argument);
   EvalOptions rows;
   rows.holdout = HoldoutSpec::parse("rows:4");
   image_only.depth_gt = cv::Mat();
   Evaluator ev_rows(methods({"nearest"}), rows);
-  ev_rows.addFrame(image_only, realFrame().calib);
+  ev_rows.addFrame(image_only, realFrame().rig);
   EXPECT_GT(ev_rows.frameInfos()[0].target_pixels, 2000u);
 }
 
@@ -219,8 +219,8 @@ TEST(Evaluator, BadInputIsAClearError) {
   Evaluator ev(methods({"nearest"}), {});
   StereoLidarFrame no_lidar = realFrame().frame;
   no_lidar.scan = {};
-  EXPECT_THROW(ev.addFrame(no_lidar, realFrame().calib), std::invalid_argument);
+  EXPECT_THROW(ev.addFrame(no_lidar, realFrame().rig), std::invalid_argument);
   StereoLidarFrame small = realFrame().frame;
   small.left = cv::Mat(10, 10, CV_8UC3);
-  EXPECT_THROW(ev.addFrame(small, realFrame().calib), std::invalid_argument);
+  EXPECT_THROW(ev.addFrame(small, realFrame().rig), std::invalid_argument);
 }

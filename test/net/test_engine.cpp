@@ -35,12 +35,12 @@ const KittiFrame& kittiFrame() {
     KittiFrame f;
     f.left = cv::imread(dir + "left.png", cv::IMREAD_COLOR);
     f.right = cv::imread(dir + "right.png", cv::IMREAD_COLOR);
-    const KittiStereoCalib calib = loadKittiObjectCalib(dir + "calib.txt", f.left.size());
-    const VelodyneScan scan = readVelodyneBin(dir + "lidar.bin");
-    f.sparse = projectToSparseDepth(PointBuffer::fromFloats(scan.xyzi.data(), scan.size()), calib.T_cam_velo,
-                                    calib.camera)
+    const StereoLidarRig rig = loadKittiObjectCalib(dir + "calib.txt", f.left.size());
+    const LidarScan scan = readVelodyneBin(dir + "lidar.bin");
+    f.sparse = projectToSparseDepth(PointBuffer::fromFloats(scan.xyzi.data(), scan.size()), rig.T_cam_lidar,
+                                    rig.camera)
                    .depth;
-    f.camera = calib.camera;
+    f.camera = rig.camera;
     return f;
   }();
   return frame;

@@ -93,12 +93,12 @@ class DenseDepthNodeTest : public ::testing::Test {
     StereoLidarFrame f;
     f.left = cv::imread(kFrame + "left.png");
     f.right = cv::imread(kFrame + "right.png");
-    f.scan.xyzi = readVelodyneBin(kFrame + "lidar.bin").xyzi;
+    f.scan = readVelodyneBin(kFrame + "lidar.bin");
     f.stamp_ns = 1317000000000000000LL;
-    const KittiStereoCalib calib = loadKittiObjectCalib(kFrame + "calib.txt", f.left.size());
+    const StereoLidarRig rig = loadKittiObjectCalib(kFrame + "calib.txt", f.left.size());
     const std::string path = ::testing::TempDir() + "nodelet_replay.bag";
     {
-      listereo::rosio::KittiBagWriter writer(path, calib);
+      listereo::rosio::KittiBagWriter writer(path, rig);
       writer.write(f);
       writer.close();
     }
@@ -113,7 +113,7 @@ class DenseDepthNodeTest : public ::testing::Test {
     }
     camera_ = StereoCamera::fromProjections(listereo::rosio::projectionFromCameraInfo(good_.left_info),
                                             listereo::rosio::projectionFromCameraInfo(good_.right_info),
-                                            calib.camera.size, calib.camera.size);
+                                            rig.camera.size, rig.camera.size);
   }
 
   static void onLog(const rosgraph_msgs::LogConstPtr& log) {
@@ -352,7 +352,7 @@ TEST_F(DenseDepthNodeTest, OfflineEvaluatorSeesTheNodesSparseDepth) {
   eval::Evaluator evaluator(std::move(methods), options);
   listereo::rosio::BagFrameReader(listereo::rosio::BagReaderOptions{})
       .read(::testing::TempDir() + "nodelet_replay.bag",
-            [&](const StereoLidarFrame& f, const KittiStereoCalib& calib) { evaluator.addFrame(f, calib); });
+            [&](const StereoLidarFrame& f, const StereoLidarRig& rig) { evaluator.addFrame(f, rig); });
   ASSERT_EQ(evaluator.frames(), 1u);
   const cv::Mat expected = holdOut(node, options.held_out).input;
   ASSERT_EQ(seen->input.size(), expected.size());

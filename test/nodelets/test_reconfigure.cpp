@@ -83,8 +83,8 @@ TEST(Reconfigure, NewValuesMeetTheStartUpChecks) {
 TEST(Reconfigure, TheProcessorFollowsTheNewPipeline) {
   const std::string dir = std::string(LISTEREO_TEST_DATA) + "/kitti_object/";
   const cv::Mat left = cv::imread(dir + "left.png", cv::IMREAD_COLOR), right = cv::imread(dir + "right.png", cv::IMREAD_COLOR);
-  const KittiStereoCalib calib = loadKittiObjectCalib(dir + "calib.txt", left.size());
-  const VelodyneScan scan = readVelodyneBin(dir + "lidar.bin");
+  const StereoLidarRig rig = loadKittiObjectCalib(dir + "calib.txt", left.size());
+  const LidarScan scan = readVelodyneBin(dir + "lidar.bin");
   const PointBuffer points = PointBuffer::fromFloats(scan.xyzi.data(), scan.size());
   torch::manual_seed(0);  // an untrained network: far from the returns, so anchoring moves it a lot
   PipelineOptions pipeline;
@@ -92,13 +92,13 @@ TEST(Reconfigure, TheProcessorFollowsTheNewPipeline) {
       std::make_unique<net::Engine>(net::LiStereoNet(net::test::shippedConfig("lite")), net::EngineOptions{"cpu", 2}),
       pipeline.projection, pipeline.mask_above_scan);
 
-  const DenseDepthResult& first = processor.process(left, right, points, calib.T_cam_velo, calib.camera);
+  const DenseDepthResult& first = processor.process(left, right, points, rig);
   const cv::Mat returns = first.sparse > 0, anchored = first.depth.clone(), sparse = first.sparse.clone();
 
   pipeline.anchoring.enabled = false;
   pipeline.projection.max_range = 20.0;
   processor.setPipeline(pipeline);
-  const DenseDepthResult& second = processor.process(left, right, points, calib.T_cam_velo, calib.camera);
+  const DenseDepthResult& second = processor.process(left, right, points, rig);
   // At the first frame's returns that the new mask above the (shorter) scan keeps.
   const cv::Mat kept = returns & (second.depth == second.depth);
   ASSERT_GT(cv::countNonZero(kept), cv::countNonZero(returns) / 2);

@@ -26,12 +26,12 @@ const std::string kCalibDir = std::string(LISTEREO_TEST_DATA) + "/kitti_raw/2011
 constexpr std::int64_t kStamp0 = 1317043079287203584;  // 2011-09-26 13:17:59.287203584
 constexpr std::int64_t kStep = 103765000;              // [ns]
 
-std::vector<StereoLidarFrame> writeOurBag(const std::string& path, const KittiStereoCalib& calib, int n,
+std::vector<StereoLidarFrame> writeOurBag(const std::string& path, const StereoLidarRig& rig, int n,
                                           bool with_scan = true) {
   std::vector<StereoLidarFrame> frames;
-  KittiBagWriter writer(path, calib);
+  KittiBagWriter writer(path, rig);
   for (int k = 0; k < n; ++k) {
-    frames.push_back(test::smallFrame(calib, k, kStamp0 + k * kStep));
+    frames.push_back(test::smallFrame(rig, k, kStamp0 + k * kStep));
     if (!with_scan) frames.back().scan = LidarScan();
     if (k % 2 == 1) frames.back().depth_gt.release();  // GT on some frames only
     writer.write(frames.back());
@@ -40,10 +40,10 @@ std::vector<StereoLidarFrame> writeOurBag(const std::string& path, const KittiSt
   return frames;
 }
 
-std::vector<std::pair<StereoLidarFrame, KittiStereoCalib>> readAll(const std::string& path,
+std::vector<std::pair<StereoLidarFrame, StereoLidarRig>> readAll(const std::string& path,
                                                                    const BagReaderOptions& o = {}) {
-  std::vector<std::pair<StereoLidarFrame, KittiStereoCalib>> out;
-  BagFrameReader(o).read(path, [&](const StereoLidarFrame& f, const KittiStereoCalib& c) { out.emplace_back(f, c); });
+  std::vector<std::pair<StereoLidarFrame, StereoLidarRig>> out;
+  BagFrameReader(o).read(path, [&](const StereoLidarFrame& f, const StereoLidarRig& c) { out.emplace_back(f, c); });
   return out;
 }
 
@@ -155,8 +155,8 @@ Eigen::Isometry3d writeKitti2bagBag(const std::string& path, int n, std::vector<
 
 TEST(BagFrameReader, ReadsOurWriterBack) {
   test::TempDir dir;
-  const KittiStereoCalib calib = test::smallRig();
-  const auto written = writeOurBag(dir / "ours.bag", calib, 4);
+  const StereoLidarRig rig = test::smallRig();
+  const auto written = writeOurBag(dir / "ours.bag", rig, 4);
   const auto read = readAll(dir / "ours.bag");
   ASSERT_EQ(read.size(), 4u);  // the last frame too: ApproximateTime is flushed at the end of the bag
   for (std::size_t k = 0; k < read.size(); ++k) {
@@ -170,11 +170,11 @@ TEST(BagFrameReader, ReadsOurWriterBack) {
     EXPECT_EQ(cv::norm(f.depth_sparse, w.depth_sparse, cv::NORM_INF), 0.0);  // attached to the cloud frame
     EXPECT_EQ(f.depth_gt.empty(), w.depth_gt.empty()) << k;
     if (!w.depth_gt.empty()) EXPECT_EQ(cv::norm(f.depth_gt, w.depth_gt, cv::NORM_INF), 0.0);
-    EXPECT_DOUBLE_EQ(c.camera.fx, calib.camera.fx);
-    EXPECT_DOUBLE_EQ(c.camera.cx, calib.camera.cx);
-    EXPECT_NEAR(c.camera.baseline, calib.camera.baseline, 1e-12);
-    EXPECT_EQ(c.camera.size, calib.camera.size);
-    EXPECT_LT((c.T_cam_velo.matrix() - calib.T_cam_velo.matrix()).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_DOUBLE_EQ(c.camera.fx, rig.camera.fx);
+    EXPECT_DOUBLE_EQ(c.camera.cx, rig.camera.cx);
+    EXPECT_NEAR(c.camera.baseline, rig.camera.baseline, 1e-12);
+    EXPECT_EQ(c.camera.size, rig.camera.size);
+    EXPECT_LT((c.T_cam_lidar.matrix() - rig.T_cam_lidar.matrix()).cwiseAbs().maxCoeff(), 1e-12);
   }
   BagReaderOptions exact;
   exact.sync.approximate = false;
@@ -188,8 +188,8 @@ TEST(BagFrameReader, ReadsOurWriterBack) {
 TEST(BagFrameReader, BagTimesFarFromTheStampsDoNotMatter) {
   // A bag re-recorded from a replay without sim time: bag times are the recording's wall clock.
   test::TempDir dir;
-  const KittiStereoCalib calib = test::smallRig();
-  const auto written = writeOurBag(dir / "ours.bag", calib, 4);
+  const StereoLidarRig rig = test::smallRig();
+  const auto written = writeOurBag(dir / "ours.bag", rig, 4);
   {
     rosbag::Bag in(dir / "ours.bag", rosbag::bagmode::Read), out(dir / "rerecorded.bag", rosbag::bagmode::Write);
     for (const rosbag::MessageInstance& m : rosbag::View(in))
@@ -206,14 +206,14 @@ TEST(BagFrameReader, BagTimesFarFromTheStampsDoNotMatter) {
 
 TEST(BagFrameReader, SparseDepthStandsInForTheCloud) {
   test::TempDir dir;
-  const KittiStereoCalib calib = test::smallRig();
-  const auto written = writeOurBag(dir / "depth_only.bag", calib, 3, /*with_scan=*/false);
+  const StereoLidarRig rig = test::smallRig();
+  const auto written = writeOurBag(dir / "depth_only.bag", rig, 3, /*with_scan=*/false);
   const auto read = readAll(dir / "depth_only.bag");
   ASSERT_EQ(read.size(), 3u);
   for (std::size_t k = 0; k < read.size(); ++k) {
     EXPECT_EQ(read[k].first.scan.size(), 0u);
     EXPECT_EQ(cv::norm(read[k].first.depth_sparse, written[k].depth_sparse, cv::NORM_INF), 0.0);
-    EXPECT_LT((read[k].second.T_cam_velo.matrix() - calib.T_cam_velo.matrix()).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT((read[k].second.T_cam_lidar.matrix() - rig.T_cam_lidar.matrix()).cwiseAbs().maxCoeff(), 1e-12);
   }
   BagReaderOptions cloud;
   cloud.lidar = LidarInput::kCloud;
@@ -225,7 +225,7 @@ TEST(BagFrameReader, ReadsAKitti2bagLayoutBag) {
   test::TempDir dir;
   std::vector<StereoLidarFrame> written;
   const Eigen::Isometry3d T_cam2_velo = writeKitti2bagBag(dir / "kitti2bag.bag", 4, written);
-  const KittiStereoCalib core = loadKittiRawCalib(kCalibDir + "/calib_cam_to_cam.txt", kCalibDir + "/calib_velo_to_cam.txt");
+  const StereoLidarRig core = loadKittiRawCalib(kCalibDir + "/calib_cam_to_cam.txt", kCalibDir + "/calib_velo_to_cam.txt");
   const auto read = readAll(dir / "kitti2bag.bag");
   ASSERT_EQ(read.size(), 4u);
   for (std::size_t k = 0; k < read.size(); ++k) {
@@ -241,8 +241,8 @@ TEST(BagFrameReader, ReadsAKitti2bagLayoutBag) {
     EXPECT_DOUBLE_EQ(c.camera.cy, core.camera.cy);
     EXPECT_NEAR(c.camera.baseline, core.camera.baseline, 1e-9);
     EXPECT_EQ(c.camera.size, cv::Size(1242, 375));
-    // T_cam_velo through imu_link.
-    EXPECT_LT((c.T_cam_velo.matrix() - T_cam2_velo.matrix()).cwiseAbs().maxCoeff(), 1e-6);
+    // T_cam_lidar through imu_link.
+    EXPECT_LT((c.T_cam_lidar.matrix() - T_cam2_velo.matrix()).cwiseAbs().maxCoeff(), 1e-6);
   }
   // The stamps differ by a few ms: ExactTime finds nothing, and says so.
   BagReaderOptions exact;
@@ -261,10 +261,10 @@ TEST(BagFrameReader, ReadsAKitti2bagLayoutBag) {
 
 TEST(BagFrameReader, SkipsAFrameWithAMissingImage) {
   test::TempDir dir;
-  const KittiStereoCalib calib = test::smallRig();
+  const StereoLidarRig rig = test::smallRig();
   {
-    KittiBagWriter writer(dir / "full.bag", calib);
-    for (int k = 0; k < 5; ++k) writer.write(test::smallFrame(calib, k, kStamp0 + k * kStep));
+    KittiBagWriter writer(dir / "full.bag", rig);
+    for (int k = 0; k < 5; ++k) writer.write(test::smallFrame(rig, k, kStamp0 + k * kStep));
     writer.close();
   }
   // Copy it without frame 2's right image (a dropped message in a recording).
@@ -284,7 +284,7 @@ TEST(BagFrameReader, SkipsAFrameWithAMissingImage) {
 TEST(BagFrameReader, ClearErrors) {
   test::TempDir dir;
   BagFrameReader reader;
-  const auto ignore = [](const StereoLidarFrame&, const KittiStereoCalib&) {};
+  const auto ignore = [](const StereoLidarFrame&, const StereoLidarRig&) {};
   EXPECT_NE(test::errorOf([&] { reader.read(dir / "missing.bag", ignore); }).find("missing.bag does not exist"),
             std::string::npos);
 
@@ -292,8 +292,8 @@ TEST(BagFrameReader, ClearErrors) {
   EXPECT_NE(test::errorOf([&] { reader.read(dir / "garbage.bag", ignore); }).find("cannot open bag"),
             std::string::npos);
 
-  const KittiStereoCalib calib = test::smallRig();
-  writeOurBag(dir / "ours.bag", calib, 2);
+  const StereoLidarRig rig = test::smallRig();
+  writeOurBag(dir / "ours.bag", rig, 2);
   BagReaderOptions renamed;
   renamed.topics.left_image = "/stereo/left/image_rect_color";
   std::string msg = test::errorOf([&] { readAll(dir / "ours.bag", renamed); });
@@ -307,7 +307,7 @@ TEST(BagFrameReader, ClearErrors) {
   msg = test::errorOf([&] { readAll(dir / "ours.bag", wrong_type); });
   EXPECT_NE(msg.find("has type sensor_msgs/CameraInfo, expected sensor_msgs/Image"), std::string::npos) << msg;
 
-  // A cloud bag without its static transforms cannot give T_cam_velo.
+  // A cloud bag without its static transforms cannot give T_cam_lidar.
   {
     rosbag::Bag in(dir / "ours.bag", rosbag::bagmode::Read), out(dir / "no_tf.bag", rosbag::bagmode::Write);
     for (const rosbag::MessageInstance& m : rosbag::View(in))

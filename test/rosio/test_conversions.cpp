@@ -179,11 +179,11 @@ TEST(Conversions, CloudViewWithoutCopy) {
   EXPECT_EQ(view.intensity_offset, 12);
 
   // The view projects like the packed floats it came from.
-  const KittiStereoCalib rig = test::smallRig();
+  const StereoLidarRig rig = test::smallRig();
   ProjectionOptions opt;
   opt.with_intensity = true;
-  const SparseDepth a = projectToSparseDepth(view, rig.T_cam_velo, rig.camera, opt);
-  const SparseDepth b = projectToSparseDepth(PointBuffer::fromFloats(scan.xyzi.data(), scan.size()), rig.T_cam_velo,
+  const SparseDepth a = projectToSparseDepth(view, rig.T_cam_lidar, rig.camera, opt);
+  const SparseDepth b = projectToSparseDepth(PointBuffer::fromFloats(scan.xyzi.data(), scan.size()), rig.T_cam_lidar,
                                              rig.camera, opt);
   EXPECT_GT(a.counts.in_image, 5u);
   EXPECT_EQ(cv::norm(a.depth, b.depth, cv::NORM_INF), 0.0);

@@ -33,12 +33,12 @@ constexpr std::int64_t kStep = 103765000;              // ~10 Hz [ns]
 
 TEST(KittiBagWriter, TwoFramesReadBackWithRosbag) {
   test::TempDir dir;
-  const KittiStereoCalib calib = test::smallRig();
-  const StereoLidarFrame f0 = test::smallFrame(calib, 0, kStamp0);
-  StereoLidarFrame f1 = test::smallFrame(calib, 1, kStamp0 + kStep);
+  const StereoLidarRig rig = test::smallRig();
+  const StereoLidarFrame f0 = test::smallFrame(rig, 0, kStamp0);
+  StereoLidarFrame f1 = test::smallFrame(rig, 1, kStamp0 + kStep);
   f1.depth_gt.release();  // GT is optional per frame (KITTI has none for the first/last 5 frames)
   {
-    KittiBagWriter writer(dir / "out.bag", calib);
+    KittiBagWriter writer(dir / "out.bag", rig);
     writer.write(f0);
     writer.write(f1);
     EXPECT_EQ(writer.framesWritten(), 2u);
@@ -107,12 +107,12 @@ TEST(KittiBagWriter, TwoFramesReadBackWithRosbag) {
         const Eigen::Isometry3d T = tf2::transformToEigen(t);
         if (t.child_frame_id == names::kLeftFrame) {  // REP 105: base_link is the root, at velo_link
           EXPECT_EQ(t.header.frame_id, names::kBaseFrame);
-          EXPECT_LT((T.matrix() - calib.T_cam_velo.inverse().matrix()).cwiseAbs().maxCoeff(), 1e-12);
+          EXPECT_LT((T.matrix() - rig.T_cam_lidar.inverse().matrix()).cwiseAbs().maxCoeff(), 1e-12);
           continue;
         }
         EXPECT_EQ(t.header.frame_id, names::kLeftFrame);
         if (t.child_frame_id == names::kVeloFrame) {
-          EXPECT_LT((T.matrix() - calib.T_cam_velo.matrix()).cwiseAbs().maxCoeff(), 1e-12);
+          EXPECT_LT((T.matrix() - rig.T_cam_lidar.matrix()).cwiseAbs().maxCoeff(), 1e-12);
         } else {
           EXPECT_EQ(t.child_frame_id, names::kRightFrame);
           EXPECT_NEAR(T.translation().x(), 0.5, 1e-12);
@@ -131,9 +131,9 @@ TEST(KittiBagWriter, TwoFramesReadBackWithRosbag) {
 
 TEST(KittiBagWriter, CompressedBagReadsBack) {
   test::TempDir dir;
-  const KittiStereoCalib calib = test::smallRig();
-  KittiBagWriter writer(dir / "lz4.bag", calib, BagCompression::kLz4);
-  writer.write(test::smallFrame(calib, 0, kStamp0, false));
+  const StereoLidarRig rig = test::smallRig();
+  KittiBagWriter writer(dir / "lz4.bag", rig, BagCompression::kLz4);
+  writer.write(test::smallFrame(rig, 0, kStamp0, false));
   writer.close();
   rosbag::Bag bag(dir / "lz4.bag", rosbag::bagmode::Read);
   rosbag::View view(bag, rosbag::TopicQuery(names::kCloud));
@@ -146,10 +146,10 @@ TEST(KittiBagWriter, CompressedBagReadsBack) {
 
 TEST(KittiBagWriter, PartialBagRemovedWithoutClose) {
   test::TempDir dir;
-  const KittiStereoCalib calib = test::smallRig();
+  const StereoLidarRig rig = test::smallRig();
   {
-    KittiBagWriter writer(dir / "out.bag", calib);
-    writer.write(test::smallFrame(calib, 0, kStamp0));
+    KittiBagWriter writer(dir / "out.bag", rig);
+    writer.write(test::smallFrame(rig, 0, kStamp0));
     // destroyed without close(), as when an exception unwinds the importer
   }
   EXPECT_TRUE(fs::is_empty(dir.path()));
@@ -157,21 +157,21 @@ TEST(KittiBagWriter, PartialBagRemovedWithoutClose) {
 
 TEST(KittiBagWriter, RejectsBadFramesWithoutWritingHalfAFrame) {
   test::TempDir dir;
-  const KittiStereoCalib calib = test::smallRig();
-  KittiBagWriter writer(dir / "out.bag", calib);
-  StereoLidarFrame small = test::smallFrame(calib, 0, kStamp0);
+  const StereoLidarRig rig = test::smallRig();
+  KittiBagWriter writer(dir / "out.bag", rig);
+  StereoLidarFrame small = test::smallFrame(rig, 0, kStamp0);
   cv::resize(small.left, small.left, cv::Size(32, 16));
   EXPECT_NE(test::errorOf([&] { writer.write(small); }).find("left image is 32x16"), std::string::npos);
 
-  StereoLidarFrame bad_rings = test::smallFrame(calib, 0, kStamp0);
+  StereoLidarFrame bad_rings = test::smallFrame(rig, 0, kStamp0);
   bad_rings.scan.ring.pop_back();
   EXPECT_NE(test::errorOf([&] { writer.write(bad_rings); }).find("rings for"), std::string::npos);
 
-  writer.write(test::smallFrame(calib, 0, kStamp0));
-  EXPECT_NE(test::errorOf([&] { writer.write(test::smallFrame(calib, 1, kStamp0)); }).find("increasing"),
+  writer.write(test::smallFrame(rig, 0, kStamp0));
+  EXPECT_NE(test::errorOf([&] { writer.write(test::smallFrame(rig, 1, kStamp0)); }).find("increasing"),
             std::string::npos);
   writer.close();
-  EXPECT_NE(test::errorOf([&] { writer.write(test::smallFrame(calib, 2, kStamp0 + kStep)); }).find("after close"),
+  EXPECT_NE(test::errorOf([&] { writer.write(test::smallFrame(rig, 2, kStamp0 + kStep)); }).find("after close"),
             std::string::npos);
 
   rosbag::Bag bag(dir / "out.bag", rosbag::bagmode::Read);

@@ -49,7 +49,7 @@ TEST(KittiFolder, OpensTheRealDriveWithoutScans) {
   EXPECT_FALSE(d.has_scans);
   EXPECT_FALSE(d.velodyne_raw_dir.empty());
   EXPECT_TRUE(d.groundtruth_dir.empty());
-  EXPECT_EQ(d.calib.camera.size, cv::Size(1242, 375));
+  EXPECT_EQ(d.rig.camera.size, cv::Size(1242, 375));
   const StereoLidarFrame f = loadKittiRawFrame(d, 6);
   EXPECT_EQ(f.stamp_ns, parseKittiTimestamp("2011-09-26 13:17:59.909503232"));
   EXPECT_EQ(f.left.type(), CV_8UC3);
@@ -148,10 +148,10 @@ TEST(KittiFolder, DepthBenchmarkAnnotationsFromASeparateRoot) {
 TEST(KittiFolder, WrittenDriveReadsBack) {
   test::TempDir dir;
   StereoLidarSequence seq;
-  seq.calib = test::smallRig();
-  seq.calib.camera.left_offset = Eigen::Vector3d(0.06, 0.0003, 0.003);  // as KITTI's camera 2
+  seq.rig = test::smallRig();
+  seq.rig.camera.left_offset = Eigen::Vector3d(0.06, 0.0003, 0.003);  // as KITTI's camera 2
   for (int k = 0; k < 3; ++k) {
-    seq.frames.push_back(test::smallFrame(seq.calib, k, 1317043079287203584 + k * 103765000, /*rings=*/false));
+    seq.frames.push_back(test::smallFrame(seq.rig, k, 1317043079287203584 + k * 103765000, /*rings=*/false));
     if (k == 0) seq.frames.back().depth_gt.release();
   }
   writeKittiRawDrive(dir / "2011_09_26", "2011_09_26_drive_0001_sync", seq);
@@ -159,10 +159,10 @@ TEST(KittiFolder, WrittenDriveReadsBack) {
   EXPECT_EQ(d.name, "2011_09_26_drive_0001_sync");
   EXPECT_EQ(d.frames, (std::vector<int>{0, 1, 2}));
   EXPECT_TRUE(d.has_scans);
-  EXPECT_NEAR(d.calib.camera.fx, 50, 1e-9);
-  EXPECT_NEAR(d.calib.camera.baseline, 0.5, 1e-9);
-  EXPECT_LT((d.calib.camera.left_offset - seq.calib.camera.left_offset).norm(), 1e-9);
-  EXPECT_LT((d.calib.T_cam_velo.matrix() - seq.calib.T_cam_velo.matrix()).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_NEAR(d.rig.camera.fx, 50, 1e-9);
+  EXPECT_NEAR(d.rig.camera.baseline, 0.5, 1e-9);
+  EXPECT_LT((d.rig.camera.left_offset - seq.rig.camera.left_offset).norm(), 1e-9);
+  EXPECT_LT((d.rig.T_cam_lidar.matrix() - seq.rig.T_cam_lidar.matrix()).cwiseAbs().maxCoeff(), 1e-9);
   for (int k = 0; k < 3; ++k) {
     const StereoLidarFrame f = loadKittiRawFrame(d, k);
     EXPECT_EQ(f.stamp_ns, seq.frames[k].stamp_ns);
@@ -183,10 +183,10 @@ TEST(KittiFolder, ObjectFrames) {
   EXPECT_EQ(single[0].id, "kitti_object");
   const KittiObjectFrame o = loadKittiObjectFrame(single[0], 1000000000);
   EXPECT_EQ(o.frame.scan.size(), 103344u);
-  EXPECT_EQ(o.calib.camera.size, cv::Size(1242, 375));
+  EXPECT_EQ(o.rig.camera.size, cv::Size(1242, 375));
   EXPECT_EQ(o.frame.stamp_ns, 1000000000);
 
-  // The benchmark's layout: image_2, image_3, velodyne, calib.
+  // The benchmark's layout: image_2, image_3, velodyne, rig.
   test::TempDir dir;
   for (const char* sub : {"image_2", "image_3", "velodyne", "calib"}) fs::create_directories(dir / sub);
   for (const char* id : {"000007", "000002"}) {

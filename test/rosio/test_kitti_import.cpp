@@ -41,9 +41,9 @@ std::map<std::string, std::vector<std::int64_t>> stampsPerTopic(const std::strin
 /// A synthetic raw drive with scans; ground truth on the frames >= 1 (KITTI leaves some out).
 StereoLidarSequence syntheticDrive(const std::string& date_dir, const std::string& drive, int n, std::int64_t t0) {
   StereoLidarSequence seq;
-  seq.calib = test::smallRig();
+  seq.rig = test::smallRig();
   for (int k = 0; k < n; ++k) {
-    seq.frames.push_back(test::smallFrame(seq.calib, k, t0 + k * 100000000, /*rings=*/false));
+    seq.frames.push_back(test::smallFrame(seq.rig, k, t0 + k * 100000000, /*rings=*/false));
     if (k == 0) seq.frames.back().depth_gt.release();
   }
   writeKittiRawDrive(date_dir, drive, seq);
@@ -79,7 +79,7 @@ TEST(KittiImport, Drive0023HoldsSevenSyncedFramesWithTheOriginalStamps) {
 
   // The project's reader syncs all 7, with the sparse depth image as the LiDAR input.
   std::vector<std::int64_t> read_stamps;
-  BagFrameReader().read(dir / "0023.bag", [&](const StereoLidarFrame& f, const KittiStereoCalib& c) {
+  BagFrameReader().read(dir / "0023.bag", [&](const StereoLidarFrame& f, const StereoLidarRig& c) {
     const int i = static_cast<int>(read_stamps.size());
     read_stamps.push_back(f.stamp_ns);
     char name[32];
@@ -99,10 +99,10 @@ TEST(KittiImport, ObjectFrameCloudProjectsThroughTheBagsTfAndCameraInfo) {
 
   // Straight from calib.txt.
   const cv::Mat left = cv::imread(kData + "/kitti_object/left.png");
-  const KittiStereoCalib calib = loadKittiObjectCalib(kData + "/kitti_object/calib.txt", left.size());
-  const VelodyneScan scan = readVelodyneBin(kData + "/kitti_object/lidar.bin");
+  const StereoLidarRig rig = loadKittiObjectCalib(kData + "/kitti_object/calib.txt", left.size());
+  const LidarScan scan = readVelodyneBin(kData + "/kitti_object/lidar.bin");
   const SparseDepth expected =
-      projectToSparseDepth(PointBuffer::fromFloats(scan.xyzi.data(), scan.size()), calib.T_cam_velo, calib.camera);
+      projectToSparseDepth(PointBuffer::fromFloats(scan.xyzi.data(), scan.size()), rig.T_cam_lidar, rig.camera);
 
   // From the bag alone: the cloud, tf_static through tf2, and the camera_info pair.
   rosbag::Bag bag(dir / "object.bag", rosbag::bagmode::Read);
@@ -128,12 +128,12 @@ TEST(KittiImport, ObjectFrameCloudProjectsThroughTheBagsTfAndCameraInfo) {
   std::size_t in_front = 0;
   for (std::size_t i = 0; i < scan.size(); ++i) {
     const Eigen::Vector3d p(scan.xyzi[4 * i], scan.xyzi[4 * i + 1], scan.xyzi[4 * i + 2]);
-    const Eigen::Vector3d a = calib.T_cam_velo * p, b = T * p;
+    const Eigen::Vector3d a = rig.T_cam_lidar * p, b = T * p;
     if (a.z() < 1.0) continue;
     ++in_front;
     ASSERT_NEAR(b.z(), a.z(), 1e-4) << "point " << i;
-    ASSERT_NEAR(bag_camera.fx * b.x() / b.z() + bag_camera.cx, calib.camera.fx * a.x() / a.z() + calib.camera.cx, 1e-3);
-    ASSERT_NEAR(bag_camera.fy * b.y() / b.z() + bag_camera.cy, calib.camera.fy * a.y() / a.z() + calib.camera.cy, 1e-3);
+    ASSERT_NEAR(bag_camera.fx * b.x() / b.z() + bag_camera.cx, rig.camera.fx * a.x() / a.z() + rig.camera.cx, 1e-3);
+    ASSERT_NEAR(bag_camera.fy * b.y() / b.z() + bag_camera.cy, rig.camera.fy * a.y() / a.z() + rig.camera.cy, 1e-3);
   }
   EXPECT_GT(in_front, 40000u);
   // So the sparse depth maps agree within 1e-4 m, except where a point lies within rounding of a
@@ -144,11 +144,11 @@ TEST(KittiImport, ObjectFrameCloudProjectsThroughTheBagsTfAndCameraInfo) {
   EXPECT_LE(differing, 5) << "of " << expected.counts.in_image;
   EXPECT_LE(std::abs(static_cast<long>(from_bag.counts.in_image) - static_cast<long>(expected.counts.in_image)), 2);
 
-  // The reader agrees (T_cam_velo and camera) for the tool's bag.
+  // The reader agrees (T_cam_lidar and camera) for the tool's bag.
   const StereoLidarSequence seq = BagFrameReader().readSequence(dir / "object.bag");
   ASSERT_EQ(seq.frames.size(), 1u);
   EXPECT_EQ(seq.frames[0].scan.xyzi, scan.xyzi);
-  EXPECT_LT((seq.calib.T_cam_velo.matrix() - calib.T_cam_velo.matrix()).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_LT((seq.rig.T_cam_lidar.matrix() - rig.T_cam_lidar.matrix()).cwiseAbs().maxCoeff(), 1e-6);
 }
 
 TEST(KittiImport, DriveWithScansAndGroundTruth) {
@@ -173,7 +173,7 @@ TEST(KittiImport, DriveWithScansAndGroundTruth) {
     EXPECT_EQ(back.frames[k].scan.xyzi, seq.frames[k + 1].scan.xyzi);
     EXPECT_FALSE(back.frames[k].depth_gt.empty());
   }
-  EXPECT_LT((back.calib.T_cam_velo.matrix() - seq.calib.T_cam_velo.matrix()).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((back.rig.T_cam_lidar.matrix() - seq.rig.T_cam_lidar.matrix()).cwiseAbs().maxCoeff(), 1e-9);
   EXPECT_NE(test::errorOf([&] { importKittiRawDrive(d, dir / "x.bag", {9}); }).find("has no frame 9"),
             std::string::npos);
 }

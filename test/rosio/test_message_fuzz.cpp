@@ -122,7 +122,7 @@ bool accepted(F&& f, const std::string& what, int i) {
 
 TEST(MessageFuzz, ConversionAndProjectionRefuseOrHold) {
   const auto t0 = std::chrono::steady_clock::now();
-  const KittiStereoCalib rig = test::smallRig();
+  const StereoLidarRig rig = test::smallRig();
   const sensor_msgs::CameraInfo good_left = cameraInfoFromStereo(rig.camera, false, {});
   const sensor_msgs::CameraInfo good_right = cameraInfoFromStereo(rig.camera, true, {});
   Fuzzer fuzz(kSeed);
@@ -146,7 +146,7 @@ TEST(MessageFuzz, ConversionAndProjectionRefuseOrHold) {
     ASSERT_GT(points.stride, 0u) << "case " << i;
     ASSERT_LE(points.count, cloud.data.size() / points.stride) << "case " << i << ": view past the data";
     ASSERT_TRUE(accepted([&] { lidarScanFromCloud(cloud); }, "scan copy", i));
-    const Eigen::Isometry3d T = rig.T_cam_velo;
+    const Eigen::Isometry3d T = rig.T_cam_lidar;
     ASSERT_TRUE(accepted([&] { projectToSparseDepth(points, T, rig.camera, {}, sparse); }, "projection", i));
     points_projected += static_cast<int>(sparse.counts.total);
     // The node projects with the camera of the infos only when it matches the images; keep it small here.

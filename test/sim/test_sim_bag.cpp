@@ -86,11 +86,11 @@ TEST(SimBag, ToolWritesTheKittiTopicsAndTheyAgree) {
   EXPECT_NEAR(camera.baseline, 0.54, 1e-9);
   EXPECT_EQ(left_info->header.frame_id, names::kLeftFrame);
   const auto tf = first(names::kTfStatic).instantiate<tf2_msgs::TFMessage>();
-  Eigen::Isometry3d T_cam_velo = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d T_cam_lidar = Eigen::Isometry3d::Identity();
   bool found = false;
   for (const auto& t : tf->transforms)
     if (t.header.frame_id == names::kLeftFrame && t.child_frame_id == names::kVeloFrame) {
-      T_cam_velo = tf2::transformToEigen(t);
+      T_cam_lidar = tf2::transformToEigen(t);
       found = true;
     }
   ASSERT_TRUE(found) << "no camera_color_left -> velo_link transform on /tf_static";
@@ -108,7 +108,7 @@ TEST(SimBag, ToolWritesTheKittiTopicsAndTheyAgree) {
     const LidarScan scan = listereo::rosio::lidarScanFromCloud(*cloud);
     ASSERT_EQ(scan.ring.size(), scan.size()) << "the cloud carries the ring field";
     const cv::Mat gt = listereo::rosio::depthImageFromMsg(*gt_msg);
-    const SparseDepth sparse = projectToSparseDepth(listereo::rosio::pointBufferFromCloud(*cloud), T_cam_velo, camera);
+    const SparseDepth sparse = projectToSparseDepth(listereo::rosio::pointBufferFromCloud(*cloud), T_cam_lidar, camera);
     constexpr float kTol = 0.05f + 3 * 0.02f;  // 5 cm + 3 sigma of the HDL-64E preset
     for (int r = 1; r + 1 < gt.rows; ++r)
       for (int c = 1; c + 1 < gt.cols; ++c) {
@@ -129,7 +129,7 @@ TEST(SimBag, ToolWritesTheKittiTopicsAndTheyAgree) {
   // The project's reader gets the same rig and every frame.
   const StereoLidarSequence seq = listereo::rosio::BagFrameReader().readSequence(bag_path.string());
   EXPECT_EQ(seq.frames.size(), static_cast<std::size_t>(kFrames));
-  EXPECT_LT((seq.calib.T_cam_velo.matrix() - T_cam_velo.matrix()).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_LT((seq.rig.T_cam_lidar.matrix() - T_cam_lidar.matrix()).cwiseAbs().maxCoeff(), 1e-6);
   fs::remove_all(dir);
 }
 

@@ -88,7 +88,7 @@ TEST(SimDeterminism, KittiFoldersOfTheSameSeedAreByteIdentical) {
   fs::remove_all(root);
   for (const char* run : {"a", "b"}) {
     const Generator g(smallConfig(9));
-    KittiFolderWriter w((root / run).string(), "drive", g.calib());
+    KittiFolderWriter w((root / run).string(), "drive", g.rig());
     for (int i = 0; i < 2; ++i) w.write(g.frame(i).frame);
     w.close();
   }

@@ -47,9 +47,9 @@ struct LidarAgreement {
   int checked = 0, matched = 0, in_semi_dense = 0;
 };
 
-LidarAgreement compareScan(const SimFrame& f, const KittiStereoCalib& calib, double tol) {
+LidarAgreement compareScan(const SimFrame& f, const StereoLidarRig& rig, double tol) {
   const SparseDepth sparse = projectToSparseDepth(PointBuffer::fromFloats(f.frame.scan.xyzi.data(), f.frame.scan.size()),
-                                                  calib.T_cam_velo, calib.camera);
+                                                  rig.T_cam_lidar, rig.camera);
   const cv::Mat smooth = smoothDepth(f.depth_dense, tol);
   LidarAgreement a;
   for (int r = 0; r < sparse.depth.rows; ++r)
@@ -72,7 +72,7 @@ TEST(SimGroundTruth, LidarReturnsMatchTheDenseDepthThroughTheRigCalibration) {
   const Generator g(c);
   const SimFrame f = g.frame(5);
   const double tol = 0.05 + 3 * c.lidar.range_sigma;  // 5 cm + 3 sigma
-  const LidarAgreement a = compareScan(f, g.calib(), tol);
+  const LidarAgreement a = compareScan(f, g.rig(), tol);
   ASSERT_GT(a.checked, 10000);
   EXPECT_GE(a.matched, 0.99 * a.checked) << a.matched << " of " << a.checked;
   std::cout << "hdl64: " << a.matched << " of " << a.checked << " returns away from depth edges within "
@@ -81,7 +81,7 @@ TEST(SimGroundTruth, LidarReturnsMatchTheDenseDepthThroughTheRigCalibration) {
   EXPECT_GE(a.in_semi_dense, 0.999 * a.checked);
   // The projected scan the generator stores is the same projection.
   const SparseDepth sparse = projectToSparseDepth(PointBuffer::fromFloats(f.frame.scan.xyzi.data(), f.frame.scan.size()),
-                                                  g.calib().T_cam_velo, g.calib().camera);
+                                                  g.rig().T_cam_lidar, g.rig().camera);
   EXPECT_EQ(cv::norm(sparse.depth, f.frame.depth_sparse, cv::NORM_INF), 0.0);
 }
 
@@ -93,7 +93,7 @@ TEST(SimGroundTruth, CheapLidarPresetsAgreeToo) {
     c.lidar = LidarModel::preset(name);
     const Generator g(c);
     const SimFrame f = g.frame(0);
-    const LidarAgreement a = compareScan(f, g.calib(), 0.05 + 3 * c.lidar.range_sigma);
+    const LidarAgreement a = compareScan(f, g.rig(), 0.05 + 3 * c.lidar.range_sigma);
     ASSERT_GT(a.checked, 1000) << name;
     EXPECT_GE(a.matched, 0.99 * a.checked) << name << ": " << a.matched << " of " << a.checked;
     std::cout << name << ": " << a.matched << " of " << a.checked << " returns away from depth edges match\n";
@@ -114,7 +114,7 @@ TEST(SimGroundTruth, RightImageWarpsOntoTheLeftWithTheGroundTruthDisparity) {
   c.frames = 4;
   const Generator g(c);
   const SimFrame f = g.frame(3);
-  const double fB = g.calib().camera.focalBaseline();
+  const double fB = g.rig().camera.focalBaseline();
   cv::Mat left, right;
   cv::cvtColor(f.frame.left, left, cv::COLOR_BGR2GRAY);
   cv::cvtColor(f.frame.right, right, cv::COLOR_BGR2GRAY);

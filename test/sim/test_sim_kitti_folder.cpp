@@ -23,7 +23,7 @@ namespace {
 struct Written {
   fs::path date;
   std::string drive;
-  KittiStereoCalib calib;
+  StereoLidarRig rig;
   std::vector<SimFrame> frames;
 };
 
@@ -39,8 +39,8 @@ Written writeDrive(const std::string& name, GroundTruth gt) {
   w.date = fs::path(::testing::TempDir()) / ("listereo_sim_" + name);
   fs::remove_all(w.date);
   w.drive = kittiDriveName(c);
-  w.calib = g.calib();
-  KittiFolderWriter writer(w.date.string(), w.drive, g.calib(), c.rate_hz);
+  w.rig = g.rig();
+  KittiFolderWriter writer(w.date.string(), w.drive, g.rig(), c.rate_hz);
   for (int i = 0; i < c.frames; ++i) {
     w.frames.push_back(g.frame(i));
     writer.write(w.frames.back().frame);
@@ -56,15 +56,15 @@ double maxDiff(const cv::Mat& a, const cv::Mat& b) { return cv::norm(a, b, cv::N
 TEST(SimKittiFolder, ReadsBackWithTheCoreLoaders) {
   const Written w = writeDrive("readback", GroundTruth::SemiDense);
   EXPECT_EQ(w.drive, "2011_09_26_drive_0021_sync");
-  const KittiStereoCalib c =
+  const StereoLidarRig c =
       loadKittiRawCalib((w.date / "calib_cam_to_cam.txt").string(), (w.date / "calib_velo_to_cam.txt").string());
-  EXPECT_EQ(c.camera.size, w.calib.camera.size);
-  EXPECT_DOUBLE_EQ(c.camera.fx, w.calib.camera.fx);
-  EXPECT_DOUBLE_EQ(c.camera.cx, w.calib.camera.cx);
-  EXPECT_DOUBLE_EQ(c.camera.cy, w.calib.camera.cy);
-  EXPECT_NEAR(c.camera.baseline, w.calib.camera.baseline, 1e-12);
-  EXPECT_NEAR((c.camera.left_offset - w.calib.camera.left_offset).norm(), 0, 1e-12);
-  EXPECT_LT((c.T_cam_velo.matrix() - w.calib.T_cam_velo.matrix()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_EQ(c.camera.size, w.rig.camera.size);
+  EXPECT_DOUBLE_EQ(c.camera.fx, w.rig.camera.fx);
+  EXPECT_DOUBLE_EQ(c.camera.cx, w.rig.camera.cx);
+  EXPECT_DOUBLE_EQ(c.camera.cy, w.rig.camera.cy);
+  EXPECT_NEAR(c.camera.baseline, w.rig.camera.baseline, 1e-12);
+  EXPECT_NEAR((c.camera.left_offset - w.rig.camera.left_offset).norm(), 0, 1e-12);
+  EXPECT_LT((c.T_cam_lidar.matrix() - w.rig.T_cam_lidar.matrix()).cwiseAbs().maxCoeff(), 1e-12);
 
   const fs::path drive = w.date / w.drive;
   for (std::size_t i = 0; i < w.frames.size(); ++i) {
@@ -113,7 +113,7 @@ TEST(SimKittiFolder, ClearErrors) {
   const Generator g(c);
   const fs::path dir = fs::path(::testing::TempDir()) / "listereo_sim_errors";
   fs::remove_all(dir);
-  KittiFolderWriter w(dir.string(), "drive", g.calib());
+  KittiFolderWriter w(dir.string(), "drive", g.rig());
   StereoLidarFrame f = g.frame(0).frame;
   f.left = cv::Mat::zeros(10, 10, CV_8UC3);
   try {
@@ -122,9 +122,9 @@ TEST(SimKittiFolder, ClearErrors) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("left image is 10x10"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(KittiFolderWriter(dir.string(), "a/b", g.calib()), std::invalid_argument);
+  EXPECT_THROW(KittiFolderWriter(dir.string(), "a/b", g.rig()), std::invalid_argument);
   // A date folder that is a file cannot hold a drive.
   std::ofstream((dir / "file").string()) << "x";
-  EXPECT_THROW(KittiFolderWriter((dir / "file").string(), "drive", g.calib()), std::runtime_error);
+  EXPECT_THROW(KittiFolderWriter((dir / "file").string(), "drive", g.rig()), std::runtime_error);
   fs::remove_all(dir);
 }

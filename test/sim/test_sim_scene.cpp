@@ -54,15 +54,15 @@ TEST(SimScene, StreetOptionsAreChecked) {
 }
 
 TEST(SimRig, KittiGeometryByDefault) {
-  const KittiStereoCalib rig = kittiLikeRig(CameraOptions{});
+  const StereoLidarRig rig = kittiLikeRig(CameraOptions{});
   EXPECT_EQ(rig.camera.size, cv::Size(1242, 375));
   EXPECT_DOUBLE_EQ(rig.camera.fx, 721.5377);
   EXPECT_NEAR(rig.camera.baseline, 0.54, 1e-12);
   // The Velodyne sits where KITTI 2011_09_26 has it relative to the left colour camera.
   const std::string raw = std::string(LISTEREO_TEST_DATA) + "/kitti_raw/2011_09_26/";
-  const KittiStereoCalib kitti = loadKittiRawCalib(raw + "calib_cam_to_cam.txt", raw + "calib_velo_to_cam.txt");
-  EXPECT_LT((rig.T_cam_velo.translation() - kitti.T_cam_velo.translation()).norm(), 0.005);
-  const double angle = Eigen::AngleAxisd(rig.T_cam_velo.linear().transpose() * kitti.T_cam_velo.linear()).angle();
+  const StereoLidarRig kitti = loadKittiRawCalib(raw + "calib_cam_to_cam.txt", raw + "calib_velo_to_cam.txt");
+  EXPECT_LT((rig.T_cam_lidar.translation() - kitti.T_cam_lidar.translation()).norm(), 0.005);
+  const double angle = Eigen::AngleAxisd(rig.T_cam_lidar.linear().transpose() * kitti.T_cam_lidar.linear()).angle();
   EXPECT_LT(angle, 1e-4);  // [rad]
   // The drive: the camera 1.65 m above the road looking along the street; the LiDAR 8 cm higher.
   Trajectory t;
@@ -71,7 +71,7 @@ TEST(SimRig, KittiGeometryByDefault) {
   EXPECT_NEAR(cam.translation().z(), 1.65, 1e-12);
   EXPECT_NEAR(cam.translation().x(), 2.0 * t.speed, 1e-12);
   EXPECT_NEAR((cam.linear().col(2) - Eigen::Vector3d::UnitX()).norm(), 0, 1e-12);
-  EXPECT_NEAR((cam * rig.T_cam_velo).translation().z(), 1.65 + 0.076, 0.005);
+  EXPECT_NEAR((cam * rig.T_cam_lidar).translation().z(), 1.65 + 0.076, 0.005);
   // Another image size keeps the field of view.
   const CameraOptions half = CameraOptions::kitti({621, 188});
   EXPECT_NEAR(half.fx, 721.5377 / 2, 1e-9);

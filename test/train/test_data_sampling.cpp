@@ -149,18 +149,18 @@ TEST(Sampling, HeldOutReturnsNeverReachInputOrTarget) {
 }
 
 TEST(TrainingSample, ProjectsTheScanWithTheCalibration) {
-  KittiStereoCalib calib;
-  calib.camera.fx = calib.camera.fy = 100;
-  calib.camera.cx = 50;
-  calib.camera.cy = 20;
-  calib.camera.baseline = 0.5;
-  calib.camera.size = {100, 40};
+  StereoLidarRig rig;
+  rig.camera.fx = rig.camera.fy = 100;
+  rig.camera.cx = 50;
+  rig.camera.cy = 20;
+  rig.camera.baseline = 0.5;
+  rig.camera.size = {100, 40};
   StereoLidarFrame frame;
   frame.stamp_ns = 5;
   frame.left = cv::Mat(40, 100, CV_8UC3, cv::Scalar(1, 2, 3));
   frame.right = frame.left.clone();
-  frame.scan.xyzi = {0.f, 0.f, 10.f, 0.f, 1.f, 0.f, 5.f, 0.f};  // identity T_cam_velo: camera coordinates
-  const TrainingSample s = makeTrainingSample(frame, calib, ProjectionOptions{});
+  frame.scan.xyzi = {0.f, 0.f, 10.f, 0.f, 1.f, 0.f, 5.f, 0.f};  // identity T_cam_lidar: camera coordinates
+  const TrainingSample s = makeTrainingSample(frame, rig, ProjectionOptions{});
   EXPECT_DOUBLE_EQ(s.focalBaseline(), 50.0);
   EXPECT_FLOAT_EQ(s.sparse.at<float>(20, 50), 10.f);
   EXPECT_FLOAT_EQ(s.sparse.at<float>(20, 70), 5.f);
@@ -172,24 +172,24 @@ TEST(TrainingSample, ProjectsTheScanWithTheCalibration) {
   EXPECT_EQ(cv::countNonZero((s.rings > 0) & (s.sparse == 0)), 0);
   StereoLidarFrame with_rings = frame;
   with_rings.scan.ring = {7, 3};
-  const TrainingSample r = makeTrainingSample(with_rings, calib, ProjectionOptions{});
+  const TrainingSample r = makeTrainingSample(with_rings, rig, ProjectionOptions{});
   EXPECT_EQ(r.rings.at<std::uint16_t>(20, 50), 8);
   EXPECT_EQ(r.rings.at<std::uint16_t>(20, 70), 4);
   EXPECT_EQ(cv::countNonZero(cropSample(r, {40, 10, 40, 20}).rings), 2) << "a crop keeps the rings";
 
   ProjectionOptions near_only;
   near_only.max_range = 8;
-  EXPECT_EQ(cv::countNonZero(makeTrainingSample(frame, calib, near_only).sparse), 1) << "settings are applied";
+  EXPECT_EQ(cv::countNonZero(makeTrainingSample(frame, rig, near_only).sparse), 1) << "settings are applied";
 
   StereoLidarFrame no_lidar = frame;
   no_lidar.scan = {};
-  EXPECT_THROW(makeTrainingSample(no_lidar, calib, {}), std::invalid_argument);
+  EXPECT_THROW(makeTrainingSample(no_lidar, rig, {}), std::invalid_argument);
   no_lidar.depth_sparse = cv::Mat(40, 100, CV_32FC1, cv::Scalar(3.f));
-  EXPECT_EQ(cv::countNonZero(makeTrainingSample(no_lidar, calib, {}).sparse), 4000);
-  EXPECT_TRUE(makeTrainingSample(no_lidar, calib, {}).rings.empty()) << "no scan: rings unknown";
+  EXPECT_EQ(cv::countNonZero(makeTrainingSample(no_lidar, rig, {}).sparse), 4000);
+  EXPECT_TRUE(makeTrainingSample(no_lidar, rig, {}).rings.empty()) << "no scan: rings unknown";
   no_lidar.depth_gt = cv::Mat(10, 10, CV_32FC1, cv::Scalar(3.f));
-  EXPECT_THROW(makeTrainingSample(no_lidar, calib, {}), std::invalid_argument);
+  EXPECT_THROW(makeTrainingSample(no_lidar, rig, {}), std::invalid_argument);
   StereoLidarFrame small = frame;
   small.left = cv::Mat(20, 50, CV_8UC3);
-  EXPECT_THROW(makeTrainingSample(small, calib, {}), std::invalid_argument);
+  EXPECT_THROW(makeTrainingSample(small, rig, {}), std::invalid_argument);
 }

@@ -105,8 +105,8 @@ TEST(Adaptation, NeverReadsHeldOutReturnsOrGroundTruth) {
   eval::EvalOptions options;
   options.holdout = HoldoutSpec::parse("pixels:0.3");
   const data::TrainingSample plane = test::planeSample(0, 10.0, false);
-  KittiStereoCalib calib;
-  calib.camera = plane.camera;
+  StereoLidarRig rig;
+  rig.camera = plane.camera;
   StereoLidarFrame a;
   a.left = plane.left;
   a.right = plane.right;
@@ -119,8 +119,8 @@ TEST(Adaptation, NeverReadsHeldOutReturnsOrGroundTruth) {
   b.depth_gt = cv::Mat(plane.sparse.size(), CV_32FC1, cv::Scalar(5.0f));
 
   const auto adapted = [&](const StereoLidarFrame& f, bool whole_scan) {
-    const cv::Mat input = whole_scan ? f.depth_sparse : eval::methodInput(f, calib, options);
-    std::vector<data::TrainingSample> samples{adaptationSample({f.left, f.right, input, calib.camera})};
+    const cv::Mat input = whole_scan ? f.depth_sparse : eval::methodInput(f, rig, options);
+    std::vector<data::TrainingSample> samples{adaptationSample({f.left, f.right, input, rig.camera})};
     EXPECT_TRUE(samples[0].gt.empty());
     EXPECT_TRUE(samples[0].sparse_target.empty());
     std::ostringstream log;
@@ -128,9 +128,9 @@ TEST(Adaptation, NeverReadsHeldOutReturnsOrGroundTruth) {
     adapter.run();
     return weightsOf(adapter.model());
   };
-  const cv::Mat input_b = eval::methodInput(b, calib, options);
+  const cv::Mat input_b = eval::methodInput(b, rig, options);
   EXPECT_EQ(cv::countNonZero(input_b == 3.0f), 0) << "a held-out sentinel reached the input";
-  EXPECT_EQ(cv::norm(input_b, eval::methodInput(a, calib, options), cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(input_b, eval::methodInput(a, rig, options), cv::NORM_INF), 0.0);
   const auto from_a = adapted(a, false);
   EXPECT_TRUE(sameWeights(from_a, adapted(b, false)));
   EXPECT_FALSE(sameWeights(from_a, adapted(b, true))) << "the test could not see a leak";

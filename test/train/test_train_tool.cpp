@@ -72,10 +72,10 @@ ToolRun runTool(const std::vector<std::string>& args, const std::string& interru
   return run;
 }
 
-KittiStereoCalib rigOf(const data::TrainingSample& s) {
-  KittiStereoCalib calib;
-  calib.camera = s.camera;  // T_cam_velo = identity: the scan is given in the camera's axes
-  return calib;
+StereoLidarRig rigOf(const data::TrainingSample& s) {
+  StereoLidarRig rig;
+  rig.camera = s.camera;  // T_cam_lidar = identity: the scan is given in the camera's axes
+  return rig;
 }
 
 /// The plane's LiDAR returns as a scan: the sparse pixels back-projected.

@@ -9,7 +9,7 @@
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
-#include "listereo/core/stereo_camera.h"
+#include "listereo/core/stereo_lidar_rig.h"
 
 namespace listereo {
 
@@ -33,21 +33,13 @@ class CalibFile {
   std::map<std::string, std::string> entries_;
 };
 
-/// What the projection and the network need from a KITTI calibration: the rectified stereo
-/// pair of the colour cameras (image_02 left, image_03 right) and the Velodyne pose in the
-/// left rectified optical frame.
-struct KittiStereoCalib {
-  StereoCamera camera;
-  Eigen::Isometry3d T_cam_velo = Eigen::Isometry3d::Identity();  ///< p_cam2 = T_cam_velo * p_velo [m]
-};
-
 /// Raw drive calibration from the date folder (calib_cam_to_cam.txt + calib_velo_to_cam.txt).
 /// The image size is S_rect_02. @throws std::runtime_error / std::invalid_argument with the
 /// file name and the problem.
-KittiStereoCalib loadKittiRawCalib(const std::string& cam_to_cam_path, const std::string& velo_to_cam_path);
+StereoLidarRig loadKittiRawCalib(const std::string& cam_to_cam_path, const std::string& velo_to_cam_path);
 
 /// Object-format calib.txt (no image size inside: pass the size of image_2).
-KittiStereoCalib loadKittiObjectCalib(const std::string& calib_path, const cv::Size& image_size);
+StereoLidarRig loadKittiObjectCalib(const std::string& calib_path, const cv::Size& image_size);
 
 /// T_cam2_velo from R_rect_00, Tr_velo_to_cam and the left P's offset (KITTI's chain
 /// P2 * R0_rect * Tr_velo_to_cam, with the intrinsics split off).

@@ -50,7 +50,7 @@ struct KittiRawOptions {
 struct KittiRawDrive {
   std::string dir;   ///< the drive folder
   std::string name;  ///< e.g. 2011_09_26_drive_0023_sync
-  KittiStereoCalib calib;
+  StereoLidarRig rig;
   std::vector<int> frames;          ///< frame indices present in image_02 and image_03, ascending
   std::vector<std::int64_t> stamps;  ///< image_02/timestamps.txt [ns], indexed by frame index
   bool has_scans = false;           ///< velodyne_points/data holds one .bin per frame
@@ -95,7 +95,7 @@ std::vector<KittiObjectFiles> listKittiObjectFrames(const std::string& dir, cons
 
 struct KittiObjectFrame {
   StereoLidarFrame frame;
-  KittiStereoCalib calib;
+  StereoLidarRig rig;
 };
 
 /// Loads one object frame (object files have no time: the caller gives the stamp [ns]).

@@ -6,17 +6,15 @@
 
 #include <opencv2/core.hpp>
 
+#include "listereo/core/lidar_scan.h"
+
 namespace listereo {
 
-/// A Velodyne scan as KITTI stores it: float32 x, y, z [m] and reflectance [0,1] per point.
-struct VelodyneScan {
-  std::vector<float> xyzi;  ///< 4 floats per point
-  std::size_t size() const { return xyzi.size() / 4; }
-};
-
+/// A KITTI .bin scan: float32 x, y, z [m] and reflectance [0,1] per point, no rings.
 /// @throws std::runtime_error when the file cannot be read or its size is not a multiple of 16 bytes.
-VelodyneScan readVelodyneBin(const std::string& path);
-void writeVelodyneBin(const std::string& path, const VelodyneScan& scan);
+LidarScan readVelodyneBin(const std::string& path);
+/// Writes scan.xyzi; the ring, which the format cannot hold, is dropped.
+void writeVelodyneBin(const std::string& path, const LidarScan& scan);
 
 /// KITTI depth PNG: uint16, depth [m] = value / 256, 0 = invalid. Returns CV_32FC1 [m], 0 = invalid.
 /// @throws std::runtime_error when the file cannot be read or is not a single-channel 16-bit PNG.

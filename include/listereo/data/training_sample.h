@@ -31,9 +31,9 @@ struct TrainingSample {
 /// core's projectToSparseDepth (the nodelet's code), with the ring of each return (scanRings); a
 /// frame without a scan must carry depth_sparse (bags made from KITTI's projected velodyne_raw),
 /// and its sample has no rings.
-/// @throws std::invalid_argument when images are not CV_8UC3 of calib.camera.size, there is
+/// @throws std::invalid_argument when images are not CV_8UC3 of rig.camera.size, there is
 ///         neither a scan nor a sparse depth image, or a depth image is not CV_32FC1 of that size.
-TrainingSample makeTrainingSample(const StereoLidarFrame& frame, const KittiStereoCalib& calib,
+TrainingSample makeTrainingSample(const StereoLidarFrame& frame, const StereoLidarRig& rig,
                                   const ProjectionOptions& projection);
 
 }  // namespace listereo::data

@@ -102,7 +102,7 @@ HoldoutSpec holdoutOf(const StereoLidarFrame& frame, const EvalOptions& options)
 /// The LiDAR input every method gets from `frame` before LoS subsampling: the input side of its
 /// hold-out, never a withheld return or the ground truth (what listereo_eval --adapt adapts on).
 /// @throws std::invalid_argument as Evaluator::addFrame for a frame without LiDAR or a ring hold-out without a scan
-cv::Mat methodInput(const StereoLidarFrame& frame, const KittiStereoCalib& calib, const EvalOptions& options);
+cv::Mat methodInput(const StereoLidarFrame& frame, const StereoLidarRig& rig, const EvalOptions& options);
 
 class Evaluator {
  public:
@@ -112,7 +112,7 @@ class Evaluator {
   /// @throws std::invalid_argument when the frame has neither a scan nor a sparse depth image,
   ///         its images do not match the calibration's size, the hold-out needs a scan it does not
   ///         have, or it has no ground truth and the hold-out withholds nothing.
-  void addFrame(const StereoLidarFrame& frame, const KittiStereoCalib& calib, const FrameSource& source = {});
+  void addFrame(const StereoLidarFrame& frame, const StereoLidarRig& rig, const FrameSource& source = {});
 
   std::vector<MethodSummary> summary() const;
   const std::vector<FrameRecord>& records() const { return records_; }

@@ -41,7 +41,7 @@ struct BagReaderOptions {
   /// depth_gt (and depth_sparse when the cloud is the LiDAR input) are optional per frame; each
   /// is attached to the synced frame whose left stamp is within this of its own [s].
   double attach_tolerance = 0.005;
-  /// The LiDAR frame for T_cam_velo when the input is a depth image (a cloud names its own).
+  /// The LiDAR frame for T_cam_lidar when the input is a depth image (a cloud names its own).
   std::string lidar_frame = kitti_names::kVeloFrame;
   std::size_t max_frames = 0;  ///< stop after this many frames per bag; 0 = all
 };
@@ -55,7 +55,7 @@ struct BagReadSummary {
 };
 
 /// Reads bags one at a time. Each bag is one rig: its calibration comes from its own
-/// camera_info (P and size, via StereoCamera::fromProjections) and /tf_static (T_cam_velo =
+/// camera_info (P and size, via StereoCamera::fromProjections) and /tf_static (T_cam_lidar =
 /// lidar frame -> left camera_info frame, through any chain of static transforms, e.g.
 /// kitti2bag's imu_link). /tf_static may be written once (latched) or with every frame.
 ///
@@ -64,7 +64,7 @@ struct BagReadSummary {
 /// image stamp.
 class BagFrameReader {
  public:
-  using FrameCallback = std::function<void(const StereoLidarFrame& frame, const KittiStereoCalib& calib)>;
+  using FrameCallback = std::function<void(const StereoLidarFrame& frame, const StereoLidarRig& rig)>;
 
   explicit BagFrameReader(BagReaderOptions options = {});
 

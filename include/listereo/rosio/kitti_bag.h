@@ -29,7 +29,7 @@ inline constexpr const char* kBaseFrame = "base_link";  ///< REP 105 vehicle fra
 enum class BagCompression { kNone, kLz4, kBz2 };
 
 /// Writes frames of one rig into a bag with the kitti2bag layout: bgr8 images, CameraInfo
-/// (P from calib.camera in the ROS convention: left P(0,3) = 0, right P(0,3) = -fx*B; K, R = I,
+/// (P from rig.camera in the ROS convention: left P(0,3) = 0, right P(0,3) = -fx*B; K, R = I,
 /// D = plumb_bob zeros), PointCloud2 x,y,z,intensity[,ring] float32 (ring uint16) in velo_link,
 /// 32FC1 depth images [m] with NaN = none (REP 118), and /tf_static once, latched, at the first
 /// stamp (velo_link and camera_color_right relative to camera_color_left, camera_color_left
@@ -45,13 +45,13 @@ enum class BagCompression { kNone, kLz4, kBz2 };
 class KittiBagWriter {
  public:
   /// @throws std::runtime_error when the bag cannot be created (path named in the message).
-  KittiBagWriter(const std::string& path, const KittiStereoCalib& calib,
+  KittiBagWriter(const std::string& path, const StereoLidarRig& rig,
                  BagCompression compression = BagCompression::kNone);
   ~KittiBagWriter();
   KittiBagWriter(const KittiBagWriter&) = delete;
   KittiBagWriter& operator=(const KittiBagWriter&) = delete;
 
-  /// @throws std::invalid_argument when the images are not CV_8UC3 of calib.camera.size, a depth
+  /// @throws std::invalid_argument when the images are not CV_8UC3 of rig.camera.size, a depth
   ///         image is not CV_32FC1 of that size, the scan is malformed, or the stamp is not
   ///         positive and later than the previous frame's; std::logic_error after close().
   void write(const StereoLidarFrame& frame);
@@ -59,7 +59,7 @@ class KittiBagWriter {
   void close();
   std::size_t framesWritten() const;
   const std::string& path() const;
-  const KittiStereoCalib& calibration() const;
+  const StereoLidarRig& rig() const;
 
  private:
   struct Impl;

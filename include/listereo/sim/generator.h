@@ -49,7 +49,7 @@ class Generator {
   explicit Generator(const SimConfig& config);
 
   const SimConfig& config() const { return config_; }
-  const KittiStereoCalib& calib() const { return calib_; }
+  const StereoLidarRig& rig() const { return rig_; }
   const StreetScene& scene() const { return scene_; }
   const Trajectory& trajectory() const { return trajectory_; }
   int frameCount() const { return config_.frames; }
@@ -61,7 +61,7 @@ class Generator {
 
  private:
   SimConfig config_;
-  KittiStereoCalib calib_;
+  StereoLidarRig rig_;
   Trajectory trajectory_;
   StreetScene scene_;
 };

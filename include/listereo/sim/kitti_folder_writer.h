@@ -23,16 +23,16 @@ namespace listereo::sim {
 
 /// Writes calib_cam_to_cam.txt and calib_velo_to_cam.txt into `date_dir` with every key of
 /// KITTI's files (cameras 00-03, R_rect = identity, no distortion); loadKittiRawCalib reads them
-/// back to the same camera and T_cam_velo. Numbers are printed with 17 significant digits.
+/// back to the same camera and T_cam_lidar. Numbers are printed with 17 significant digits.
 /// @throws std::runtime_error when a file cannot be written.
-void writeKittiRawCalib(const std::string& date_dir, const KittiStereoCalib& calib);
+void writeKittiRawCalib(const std::string& date_dir, const StereoLidarRig& rig);
 
 class KittiFolderWriter {
  public:
   /// Creates the folders and writes the calibration. @throws std::runtime_error when it cannot.
   /// @param rate_hz LiDAR revolutions per second: velodyne_points/timestamps_start/_end.txt hold
   ///        stamp -/+ half a revolution (KITTI triggers the cameras as the LiDAR faces forward).
-  KittiFolderWriter(const std::string& date_dir, const std::string& drive, const KittiStereoCalib& calib,
+  KittiFolderWriter(const std::string& date_dir, const std::string& drive, const StereoLidarRig& rig,
                     double rate_hz = 10.0);
 
   /// Writes frame number framesWritten(); the scan, depth_sparse and depth_gt only where present.
@@ -47,7 +47,7 @@ class KittiFolderWriter {
   std::size_t framesWritten() const { return frames_; }
 
  private:
-  KittiStereoCalib calib_;
+  StereoLidarRig rig_;
   std::string drive_dir_;
   std::ofstream stamps_left_, stamps_right_, stamps_velo_, stamps_velo_start_, stamps_velo_end_;
   std::int64_t half_sweep_ns_ = 50000000;

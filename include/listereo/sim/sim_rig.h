@@ -32,10 +32,10 @@ struct CameraOptions {
 inline constexpr double kKittiCam2Offset = 0.06;
 
 /// The calibration of the simulated rig: P_rect_02 / P_rect_03 from the camera options through
-/// StereoCamera::fromProjections, and T_cam_velo of KITTI 2011_09_26 (R_rect_00 * [R|T] of
+/// StereoCamera::fromProjections, and T_cam_lidar of KITTI 2011_09_26 (R_rect_00 * [R|T] of
 /// calib_velo_to_cam.txt made exactly orthonormal, shifted to camera 2): the HDL-64E is 27 cm
 /// behind and 8 cm above camera 0 and turned by under a degree.
-KittiStereoCalib kittiLikeRig(const CameraOptions& camera);
+StereoLidarRig kittiLikeRig(const CameraOptions& camera);
 
 /// The ego vehicle's drive along the street at constant speed, swaying gently in its lane.
 struct Trajectory {

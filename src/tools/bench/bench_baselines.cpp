@@ -21,7 +21,7 @@ namespace {
 
 struct ObjectFrame {
   cv::Mat left, right, sparse;
-  KittiStereoCalib calib;
+  StereoLidarRig rig;
 };
 
 ObjectFrame loadObjectFrame(const Context& ctx) {
@@ -30,10 +30,10 @@ ObjectFrame loadObjectFrame(const Context& ctx) {
   f.left = cv::imread(dir + "left.png");
   f.right = cv::imread(dir + "right.png");
   if (f.left.empty() || f.right.empty()) throw std::runtime_error("cannot read the stereo pair in " + dir);
-  f.calib = loadKittiObjectCalib(dir + "calib.txt", f.left.size());
-  const VelodyneScan scan = readVelodyneBin(dir + "lidar.bin");
-  f.sparse = projectToSparseDepth(PointBuffer::fromFloats(scan.xyzi.data(), scan.size()), f.calib.T_cam_velo,
-                                  f.calib.camera)
+  f.rig = loadKittiObjectCalib(dir + "calib.txt", f.left.size());
+  const LidarScan scan = readVelodyneBin(dir + "lidar.bin");
+  f.sparse = projectToSparseDepth(PointBuffer::fromFloats(scan.xyzi.data(), scan.size()), f.rig.T_cam_lidar,
+                                  f.rig.camera)
                  .depth;
   return f;
 }
@@ -61,7 +61,7 @@ const Registrar kNearest{"baseline_nearest_fill_1242x375", "nearest-neighbour fi
 const Registrar kSgbm{"baseline_sgbm_1242x375", "OpenCV StereoSGBM (3-way, 192 disparities, 5x5), real KITTI frame",
                       [](const Context& c) {
                         return timeBaseline(c, "baseline_sgbm_1242x375", [](const ObjectFrame& f) {
-                          sgbmStereo(f.left, f.right, f.calib.camera);
+                          sgbmStereo(f.left, f.right, f.rig.camera);
                         });
                       }};
 

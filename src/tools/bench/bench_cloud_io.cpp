@@ -26,7 +26,7 @@ struct DemoCloud {
   fs::path dir = fs::temp_directory_path() / ("listereo_bench_cloud_" + std::to_string(::getpid()));
   explicit DemoCloud(const Context& ctx) {
     const DenseFrame f = denseKittiObjectFrame(ctx.data_dir);
-    cloud = backProject(f.depth, f.object.frame.left, f.object.calib.camera, 1, 80.f);
+    cloud = backProject(f.depth, f.object.frame.left, f.object.rig.camera, 1, 80.f);
     fs::create_directories(dir);
   }
   ~DemoCloud() {

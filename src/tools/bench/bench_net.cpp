@@ -125,10 +125,10 @@ Result engineOnKitti(const Context& ctx, const std::string& name, const EngineOp
   const std::string dir = ctx.data_dir + "/kitti_object/";
   const cv::Mat left = cv::imread(dir + "left.png"), right = cv::imread(dir + "right.png");
   if (left.empty() || right.empty()) throw std::runtime_error("cannot read the images in " + dir);
-  const KittiStereoCalib calib = loadKittiObjectCalib(dir + "calib.txt", left.size());
-  const VelodyneScan scan = readVelodyneBin(dir + "lidar.bin");
+  const StereoLidarRig rig = loadKittiObjectCalib(dir + "calib.txt", left.size());
+  const LidarScan scan = readVelodyneBin(dir + "lidar.bin");
   const cv::Mat sparse =
-      projectToSparseDepth(PointBuffer::fromFloats(scan.xyzi.data(), scan.size()), calib.T_cam_velo, calib.camera).depth;
+      projectToSparseDepth(PointBuffer::fromFloats(scan.xyzi.data(), scan.size()), rig.T_cam_lidar, rig.camera).depth;
   resetPeakRss();
   torch::manual_seed(0);
   Engine engine(LiStereoNet(benchConfig("lite")), options);
@@ -139,7 +139,7 @@ Result engineOnKitti(const Context& ctx, const std::string& name, const EngineOp
   // Emulated bfloat16 (no avx512_bf16/amx_bf16) is seconds per frame: a few runs say so.
   const bool emulated = engine.precision() == Precision::bfloat16 && !cpuHasBfloat16();
   r.times_ms = timeRuns(emulated ? std::min(ctx.runs, 3) : ctx.runs,
-                        [&] { engine.infer(left, right, sparse, calib.camera, out); }, emulated ? 1 : 3);
+                        [&] { engine.infer(left, right, sparse, rig.camera, out); }, emulated ? 1 : 3);
   r.add("min_ms", percentile(r.times_ms, 0.0));
   r.add("peak_rss_mb", peakRssMb());
   r.add("precision", toString(engine.precision()));

@@ -34,14 +34,14 @@ Result timeBuild(const Context& ctx, const std::string& name,
 
 Result handWritten(const Context& ctx) {
   return timeBuild(ctx, "points_msg_handwritten", [](const DenseFrame& f, sensor_msgs::PointCloud2& msg) {
-    msg = nodelets::pointsMsg(f.depth, f.object.frame.left, f.object.calib.camera, kDecimation, kMaxRange, {});
+    msg = nodelets::pointsMsg(f.depth, f.object.frame.left, f.object.rig.camera, kDecimation, kMaxRange, {});
   });
 }
 
 Result viaPcl(const Context& ctx) {
   return timeBuild(ctx, "points_msg_pcl", [](const DenseFrame& f, sensor_msgs::PointCloud2& msg) {
     const OrganizedCloud cloud =
-        backProject(f.depth, f.object.frame.left, f.object.calib.camera, kDecimation, kMaxRange);
+        backProject(f.depth, f.object.frame.left, f.object.rig.camera, kDecimation, kMaxRange);
     pcl::PointCloud<pcl::PointXYZRGB> pc(static_cast<std::uint32_t>(cloud.width),
                                          static_cast<std::uint32_t>(cloud.height));
     pc.is_dense = false;

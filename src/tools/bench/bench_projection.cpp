@@ -15,14 +15,14 @@ Result projectObjectScan(const Context& ctx) {
   const std::string dir = ctx.data_dir + "/kitti_object/";
   const cv::Mat left = cv::imread(dir + "left.png");
   if (left.empty()) throw std::runtime_error("cannot read " + dir + "left.png");
-  const KittiStereoCalib calib = loadKittiObjectCalib(dir + "calib.txt", left.size());
-  const VelodyneScan scan = readVelodyneBin(dir + "lidar.bin");
+  const StereoLidarRig rig = loadKittiObjectCalib(dir + "calib.txt", left.size());
+  const LidarScan scan = readVelodyneBin(dir + "lidar.bin");
   const PointBuffer points = PointBuffer::fromFloats(scan.xyzi.data(), scan.size());
   ProjectionOptions options;
   SparseDepth out;
   Result r;
   r.name = "projection_kitti_object_1242x375";
-  r.times_ms = timeRuns(ctx.runs, [&] { projectToSparseDepth(points, calib.T_cam_velo, calib.camera, options, out); });
+  r.times_ms = timeRuns(ctx.runs, [&] { projectToSparseDepth(points, rig.T_cam_lidar, rig.camera, options, out); });
   r.threads = 1;
   r.add("points", static_cast<double>(scan.size()));
   r.add("in_image", static_cast<double>(out.counts.in_image));

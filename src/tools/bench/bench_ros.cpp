@@ -34,7 +34,7 @@ KittiObjectFrame objectFrame(const Context& ctx) {
 Result writeFrame(const Context& ctx) {
   const Scratch scratch;
   KittiObjectFrame o = objectFrame(ctx);
-  rosio::KittiBagWriter writer((scratch.dir / "write.bag").string(), o.calib);
+  rosio::KittiBagWriter writer((scratch.dir / "write.bag").string(), o.rig);
   Result r;
   r.name = "bag_write_kitti_object_frame";
   r.times_ms = timeRuns(ctx.runs, [&] {
@@ -53,7 +53,7 @@ Result readFrames(const Context& ctx) {
   const std::string bag = (scratch.dir / "read.bag").string();
   KittiObjectFrame o = objectFrame(ctx);
   {
-    rosio::KittiBagWriter writer(bag, o.calib);
+    rosio::KittiBagWriter writer(bag, o.rig);
     for (int k = 0; k < kFrames; ++k, o.frame.stamp_ns += rosio::kObjectPeriod) writer.write(o.frame);
     writer.close();
   }
@@ -62,7 +62,7 @@ Result readFrames(const Context& ctx) {
   Result r;
   r.name = "bag_read_kitti_object_10_frames";
   r.times_ms = timeRuns(std::max(1, ctx.runs / 5), [&] {
-    reader.read(bag, [&](const StereoLidarFrame&, const KittiStereoCalib&) { ++frames; });
+    reader.read(bag, [&](const StereoLidarFrame&, const StereoLidarRig&) { ++frames; });
   }, 1);
   r.add("frames_per_run", kFrames);
   r.add("median_ms_per_frame", percentile(r.times_ms, 0.5) / kFrames);

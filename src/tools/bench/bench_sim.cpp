@@ -71,7 +71,7 @@ Result simPart(const Context& ctx, const std::string& name, const Part& part) {
 Result leftView(const Context& ctx) {
   return simPart(ctx, "sim_view_kitti_1242x375",
                  [](const sim::Generator& g, const sim::SceneSnapshot& s, const Eigen::Isometry3d& T) {
-                   const StereoCamera& cam = g.calib().camera;
+                   const StereoCamera& cam = g.rig().camera;
                    sim::RenderOptions options;
                    options.threads = 1;
                    cv::Mat image, depth;
@@ -82,7 +82,7 @@ Result leftView(const Context& ctx) {
 Result hdl64Scan(const Context& ctx) {
   return simPart(ctx, "sim_scan_hdl64",
                  [](const sim::Generator& g, const sim::SceneSnapshot& s, const Eigen::Isometry3d& T) {
-                   sim::scanLidar(s, g.config().lidar, T * g.calib().T_cam_velo, 1, 1);
+                   sim::scanLidar(s, g.config().lidar, T * g.rig().T_cam_lidar, 1, 1);
                  });
 }
 

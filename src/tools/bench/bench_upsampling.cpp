@@ -79,8 +79,8 @@ Result kittiObject(const Context& ctx) {
   const std::string dir = ctx.data_dir + "/kitti_object/";
   const cv::Mat left = cv::imread(dir + "left.png"), right = cv::imread(dir + "right.png");
   if (left.empty() || right.empty()) throw std::runtime_error("cannot read the images in " + dir);
-  const KittiStereoCalib calib = loadKittiObjectCalib(dir + "calib.txt", left.size());
-  const StereoResult sgbm = sgbmStereo(left, right, calib.camera);
+  const StereoLidarRig rig = loadKittiObjectCalib(dir + "calib.txt", left.size());
+  const StereoResult sgbm = sgbmStereo(left, right, rig.camera);
   const cv::Rect crop = divisibleCrop(left.size());
   const cv::Mat dense = nearestFill(sgbm.disparity)(crop).clone();
   Result r;
@@ -89,7 +89,7 @@ Result kittiObject(const Context& ctx) {
   std::map<std::string, std::vector<cv::Mat>> collected;
   r.times_ms = timeRuns(std::min(ctx.runs, 5), [&] {
     collected.clear();
-    upsampleFrame(dense, sgbm.disparity(crop).clone(), sgbm.depth(crop).clone(), calib.camera.focalBaseline(),
+    upsampleFrame(dense, sgbm.disparity(crop).clone(), sgbm.depth(crop).clone(), rig.camera.focalBaseline(),
                 collected);
   }, 0);
   report(r, collected);
@@ -103,7 +103,7 @@ Result syntheticStreet(const Context& ctx) {
   config.seed = 1000;
   config.frames = 8;
   const sim::Generator generator(config);
-  const double fb = generator.calib().camera.focalBaseline();
+  const double fb = generator.rig().camera.focalBaseline();
   Result r;
   r.name = "net_lowres_cost_synthetic_street";
   r.threads = 1;

@@ -19,8 +19,8 @@ inline DenseFrame denseKittiObjectFrame(const std::string& data_dir) {
   DenseFrame f{loadKittiObjectFrame(listKittiObjectFrames(data_dir + "/kitti_object").front(), 0), {}};
   const auto& scan = f.object.frame.scan;
   const cv::Mat sparse =
-      projectToSparseDepth(PointBuffer::fromFloats(scan.xyzi.data(), scan.size()), f.object.calib.T_cam_velo,
-                           f.object.calib.camera)
+      projectToSparseDepth(PointBuffer::fromFloats(scan.xyzi.data(), scan.size()), f.object.rig.T_cam_lidar,
+                           f.object.rig.camera)
           .depth;
   f.depth = nearestFill(sparse);
   return f;
