@@ -3,9 +3,13 @@ add_library(listereo_core
   stereo_camera.cpp
   projection.cpp
   depth_conversions.cpp
-  kitti_calib.cpp
-  kitti_io.cpp
-  kitti_folder.cpp
+  kitti/calib.cpp
+  kitti/velodyne_bin.cpp
+  kitti/png.cpp
+  kitti/timestamps.cpp
+  kitti/raw_drive.cpp
+  kitti/raw_drive_writer.cpp
+  kitti/object.cpp
   metrics.cpp
   interpolate_background.cpp
   pipeline_options.cpp

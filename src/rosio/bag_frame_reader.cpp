@@ -92,7 +92,7 @@ class BagRig {
   }
 
   const StereoLidarRig& get(const CameraInfo& left, const CameraInfo& right, const std::string& lidar_frame,
-                              bool lidar_pose_required) {
+                            bool lidar_pose_required) {
     if (!valid_ || left.P != left_.P || right.P != right_.P || left.width != left_.width ||
         left.height != left_.height || right.width != right_.width || right.height != right_.height ||
         lidar_frame != lidar_frame_ || left.header.frame_id != left_.header.frame_id) {

@@ -14,7 +14,6 @@ add_library(listereo_sim
   sim_rig.cpp
   ground_truth.cpp
   generator.cpp
-  kitti_folder_writer.cpp
   sim_command_line.cpp)
 target_include_directories(listereo_sim PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(listereo_sim PUBLIC listereo_core Threads::Threads)

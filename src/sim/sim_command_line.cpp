@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "listereo/core/kitti_folder.h"
+#include "listereo/core/kitti/timestamps.h"
 
 namespace listereo::sim {
 namespace {

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "listereo/core/kitti/calib.h"
+
 namespace listereo::sim {
 namespace {
 

@@ -17,7 +17,7 @@
 #include <ros/ros.h>
 
 #include "listereo/core/depth_conversions.h"
-#include "listereo/core/kitti_io.h"
+#include "listereo/core/kitti/png.h"
 #include "listereo/core/ply_io.h"
 #include "listereo/core/visualization.h"
 #include "listereo/rosio/conversions.h"

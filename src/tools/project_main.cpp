@@ -7,8 +7,9 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "listereo/core/kitti_calib.h"
-#include "listereo/core/kitti_io.h"
+#include "listereo/core/kitti/calib.h"
+#include "listereo/core/kitti/png.h"
+#include "listereo/core/kitti/velodyne_bin.h"
 #include "listereo/core/package_paths.h"
 #include "listereo/core/pipeline_options.h"
 #include "listereo/core/projection.h"

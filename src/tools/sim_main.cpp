@@ -8,9 +8,9 @@
 #include <memory>
 #include <unistd.h>
 
+#include "listereo/core/kitti/raw_drive_writer.h"
 #include "listereo/rosio/kitti_bag.h"
 #include "listereo/sim/generator.h"
-#include "listereo/sim/kitti_folder_writer.h"
 #include "listereo/sim/sim_command_line.h"
 
 using namespace listereo;
@@ -51,15 +51,15 @@ int main(int argc, char** argv) {
               << s.parked_cars << " parked and " << s.moving_cars << " moving cars, " << s.trees << " trees ("
               << s.primitives.size() << " primitives)\n";
     std::unique_ptr<rosio::KittiBagWriter> bag;
-    std::unique_ptr<sim::KittiFolderWriter> folder;
+    std::unique_ptr<KittiRawDriveWriter> folder;
     if (!cl.bag_path.empty()) {
       const std::filesystem::path parent = std::filesystem::path(cl.bag_path).parent_path();
       if (!parent.empty()) std::filesystem::create_directories(parent);
       bag = std::make_unique<rosio::KittiBagWriter>(cl.bag_path, generator.rig(), compression(cl.compression));
     }
     if (!cl.kitti_dir.empty())
-      folder = std::make_unique<sim::KittiFolderWriter>(cl.kitti_dir, sim::kittiDriveName(cl.config), generator.rig(),
-                                                        cl.config.rate_hz);
+      folder = std::make_unique<KittiRawDriveWriter>(cl.kitti_dir, sim::kittiDriveName(cl.config), generator.rig(),
+                                                     cl.config.rate_hz);
     const bool tty = isatty(STDERR_FILENO);
     const auto start = std::chrono::steady_clock::now();
     for (int i = 0; i < generator.frameCount(); ++i) {

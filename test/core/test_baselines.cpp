@@ -9,8 +9,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "listereo/core/ip_basic.h"
-#include "listereo/core/kitti_calib.h"
-#include "listereo/core/kitti_io.h"
+#include "listereo/core/kitti/calib.h"
+#include "listereo/core/kitti/velodyne_bin.h"
 #include "listereo/core/metrics.h"
 #include "listereo/core/nearest_fill.h"
 #include "listereo/core/projection.h"

@@ -9,8 +9,8 @@
 #include <set>
 
 #include "listereo/core/holdout.h"
-#include "listereo/core/kitti_calib.h"
-#include "listereo/core/kitti_io.h"
+#include "listereo/core/kitti/calib.h"
+#include "listereo/core/kitti/velodyne_bin.h"
 
 using namespace listereo;
 

@@ -6,7 +6,8 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "listereo/core/kitti_io.h"
+#include "listereo/core/kitti/png.h"
+#include "listereo/core/kitti/velodyne_bin.h"
 #include "common/error_of.h"
 
 using listereo::test::errorOf;
@@ -36,6 +37,22 @@ TEST(KittiIo, BinRoundTrip) {
   const std::string path = ::testing::TempDir() + "scan.bin";
   writeVelodyneBin(path, scan);
   EXPECT_EQ(readVelodyneBin(path).xyzi, scan.xyzi);
+  // The .bin format has no rings: a scan with them writes the same 16 bytes per point.
+  scan.ring = {0, 63};
+  writeVelodyneBin(path, scan);
+  const LidarScan back = readVelodyneBin(path);
+  EXPECT_EQ(back.xyzi, scan.xyzi);
+  EXPECT_TRUE(back.ring.empty());
+}
+
+TEST(KittiIo, ColorPngRoundTripAndSizeCheck) {
+  const cv::Mat bgr(4, 6, CV_8UC3, cv::Scalar(10, 20, 30));
+  const std::string path = ::testing::TempDir() + "color.png";
+  writeColorPng(path, bgr);
+  EXPECT_EQ(cv::norm(readColorPng(path), bgr, cv::NORM_INF), 0.0);
+  const std::string err = errorOf([&] { readColorPng(path, {8, 4}, "S_rect_02"); });
+  EXPECT_NE(err.find("is 6x4 but S_rect_02 says 8x4"), std::string::npos) << err;
+  EXPECT_NE(errorOf([] { readColorPng("/nonexistent.png"); }).find("cannot read image"), std::string::npos);
 }
 
 TEST(KittiIo, BinWhoseSizeIsNotAMultipleOf16IsRejected) {

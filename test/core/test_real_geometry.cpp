@@ -10,8 +10,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "listereo/core/kitti_calib.h"
-#include "listereo/core/kitti_io.h"
+#include "listereo/core/kitti/calib.h"
+#include "listereo/core/kitti/velodyne_bin.h"
 #include "listereo/core/projection.h"
 
 using namespace listereo;

@@ -5,7 +5,7 @@
 
 #include <stdexcept>
 
-#include "listereo/core/kitti_io.h"
+#include "listereo/core/kitti/png.h"
 #include "listereo/core/scan_coverage.h"
 
 using namespace listereo;

@@ -8,7 +8,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "listereo/core/ip_basic.h"
-#include "listereo/core/kitti_io.h"
+#include "listereo/core/kitti/calib.h"
+#include "listereo/core/kitti/velodyne_bin.h"
 #include "listereo/eval/evaluator.h"
 #include "listereo/eval/report.h"
 

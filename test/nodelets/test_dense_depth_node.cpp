@@ -31,7 +31,8 @@
 
 #include "listereo/FusionStats.h"
 #include "listereo/core/holdout.h"
-#include "listereo/core/kitti_io.h"
+#include "listereo/core/kitti/calib.h"
+#include "listereo/core/kitti/velodyne_bin.h"
 #include "listereo/core/pipeline_options.h"
 #include "listereo/core/scan_coverage.h"
 #include "listereo/eval/evaluator.h"

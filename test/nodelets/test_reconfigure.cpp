@@ -7,8 +7,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "dense_depth_processor.h"
-#include "listereo/core/kitti_calib.h"
-#include "listereo/core/kitti_io.h"
+#include "listereo/core/kitti/calib.h"
+#include "listereo/core/kitti/velodyne_bin.h"
 #include "listereo/core/projection.h"
 #include "net/net_test_utils.h"
 #include "node_parameters.h"

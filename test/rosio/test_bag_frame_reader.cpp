@@ -10,7 +10,7 @@
 #include <sensor_msgs/Imu.h>
 #include <tf2_msgs/TFMessage.h>
 
-#include "listereo/core/kitti_calib.h"
+#include "listereo/core/kitti/calib.h"
 #include "listereo/rosio/bag_frame_reader.h"
 #include "listereo/rosio/conversions.h"
 #include "listereo/rosio/kitti_bag.h"
@@ -41,7 +41,7 @@ std::vector<StereoLidarFrame> writeOurBag(const std::string& path, const StereoL
 }
 
 std::vector<std::pair<StereoLidarFrame, StereoLidarRig>> readAll(const std::string& path,
-                                                                   const BagReaderOptions& o = {}) {
+                                                                 const BagReaderOptions& o = {}) {
   std::vector<std::pair<StereoLidarFrame, StereoLidarRig>> out;
   BagFrameReader(o).read(path, [&](const StereoLidarFrame& f, const StereoLidarRig& c) { out.emplace_back(f, c); });
   return out;

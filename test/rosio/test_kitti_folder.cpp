@@ -7,8 +7,11 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "listereo/core/kitti_folder.h"
-#include "listereo/core/kitti_io.h"
+#include "listereo/core/kitti/object.h"
+#include "listereo/core/kitti/png.h"
+#include "listereo/core/kitti/raw_drive.h"
+#include "listereo/core/kitti/raw_drive_writer.h"
+#include "listereo/core/kitti/timestamps.h"
 #include "test_util.h"
 
 using namespace listereo;
@@ -154,7 +157,10 @@ TEST(KittiFolder, WrittenDriveReadsBack) {
     seq.frames.push_back(test::smallFrame(seq.rig, k, 1317043079287203584 + k * 103765000, /*rings=*/false));
     if (k == 0) seq.frames.back().depth_gt.release();
   }
-  writeKittiRawDrive(dir / "2011_09_26", "2011_09_26_drive_0001_sync", seq);
+  {
+    KittiRawDriveWriter writer(dir / "2011_09_26", "2011_09_26_drive_0001_sync", seq.rig);
+    for (const StereoLidarFrame& f : seq.frames) writer.write(f);
+  }
   const KittiRawDrive d = openKittiRawDrive(dir / "2011_09_26/2011_09_26_drive_0001_sync/");
   EXPECT_EQ(d.name, "2011_09_26_drive_0001_sync");
   EXPECT_EQ(d.frames, (std::vector<int>{0, 1, 2}));
@@ -172,9 +178,17 @@ TEST(KittiFolder, WrittenDriveReadsBack) {
     EXPECT_LE(cv::norm(f.depth_sparse, seq.frames[k].depth_sparse, cv::NORM_INF), 1.0 / 256);  // PNG: m*256
     EXPECT_EQ(f.depth_gt.empty(), k == 0);
   }
+  // openKittiRawDrive rejects a partial velodyne_points/data: the writer refuses to make one.
+  KittiRawDriveWriter partial(dir / "x", "d", seq.rig);
+  partial.write(seq.frames[0]);
   seq.frames[1].scan = LidarScan();
-  EXPECT_NE(test::errorOf([&] { writeKittiRawDrive(dir / "x", "d", seq); }).find("frame 1 has no scan unlike frame 0"),
+  EXPECT_NE(test::errorOf([&] { partial.write(seq.frames[1]); }).find("frame 1 has no scan unlike frame 0"),
             std::string::npos);
+  KittiRawDriveWriter without_scans(dir / "y", "d", seq.rig);
+  without_scans.write(seq.frames[1]);
+  EXPECT_NE(test::errorOf([&] { without_scans.write(seq.frames[2]); }).find("frame 1 has a scan unlike frame 0"),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "y/d/velodyne_points")) << "no scans, no velodyne_points folder";
 }
 
 TEST(KittiFolder, ObjectFrames) {

@@ -14,7 +14,13 @@
 #include <tf2_eigen/tf2_eigen.h>
 #include <tf2_msgs/TFMessage.h>
 
-#include "listereo/core/kitti_io.h"
+#include "listereo/core/kitti/calib.h"
+#include "listereo/core/kitti/object.h"
+#include "listereo/core/kitti/png.h"
+#include "listereo/core/kitti/raw_drive.h"
+#include "listereo/core/kitti/raw_drive_writer.h"
+#include "listereo/core/kitti/timestamps.h"
+#include "listereo/core/kitti/velodyne_bin.h"
 #include "listereo/core/projection.h"
 #include "listereo/rosio/bag_frame_reader.h"
 #include "listereo/rosio/conversions.h"
@@ -46,7 +52,9 @@ StereoLidarSequence syntheticDrive(const std::string& date_dir, const std::strin
     seq.frames.push_back(test::smallFrame(seq.rig, k, t0 + k * 100000000, /*rings=*/false));
     if (k == 0) seq.frames.back().depth_gt.release();
   }
-  writeKittiRawDrive(date_dir, drive, seq);
+  KittiRawDriveWriter writer(date_dir, drive, seq.rig);
+  for (const StereoLidarFrame& f : seq.frames) writer.write(f);
+  writer.close();
   return seq;
 }
 

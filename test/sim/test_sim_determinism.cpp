@@ -6,8 +6,8 @@
 #include <fstream>
 #include <iterator>
 
+#include "listereo/core/kitti/raw_drive_writer.h"
 #include "listereo/sim/generator.h"
-#include "listereo/sim/kitti_folder_writer.h"
 
 using namespace listereo;
 using namespace listereo::sim;
@@ -88,7 +88,7 @@ TEST(SimDeterminism, KittiFoldersOfTheSameSeedAreByteIdentical) {
   fs::remove_all(root);
   for (const char* run : {"a", "b"}) {
     const Generator g(smallConfig(9));
-    KittiFolderWriter w((root / run).string(), "drive", g.rig());
+    KittiRawDriveWriter w((root / run).string(), "drive", g.rig());
     for (int i = 0; i < 2; ++i) w.write(g.frame(i).frame);
     w.close();
   }

@@ -7,11 +7,13 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "listereo/core/kitti_calib.h"
-#include "listereo/core/kitti_folder.h"
-#include "listereo/core/kitti_io.h"
+#include "listereo/core/kitti/calib.h"
+#include "listereo/core/kitti/png.h"
+#include "listereo/core/kitti/raw_drive.h"
+#include "listereo/core/kitti/raw_drive_writer.h"
+#include "listereo/core/kitti/timestamps.h"
+#include "listereo/core/kitti/velodyne_bin.h"
 #include "listereo/sim/generator.h"
-#include "listereo/sim/kitti_folder_writer.h"
 #include "listereo/sim/sim_command_line.h"
 
 using namespace listereo;
@@ -40,7 +42,7 @@ Written writeDrive(const std::string& name, GroundTruth gt) {
   fs::remove_all(w.date);
   w.drive = kittiDriveName(c);
   w.rig = g.rig();
-  KittiFolderWriter writer(w.date.string(), w.drive, g.rig(), c.rate_hz);
+  KittiRawDriveWriter writer(w.date.string(), w.drive, g.rig(), c.rate_hz);
   for (int i = 0; i < c.frames; ++i) {
     w.frames.push_back(g.frame(i));
     writer.write(w.frames.back().frame);
@@ -113,7 +115,7 @@ TEST(SimKittiFolder, ClearErrors) {
   const Generator g(c);
   const fs::path dir = fs::path(::testing::TempDir()) / "listereo_sim_errors";
   fs::remove_all(dir);
-  KittiFolderWriter w(dir.string(), "drive", g.rig());
+  KittiRawDriveWriter w(dir.string(), "drive", g.rig());
   StereoLidarFrame f = g.frame(0).frame;
   f.left = cv::Mat::zeros(10, 10, CV_8UC3);
   try {
@@ -122,9 +124,9 @@ TEST(SimKittiFolder, ClearErrors) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("left image is 10x10"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(KittiFolderWriter(dir.string(), "a/b", g.rig()), std::invalid_argument);
+  EXPECT_THROW(KittiRawDriveWriter(dir.string(), "a/b", g.rig()), std::invalid_argument);
   // A date folder that is a file cannot hold a drive.
   std::ofstream((dir / "file").string()) << "x";
-  EXPECT_THROW(KittiFolderWriter((dir / "file").string(), "drive", g.rig()), std::runtime_error);
+  EXPECT_THROW(KittiRawDriveWriter((dir / "file").string(), "drive", g.rig()), std::runtime_error);
   fs::remove_all(dir);
 }

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <set>
 
-#include "listereo/core/kitti_calib.h"
+#include "listereo/core/kitti/calib.h"
 #include "listereo/sim/generator.h"
 #include "listereo/sim/sim_command_line.h"
 #include "common/error_of.h"

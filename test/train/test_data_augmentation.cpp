@@ -9,7 +9,7 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "listereo/core/kitti_io.h"
+#include "listereo/core/kitti/velodyne_bin.h"
 #include "listereo/data/augmentation.h"
 #include "listereo/data/scan_rings.h"
 

@@ -7,7 +7,7 @@
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
-#include "listereo/core/kitti_calib.h"
+#include "listereo/core/stereo_lidar_rig.h"
 
 namespace listereo::sim {
 

@@ -8,8 +8,8 @@
 
 #include "bench_registry.h"
 #include "listereo/core/ip_basic.h"
-#include "listereo/core/kitti_calib.h"
-#include "listereo/core/kitti_io.h"
+#include "listereo/core/kitti/calib.h"
+#include "listereo/core/kitti/velodyne_bin.h"
 #include "listereo/core/lidar_anchoring.h"
 #include "listereo/core/nearest_fill.h"
 #include "listereo/core/projection.h"

@@ -11,9 +11,9 @@
 #include <torch/torch.h>
 
 #include "bench_registry.h"
+#include "listereo/core/kitti/calib.h"
+#include "listereo/core/kitti/velodyne_bin.h"
 #include "listereo/core/package_paths.h"
-#include "listereo/core/kitti_calib.h"
-#include "listereo/core/kitti_io.h"
 #include "listereo/core/projection.h"
 #include "listereo/net/disparity_regression.h"
 #include "listereo/net/engine.h"

@@ -3,8 +3,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "bench_registry.h"
-#include "listereo/core/kitti_calib.h"
-#include "listereo/core/kitti_io.h"
+#include "listereo/core/kitti/calib.h"
+#include "listereo/core/kitti/velodyne_bin.h"
 #include "listereo/core/projection.h"
 
 namespace listereo::bench {

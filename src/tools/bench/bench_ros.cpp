@@ -7,7 +7,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "bench_registry.h"
-#include "listereo/core/kitti_folder.h"
+#include "listereo/core/kitti/object.h"
+#include "listereo/core/kitti/raw_drive.h"
 #include "listereo/rosio/bag_frame_reader.h"
 #include "listereo/rosio/kitti_bag.h"
 #include "listereo/rosio/kitti_import.h"

@@ -9,7 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "bench_registry.h"
-#include "listereo/core/kitti_calib.h"
+#include "listereo/core/kitti/calib.h"
 #include "listereo/core/metrics.h"
 #include "listereo/core/nearest_fill.h"
 #include "listereo/core/sgbm_stereo.h"

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "listereo/core/kitti_folder.h"
+#include "listereo/core/kitti/object.h"
 #include "listereo/core/nearest_fill.h"
 #include "listereo/core/projection.h"
 

@@ -1,6 +1,7 @@
 #pragma once
-/// @file KITTI calibration files: raw-drive (calib_cam_to_cam.txt, calib_velo_to_cam.txt) and
-/// object-format (calib.txt with P2, P3, R0_rect, Tr_velo_to_cam).
+/// @file KITTI calibration files, read into and written from a StereoLidarRig: raw-drive
+/// (calib_cam_to_cam.txt, calib_velo_to_cam.txt) and object-format (calib.txt with P2, P3,
+/// R0_rect, Tr_velo_to_cam). KITTI's "velo" is the rig's LiDAR, its camera 2 the rig's left camera.
 
 #include <map>
 #include <string>
@@ -45,5 +46,11 @@ StereoLidarRig loadKittiObjectCalib(const std::string& calib_path, const cv::Siz
 /// P2 * R0_rect * Tr_velo_to_cam, with the intrinsics split off).
 Eigen::Isometry3d kittiCamFromVelo(const StereoCamera& camera, const Eigen::Matrix3d& R_rect,
                                    const Eigen::Isometry3d& T_cam0_velo);
+
+/// Writes calib_cam_to_cam.txt and calib_velo_to_cam.txt into `date_dir` with every key of
+/// KITTI's files (cameras 00-03, camera 0 at the left camera's P origin, R_rect = identity, no
+/// distortion); loadKittiRawCalib reads them back to the same camera and T_cam_lidar. Numbers are
+/// printed with 17 significant digits. @throws std::runtime_error when a file cannot be written.
+void writeKittiRawCalib(const std::string& date_dir, const StereoLidarRig& rig);
 
 }  // namespace listereo

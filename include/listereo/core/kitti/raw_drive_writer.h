@@ -1,7 +1,7 @@
 #pragma once
 /// @file Frames streamed into a KITTI raw "sync" drive plus the depth-completion annotations, the
-/// layout that core's openKittiRawDrive / loadKittiRawFrame read (kitti_folder.h), frame by
-/// frame so that a long drive never has to sit in memory:
+/// layout that openKittiRawDrive / loadKittiRawFrame read (raw_drive.h), frame by frame so that a
+/// long drive never has to sit in memory:
 ///
 ///     DATE_DIR/calib_cam_to_cam.txt, calib_velo_to_cam.txt
 ///     DATE_DIR/DRIVE/image_02/data/0000000000.png, image_02/timestamps.txt   (left, RGB PNG)
@@ -11,7 +11,7 @@
 ///     DATE_DIR/DRIVE/proj_depth/groundtruth/image_02/0000000000.png          (depth_gt)
 ///
 /// Depth PNGs are KITTI's uint16 depth * 256; .bin holds x, y, z, intensity float32 (the ring is
-/// not part of the format).
+/// not part of the format). velodyne_points and proj_depth exist only when frames hold them.
 
 #include <cstdint>
 #include <fstream>
@@ -19,29 +19,27 @@
 
 #include "listereo/core/frame.h"
 
-namespace listereo::sim {
+namespace listereo {
 
-/// Writes calib_cam_to_cam.txt and calib_velo_to_cam.txt into `date_dir` with every key of
-/// KITTI's files (cameras 00-03, R_rect = identity, no distortion); loadKittiRawCalib reads them
-/// back to the same camera and T_cam_lidar. Numbers are printed with 17 significant digits.
-/// @throws std::runtime_error when a file cannot be written.
-void writeKittiRawCalib(const std::string& date_dir, const StereoLidarRig& rig);
-
-class KittiFolderWriter {
+class KittiRawDriveWriter {
  public:
-  /// Creates the folders and writes the calibration. @throws std::runtime_error when it cannot.
+  /// Creates the image folders and writes the calibration (writeKittiRawCalib).
+  /// @throws std::invalid_argument for a drive name that is not one folder name or a rate that is
+  ///         not positive, std::runtime_error when a folder or file cannot be written.
   /// @param rate_hz LiDAR revolutions per second: velodyne_points/timestamps_start/_end.txt hold
   ///        stamp -/+ half a revolution (KITTI triggers the cameras as the LiDAR faces forward).
-  KittiFolderWriter(const std::string& date_dir, const std::string& drive, const StereoLidarRig& rig,
-                    double rate_hz = 10.0);
+  KittiRawDriveWriter(const std::string& date_dir, const std::string& drive, const StereoLidarRig& rig,
+                      double rate_hz = 10.0);
 
-  /// Writes frame number framesWritten(); the scan, depth_sparse and depth_gt only where present.
-  /// @throws std::invalid_argument when an image does not match the calibration's size or type,
+  /// Writes frame number framesWritten(); the scan, depth_sparse and depth_gt only where present
+  /// (a drive has scans on every frame or on none: openKittiRawDrive rejects a partial one).
+  /// @throws std::invalid_argument when an image does not match the rig's size or type, or the
+  ///         frame has a scan where frame 0 had none or the other way round,
   ///         std::runtime_error when a file cannot be written.
   void write(const StereoLidarFrame& frame);
   /// Flushes the timestamp files (also done by the destructor).
   void close();
-  ~KittiFolderWriter();
+  ~KittiRawDriveWriter();
 
   std::string driveDir() const { return drive_dir_; }
   std::size_t framesWritten() const { return frames_; }
@@ -52,6 +50,7 @@ class KittiFolderWriter {
   std::ofstream stamps_left_, stamps_right_, stamps_velo_, stamps_velo_start_, stamps_velo_end_;
   std::int64_t half_sweep_ns_ = 50000000;
   std::size_t frames_ = 0;
+  bool scans_ = false;  ///< frame 0 had a scan
 };
 
-}  // namespace listereo::sim
+}  // namespace listereo

@@ -1,9 +1,11 @@
-#include "listereo/core/kitti_calib.h"
+#include "listereo/core/kitti/calib.h"
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 namespace listereo {
 namespace {
@@ -23,6 +25,30 @@ Eigen::Isometry3d isometryFromRt(const Eigen::Matrix3d& R, const Eigen::Vector3d
   T.linear() = R;
   T.translation() = t;
   return T;
+}
+
+// 17 significant digits: the numbers read back bit for bit.
+std::string numbers(const std::vector<double>& v) {
+  std::string out;
+  char buf[40];
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    std::snprintf(buf, sizeof(buf), "%s%.16e", i ? " " : "", v[i]);
+    out += buf;
+  }
+  return out;
+}
+
+std::vector<double> rowMajor(const Eigen::MatrixXd& m) {
+  std::vector<double> v;
+  for (int r = 0; r < m.rows(); ++r)
+    for (int c = 0; c < m.cols(); ++c) v.push_back(m(r, c));
+  return v;
+}
+
+std::ofstream openText(const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write " + path);
+  return out;
 }
 
 }  // namespace
@@ -121,6 +147,49 @@ StereoLidarRig loadKittiObjectCalib(const std::string& calib_path, const cv::Siz
       isometryFromRt(tr.leftCols<3>(), tr.col(3), calib_path + ": Tr_velo_to_cam");
   c.T_cam_lidar = kittiCamFromVelo(c.camera, f.matrix3x3("R0_rect"), T_cam0_velo);
   return c;
+}
+
+void writeKittiRawCalib(const std::string& date_dir, const StereoLidarRig& rig) {
+  const StereoCamera& cam = rig.camera;
+  const Eigen::Matrix3d K = cam.K();
+  Eigen::Matrix3d K_right = K;
+  K_right(0, 2) = cam.cx - cam.doffs;
+  // Optical centres relative to camera 0 as KITTI's T_0x (p_camx = p_cam0 + T_0x): the grey pair
+  // 00/01 and the colour pair 02/03 share the baseline; camera 2 keeps the calibration's offset.
+  const Eigen::Vector3d t_base(-cam.baseline, 0, 0);
+  const Eigen::Vector3d offsets[4] = {Eigen::Vector3d::Zero(), t_base, cam.left_offset, cam.left_offset + t_base};
+  const std::vector<double> size = {static_cast<double>(cam.size.width), static_cast<double>(cam.size.height)};
+  const std::vector<double> identity = rowMajor(Eigen::Matrix3d::Identity());
+
+  std::ofstream c = openText(date_dir + "/calib_cam_to_cam.txt");
+  c << "calib_time: written by listereo\ncorner_dist: " << numbers({0.0995}) << "\n";
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Matrix3d& Kk = (k % 2 == 1) ? K_right : K;
+    Eigen::Matrix<double, 3, 4> P;
+    P.leftCols<3>() = Kk;
+    P.col(3) = Kk * offsets[k];
+    char id[4];
+    std::snprintf(id, sizeof(id), "%02d", k);
+    c << "S_" << id << ": " << numbers(size) << "\n"
+      << "K_" << id << ": " << numbers(rowMajor(Kk)) << "\n"
+      << "D_" << id << ": " << numbers({0, 0, 0, 0, 0}) << "\n"
+      << "R_" << id << ": " << numbers(identity) << "\n"
+      << "T_" << id << ": " << numbers({offsets[k].x(), offsets[k].y(), offsets[k].z()}) << "\n"
+      << "S_rect_" << id << ": " << numbers(size) << "\n"
+      << "R_rect_" << id << ": " << numbers(identity) << "\n"
+      << "P_rect_" << id << ": " << numbers(rowMajor(P)) << "\n";
+  }
+  if (!c.flush()) throw std::runtime_error("cannot write " + date_dir + "/calib_cam_to_cam.txt");
+
+  // KITTI's chain is p_cam2 = R_rect_00 * (R p_velo + T) + left_offset; here R_rect_00 = I.
+  const Eigen::Vector3d T = rig.T_cam_lidar.translation() - cam.left_offset;
+  std::ofstream v = openText(date_dir + "/calib_velo_to_cam.txt");
+  v << "calib_time: written by listereo\n"
+    << "R: " << numbers(rowMajor(rig.T_cam_lidar.linear())) << "\n"
+    << "T: " << numbers({T.x(), T.y(), T.z()}) << "\n"
+    << "delta_f: " << numbers({0, 0}) << "\n"
+    << "delta_c: " << numbers({0, 0}) << "\n";
+  if (!v.flush()) throw std::runtime_error("cannot write " + date_dir + "/calib_velo_to_cam.txt");
 }
 
 }  // namespace listereo

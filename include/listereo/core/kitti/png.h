@@ -1,20 +1,11 @@
 #pragma once
-/// @file KITTI data files: Velodyne .bin scans and 16-bit depth / disparity PNGs.
+/// @file KITTI's PNG images: 16-bit depth and disparity maps, and the 8-bit colour images.
 
 #include <string>
-#include <vector>
 
 #include <opencv2/core.hpp>
 
-#include "listereo/core/lidar_scan.h"
-
 namespace listereo {
-
-/// A KITTI .bin scan: float32 x, y, z [m] and reflectance [0,1] per point, no rings.
-/// @throws std::runtime_error when the file cannot be read or its size is not a multiple of 16 bytes.
-LidarScan readVelodyneBin(const std::string& path);
-/// Writes scan.xyzi; the ring, which the format cannot hold, is dropped.
-void writeVelodyneBin(const std::string& path, const LidarScan& scan);
 
 /// KITTI depth PNG: uint16, depth [m] = value / 256, 0 = invalid. Returns CV_32FC1 [m], 0 = invalid.
 /// @throws std::runtime_error when the file cannot be read or is not a single-channel 16-bit PNG.
@@ -25,5 +16,12 @@ void writeDepthPng(const std::string& path, const cv::Mat& depth);
 /// KITTI stereo disparity PNG: uint16, disparity [px] = value / 256, 0 = invalid. Same encoding as depth.
 cv::Mat readDisparityPng(const std::string& path);
 void writeDisparityPng(const std::string& path, const cv::Mat& disparity);
+
+/// A colour image (image_02, image_2, ...) as CV_8UC3 BGR.
+/// @param expected its size when known (else empty), named as `size_source` in the error
+/// @throws std::runtime_error when the file cannot be read or its size differs from `expected`.
+cv::Mat readColorPng(const std::string& path, const cv::Size& expected = {}, const std::string& size_source = "");
+/// @throws std::runtime_error when the file cannot be written.
+void writeColorPng(const std::string& path, const cv::Mat& image);
 
 }  // namespace listereo

@@ -1,7 +1,8 @@
-#include "listereo/core/kitti_io.h"
+#include "listereo/core/kitti/png.h"
 
+#include <algorithm>
 #include <cmath>
-#include <fstream>
+#include <cstdint>
 #include <stdexcept>
 
 #include <opencv2/imgcodecs.hpp>
@@ -39,34 +40,25 @@ void writePng16(const std::string& path, const cv::Mat& value, const char* what)
 
 }  // namespace
 
-LidarScan readVelodyneBin(const std::string& path) {
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw std::runtime_error("cannot open Velodyne scan " + path);
-  const std::streamoff bytes = in.tellg();
-  constexpr std::streamoff kPointBytes = 4 * sizeof(float);
-  if (bytes % kPointBytes != 0)
-    throw std::runtime_error(path + ": size " + std::to_string(bytes) +
-                             " bytes is not a multiple of 16 (x, y, z, reflectance float32): truncated or not a KITTI .bin");
-  LidarScan scan;
-  scan.xyzi.resize(static_cast<std::size_t>(bytes / sizeof(float)));
-  in.seekg(0);
-  if (!in.read(reinterpret_cast<char*>(scan.xyzi.data()), bytes))
-    throw std::runtime_error("cannot read Velodyne scan " + path);
-  return scan;
-}
-
-void writeVelodyneBin(const std::string& path, const LidarScan& scan) {
-  std::ofstream out(path, std::ios::binary);
-  out.write(reinterpret_cast<const char*>(scan.xyzi.data()),
-            static_cast<std::streamsize>(scan.xyzi.size() * sizeof(float)));
-  if (!out) throw std::runtime_error("cannot write Velodyne scan " + path);
-}
-
 cv::Mat readDepthPng(const std::string& path) { return readPng16(path, "depth"); }
 void writeDepthPng(const std::string& path, const cv::Mat& depth) { writePng16(path, depth, "depth"); }
 cv::Mat readDisparityPng(const std::string& path) { return readPng16(path, "disparity"); }
 void writeDisparityPng(const std::string& path, const cv::Mat& disparity) {
   writePng16(path, disparity, "disparity");
+}
+
+cv::Mat readColorPng(const std::string& path, const cv::Size& expected, const std::string& size_source) {
+  cv::Mat img = cv::imread(path, cv::IMREAD_COLOR);
+  if (img.empty()) throw std::runtime_error("cannot read image " + path);
+  if (!expected.empty() && img.size() != expected)
+    throw std::runtime_error(path + " is " + std::to_string(img.cols) + "x" + std::to_string(img.rows) + " but " +
+                             size_source + " says " + std::to_string(expected.width) + "x" +
+                             std::to_string(expected.height));
+  return img;
+}
+
+void writeColorPng(const std::string& path, const cv::Mat& image) {
+  if (!cv::imwrite(path, image)) throw std::runtime_error("cannot write " + path);
 }
 
 }  // namespace listereo
