@@ -13,8 +13,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "listereo/core/kitti_calib.h"
-#include "listereo/core/kitti_io.h"
+#include "listereo/core/kitti/calib.h"
+#include "listereo/core/kitti/velodyne_bin.h"
 #include "listereo/core/projection.h"
 #include "listereo/net/engine.h"
 #include "net_test_utils.h"
@@ -35,12 +35,12 @@ const KittiFrame& kittiFrame() {
     KittiFrame f;
     f.left = cv::imread(dir + "left.png", cv::IMREAD_COLOR);
     f.right = cv::imread(dir + "right.png", cv::IMREAD_COLOR);
-    const KittiStereoCalib calib = loadKittiObjectCalib(dir + "calib.txt", f.left.size());
-    const VelodyneScan scan = readVelodyneBin(dir + "lidar.bin");
-    f.sparse = projectToSparseDepth(PointBuffer::fromFloats(scan.xyzi.data(), scan.size()), calib.T_cam_velo,
-                                    calib.camera)
+    const StereoLidarRig rig = loadKittiObjectCalib(dir + "calib.txt", f.left.size());
+    const LidarScan scan = readVelodyneBin(dir + "lidar.bin");
+    f.sparse = projectToSparseDepth(PointBuffer::fromFloats(scan.xyzi.data(), scan.size()), rig.T_cam_lidar,
+                                    rig.camera)
                    .depth;
-    f.camera = calib.camera;
+    f.camera = rig.camera;
     return f;
   }();
   return frame;

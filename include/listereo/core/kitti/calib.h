@@ -1,6 +1,7 @@
 #pragma once
-/// @file KITTI calibration files: raw-drive (calib_cam_to_cam.txt, calib_velo_to_cam.txt) and
-/// object-format (calib.txt with P2, P3, R0_rect, Tr_velo_to_cam).
+/// @file KITTI calibration files, read into and written from a StereoLidarRig: raw-drive
+/// (calib_cam_to_cam.txt, calib_velo_to_cam.txt) and object-format (calib.txt with P2, P3,
+/// R0_rect, Tr_velo_to_cam). KITTI's "velo" is the rig's LiDAR, its camera 2 the rig's left camera.
 
 #include <map>
 #include <string>
@@ -9,7 +10,7 @@
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
-#include "listereo/core/stereo_camera.h"
+#include "listereo/core/stereo_lidar_rig.h"
 
 namespace listereo {
 
@@ -33,25 +34,23 @@ class CalibFile {
   std::map<std::string, std::string> entries_;
 };
 
-/// What the projection and the network need from a KITTI calibration: the rectified stereo
-/// pair of the colour cameras (image_02 left, image_03 right) and the Velodyne pose in the
-/// left rectified optical frame.
-struct KittiStereoCalib {
-  StereoCamera camera;
-  Eigen::Isometry3d T_cam_velo = Eigen::Isometry3d::Identity();  ///< p_cam2 = T_cam_velo * p_velo [m]
-};
-
 /// Raw drive calibration from the date folder (calib_cam_to_cam.txt + calib_velo_to_cam.txt).
 /// The image size is S_rect_02. @throws std::runtime_error / std::invalid_argument with the
 /// file name and the problem.
-KittiStereoCalib loadKittiRawCalib(const std::string& cam_to_cam_path, const std::string& velo_to_cam_path);
+StereoLidarRig loadKittiRawCalib(const std::string& cam_to_cam_path, const std::string& velo_to_cam_path);
 
 /// Object-format calib.txt (no image size inside: pass the size of image_2).
-KittiStereoCalib loadKittiObjectCalib(const std::string& calib_path, const cv::Size& image_size);
+StereoLidarRig loadKittiObjectCalib(const std::string& calib_path, const cv::Size& image_size);
 
 /// T_cam2_velo from R_rect_00, Tr_velo_to_cam and the left P's offset (KITTI's chain
 /// P2 * R0_rect * Tr_velo_to_cam, with the intrinsics split off).
 Eigen::Isometry3d kittiCamFromVelo(const StereoCamera& camera, const Eigen::Matrix3d& R_rect,
                                    const Eigen::Isometry3d& T_cam0_velo);
+
+/// Writes calib_cam_to_cam.txt and calib_velo_to_cam.txt into `date_dir` with every key of
+/// KITTI's files (cameras 00-03, camera 0 at the left camera's P origin, R_rect = identity, no
+/// distortion); loadKittiRawCalib reads them back to the same camera and T_cam_lidar. Numbers are
+/// printed with 17 significant digits. @throws std::runtime_error when a file cannot be written.
+void writeKittiRawCalib(const std::string& date_dir, const StereoLidarRig& rig);
 
 }  // namespace listereo
