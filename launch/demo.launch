@@ -11,6 +11,12 @@
   <!-- replay.launch plays the bag once the nodelet listens: a one-frame bag played while the model
        still loads would lose its only frame. -->
   <arg name="max_frames" default="3" doc="PLY clouds and panels for the first N frames" />
+  <!-- Online adaptation (listereo.launch): empty keeps the params file's value. -->
+  <arg name="online_adaptation" default="" doc="true: fine-tune the network on the incoming frames" />
+  <arg name="adaptation_period" default="" />
+  <arg name="adaptation_threads" default="" />
+  <arg name="adaptation_save_period" default="" />
+  <arg name="adaptation_output" default="" />
 
   <include file="$(find listereo)/launch/replay.launch">
     <arg name="bag" value="$(arg bag)" />
@@ -20,6 +26,11 @@
     <arg name="rviz" value="$(arg rviz)" />
     <arg name="approximate_sync" value="false" />  <!-- kitti_to_bag and listereo_sim stamp a frame's topics alike -->
     <arg name="monitor" value="false" />  <!-- the recorder ends the launch, once it has written the last frame -->
+    <arg name="online_adaptation" value="$(arg online_adaptation)" />
+    <arg name="adaptation_period" value="$(arg adaptation_period)" />
+    <arg name="adaptation_threads" value="$(arg adaptation_threads)" />
+    <arg name="adaptation_save_period" value="$(arg adaptation_save_period)" />
+    <arg name="adaptation_output" value="$(arg adaptation_output)" />
   </include>
 
   <node pkg="listereo" type="listereo_demo_recorder" name="recorder" output="screen" required="true">

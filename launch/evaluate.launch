@@ -14,6 +14,12 @@
   <!-- replay.launch plays the bag once the nodelet and the evaluator listen (the model loads first). -->
   <arg name="evaluator_required" default="true" doc="the launch ends with the evaluator" />
   <arg name="approximate_sync" default="" doc="empty: the params file's (the evaluator waits for every frame itself)" />
+  <!-- Online adaptation (listereo.launch): empty keeps the params file's value. -->
+  <arg name="online_adaptation" default="" doc="true: fine-tune the network on the incoming frames" />
+  <arg name="adaptation_period" default="" />
+  <arg name="adaptation_threads" default="" />
+  <arg name="adaptation_save_period" default="" />
+  <arg name="adaptation_output" default="" />
 
   <include file="$(find listereo)/launch/replay.launch">
     <arg name="bag" value="$(arg bag)" />
@@ -25,6 +31,11 @@
     <arg name="extra_topics" value="$(arg depth_gt)" />
     <arg name="approximate_sync" value="$(arg approximate_sync)" />
     <arg name="monitor" value="false" />  <!-- the evaluator ends the launch, with its report -->
+    <arg name="online_adaptation" value="$(arg online_adaptation)" />
+    <arg name="adaptation_period" value="$(arg adaptation_period)" />
+    <arg name="adaptation_threads" value="$(arg adaptation_threads)" />
+    <arg name="adaptation_save_period" value="$(arg adaptation_save_period)" />
+    <arg name="adaptation_output" value="$(arg adaptation_output)" />
   </include>
 
   <arg name="idle_timeout" default="10.0" doc="[s] without depth after the first frame: the replay is over" />

@@ -9,9 +9,12 @@
   <arg name="pipeline" default="$(find listereo)/config/pipeline.yaml"
        doc="projection, sync, anchoring, mask: the settings listereo_train and listereo_eval read too" />
   <arg name="device" default="auto" doc="cpu, cuda or auto" />
-  <arg name="online_adaptation" default="false" doc="true: fine-tune the network on the incoming frames (README,
-       'Adapting to your vehicle')" />
-  <arg name="adaptation_output" default="" doc="file for the adapted weights (never the model file); empty = not saved" />
+  <!-- Online adaptation (README, 'Adapting to your vehicle'); each argument left empty keeps the params file's value. -->
+  <arg name="online_adaptation" default="" doc="true: fine-tune the network on the incoming frames" />
+  <arg name="adaptation_period" default="" doc="a step on every n-th synced frame" />
+  <arg name="adaptation_threads" default="" doc="LibTorch threads of the adapter thread" />
+  <arg name="adaptation_save_period" default="" doc="[s] between saves of the adapted weights (and one at shutdown)" />
+  <arg name="adaptation_output" default="" doc="file for the adapted weights (never the model file); empty = the params file's" />
   <arg name="manager" default="" doc="nodelet manager to load into; empty: a standalone nodelet process" />
   <arg name="left" default="/stereo/left" doc="namespace of the left rectified image and camera_info" />
   <arg name="right" default="/stereo/right" />
@@ -36,8 +39,11 @@
       <rosparam file="$(arg params)" command="load" />
       <param name="model" value="$(arg model)" />
       <param name="device" value="$(arg device)" />
-      <param name="online_adaptation" value="$(arg online_adaptation)" />
-      <param name="adaptation_output" value="$(arg adaptation_output)" />
+      <param if="$(eval online_adaptation != '')" name="online_adaptation" value="$(arg online_adaptation)" />
+      <param if="$(eval adaptation_period != '')" name="adaptation_period" value="$(arg adaptation_period)" />
+      <param if="$(eval adaptation_threads != '')" name="adaptation_threads" value="$(arg adaptation_threads)" />
+      <param if="$(eval adaptation_save_period != '')" name="adaptation_save_period" value="$(arg adaptation_save_period)" />
+      <param if="$(eval adaptation_output != '')" name="adaptation_output" value="$(arg adaptation_output)" />
       <param name="lidar_input" value="$(arg lidar_input)" />
       <param name="image_transport" value="$(arg image_transport)" />
       <param if="$(eval approximate_sync != '')" name="approximate_sync" value="$(arg approximate_sync)" />

@@ -29,6 +29,12 @@
   <arg name="extra_topics" default="" doc="more bag topics to play (e.g. a ground-truth depth for evaluate.launch)" />
   <arg name="play_args" default="" doc="more rosbag play options" />
   <arg name="fixed_frame" default="velo_link" doc="rviz's fixed frame (base_link in bags written since REP 105 frames)" />
+  <!-- Online adaptation (listereo.launch): empty keeps the params file's value. -->
+  <arg name="online_adaptation" default="" doc="true: fine-tune the network on the incoming frames" />
+  <arg name="adaptation_period" default="" />
+  <arg name="adaptation_threads" default="" />
+  <arg name="adaptation_save_period" default="" />
+  <arg name="adaptation_output" default="" />
 
   <!-- Only the topics the node reads: waiting for subscribers on every bag topic would wait forever. -->
   <arg name="lidar_topic" value="$(eval velodyne_topic if lidar_input == 'cloud' else sparse_depth_topic)" />
@@ -51,6 +57,11 @@
     <arg name="right_info" value="$(arg right_info_topic)" />
     <arg name="velodyne_points" value="$(arg velodyne_topic)" />
     <arg name="sparse_depth_in" value="$(arg sparse_depth_topic)" />
+    <arg name="online_adaptation" value="$(arg online_adaptation)" />
+    <arg name="adaptation_period" value="$(arg adaptation_period)" />
+    <arg name="adaptation_threads" value="$(arg adaptation_threads)" />
+    <arg name="adaptation_save_period" value="$(arg adaptation_save_period)" />
+    <arg name="adaptation_output" value="$(arg adaptation_output)" />
   </include>
 
   <node if="$(arg monitor)" pkg="listereo" type="listereo_replay_monitor" name="replay_monitor" output="screen" required="true">

@@ -13,6 +13,12 @@
   <arg name="device" default="auto" />
   <arg name="rviz" default="false" />
   <arg name="image_pipeline_names" default="false" doc="also see listereo.launch" />
+  <!-- Online adaptation (listereo.launch): empty keeps the params file's value. -->
+  <arg name="online_adaptation" default="" doc="true: fine-tune the network on the incoming frames" />
+  <arg name="adaptation_period" default="" />
+  <arg name="adaptation_threads" default="" />
+  <arg name="adaptation_save_period" default="" />
+  <arg name="adaptation_output" default="" />
 
   <!-- Velodyne -->
   <arg name="velodyne_model" default="64E" doc="velodyne_driver's model: 64E, 64E_S3, 32E, VLP16, ..." />
@@ -102,6 +108,11 @@
     <arg name="right" value="/stereo/right" />
     <arg name="velodyne_points" value="/velodyne_points" />
     <arg name="image_pipeline_names" value="$(arg image_pipeline_names)" />
+    <arg name="online_adaptation" value="$(arg online_adaptation)" />
+    <arg name="adaptation_period" value="$(arg adaptation_period)" />
+    <arg name="adaptation_threads" value="$(arg adaptation_threads)" />
+    <arg name="adaptation_save_period" value="$(arg adaptation_save_period)" />
+    <arg name="adaptation_output" value="$(arg adaptation_output)" />
   </include>
 
   <include if="$(arg rviz)" file="$(find listereo)/launch/rviz.launch">

@@ -101,6 +101,21 @@ if nodes:
     expect(("left/image_rect_color", "/kitti/camera_color/left/image_rect_color")
            in remaps(nodes["/listereo/dense_depth"]), "layout:=camera_color node remaps")
 
+# Online adaptation: every launch file that starts the nodelet passes the adapter's arguments through to it,
+# and without them the params file's values hold.
+adapt = {"online_adaptation": True, "adaptation_period": 3, "adaptation_threads": 2, "adaptation_save_period": 60.0,
+         "adaptation_output": "/tmp/adapted.pt"}
+defaults = {"online_adaptation": False, "adaptation_period": 10, "adaptation_threads": 1,
+            "adaptation_save_period": 300.0, "adaptation_output": ""}
+for name, required in (("listereo.launch", []), ("replay.launch", ["bag:=/x.bag"]), ("evaluate.launch", ["bag:=/x.bag"]),
+                       ("demo.launch", ["bag:=/x.bag", "out:=/tmp/x"]), ("vehicle.launch", ["velodyne_calibration:=/x.yaml"])):
+    for given, want in ((adapt, adapt), ({}, defaults)):
+        _, params = load(name, *(required + ["%s:=%s" % (k, str(v).lower() if v is True else v) for k, v in given.items()]))
+        for k, v in want.items():
+            got = params.get("/listereo/dense_depth/" + k)
+            expect(got == v and type(got) is type(v),
+                   "%s %s: /listereo/dense_depth/%s is %r, expected %r" % (name, "with" if given else "without", k, got, v))
+
 # rviz follows the launch arguments (topics, the nodelet's namespace, the fixed frame).
 text = subprocess.run([os.path.join(ROOT, "nodes", "listereo_rviz"), "--print", "--config",
                        os.path.join(ROOT, "config", "listereo.rviz"), "--fixed-frame", "base_link", "--ns", "car/listereo",
