@@ -4,6 +4,7 @@ find_package(Torch REQUIRED)
 set(net_sources
   model_config.cpp
   profiler.cpp
+  stage_clock.cpp
   layers.cpp
   feature_branch.cpp
   correlation.cpp
@@ -32,7 +33,8 @@ install(TARGETS listereo_net
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  foreach(t model_config layers net_shapes losses training checkpoint engine fill_fusion double_buffered_model)
+  foreach(t model_config layers net_shapes losses training checkpoint engine fill_fusion double_buffered_model
+      stage_clock)
     catkin_add_gtest(test_net_${t} ${PROJECT_SOURCE_DIR}/test/net/test_${t}.cpp)
     target_link_libraries(test_net_${t} listereo_net gtest_main)
     target_compile_definitions(test_net_${t} PRIVATE LISTEREO_TEST_DATA="${LISTEREO_DATA_DIR}"

@@ -1,6 +1,5 @@
 #include "listereo/net/engine.h"
 
-#include <chrono>
 #include <optional>
 #include <stdexcept>
 #include <thread>
@@ -8,6 +7,7 @@
 #include "listereo/net/disparity_regression.h"
 #include "listereo/net/memory_tuning.h"
 #include "listereo/net/preprocessing.h"
+#include "listereo/net/stage_clock.h"
 
 namespace listereo::net {
 
@@ -80,6 +80,9 @@ void Engine::infer(const cv::Mat& left, const cv::Mat& right, const cv::Mat& spa
     throw std::invalid_argument("Engine: the images are not of the camera's size");
   if (!(camera.focalBaseline() > 0)) throw std::invalid_argument("Engine: the camera's f*B must be > 0");
 
+  StageClock clock(device_);
+  EngineTimings& t = out.timings;
+  t = EngineTimings{};
   imageToTensor(left, left_scratch_, left_, layout_.channels_last);
   if (c.stereo) imageToTensor(right, right_scratch_, right_, layout_.channels_last);
   if (sparse_depth.empty()) {
@@ -98,17 +101,20 @@ void Engine::infer(const cv::Mat& left, const cv::Mat& right, const cv::Mat& spa
   std::optional<DoubleBufferedModel::Lease> lease;
   if (buffers_) lease.emplace(buffers_->acquire());
   LiStereoNet& model = lease ? lease->model() : model_;
-  const NetOutput net =
-      model->forward(networkInput(left_, left_dev_), c.stereo ? networkInput(right_, right_dev_) : torch::Tensor(),
-                      networkInput(sparse_, sparse_dev_), focal_baseline_);
+  const torch::Tensor& left_in = networkInput(left_, left_dev_);
+  const torch::Tensor right_in = c.stereo ? networkInput(right_, right_dev_) : torch::Tensor();
+  const torch::Tensor& sparse_in = networkInput(sparse_, sparse_dev_);
+  t.preprocessing_ms = clock.lap();
+  const NetOutput net = model->forward(left_in, right_in, sparse_in, focal_baseline_);
+  t.network_ms = clock.lap();
   const torch::Tensor confidence = model->toInputSize(
       depthSpreadConfidence(net.probabilities, model->bins(), focal_baseline_, c.d_max), size.height, size.width);
+  t.confidence_ms = clock.lap();
   tensorToMat(net.depth, out.depth);
   tensorToMat(net.disparity, out.disparity);
   tensorToMat(confidence, out.confidence);
-  out.anchoring_ms = 0;
+  t.output_ms = clock.lap();
   if (anchoring_.enabled && !sparse_depth.empty()) {
-    const auto t0 = std::chrono::steady_clock::now();
     // The anchored depth stays within the network's range, disparity in [f*B / d_max, max disparity],
     // written into the same output Mats; the disparity follows the depth.
     const double fb = camera.focalBaseline();
@@ -116,7 +122,7 @@ void Engine::infer(const cv::Mat& left, const cv::Mat& right, const cv::Mat& spa
     cv::min(anchored, c.d_max, out.depth);
     cv::max(out.depth, fb / c.maxDisparity(), out.depth);
     cv::divide(fb, out.depth, out.disparity);
-    out.anchoring_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    t.anchoring_ms = clock.lap();  // CPU work on the Mats: the synchronize is a no-op here
   }
 }
 

@@ -1,11 +1,13 @@
 #include "listereo/net/profiler.h"
 
+#include "listereo/net/stage_clock.h"
+
 namespace listereo::net {
 namespace {
 thread_local ForwardProfiler* t_active = nullptr;
 }
 
-ForwardProfiler::ForwardProfiler() : previous_(t_active) { t_active = this; }
+ForwardProfiler::ForwardProfiler(const c10::Device& device) : previous_(t_active), device_(device) { t_active = this; }
 ForwardProfiler::~ForwardProfiler() { t_active = previous_; }
 
 ForwardProfiler* ForwardProfiler::active() { return t_active; }
@@ -45,11 +47,13 @@ StageScope::StageScope(const char* name) : profiler_(t_active) {
   index_ = static_cast<std::size_t>(&s - profiler_->stages_.data());
   ++s.calls;
   profiler_->open_.push_back(index_);
+  synchronizeDevice(profiler_->device_);  // the earlier stages' work is not this one's
   start_ = std::chrono::steady_clock::now();
 }
 
 StageScope::~StageScope() {
   if (!profiler_) return;
+  synchronizeDevice(profiler_->device_);
   const auto end = std::chrono::steady_clock::now();
   profiler_->stages_[index_].ms += std::chrono::duration<double, std::milli>(end - start_).count();
   profiler_->open_.pop_back();

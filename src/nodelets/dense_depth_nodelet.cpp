@@ -73,8 +73,9 @@ class DenseDepthNodelet : public nodelet::Nodelet {
   void processSet(const InputSet& in);
   bool lookupExtrinsic(const std::string& lidar_frame, const std::string& camera_frame, const ros::Time& stamp,
                        Eigen::Isometry3d& T_cam_lidar);
+  /// @param frame_start when the worker took the set (FusionStats::total_ms)
   void publish(const InputSet& in, const cv::Mat& left_bgr, const StereoCamera& camera,
-               const nodelets::DenseDepthResult& r, FusionStats& stats);
+               const nodelets::DenseDepthResult& r, Clock::time_point frame_start, FusionStats& stats);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
   void watchInputs(const ros::TimerEvent&);
   /// dynamic_reconfigure: the new values through the start-up checks (checkReconfiguration); a refused
@@ -435,6 +436,7 @@ bool DenseDepthNodelet::lookupExtrinsic(const std::string& lidar_frame, const st
 }
 
 void DenseDepthNodelet::processSet(const InputSet& in) {
+  const auto t_frame = Clock::now();
   applyReconfiguration();
   FusionStats stats;
   stats.header = in.left->header;
@@ -499,7 +501,7 @@ void DenseDepthNodelet::processSet(const InputSet& in) {
   if (!result->sky_fallback.empty() && throttle("sky fallback"))
     NODELET_WARN("no LiDAR return in this frame: depth is blanked above %s instead of the scan's top ring",
                  result->sky_fallback.c_str());
-  publish(in, left, camera, *result, stats);
+  publish(in, left, camera, *result, t_frame, stats);
   if (adapter_) {  // copies the frame when it takes it; never waits for the adapter
     data::TrainingSample frame;
     frame.stamp_ns = listereo::rosio::nsFromRosTime(in.left->header.stamp);
@@ -511,8 +513,25 @@ void DenseDepthNodelet::processSet(const InputSet& in) {
   }
 }
 
+namespace {
+// The adapter's state as /diagnostics reports it (diagnose), into the frame's stats.
+void setAdaptationStats(const train::OnlineAdapterState& a, FusionStats& stats) {
+  stats.adaptation_on = true;
+  stats.adaptation_steps = static_cast<std::uint64_t>(a.steps);
+  stats.adaptation_last_loss = static_cast<float>(a.last_loss);
+  stats.adaptation_l1_m = static_cast<float>(a.last_l1_m);
+  stats.adaptation_start_l1_m = static_cast<float>(a.start_l1_m);
+  stats.adaptation_reverts = static_cast<std::uint64_t>(a.reverts);
+  stats.adaptation_weights_published = static_cast<std::uint64_t>(a.published);
+  stats.adaptation_frames_dropped = static_cast<std::uint64_t>(a.dropped);
+  stats.adaptation_frames_without_lidar = static_cast<std::uint64_t>(a.without_lidar);
+  stats.adaptation_s_per_step = static_cast<float>(a.seconds_per_step);
+}
+}  // namespace
+
 void DenseDepthNodelet::publish(const InputSet& in, const cv::Mat& left_bgr, const StereoCamera& camera,
-                                const nodelets::DenseDepthResult& r, FusionStats& stats) {
+                                const nodelets::DenseDepthResult& r, Clock::time_point frame_start,
+                                FusionStats& stats) {
   const auto t0 = Clock::now();
   auto msSince = [](Clock::time_point t) { return std::chrono::duration<float, std::milli>(Clock::now() - t).count(); };
   const std_msgs::Header& header = in.left->header;  // every output carries the left image's stamp and frame
@@ -531,18 +550,22 @@ void DenseDepthNodelet::publish(const InputSet& in, const cv::Mat& left_bgr, con
   if (pub_points_.getNumSubscribers())
     pub_points_.publish(nodelets::pointsMsg(r.depth, left_bgr, camera, decimation_, points_max_range_, header));
   stats.points_msg_ms = msSince(t_points);
-  stats.anchoring_ms = static_cast<float>(r.timings.anchoring_ms);
-  stats.mask_ms = static_cast<float>(r.timings.mask_ms);
-
+  stats.publishing_ms = msSince(t0);
   stats.projection_ms = static_cast<float>(r.timings.projection_ms);
-  stats.preprocessing_ms = static_cast<float>(r.timings.preprocessing_ms);
-  stats.network_ms = static_cast<float>(r.timings.network_ms);
-  stats.publishing_ms = static_cast<float>(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+  const net::EngineTimings& e = r.timings.engine;
+  stats.preprocessing_ms = static_cast<float>(e.preprocessing_ms);
+  stats.network_ms = static_cast<float>(e.network_ms);
+  stats.confidence_ms = static_cast<float>(e.confidence_ms);
+  stats.output_ms = static_cast<float>(e.output_ms);
+  stats.anchoring_ms = static_cast<float>(e.anchoring_ms);
+  stats.mask_ms = static_cast<float>(r.timings.mask_ms);
   stats.lidar_points_in_image = static_cast<std::uint32_t>(r.counts.in_image);
   stats.sparse_density = static_cast<float>(cv::countNonZero(r.sparse) / static_cast<double>(r.sparse.total()));
   stats.above_scan_fraction = static_cast<float>(r.above_scan_fraction);
   stats.frames_dropped = slot_.dropped();
   stats.device = processor_->engine().device().str();
+  if (adapter_) setAdaptationStats(adapter_->state(), stats);
+  stats.total_ms = msSince(frame_start);
   pub_stats_.publish(stats);
 
   std::lock_guard<std::mutex> lock(stats_mutex_);

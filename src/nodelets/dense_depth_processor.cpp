@@ -1,7 +1,6 @@
 #include "dense_depth_processor.h"
 
 #include "input_checks.h"
-#include "listereo/net/profiler.h"
 #include "output_messages.h"
 
 #include <chrono>
@@ -56,20 +55,12 @@ const DenseDepthResult& DenseDepthProcessor::processSparse(const cv::Mat& left, 
 void DenseDepthProcessor::infer(const cv::Mat& left, const cv::Mat& right, const StereoCamera& camera,
                                 double horizon_row) {
   net::EngineOutput& out = engine_output_;
-  // The profiler times the network's stages; the rest of Engine::infer is the conversion of the
-  // images and the sparse depth to tensors and of the outputs back ("preprocessing").
-  const auto t0 = Clock::now();
-  {
-    net::ForwardProfiler profiler;
-    engine_->infer(left, right, result_.sparse, camera, out);
-    result_.timings.network_ms = profiler.totalMs();
-  }
-  result_.timings.preprocessing_ms = msSince(t0) - result_.timings.network_ms;
+  engine_->infer(left, right, result_.sparse, camera, out);  // times its own stages
+  result_.timings.engine = out.timings;
   result_.depth = out.depth;
   result_.disparity = out.disparity;
   result_.confidence = out.confidence;
-  result_.timings.anchoring_ms = out.anchoring_ms;
-  const auto t_mask = Clock::now();
+  const auto t_mask = Clock::now();  // from here on CPU work on the Mats
   // Nothing constrains the network above the top ring: publish "no depth" (REP 118's NaN) there.
   cv::Mat above;
   result_.sky_fallback.clear();
@@ -85,12 +76,12 @@ void DenseDepthProcessor::infer(const cv::Mat& left, const cv::Mat& right, const
   result_.disparity.setTo(nan, above);
   result_.confidence.setTo(0.f, above);
   result_.above_scan_fraction = cv::countNonZero(above) / static_cast<double>(above.total());
-  result_.timings.mask_ms = msSince(t_mask);
   // Depth at the network's ceiling means "d_max or farther" (README, "Depth range").
   const double d_max = engine_->config().d_max;
   result_.saturated_fraction =
       mask_saturated_ ? blankSaturatedDepth(result_.depth, result_.disparity, result_.confidence, d_max)
                       : cv::countNonZero(saturatedDepthMask(result_.depth, d_max)) / static_cast<double>(result_.depth.total());
+  result_.timings.mask_ms = msSince(t_mask);
 }
 
 }  // namespace listereo::nodelets

@@ -17,10 +17,11 @@
 
 namespace listereo::nodelets {
 
+/// [ms] per stage, in the order they run (FusionStats' fields of the same names).
 struct ProcessorTimings {
-  double projection_ms = 0, preprocessing_ms = 0, network_ms = 0;
-  double anchoring_ms = 0;  ///< part of preprocessing_ms (the Engine's post-step)
-  double mask_ms = 0;       ///< the mask above the scan
+  double projection_ms = 0;  ///< the scan -> sparse depth (0 for a given sparse image)
+  net::EngineTimings engine;  ///< preprocessing, network, confidence, output, anchoring
+  double mask_ms = 0;        ///< blanking above the scan (and, with mask_saturated, at d_max)
 };
 
 struct DenseDepthResult {

@@ -139,12 +139,33 @@ TEST(Engine, AnchoringMovesTheDepthTowardsTheLidarAndKeepsTheBuffers) {
   const double raw_error = cv::norm(raw.depth, f.sparse, cv::NORM_L1, lidar);
   const double anchored_error = cv::norm(anchored.depth, f.sparse, cv::NORM_L1, lidar);
   EXPECT_LT(anchored_error, 0.5 * raw_error);
-  EXPECT_GT(anchored.anchoring_ms, 0.0) << "the anchoring is timed (FusionStats::anchoring_ms)";
+  EXPECT_GT(anchored.timings.anchoring_ms, 0.0) << "the anchoring is timed (FusionStats::anchoring_ms)";
+  EXPECT_EQ(raw.timings.anchoring_ms, 0.0) << "anchoring off: no anchoring time, although the frame has LiDAR";
   // No LiDAR input: nothing to anchor to, the network's output is returned as it is.
   const EngineOutput no_lidar = anchored_engine.infer(f.left, f.right, cv::Mat(), f.camera);
   const EngineOutput no_lidar_raw = Engine(model, network_alone).infer(f.left, f.right, cv::Mat(), f.camera);
   EXPECT_EQ(cv::norm(no_lidar.depth, no_lidar_raw.depth, cv::NORM_INF), 0.0);
-  EXPECT_EQ(no_lidar.anchoring_ms, 0.0);
+  EXPECT_EQ(no_lidar.timings.anchoring_ms, 0.0);
+}
+
+// Each stage of infer is timed around itself: every one that ran took time, and together they take no
+// longer than the call (FusionStats' per-stage fields; the network is no longer "the rest").
+TEST(Engine, TimesEachStageOnItsOwn) {
+  const KittiFrame& f = kittiFrame();
+  Engine engine(liteModel(), EngineOptions{"cpu", 1});
+  EngineOutput out;
+  engine.infer(f.left, f.right, f.sparse, f.camera, out);  // warm-up: the buffers are allocated
+  const auto t0 = std::chrono::steady_clock::now();
+  engine.infer(f.left, f.right, f.sparse, f.camera, out);
+  const double call_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const EngineTimings& t = out.timings;
+  for (const double ms : {t.preprocessing_ms, t.network_ms, t.confidence_ms, t.output_ms, t.anchoring_ms})
+    EXPECT_GT(ms, 0.0);
+  EXPECT_LE(t.preprocessing_ms + t.network_ms + t.confidence_ms + t.output_ms + t.anchoring_ms, call_ms);
+  // The forward pass is most of the call on this frame (the lite model: about 0.5 s on a core), the
+  // conversions a small part of it.
+  EXPECT_GT(t.network_ms, t.preprocessing_ms);
+  EXPECT_GT(t.network_ms, t.output_ms);
 }
 
 TEST(Engine, LoadsACheckpointAndGivesTheSameMaps) {

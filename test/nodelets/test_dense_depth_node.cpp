@@ -304,6 +304,19 @@ TEST_F(DenseDepthNodeTest, ReplayedFrameGivesConsistentOutputs) {
   EXPECT_GT(stats.get()->points_msg_ms, 0.f);
   EXPECT_LE(stats.get()->depth_msg_ms + stats.get()->disparity_msg_ms + stats.get()->points_msg_ms,
             stats.get()->publishing_ms + 1e-3f);
+  // The Engine's stages each on their own (the network is not "the rest" of the call), and all the
+  // worker's stages within its whole frame.
+  const auto last = stats.get();
+  const FusionStats& st = *last;
+  EXPECT_GT(st.preprocessing_ms, 0.f);
+  EXPECT_GT(st.confidence_ms, 0.f);
+  EXPECT_GT(st.output_ms, 0.f);
+  EXPECT_GT(st.network_ms, st.preprocessing_ms + st.anchoring_ms) << "the lite network dominates a frame";
+  EXPECT_LE(st.conversion_ms + st.tf_ms + st.projection_ms + st.preprocessing_ms + st.network_ms + st.confidence_ms +
+                st.output_ms + st.anchoring_ms + st.mask_ms + st.publishing_ms,
+            st.total_ms + 1e-3f);
+  EXPECT_FALSE(st.adaptation_on);
+  EXPECT_EQ(st.adaptation_steps, 0u);
 
   // mask_above_scan (on in config/listereo.yaml, margin as the core default): no depth and no disparity
   // exactly above the scan's top ring, the network's depth everywhere else.
@@ -492,8 +505,10 @@ TEST_F(DenseDepthNodeTest, ARepeatedSetIsProcessedOnce) {
 // a value the start-up checks refuse is refused here too, and the node answers with its running values.
 TEST_F(DenseDepthNodeTest, ReconfigureChangesTheNextFrame) {
   Latest<sensor_msgs::Image> depth, sparse;
+  Latest<FusionStats> stats;
   auto s1 = nh_->subscribe("/listereo/depth/image", 1, &Latest<sensor_msgs::Image>::cb, &depth);
   auto s2 = nh_->subscribe("/listereo/sparse_depth/image", 1, &Latest<sensor_msgs::Image>::cb, &sparse);
+  auto s3 = nh_->subscribe("/listereo/stats", 1, &Latest<FusionStats>::cb, &stats);
   ASSERT_TRUE(waitFor([] { return pub_left_.getNumSubscribers() > 0 && pub_cloud_.getNumSubscribers() > 0; }, 10.0));
   broadcastTf();
   ros::WallDuration(0.5).sleep();
@@ -501,7 +516,8 @@ TEST_F(DenseDepthNodeTest, ReconfigureChangesTheNextFrame) {
     const ros::Time t = nextStamp();
     publish(good_, t);
     EXPECT_TRUE(waitFor([&] {
-      return depth.get() && depth.get()->header.stamp == t && sparse.get() && sparse.get()->header.stamp == t;
+      return depth.get() && depth.get()->header.stamp == t && sparse.get() && sparse.get()->header.stamp == t &&
+             stats.get() && stats.get()->header.stamp == t;
     }));
     return std::make_pair(listereo::rosio::depthImageFromMsg(*depth.get()), listereo::rosio::depthImageFromMsg(*sparse.get()));
   };
@@ -525,9 +541,11 @@ TEST_F(DenseDepthNodeTest, ReconfigureChangesTheNextFrame) {
   const auto [anchored, returns_depth] = frame();
   const cv::Mat returns = returns_depth > 0;
   const double anchored_error = cv::norm(anchored, returns_depth, cv::NORM_L1, returns);
+  EXPECT_GT(stats.get()->anchoring_ms, 0.f);
 
   set("lidar_anchoring", false);
   const auto [raw, unused] = frame();
+  EXPECT_EQ(stats.get()->anchoring_ms, 0.f) << "anchoring off: the frame had returns, but no anchoring ran";
   // The rostest's network is untrained (lite_init.pt): alone, it is far from the returns.
   EXPECT_GT(cv::norm(raw, returns_depth, cv::NORM_L1, returns), 2 * anchored_error);
   bool anchoring = true;
@@ -625,8 +643,10 @@ TEST_F(DenseDepthNodeTest, OnlineAdaptationStepsAreReportedAndSavedAtShutdown) {
                                    {ns + "/velodyne_points", names::kCloud}};
   std::atomic<int> depth_frames{0};
   std::atomic<long> steps{-1};
+  Latest<FusionStats> stats;
   ros::Subscriber depth = nh_->subscribe<sensor_msgs::Image>(
       ns + "/depth/image", 5, [&](const sensor_msgs::ImageConstPtr&) { ++depth_frames; });
+  ros::Subscriber stats_sub = nh_->subscribe(ns + "/stats", 5, &Latest<FusionStats>::cb, &stats);
   ros::Subscriber diagnostics = nh_->subscribe<diagnostic_msgs::DiagnosticArray>(
       "/diagnostics", 20, [&](const diagnostic_msgs::DiagnosticArrayConstPtr& a) {
         for (const auto& status : a->status)
@@ -644,8 +664,17 @@ TEST_F(DenseDepthNodeTest, OnlineAdaptationStepsAreReportedAndSavedAtShutdown) {
     EXPECT_TRUE(waitFor([&] {
       publish(good_, nextStamp());
       ros::WallDuration(1.0).sleep();
-      return depth_frames > 0 && steps >= 1;
+      return depth_frames > 0 && steps >= 1 && stats.get() && stats.get()->adaptation_steps >= 1;
     }, 180.0)) << depth_frames << " depth frames, " << steps << " adapter steps reported";
+    // FusionStats carries the adapter's state too (a frame's stats are filled before it is offered).
+    const auto s = stats.get();
+    ASSERT_TRUE(s);
+    EXPECT_TRUE(s->adaptation_on);
+    EXPECT_GE(s->adaptation_steps, 1u);
+    EXPECT_GT(s->adaptation_last_loss, 0.f);
+    EXPECT_GT(s->adaptation_s_per_step, 0.f);
+    EXPECT_EQ(s->adaptation_reverts, 0u);
+    EXPECT_EQ(s->adaptation_frames_without_lidar, 0u) << "every test frame has returns";
     loader.clear();  // the nodelet's shutdown: the adapter checks and saves
   }
   EXPECT_TRUE(std::ifstream(out).good()) << "no adapted weights at " << out;

@@ -35,12 +35,22 @@ struct EngineOptions {
   bool double_buffered = false;
 };
 
+/// Wall time [ms] of each stage of Engine::infer, in the order they run; each is read after the
+/// device has finished the stage (stage_clock.h), so on CUDA too they add up to the call's time.
+struct EngineTimings {
+  double preprocessing_ms = 0;  ///< images and sparse depth -> the network's input tensors (on the device)
+  double network_ms = 0;        ///< LiStereoNet::forward
+  double confidence_ms = 0;     ///< depthSpreadConfidence, upsampled to the input
+  double output_ms = 0;         ///< depth, disparity and confidence tensors -> the output Mats (device -> host)
+  double anchoring_ms = 0;      ///< the LiDAR anchoring (0 when off or without LiDAR)
+};
+
 /// One frame's result; all HxW CV_32FC1 at the input size.
 struct EngineOutput {
   cv::Mat depth;       ///< [m], in (0, d_max]
   cv::Mat disparity;   ///< [px]
   cv::Mat confidence;  ///< (0, 1]: depthSpreadConfidence, upsampled to the input like the disparity
-  double anchoring_ms = 0;  ///< [ms] wall time of the LiDAR anchoring (0 when off or without LiDAR)
+  EngineTimings timings;
 };
 
 /// "cpu", "cuda", "cuda:N" or "auto" -> a device.

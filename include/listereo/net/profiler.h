@@ -10,12 +10,14 @@
 #include <string>
 #include <vector>
 
+#include <c10/core/Device.h>
+
 namespace listereo::net {
 
 /// One stage of the forward pass (e.g. "image_branch", "correlation", "decoder").
 struct StageStats {
   std::string name;
-  double ms = 0;     ///< wall time [ms], summed over calls (CPU: ops are synchronous)
+  double ms = 0;     ///< wall time [ms], summed over calls (on CUDA, the device synchronised at both ends)
   double macs = 0;   ///< multiply-accumulates, summed over calls
   int calls = 0;
 };
@@ -23,7 +25,9 @@ struct StageStats {
 /// Collects StageStats while alive (RAII); not copyable; one per thread at a time.
 class ForwardProfiler {
  public:
-  ForwardProfiler();
+  /// @param device the forward pass's: on CUDA each StageScope synchronises it at its start and its end
+  ///        (stage_clock.h), so that a stage's time is its kernels' and not their launches'
+  explicit ForwardProfiler(const c10::Device& device = c10::kCPU);
   ~ForwardProfiler();
   ForwardProfiler(const ForwardProfiler&) = delete;
   ForwardProfiler& operator=(const ForwardProfiler&) = delete;
@@ -47,6 +51,7 @@ class ForwardProfiler {
   std::vector<StageStats> stages_;
   std::vector<std::size_t> open_;  ///< indices of the open (nested) stages
   ForwardProfiler* previous_ = nullptr;
+  c10::Device device_;
 };
 
 /// Adds `macs` to the innermost open stage of the active profiler (if any).
