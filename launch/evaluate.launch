@@ -5,6 +5,7 @@
        (required) once no depth image has come for idle_timeout seconds, and writes its report. -->
   <arg name="bag" />
   <arg name="rate" default="1.0" />
+  <arg name="loop" default="false" doc="play the bag forever: the launch runs until Ctrl-C, and the evaluator reports then" />
   <arg name="out" default="$(env PWD)/out/eval_online" />
   <arg name="model" default="$(find listereo)/models/listereo_lite.pt" />
   <arg name="params" default="$(find listereo)/config/listereo.yaml" />
@@ -24,6 +25,7 @@
   <include file="$(find listereo)/launch/replay.launch">
     <arg name="bag" value="$(arg bag)" />
     <arg name="rate" value="$(arg rate)" />
+    <arg name="loop" value="$(arg loop)" />
     <arg name="model" value="$(arg model)" />
     <arg name="params" value="$(arg params)" />
     <arg name="device" value="$(arg device)" />

@@ -1,7 +1,9 @@
 // listereo_eval_node: the online half of the evaluation. Scores the nodelet's depth/image
 // against a ground-truth topic frame by frame (matched by stamp), records the end-to-end latency
 // (left stamp -> depth received, in ROS time, so sim time during replay) and the frames the
-// nodelet dropped, and writes summary.json + summary.md when it shuts down.
+// nodelet dropped, and writes summary.json + summary.md when it shuts down, and frames.csv: each scored
+// frame's RMSE and MAE with its wall time since the first depth image (the error over time, e.g. while
+// the nodelet adapts online).
 //
 // Parameters (private): ~out (report folder), ~method (label in the report), ~idle_timeout [s]:
 // once frames have arrived, this long without a new depth image ends the node (the replay is
@@ -12,6 +14,7 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 #include <ros/ros.h>
@@ -43,6 +46,11 @@ class OnlineEvaluator {
   void writeReport() {
     std::lock_guard<std::mutex> lock(mutex_);
     std::filesystem::create_directories(out_);
+    {  // before summary.json, which tells a reader that the report is complete
+      std::ofstream csv(out_ + "/frames.csv");
+      csv << "stamp_s,wall_s,rmse_mm,mae_mm\n" << std::fixed;
+      for (const FrameScore& f : frames_) csv << f.stamp_s << "," << f.wall_s << "," << f.rmse_mm << "," << f.mae_mm << "\n";
+    }
     const listereo::DepthMetrics m = acc_.mean();
     auto pct = [&](double q) { return listereo::percentile(latencies_ms_, q); };  // NaN (JSON null) without frames
     nlohmann::json j = {{"method", method_},
@@ -76,7 +84,7 @@ class OnlineEvaluator {
 
   void onDepth(const sensor_msgs::ImageConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
-    ++depth_frames_;
+    if (depth_frames_++ == 0) first_depth_ = ros::WallTime::now();
     last_depth_ = ros::WallTime::now();
     latencies_ms_.push_back((ros::Time::now() - msg->header.stamp).toSec() * 1e3);
     depth_[msg->header.stamp] = msg;
@@ -94,7 +102,9 @@ class OnlineEvaluator {
     const auto d = depth_.find(stamp), g = gt_.find(stamp);
     if (d == depth_.end() || g == gt_.end()) return;
     try {
-      acc_.add(listereo::rosio::depthImageFromMsg(*d->second), listereo::rosio::depthImageFromMsg(*g->second));
+      if (acc_.add(listereo::rosio::depthImageFromMsg(*d->second), listereo::rosio::depthImageFromMsg(*g->second)))
+        frames_.push_back({stamp.toSec(), (ros::WallTime::now() - first_depth_).toSec(), acc_.last().rmse_mm,
+                           acc_.last().mae_mm});
     } catch (const std::exception& e) {
       ROS_ERROR_THROTTLE(5.0, "cannot score the frame at %.3f: %s", stamp.toSec(), e.what());
     }
@@ -102,8 +112,14 @@ class OnlineEvaluator {
     gt_.erase(g);
   }
 
+  struct FrameScore {
+    double stamp_s, wall_s, rmse_mm, mae_mm;
+  };
+
   std::mutex mutex_;
   std::string out_, method_;
+  std::vector<FrameScore> frames_;
+  ros::WallTime first_depth_;
   ros::Subscriber depth_sub_, gt_sub_, stats_sub_;
   std::map<ros::Time, sensor_msgs::ImageConstPtr> depth_, gt_;
   listereo::DepthMetricsAccumulator acc_;

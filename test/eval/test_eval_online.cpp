@@ -5,6 +5,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -58,6 +59,26 @@ TEST(EvalOnline, OfflineAndOnlineAgreeWithinOnePercent) {
   EXPECT_NEAR(rmse_online, s.mean.rmse_mm, 0.01 * s.mean.rmse_mm);
   EXPECT_NEAR(mae_online, s.mean.mae_mm, 0.01 * s.mean.mae_mm);
   EXPECT_EQ(online["mean"]["pixels"].get<std::size_t>(), s.mean.pixels);
+
+  // frames.csv: each scored frame's error with its wall time; their mean is the report's.
+  std::ifstream csv(out + "/frames.csv");
+  std::string line;
+  ASSERT_TRUE(std::getline(csv, line));
+  EXPECT_EQ(line, "stamp_s,wall_s,rmse_mm,mae_mm");
+  std::size_t rows = 0;
+  double rmse_sum = 0, last_wall = -1;
+  while (std::getline(csv, line)) {
+    std::istringstream row(line);
+    double stamp, wall, rmse;
+    char comma;
+    ASSERT_TRUE(row >> stamp >> comma >> wall >> comma >> rmse) << line;
+    EXPECT_GE(wall, last_wall) << "frames in the order they were scored";
+    last_wall = wall;
+    rmse_sum += rmse;
+    ++rows;
+  }
+  EXPECT_EQ(rows, offline.frames());
+  if (rows) EXPECT_NEAR(rmse_sum / rows, rmse_online, 1e-3 * rmse_online);
 }
 
 int main(int argc, char** argv) {
