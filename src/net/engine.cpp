@@ -122,7 +122,7 @@ void Engine::infer(const cv::Mat& left, const cv::Mat& right, const cv::Mat& spa
     cv::min(anchored, c.d_max, out.depth);
     cv::max(out.depth, fb / c.maxDisparity(), out.depth);
     cv::divide(fb, out.depth, out.disparity);
-    t.anchoring_ms = clock.lap();  // CPU work on the Mats: the synchronize is a no-op here
+    t.anchoring_ms = clock.lap();  // CPU work on the Mats: nothing is left on the device to wait for
   }
 }
 
