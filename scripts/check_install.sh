@@ -4,7 +4,8 @@
 # installed KITTI frame into a bag with the installed kitti_to_bag, starts the installed
 # listereo.launch (default model: the installed one), plays the bag and waits for a depth image.
 # Also checks the nodelet plugin was loaded from the prefix, and (the launch asks for a missing
-# image transport) that the nodelet falls back to raw with an error naming the plugin. Run by ctest (install_space).
+# image transport) that the nodelet falls back to raw with an error naming the plugin, and that every
+# installed tool answers --help (scripts/check_tools_help.sh). Run by ctest (install_space).
 #   scripts/check_install.sh [BUILD_DIR]     (default: .ws/build)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -38,6 +39,8 @@ env_clean=(env -i HOME="$tmp/home" PATH="$prefix/bin:/usr/bin:/bin" LANG=C.UTF-8
   ROS_PACKAGE_PATH="$prefix/share:/usr/share" CMAKE_PREFIX_PATH="$prefix:/usr" LD_LIBRARY_PATH="$prefix/lib"
   PYTHONPATH="$prefix/lib/python3/dist-packages" ROS_MASTER_URI="http://127.0.0.1:$port" ROS_IP=127.0.0.1
   ROS_HOME="$tmp/ros_home" ROS_LOG_DIR="$tmp/ros_home/log")
+"${env_clean[@]}" "$root/scripts/check_tools_help.sh" "$prefix/lib/listereo" >"$tmp/help.log" 2>&1 ||
+  { cat "$tmp/help.log" >&2; fail "an installed tool does not answer --help (scripts/check_tools_help.sh)"; }
 run() { "${env_clean[@]}" "$@"; }
 mkdir -p "$tmp/home"
 found=$(run rospack find listereo) || fail "rospack does not find listereo in the install space"

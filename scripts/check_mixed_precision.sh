@@ -17,9 +17,9 @@ source "$(dirname "$0")/ros_env.sh" "${LISTEREO_MP_PORT:-11574}"
 
 [ -f "$out/sim_seed1.bag" ] || rosrun listereo listereo_sim --out "$out/sim_seed1.bag" --frames 20 --seed 1 >"$out/sim.log"
 run() {  # name, precision, channels_last
-  rosrun listereo listereo_train "$out/sim_seed1.bag" --model_config "$root/config/model_lite.yaml" \
-    --output_dir "$out/$1" --cache_dir "$out/cache" --batch_size 2 --max_steps "$steps" --epochs 1000 \
-    --checkpoint_every 0 --seed 7 --threads 2 --precision "$2" --channels_last "$3" >"$out/$1.log" 2>&1
+  rosrun listereo listereo_train "$out/sim_seed1.bag" --model-config "$root/config/model_lite.yaml" \
+    --output-dir "$out/$1" --cache-dir "$out/cache" --batch-size 2 --max-steps "$steps" --epochs 1000 \
+    --checkpoint-every 0 --seed 7 --threads 2 --precision "$2" --channels-last "$3" >"$out/$1.log" 2>&1
 }
 run reference float32 false
 run optimised "$precision" true

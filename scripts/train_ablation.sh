@@ -29,10 +29,10 @@ street 1002 8
 
 echo "== training, beta 0.5 and beta 0, ${budget} s each, in parallel (SIGINT at the budget writes the checkpoint)"
 for beta in 0.5 0; do
-  timeout -s INT "$budget" rosrun listereo listereo_train --model_config "$model_yaml" \
-    --output_dir "$out/beta$beta" --cache_dir "$out/cache" --batch_size 4 --crop_width "${crop%x*}" --crop_height "${crop#*x}" \
-    --learning_rate 3e-4 --epochs 20 --lr_milestones "[14]" --checkpoint_every 100 \
-    --val_bags "$out/data/sim_seed999.bag" --val_max_frames 3 --seed 7 --threads 1 --beta "$beta" \
+  timeout -s INT "$budget" rosrun listereo listereo_train --model-config "$model_yaml" \
+    --output-dir "$out/beta$beta" --cache-dir "$out/cache" --batch-size 4 --crop-width "${crop%x*}" --crop-height "${crop#*x}" \
+    --learning-rate 3e-4 --epochs 20 --lr-milestones "[14]" --checkpoint-every 100 \
+    --val-bags "$out/data/sim_seed999.bag" --val-max-frames 3 --seed 7 --threads 1 --beta "$beta" \
     $(for s in $(seq 1 13); do echo "$out/data/sim_seed$s.bag"; done) > "$out/beta$beta.log" 2>&1 &
 done
 wait || true  # timeout's exit status 124 is the budget, not a failure

@@ -42,12 +42,12 @@ sim test_1003_vlp16.bag --frames 8 --seed 1003 --lidar vlp16
 echo "== training, ${budget} s"
 # Every second sample keeps all rings; the others emulate 32 and 16 beams (aug_ring_keep) and a lower LoS.
 # The ground truth is the L_depth target, so the fill fusion learns what lies between the rings it was given.
-timeout -s INT "$budget" rosrun listereo listereo_train --model_config "$model_yaml" \
-  --output_dir "$out/train" --gt_topic /kitti/camera_color_left/depth_gt \
-  --batch_size 4 --crop_width 352 --crop_height 368 --learning_rate 3e-4 --epochs 40 --lr_milestones "[25]" \
-  --checkpoint_every 100 --val_bags "$out/data/val_999.bag" --val_max_frames 3 --seed 7 --threads 1 \
-  --aug_ring_keep "[1,1,2,4]" --aug_los_min 0.6 --aug_flip 0.5 --aug_brightness 0.1 --aug_contrast 0.15 \
-  --aug_gamma 0.15 --aug_colour 0.08 --aug_noise 0.01 --aug_blur 0.6 --aug_stereo_difference 0.2 \
+timeout -s INT "$budget" rosrun listereo listereo_train --model-config "$model_yaml" \
+  --output-dir "$out/train" --gt-topic /kitti/camera_color_left/depth_gt \
+  --batch-size 4 --crop-width 352 --crop-height 368 --learning-rate 3e-4 --epochs 40 --lr-milestones "[25]" \
+  --checkpoint-every 100 --val-bags "$out/data/val_999.bag" --val-max-frames 3 --seed 7 --threads 1 \
+  --aug-ring-keep "[1,1,2,4]" --aug-los-min 0.6 --aug-flip 0.5 --aug-brightness 0.1 --aug-contrast 0.15 \
+  --aug-gamma 0.15 --aug-colour 0.08 --aug-noise 0.01 --aug-blur 0.6 --aug-stereo-difference 0.2 \
   "$out"/data/train_1*.bag > "$out/train.log" 2>&1 || true  # 124 = the budget, not a failure
 tail -3 "$out/train.log"
 echo "model: $out/train/checkpoint.pt"

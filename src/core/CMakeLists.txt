@@ -22,7 +22,9 @@ add_library(listereo_core
   plot.cpp
   ply_io.cpp
   atomic_file.cpp
-  package_paths.cpp)
+  package_paths.cpp
+  options.cpp
+  command_line.cpp)
 target_include_directories(listereo_core PUBLIC
   ${PROJECT_SOURCE_DIR}/include ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(listereo_core PUBLIC ${OpenCV_LIBS} PRIVATE yaml-cpp)
@@ -32,7 +34,7 @@ install(TARGETS listereo_core
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
-  set(core_tests stereo_camera projection depth_conversions kitti_calib kitti_io metrics interpolate_background pipeline_options holdout real_geometry baselines sparsity plot latest_slot ply_io lidar_anchoring scan_coverage statistics visualization package_paths)
+  set(core_tests stereo_camera projection depth_conversions kitti_calib kitti_io metrics interpolate_background pipeline_options holdout real_geometry baselines sparsity plot latest_slot ply_io lidar_anchoring scan_coverage statistics visualization package_paths options command_line)
   foreach(t ${core_tests})
     catkin_add_gtest(test_core_${t} ${PROJECT_SOURCE_DIR}/test/core/test_${t}.cpp)
     target_link_libraries(test_core_${t} listereo_core gtest_main pthread)

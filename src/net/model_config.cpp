@@ -1,76 +1,54 @@
 #include "listereo/net/model_config.h"
 
 #include <fstream>
-#include <set>
 #include <sstream>
 #include <stdexcept>
 
 #include <yaml-cpp/yaml.h>
 
+#include "listereo/core/options.h"
+
 namespace listereo::net {
 namespace {
 
-// One list of fields drives parsing, writing and comparison, so they cannot drift apart.
-template <class Config, class F>
-void forEachField(Config& c, F&& f) {
-  f("name", c.name);
-  f("backbone", c.backbone);
-  f("stem_channels", c.stem_channels);
-  f("stage_channels", c.stage_channels);
-  f("stage_blocks", c.stage_blocks);
-  f("feature_channels", c.feature_channels);
-  f("feature_stride", c.feature_stride);
-  f("max_displacement", c.max_displacement);
-  f("transform_channels", c.transform_channels);
-  f("psp_bins", c.psp_bins);
-  f("context_channels", c.context_channels);
-  f("fusion_channels", c.fusion_channels);
-  f("residual_blocks", c.residual_blocks);
-  f("upsampling_blocks", c.upsampling_blocks);
-  f("decoder_channels", c.decoder_channels);
-  f("disparity_bins", c.disparity_bins);
-  f("output_stride", c.output_stride);
-  f("refinement_channels", c.refinement_channels);
-  f("upsampling_channels", c.upsampling_channels);
-  f("lidar_skip", c.lidar_skip);
-  f("fill_fusion_channels", c.fill_fusion_channels);
-  f("fill_levels", c.fill_levels);
-  f("stereo", c.stereo);
-  f("lidar_conv", c.lidar_conv);
-  f("d_max", c.d_max);
-  f("leaky_relu_slope", c.leaky_relu_slope);
+// One list of fields drives parsing, writing and comparison (core/options.h), so they cannot drift apart.
+options::Fields fields(ModelConfig& c) {
+  options::Fields f;
+  f.add("name", c.name)
+      .choice("backbone", c.backbone,
+              {{Backbone::resnet50, toString(Backbone::resnet50)}, {Backbone::resnet18, toString(Backbone::resnet18)}})
+      .add("stem_channels", c.stem_channels)
+      .add("stage_channels", c.stage_channels)
+      .add("stage_blocks", c.stage_blocks)
+      .add("feature_channels", c.feature_channels)
+      .add("feature_stride", c.feature_stride)
+      .add("max_displacement", c.max_displacement)
+      .add("transform_channels", c.transform_channels)
+      .add("psp_bins", c.psp_bins)
+      .add("context_channels", c.context_channels)
+      .add("fusion_channels", c.fusion_channels)
+      .add("residual_blocks", c.residual_blocks)
+      .add("upsampling_blocks", c.upsampling_blocks)
+      .add("decoder_channels", c.decoder_channels)
+      .add("disparity_bins", c.disparity_bins)
+      .add("output_stride", c.output_stride)
+      .add("refinement_channels", c.refinement_channels)
+      .add("upsampling_channels", c.upsampling_channels)
+      .add("lidar_skip", c.lidar_skip)
+      .add("fill_fusion_channels", c.fill_fusion_channels)
+      .add("fill_levels", c.fill_levels)
+      .add("stereo", c.stereo)
+      .choice("lidar_conv", c.lidar_conv,
+              {{LidarConv::regular, toString(LidarConv::regular)},
+               {LidarConv::sparse_invariant, toString(LidarConv::sparse_invariant)}})
+      .add("d_max", c.d_max)
+      .add("leaky_relu_slope", c.leaky_relu_slope);
+  return f;
 }
+// Read only: the fields of a const config are never written through.
+options::Fields fields(const ModelConfig& c) { return fields(const_cast<ModelConfig&>(c)); }
 
-Backbone parseBackbone(const std::string& s) {
-  if (s == "resnet50") return Backbone::resnet50;
-  if (s == "resnet18") return Backbone::resnet18;
-  throw std::invalid_argument("'" + s + "' is not a backbone (resnet50 | resnet18)");
-}
-
-LidarConv parseLidarConv(const std::string& s) {
-  if (s == "regular") return LidarConv::regular;
-  if (s == "sparse_invariant") return LidarConv::sparse_invariant;
-  throw std::invalid_argument("'" + s + "' is not a lidar_conv (regular | sparse_invariant)");
-}
-
-template <class T>
-void parse(const YAML::Node& n, T& out) {
-  out = n.as<T>();
-}
-void parse(const YAML::Node& n, Backbone& out) { out = parseBackbone(n.as<std::string>()); }
-void parse(const YAML::Node& n, LidarConv& out) { out = parseLidarConv(n.as<std::string>()); }
-
-template <class T>
-void emit(YAML::Emitter& e, const T& v) {
-  e << v;
-}
-void emit(YAML::Emitter& e, const std::vector<int>& v) { e << YAML::Flow << v; }
-void emit(YAML::Emitter& e, Backbone v) { e << toString(v); }
-void emit(YAML::Emitter& e, LidarConv v) { e << toString(v); }
-
-void require(bool ok, const std::string& what) {
-  if (!ok) throw std::invalid_argument("model config: " + what);
-}
+void require(bool ok, const std::string& what) { options::require(ok, "model config", what); }
 
 bool allPositive(const std::vector<int>& v) {
   for (int x : v)
@@ -116,71 +94,28 @@ void ModelConfig::validate() const {
 }
 
 std::string ModelConfig::differences(const ModelConfig& other) const {
-  std::vector<std::string> mine, theirs;
-  forEachField(*this, [&](const char* key, const auto& v) {
-    YAML::Emitter e;
-    emit(e, v);
-    mine.push_back(std::string(key) + "=" + e.c_str());
-  });
-  forEachField(other, [&](const char* key, const auto& v) {
-    YAML::Emitter e;
-    emit(e, v);
-    theirs.push_back(std::string(key) + "=" + e.c_str());
-  });
   std::string out;
-  for (std::size_t i = 0; i < mine.size(); ++i) {
-    if (mine[i] == theirs[i]) continue;
-    if (!out.empty()) out += ", ";
-    out += mine[i] + " vs " + theirs[i].substr(theirs[i].find('=') + 1);
-  }
+  for (const auto& d : options::differences(fields(*this), fields(other)))
+    out += (out.empty() ? "" : ", ") + d.key + "=" + d.mine + " vs " + d.theirs;
   return out;
 }
 
-std::string ModelConfig::toYaml() const {
-  YAML::Emitter e;
-  e << YAML::BeginMap;
-  forEachField(*this, [&](const char* key, const auto& v) {
-    e << YAML::Key << key << YAML::Value;
-    emit(e, v);
-  });
-  e << YAML::EndMap;
-  return std::string(e.c_str()) + "\n";
-}
+std::string ModelConfig::toYaml() const { return options::writeYaml(fields(*this)); }
 
 ModelConfig ModelConfig::fromNode(const YAML::Node& node, const std::string& source) {
   if (!node.IsMap()) throw std::invalid_argument(source + ": expected a map of model fields");
+  return fromYaml(YAML::Dump(node), source);
+}
+
+ModelConfig ModelConfig::fromYaml(const std::string& text, const std::string& source) {
   ModelConfig c;
-  std::set<std::string> known;
-  forEachField(c, [&](const char* key, auto& v) {
-    known.insert(key);
-    const YAML::Node n = node[key];
-    if (!n) return;
-    try {
-      parse(n, v);
-    } catch (const std::exception& e) {
-      throw std::invalid_argument(source + ": field '" + key + "': " + e.what());
-    }
-  });
-  for (const auto& kv : node) {
-    const std::string key = kv.first.as<std::string>();
-    if (!known.count(key)) throw std::invalid_argument(source + ": unknown field '" + key + "'");
-  }
+  options::readYaml(text, fields(c), source);
   try {
     c.validate();
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(source + ": " + e.what());
   }
   return c;
-}
-
-ModelConfig ModelConfig::fromYaml(const std::string& text, const std::string& source) {
-  YAML::Node node;
-  try {
-    node = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw std::invalid_argument(source + ": not valid YAML: " + e.what());
-  }
-  return fromNode(node, source);
 }
 
 ModelConfig loadModelConfig(const std::string& path) {

@@ -15,7 +15,7 @@ target_compile_options(listereo_nodelets PRIVATE -Wall -Wextra)
 # listereo_node: the nodelet in its own process, for users who do not run a manager.
 add_executable(listereo_node ${PROJECT_SOURCE_DIR}/src/tools/node_main.cpp)
 target_include_directories(listereo_node PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(listereo_node ${catkin_LIBRARIES})
+target_link_libraries(listereo_node listereo_core ${catkin_LIBRARIES})
 
 add_executable(listereo_demo_recorder ${PROJECT_SOURCE_DIR}/src/tools/demo_recorder_main.cpp)
 target_include_directories(listereo_demo_recorder PRIVATE ${catkin_INCLUDE_DIRS})
@@ -24,7 +24,7 @@ target_link_libraries(listereo_demo_recorder listereo_rosio ${catkin_LIBRARIES})
 add_executable(listereo_replay_monitor ${PROJECT_SOURCE_DIR}/src/tools/replay_monitor_main.cpp)
 target_include_directories(listereo_replay_monitor PRIVATE ${catkin_INCLUDE_DIRS}
   ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
-target_link_libraries(listereo_replay_monitor ${catkin_LIBRARIES})
+target_link_libraries(listereo_replay_monitor listereo_core ${catkin_LIBRARIES})
 add_dependencies(listereo_replay_monitor ${PROJECT_NAME}_generate_messages_cpp)
 
 add_executable(listereo_init_model ${PROJECT_SOURCE_DIR}/src/tools/init_model_main.cpp)

@@ -3,8 +3,7 @@
 // (left image | sparse LiDAR on it / dense depth | the dense cloud from behind and above).
 //
 // Topics: left/image (the input left image), left/camera_info, depth (depth/image), sparse
-// (sparse_depth/image), matched by exact stamp. Parameters (private): ~out, ~max_frames (PLY and
-// panels for the first N frames; 0 = all), ~idle_timeout [s] (no new frame: the replay is over).
+// (sparse_depth/image), matched by exact stamp. Parameters: `listereo_demo_recorder --help`.
 #include <filesystem>
 #include <iomanip>
 #include <sstream>
@@ -16,6 +15,7 @@
 #include <opencv2/imgproc.hpp>
 #include <ros/ros.h>
 
+#include "listereo/core/command_line.h"
 #include "listereo/core/depth_conversions.h"
 #include "listereo/core/kitti_io.h"
 #include "listereo/core/ply_io.h"
@@ -102,6 +102,14 @@ class Recorder {
 }  // namespace
 
 int main(int argc, char** argv) {
+  listereo::CommandLine cl("listereo_demo_recorder", "[_out:=DIR] [_max_frames:=N] [_idle_timeout:=S]", R"(
+Writes what the nodelet publishes to a folder, frame by frame: colourized and KITTI 16-bit depth PNGs,
+the dense cloud as PLY and a 2x2 panel. Topics: left/image, left/camera_info, depth, sparse (exact stamps).
+parameters (private; rosrun: _name:=value):
+  ~out DIR                the folder (default: out/demo/frames)
+  ~max_frames N           PLY and panels for the first N frames; 0 = all (default: 3)
+  ~idle_timeout S         [s] no new frame for this long: the replay is over, the node exits (default: 15))");
+  if (const auto exit_code = cl.parseOrExit(argc, argv)) return *exit_code;
   ros::init(argc, argv, "listereo_demo_recorder");
   ros::NodeHandle nh, pnh("~");
   Recorder recorder(nh, pnh);

@@ -16,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include "listereo/core/command_line.h"
 #include "listereo/core/package_paths.h"
 #include "listereo/eval/evaluator.h"
 #include "listereo/eval/listereo_method.h"
@@ -44,84 +45,53 @@ struct Args {
   std::int64_t adapt_steps = 0;  // --adapt N: each network also scored after N adaptation steps
 };
 
-std::vector<std::string> splitList(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  for (std::string item; std::getline(ss, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
-int usage(const std::string& error = "") {
-  if (!error.empty()) std::cerr << "listereo_eval: " << error << "\n";
-  std::cerr << "usage: listereo_eval (--bag FILE... | --sim-seed S [--sim-frames N]) [options]\n"
-               "  --methods LIST    comma-separated: nearest, ip_basic, ip_basic_noextrap, sgbm, listereo:CHECKPOINT\n"
-               "                    (anchored to the LiDAR input, as the nodelet runs it), listereo_raw:CHECKPOINT\n"
-               "                    (the network's output alone)\n"
-               "                    (default nearest,ip_basic,sgbm)\n"
-               "  --los LIST        levels of sparsity, fractions of the LiDAR pixels kept (default 1)\n"
-               "  --out DIR         report folder (default out/eval)\n"
-               "  --max-frames N    per bag (default all)\n"
-               "  --visualize N     frames with image panels (default 3)\n"
-               "  --holdout SPEC    what is withheld from every method's input, on every frame (core/holdout.h):\n"
-               "                    rings:K (every K-th laser ring), input-rings:K (only every K-th ring kept: a\n"
-               "                    sparser sensor), rows:K (every K-th occupied row of a sparse depth image),\n"
-               "                    pixels:F (a fraction of the pixels), none. The target is the frame's ground\n"
-               "                    truth where it has one, else the withheld returns. Default: none on frames\n"
-               "                    with ground truth, pixels:0.2 (--held-out) on the others\n"
-               "  --held-out F      the default pixel fraction withheld where there is no ground truth (0.2)\n"
-               "  --pipeline FILE   projection / anchoring / mask settings (default: the package's config/pipeline.yaml)\n"
-               "  --seen-in-training LIST   bag file names whose frames the networks saw in training: the report\n"
-               "                    marks every frame seen or unseen (models/MODEL.md says what the shipped model saw)\n"
-               "  --skip-bad-frames  report a frame that cannot be scored and go on (default: stop with the error)\n"
-               "  --adapt N         each listereo method is also scored after N self-supervised adaptation steps\n"
-               "                    (train/adaptation.h) on the evaluated frames' inputs only: their images and the\n"
-               "                    LiDAR returns the methods get, never a held-out return or the ground truth; the\n"
-               "                    adapted weights go to OUT/<checkpoint>_adaptN.pt, both rows in one table\n"
-               "  --lidar auto|cloud|sparse_depth   the bag's LiDAR input (default auto)\n"
-               "  --device auto|cpu|cuda, --threads N   for LiStereo checkpoints\n";
-  return 2;
-}
-
-bool parse(int argc, char** argv, Args& a, std::string& error) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string k = argv[i];
-    if (k.rfind("__", 0) == 0) continue;  // roslaunch's __name:= etc.
-    if (k == "--help" || k == "-h") return error = "", false;
-    if (k == "--skip-bad-frames") {
-      a.skip_bad_frames = true;
-      continue;
-    }
-    if (i + 1 >= argc) return error = "missing value after " + k, false;
-    const std::string v = argv[++i];
-    try {
-      if (k == "--bag") a.bags.push_back(v);
-      else if (k == "--sim-seed") a.sim_seed = std::stol(v);
-      else if (k == "--sim-frames") a.sim_frames = std::stoi(v);
-      else if (k == "--methods") a.methods = splitList(v);
-      else if (k == "--los") {
-        a.options.los.clear();
-        for (const auto& x : splitList(v)) a.options.los.push_back(std::stod(x));
-      } else if (k == "--out") a.out = v;
-      else if (k == "--max-frames") a.max_frames = std::stoul(v);
-      else if (k == "--visualize") a.options.visualize_frames = std::stoi(v);
-      else if (k == "--held-out") a.options.held_out = HoldoutSpec::parse("pixels:" + v);
-      else if (k == "--holdout") a.options.holdout = HoldoutSpec::parse(v);
-      else if (k == "--pipeline") a.pipeline = v;
-      else if (k == "--seen-in-training") a.options.seen_in_training = splitList(v);
-      else if (k == "--lidar") a.lidar = v;
-      else if (k == "--device") a.device = v;
-      else if (k == "--threads") a.threads = std::stoi(v);
-      else if (k == "--adapt") a.adapt_steps = std::stoll(v);
-      else return error = "unknown option " + k, false;
-    } catch (const std::invalid_argument& e) {
-      return error = "bad value '" + v + "' for " + k + (std::string(e.what()).find(' ') != std::string::npos ? std::string(": ") + e.what() : ""), false;
-    } catch (const std::exception&) {
-      return error = "bad value '" + v + "' for " + k, false;
-    }
-  }
-  if (a.bags.empty() && a.sim_seed < 0) return error = "give --bag or --sim-seed", false;
-  return true;
+CommandLine commandLine(Args& a) {
+  CommandLine cl("listereo_eval", "(--bag FILE... | --sim-seed S [--sim-frames N]) [options]",
+                 "Scores LiStereo checkpoints and the classical baselines on every synced frame of bags, or of a\n"
+                 "generated synthetic street, and writes a report folder (summary.md, summary.json, panels).");
+  cl.repeated("--bag", a.bags, "FILE", "a bag to score");
+  cl.option("--sim-seed", "S", "score a synthetic street of this seed (ground truth)", "",
+            [&a](const std::string& v) { a.sim_seed = static_cast<long>(parseInteger(v, 0)); });
+  cl.option("--sim-frames", a.sim_frames, "N", "frames of the synthetic street");
+  cl.option("--methods", "LIST",
+            "comma-separated: nearest, ip_basic, ip_basic_noextrap, sgbm, listereo:CHECKPOINT\n"
+            "(anchored to the LiDAR input, as the nodelet runs it), listereo_raw:CHECKPOINT\n"
+            "(the network's output alone)",
+            "nearest,ip_basic,sgbm", [&a](const std::string& v) { a.methods = splitList(v); });
+  cl.option("--los", "LIST", "levels of sparsity, fractions of the LiDAR pixels kept", "1", [&a](const std::string& v) {
+    a.options.los.clear();
+    for (const auto& x : splitList(v)) a.options.los.push_back(parseNumber(x));
+  });
+  cl.option("--out", a.out, "DIR", "report folder");
+  cl.option("--max-frames", "N", "per bag; 0 = all", "0",
+            [&a](const std::string& v) { a.max_frames = static_cast<std::size_t>(parseInteger(v, 0)); });
+  cl.option("--visualize", a.options.visualize_frames, "N", "frames with image panels");
+  cl.option("--holdout", "SPEC",
+            "what is withheld from every method's input, on every frame (core/holdout.h):\n"
+            "rings:K (every K-th laser ring), input-rings:K (only every K-th ring kept: a\n"
+            "sparser sensor), rows:K (every K-th occupied row of a sparse depth image),\n"
+            "pixels:F (a fraction of the pixels), none. The target is the frame's ground\n"
+            "truth where it has one, else the withheld returns. Default: none on frames\n"
+            "with ground truth, pixels:0.2 (--held-out) on the others",
+            "", [&a](const std::string& v) { a.options.holdout = HoldoutSpec::parse(v); });
+  cl.option("--held-out", "F", "the default pixel fraction withheld where there is no ground truth", "0.2",
+            [&a](const std::string& v) { a.options.held_out = HoldoutSpec::parse("pixels:" + v); });
+  cl.option("--pipeline", a.pipeline, "FILE", "projection / anchoring / mask settings (default: the package's config/pipeline.yaml)");
+  cl.option("--seen-in-training", "LIST",
+            "bag file names whose frames the networks saw in training: the report\n"
+            "marks every frame seen or unseen (models/MODEL.md says what the shipped model saw)",
+            "", [&a](const std::string& v) { a.options.seen_in_training = splitList(v); });
+  cl.flag("--skip-bad-frames", a.skip_bad_frames, "report a frame that cannot be scored and go on (default: stop with the error)");
+  cl.option("--adapt", "N",
+            "each listereo method is also scored after N self-supervised adaptation steps\n"
+            "(train/adaptation.h) on the evaluated frames' inputs only: their images and the\n"
+            "LiDAR returns the methods get, never a held-out return or the ground truth; the\n"
+            "adapted weights go to OUT/<checkpoint>_adaptN.pt, both rows in one table",
+            "0", [&a](const std::string& v) { a.adapt_steps = parseInteger(v, 0); });
+  cl.option("--lidar", a.lidar, "auto|cloud|sparse_depth", "the bag's LiDAR input");
+  cl.option("--device", a.device, "auto|cpu|cuda", "for LiStereo checkpoints");
+  cl.option("--threads", a.threads, "N", "for LiStereo checkpoints; 0 = all cores");
+  return cl;
 }
 
 // A checkpoint method is "listereo:FILE" (anchored, as the nodelet runs it) or "listereo_raw:FILE".
@@ -244,8 +214,11 @@ void addAdaptedMethods(Args& args) {
 
 int main(int argc, char** argv) {
   Args args;
-  std::string error;
-  if (!parse(argc, argv, args, error)) return usage(error);
+  CommandLine cl = commandLine(args);
+  const auto check = [&] {
+    if (args.bags.empty() && args.sim_seed < 0) throw UsageError("give --bag or --sim-seed");
+  };
+  if (const auto exit_code = cl.parseOrExit(argc, argv, check)) return *exit_code;
   try {
     args.options.pipeline = loadPipelineOptions(args.pipeline.empty() ? packageFile("config/pipeline.yaml") : args.pipeline);
     if (args.adapt_steps > 0) addAdaptedMethods(args);

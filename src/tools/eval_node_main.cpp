@@ -2,11 +2,8 @@
 // against a ground-truth topic frame by frame (matched by stamp), records the end-to-end latency
 // (left stamp -> depth received, in ROS time, so sim time during replay) and the frames the
 // nodelet dropped, and writes summary.json + summary.md when it shuts down.
-//
-// Parameters (private): ~out (report folder), ~method (label in the report), ~idle_timeout [s]:
-// once frames have arrived, this long without a new depth image ends the node (the replay is
-// over and the nodelet has drained); 0 = run until shut down.
-// Topics: depth (sensor_msgs/Image 32FC1), depth_gt (32FC1), stats (listereo/FusionStats).
+// Once frames have arrived, ~idle_timeout without a new depth image ends the node (the replay is
+// over and the nodelet has drained). Topics and parameters: `listereo_eval_node --help`.
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -18,6 +15,7 @@
 #include <sensor_msgs/Image.h>
 
 #include "listereo/FusionStats.h"
+#include "listereo/core/command_line.h"
 #include "listereo/core/metrics.h"
 #include "listereo/core/statistics.h"
 #include "listereo/rosio/conversions.h"
@@ -117,6 +115,16 @@ class OnlineEvaluator {
 }  // namespace
 
 int main(int argc, char** argv) {
+  listereo::CommandLine cl("listereo_eval_node", "[_out:=DIR] [_method:=NAME] [_idle_timeout:=S]", R"(
+Scores the nodelet's depth against a ground-truth topic frame by frame (matched by stamp), records the
+end-to-end latency and the frames the nodelet dropped, and writes summary.json + summary.md at shutdown.
+Topics: depth (sensor_msgs/Image 32FC1), depth_gt (32FC1), stats (listereo/FusionStats).
+parameters (private; rosrun: _name:=value):
+  ~out DIR                report folder (default: out/eval_online)
+  ~method NAME            label in the report (default: listereo)
+  ~idle_timeout S         [s] once frames have arrived, this long without a new depth image ends the
+                          node; 0 = run until shut down (default: 10))");
+  if (const auto exit_code = cl.parseOrExit(argc, argv)) return *exit_code;
   ros::init(argc, argv, "listereo_eval_node");
   ros::NodeHandle nh, pnh("~");
   OnlineEvaluator evaluator(nh, pnh);

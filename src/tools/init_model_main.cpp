@@ -10,40 +10,23 @@
 
 #include <torch/torch.h>
 
+#include "listereo/core/command_line.h"
 #include "listereo/net/checkpoint.h"
 #include "listereo/net/weight_transfer.h"
 
-namespace {
-const char* kUsage = "usage: listereo_init_model --config MODEL.yaml --out CHECKPOINT.pt [--seed N] [--from TRAINED.pt]\n";
-}
-
 int main(int argc, char** argv) {
   std::string config_path, out, from;
-  std::uint64_t seed = 1;
-  for (int i = 1; i < argc; i += 2) {
-    const std::string k = argv[i];
-    if (k == "--help" || k == "-h") {
-      std::cout << kUsage;
-      return 0;
-    }
-    if (i + 1 >= argc) {
-      std::cerr << "listereo_init_model: missing value after " << k << "\n" << kUsage;
-      return 2;
-    }
-    const std::string v = argv[i + 1];
-    if (k == "--config") config_path = v;
-    else if (k == "--out") out = v;
-    else if (k == "--seed") seed = std::stoull(v);
-    else if (k == "--from") from = v;
-    else {
-      std::cerr << "listereo_init_model: unknown option " << k << "\n" << kUsage;
-      return 2;
-    }
-  }
-  if (config_path.empty() || out.empty()) {
-    std::cerr << kUsage;
-    return 2;
-  }
+  long long seed = 1;
+  listereo::CommandLine cl("listereo_init_model", "--config MODEL.yaml --out CHECKPOINT.pt [--seed N] [--from TRAINED.pt]",
+                           "Writes an untrained checkpoint (the network's own initialisation) for a model config.");
+  cl.option("--config", config_path, "MODEL.yaml", "the model config (config/model_lite.yaml, config/model_paper.yaml)");
+  cl.option("--out", out, "CHECKPOINT.pt", "the checkpoint to write");
+  cl.option("--seed", seed, "N", "initialisation seed");
+  cl.option("--from", from, "TRAINED.pt", "take the tensors this checkpoint shares with the config (same name and shape)");
+  const auto check = [&] {
+    if (config_path.empty() || out.empty()) throw listereo::UsageError("give --config and --out");
+  };
+  if (const auto exit_code = cl.parseOrExit(argc, argv, check)) return *exit_code;
   try {
     std::ifstream in(config_path);
     if (!in) throw std::runtime_error("cannot read " + config_path);

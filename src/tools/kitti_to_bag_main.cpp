@@ -7,10 +7,10 @@
 #include <iostream>
 #include <map>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "listereo/core/command_line.h"
 #include "listereo/rosio/kitti_import.h"
 
 namespace fs = std::filesystem;
@@ -22,9 +22,33 @@ namespace {
 volatile std::sig_atomic_t g_interrupted = 0;
 void onSignal(int) { g_interrupted = 1; }
 
-int usage() {
-  std::cerr <<
-      "usage:\n"
+struct Args {
+  std::string command, input, out, calib_dir, raw_root, out_dir, frames, ids, compression = "none";
+  std::vector<std::string> depth_roots, lists;
+  std::string sizes = "2426,1000", names = "test,val";
+  std::string seed = "0";
+  std::vector<std::string> positional;  // COMMAND [DIR]
+};
+
+CommandLine commandLine(Args& a) {
+  CommandLine cl("kitti_to_bag", "raw|object|split|make-split [DIR] [options]",
+                 "KITTI raw drives, depth-completion annotations and object frames to bags with the kitti2bag layout.");
+  cl.positional("COMMAND [DIR]", a.positional, "raw DRIVE_DIR, object DIR, split or make-split (below)");
+  cl.option("--out", a.out, "OUT.bag", "the bag to write (raw, object)").alias("-o", false);
+  cl.option("--calib-dir", a.calib_dir, "DIR", "raw: calibration folder (default: the drive's parent folder)");
+  cl.repeated("--depth-root", a.depth_roots, "DIR",
+              "data_depth_velodyne / data_depth_annotated root: <root>[/train|/val]/<drive>/proj_depth");
+  cl.option("--frames", a.frames, "A-B|A,B,...", "raw: the file numbers to convert (default: all)");
+  cl.option("--ids", a.ids, "ID,ID,...", "object: the frames to convert (default: all)");
+  cl.option("--raw-root", a.raw_root, "ROOT", "split: drives in ROOT/<date>/<drive>");
+  cl.repeated("--list", a.lists, "LIST.txt", "split: a frame list");
+  cl.option("--out-dir", a.out_dir, "DIR", "split, make-split: the output folder");
+  cl.option("--sizes", a.sizes, "N,N,...", "make-split: frames per list");
+  cl.option("--names", a.names, "NAME,NAME,...", "make-split: the lists' names");
+  cl.option("--seed", a.seed, "S", "make-split: shuffle seed");
+  cl.option("--compression", a.compression, "none|lz4|bz2", "bag chunk compression");
+  cl.epilog(
+      "commands:\n"
       "  kitti_to_bag raw DRIVE_DIR -o OUT.bag [--calib-dir DIR] [--depth-root DIR]... [--frames A-B|A,B,...]\n"
       "      a raw sync drive (<date>/<date>_drive_<nnnn>_sync); calibration from its parent folder;\n"
       "      proj_depth/velodyne_raw and groundtruth from the drive or from a --depth-root\n"
@@ -36,25 +60,24 @@ int usage() {
       "      each list becomes DIR/<list name>/<drive>.bag (drives in ROOT/<date>/<drive>)\n"
       "  kitti_to_bag make-split --depth-root VAL_DIR --out-dir DIR [--sizes 2426,1000] [--names test,val] [--seed 0]\n"
       "      the paper's protocol: frames with ground truth in VAL_DIR (data_depth_annotated/val)\n"
-      "      shuffled with the seed and cut into DIR/<name>.txt lists\n"
-      "common: --compression none|lz4|bz2 (default none)\n";
-  return 2;
+      "      shuffled with the seed and cut into DIR/<name>.txt lists");
+  return cl;
 }
 
-struct Args {
-  std::string command, input, out, calib_dir, raw_root, out_dir, frames, ids, compression = "none";
-  std::vector<std::string> depth_roots, lists;
-  std::string sizes = "2426,1000", names = "test,val";
-  std::string seed = "0";
-};
-
-std::vector<std::string> splitComma(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  std::string tok;
-  while (std::getline(in, tok, ','))
-    if (!tok.empty()) out.push_back(tok);
-  return out;
+// What each command needs, checked before anything is read.
+void checkUsage(Args& a) {
+  if (a.positional.empty() || a.positional.size() > 2) throw UsageError("give a command: raw, object, split or make-split");
+  a.command = a.positional[0];
+  if (a.positional.size() == 2) a.input = a.positional[1];
+  if (a.command == "raw" || a.command == "object") {
+    if (a.input.empty() || a.out.empty()) throw UsageError(a.command + " needs DIR and -o OUT.bag");
+  } else if (a.command == "split") {
+    if (a.raw_root.empty() || a.lists.empty() || a.out_dir.empty()) throw UsageError("split needs --raw-root, --list and --out-dir");
+  } else if (a.command == "make-split") {
+    if (a.depth_roots.size() != 1 || a.out_dir.empty()) throw UsageError("make-split needs one --depth-root and --out-dir");
+  } else {
+    throw UsageError("unknown command '" + a.command + "' (raw, object, split or make-split)");
+  }
 }
 
 /// A non-negative integer option value, or an error that names the option.
@@ -74,7 +97,7 @@ unsigned long long toNumber(const std::string& text, const std::string& option) 
 /// "5-100" or "5,6,9" -> file numbers.
 std::vector<int> parseFrames(const std::string& s) {
   std::vector<int> out;
-  for (const std::string& tok : splitComma(s)) {
+  for (const std::string& tok : splitList(s)) {
     const auto dash = tok.find('-');
     if (dash == std::string::npos) {
       out.push_back(static_cast<int>(toNumber(tok, "--frames")));
@@ -134,20 +157,16 @@ int run(const Args& a) {
   raw.calib_dir = a.calib_dir;
   raw.depth_roots = a.depth_roots;
   if (a.command == "raw") {
-    if (a.input.empty() || a.out.empty()) return usage();
     const KittiRawDrive drive = openKittiRawDrive(a.input, raw);
     printReport(importKittiRawDrive(drive, a.out, a.frames.empty() ? std::vector<int>{} : parseFrames(a.frames), options));
   } else if (a.command == "object") {
-    if (a.input.empty() || a.out.empty()) return usage();
-    printReport(importKittiObjectFrames(listKittiObjectFrames(a.input, splitComma(a.ids)), a.out, options));
+    printReport(importKittiObjectFrames(listKittiObjectFrames(a.input, splitList(a.ids)), a.out, options));
   } else if (a.command == "split") {
-    if (a.raw_root.empty() || a.lists.empty() || a.out_dir.empty()) return usage();
     for (const ImportReport& r : importKittiSplits(a.raw_root, a.lists, a.out_dir, raw, options)) printReport(r);
   } else if (a.command == "make-split") {
-    if (a.depth_roots.size() != 1 || a.out_dir.empty()) return usage();
     std::vector<std::size_t> sizes;
-    for (const std::string& s : splitComma(a.sizes)) sizes.push_back(toNumber(s, "--sizes"));
-    const std::vector<std::string> names = splitComma(a.names);
+    for (const std::string& s : splitList(a.sizes)) sizes.push_back(toNumber(s, "--sizes"));
+    const std::vector<std::string> names = splitList(a.names);
     if (names.size() != sizes.size()) throw std::invalid_argument("--names and --sizes differ in length");
     const std::vector<KittiFrameRef> all = listAnnotatedFrames(a.depth_roots.front());
     const auto parts = randomSplit(all, sizes, toNumber(a.seed, "--seed"));
@@ -158,8 +177,6 @@ int run(const Args& a) {
       std::cout << "wrote " << path << ": " << parts[i].size() << " of " << all.size() << " frames (seed " << a.seed
                 << ")\n";
     }
-  } else {
-    return usage();
   }
   return 0;
 }
@@ -168,34 +185,8 @@ int run(const Args& a) {
 
 int main(int argc, char** argv) {
   Args a;
-  std::vector<std::string> positional;
-  for (int i = 1; i < argc; ++i) {
-    const std::string k = argv[i];
-    if (k.rfind("__", 0) == 0) continue;  // roslaunch's __name:= and __log:=
-    if (k == "-h" || k == "--help") return usage();
-    if (k.rfind("-", 0) != 0) {
-      positional.push_back(k);
-      continue;
-    }
-    if (i + 1 >= argc) return usage();
-    const std::string v = argv[++i];
-    if (k == "-o" || k == "--out") a.out = v;
-    else if (k == "--calib-dir") a.calib_dir = v;
-    else if (k == "--depth-root") a.depth_roots.push_back(v);
-    else if (k == "--frames") a.frames = v;
-    else if (k == "--ids") a.ids = v;
-    else if (k == "--raw-root") a.raw_root = v;
-    else if (k == "--list") a.lists.push_back(v);
-    else if (k == "--out-dir") a.out_dir = v;
-    else if (k == "--sizes") a.sizes = v;
-    else if (k == "--names") a.names = v;
-    else if (k == "--seed") a.seed = v;
-    else if (k == "--compression") a.compression = v;
-    else return usage();
-  }
-  if (positional.empty() || positional.size() > 2) return usage();
-  a.command = positional[0];
-  if (positional.size() == 2) a.input = positional[1];
+  CommandLine cl = commandLine(a);
+  if (const auto exit_code = cl.parseOrExit(argc, argv, [&] { checkUsage(a); })) return *exit_code;
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
   try {

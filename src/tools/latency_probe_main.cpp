@@ -5,11 +5,7 @@
 // reaches the nodes during a replay. Without `input`: ROS time now - header.stamp.
 // Writes a JSON summary when it shuts down; scripts/bench_node.sh runs it for LiStereo and for
 // the peer stereo_image_proc in the same replay conditions.
-//
-// Parameters (private): ~type (image | disparity | cloud: the output's message type), ~out (JSON
-// file), ~skip (first outputs not counted: model warm-up), ~use_input (subscribe to `input`,
-// default true), ~duration [s] wall time after the first output, then the node exits (0 = until
-// shut down).
+// Parameters: `listereo_latency_probe --help`.
 #include <algorithm>
 #include <fstream>
 #include <map>
@@ -22,6 +18,7 @@
 #include <sensor_msgs/PointCloud2.h>
 #include <stereo_msgs/DisparityImage.h>
 
+#include "listereo/core/command_line.h"
 #include "listereo/core/statistics.h"
 
 namespace {
@@ -101,6 +98,17 @@ class LatencyProbe {
 }  // namespace
 
 int main(int argc, char** argv) {
+  listereo::CommandLine cl("listereo_latency_probe", "topic:=OUTPUT [input:=IMAGE] [_type:=image|disparity|cloud] [_out:=FILE] ...", R"(
+End-to-end latency of a perception node as its consumer sees it: per message on `topic`, the wall time
+from the arrival of the input image with the same stamp (`input`) to the arrival of the output.
+parameters (private; rosrun: _name:=value):
+  ~type NAME              the output's message type: image, disparity or cloud (default: image)
+  ~out FILE               the JSON summary, written at shutdown (default: latency.json)
+  ~skip N                 first outputs not counted: model warm-up (default: 3)
+  ~use_input BOOL         subscribe to `input`; false: ROS time now - header.stamp (default: true)
+  ~duration S             [s] wall time after the first output, then the node exits; 0 = until shut down
+                          (default: 0))");
+  if (const auto exit_code = cl.parseOrExit(argc, argv)) return *exit_code;
   ros::init(argc, argv, "listereo_latency_probe");
   ros::NodeHandle nh, pnh("~");
   try {

@@ -7,6 +7,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "listereo/core/command_line.h"
 #include "listereo/core/kitti_calib.h"
 #include "listereo/core/kitti_io.h"
 #include "listereo/core/package_paths.h"
@@ -17,30 +18,16 @@
 namespace fs = std::filesystem;
 using namespace listereo;
 
-namespace {
-
-int usage() {
-  std::cerr << "usage: listereo_project [--frame DIR] [--out DIR] [--config FILE]\n"
-               "  DIR holds calib.txt, left.png, lidar.bin (KITTI object format); default: the bundled frame\n"
-               "  --out     where to write sparse_depth.png, sparse_depth_color.png, sparse_overlay.png (default: out/demo)\n"
-               "  --config  pipeline YAML (min_range/max_range [m], ...; default: config/pipeline.yaml)\n";
-  return 2;
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
   std::string frame, config;  // default: the package's (found at run time, package_paths.h)
   std::string out_dir = "out/demo";
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a.rfind("__", 0) == 0) continue;  // roslaunch's __name:= and __log:=
-    if (i + 1 >= argc) return usage();
-    if (a == "--frame") frame = argv[++i];
-    else if (a == "--out") out_dir = argv[++i];
-    else if (a == "--config") config = argv[++i];
-    else return usage();
-  }
+  CommandLine cl("listereo_project", "[--frame DIR] [--out DIR] [--config FILE]",
+                 "Projects one KITTI object-format frame into the left camera and writes the sparse depth as a KITTI\n"
+                 "16-bit PNG plus coloured views.");
+  cl.option("--frame", frame, "DIR", "calib.txt, left.png, lidar.bin (KITTI object format); default: the bundled frame");
+  cl.option("--out", out_dir, "DIR", "where to write sparse_depth.png, sparse_depth_color.png, sparse_overlay.png");
+  cl.option("--config", config, "FILE", "pipeline YAML (min_range/max_range [m], ...; default: the package's config/pipeline.yaml)");
+  if (const auto exit_code = cl.parseOrExit(argc, argv)) return *exit_code;
   try {
     if (frame.empty()) frame = packageFile("test/data/kitti_object");
     if (config.empty()) config = packageFile("config/pipeline.yaml");

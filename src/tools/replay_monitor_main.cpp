@@ -7,8 +7,7 @@
 // the lazily subscribing nodelet) and exits 0 when the last stamp is out: "replay: M of N frames
 // out". Frames the node drops under load (its latest-frame slot) are counted, not waited for.
 // Exits 1 when no frame came out for ~idle_timeout [s] of wall time (~startup_timeout before the
-// first: the model loads), naming how far it got. Parameters (private): ~bag, ~left_topic,
-// ~idle_timeout (default 30), ~startup_timeout (default 120).
+// first: the model loads), naming how far it got. Parameters: `listereo_replay_monitor --help`.
 #include <set>
 
 #include <rosbag/bag.h>
@@ -17,6 +16,7 @@
 #include <sensor_msgs/Image.h>
 
 #include "listereo/FusionStats.h"
+#include "listereo/core/command_line.h"
 
 namespace {
 
@@ -31,6 +31,15 @@ std::set<ros::Time> leftStamps(const std::string& bag_path, const std::string& t
 }  // namespace
 
 int main(int argc, char** argv) {
+  listereo::CommandLine cl("listereo_replay_monitor", "_bag:=FILE [_left_topic:=TOPIC] [_idle_timeout:=S] [_startup_timeout:=S]", R"(
+Ends a replay once the nodelet's outputs (`stats`) for the bag's last frame are out (exit 0); exits 1
+when no frame came out for too long, naming how far it got.
+parameters (private; rosrun: _name:=value):
+  ~bag FILE               the bag being replayed
+  ~left_topic TOPIC       its left images (default: /kitti/camera_color_left/image_raw)
+  ~idle_timeout S         [s] wall time without a frame out, after the first (default: 30)
+  ~startup_timeout S      [s] wall time before the first frame out: the model loads (default: 120))");
+  if (const auto exit_code = cl.parseOrExit(argc, argv)) return *exit_code;
   ros::init(argc, argv, "listereo_replay_monitor");
   ros::NodeHandle nh, pnh("~");
   const std::string bag = pnh.param<std::string>("bag", "");

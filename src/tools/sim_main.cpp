@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
   try {
     cl = sim::parseSimCommandLine(std::vector<std::string>(argv + 1, argv + argc));
   } catch (const std::exception& e) {
-    std::cerr << "listereo_sim: " << e.what() << "\n\n" << sim::simUsage();
+    std::cerr << "listereo_sim: " << e.what() << "\n" << sim::simUsage();
     return 2;
   }
   if (cl.help) {

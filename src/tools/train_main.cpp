@@ -6,11 +6,12 @@
 #include <string>
 #include <vector>
 
+#include "listereo/core/command_line.h"
 #include "listereo/core/package_paths.h"
 #include "listereo/net/checkpoint.h"
 #include "listereo/train/bag_samples.h"
-#include "listereo/train/command_line.h"
 #include "listereo/train/stop_signal.h"
+#include "listereo/train/train_config_fields.h"
 #include "listereo/train/trainer.h"
 
 namespace fs = std::filesystem;
@@ -19,29 +20,13 @@ using namespace listereo::train;
 
 namespace {
 
-int usage(std::ostream& os, int code) {
-  os << "usage: listereo_train [--config FILE] [--resume [CHECKPOINT]] [--KEY VALUE | --set KEY=VALUE]... [BAG...]\n"
-        "  BAG...              training bags (replace train_bags)\n"
-        "  --config FILE       training YAML (default: the package's config/train.yaml)\n"
-        "  --resume [FILE]     continue an interrupted run exactly (default FILE: <output_dir>/checkpoint.pt);\n"
-        "                      settings come from the checkpoint, only run keys (epochs, threads, ...) may change\n"
-        "  --KEY VALUE         set any key of the YAML, e.g. --epochs 3 --val_bags held_out.bag\n"
-        "  --set KEY=VALUE     the same (also KEY=VALUE alone); lists as [a, b] or a,b\n"
-        "  --world-size N --rank R --master-addr HOST --master-port P   data-parallel training over c10d\n"
-        "  --print-config      print the effective configuration and exit\n"
-        "  --list-keys         print every configuration key and exit\n"
-        "Writes to output_dir: checkpoint.pt, model.pt, train_log.csv, val_log.csv, curves.png, train_config.yaml.\n"
-        "SIGINT/SIGTERM write a checkpoint and exit (a second one kills).\n";
-  return code;
-}
-
 struct Arguments {
   std::string config;  // empty: the package's config/train.yaml (found at run time)
   bool resume = false;
   std::string resume_path;
   std::vector<std::pair<std::string, std::string>> overrides;
   std::vector<std::string> bags;
-  bool print_config = false, list_keys = false, help = false;
+  bool print_config = false, list_keys = false;
 };
 
 // KEY=VALUE with a known key (a setting, as a launch file's args give it), or nothing.
@@ -50,38 +35,17 @@ bool isSetting(const std::string& arg) {
   return eq != std::string::npos && TrainConfig::hasKey(arg.substr(0, eq));
 }
 
-// Options use dashes or underscores alike (--world-size = --world_size).
-std::string keyOf(std::string option) {
-  for (char& c : option) c = c == '-' ? '_' : c;
-  return option;
-}
-
-Arguments parse(int argc, char** argv) {
-  Arguments a;
-  CommandLine line(argc, argv);
-  for (std::string arg; line.next(arg);) {
-    if (arg == "--help" || arg == "-h") a.help = true;
-    else if (arg == "--config") a.config = line.value();
-    else if (arg == "--print-config") a.print_config = true;
-    else if (arg == "--list-keys") a.list_keys = true;
-    else if (arg == "--resume") {
-      a.resume = true;
-      const std::string next = line.peek();
-      if (!next.empty() && next.rfind("--", 0) != 0 && fs::path(next).extension() != ".bag" && !isSetting(next))
-        a.resume_path = line.value();
-    } else if (arg == "--set") {
-      a.overrides.push_back(CommandLine::setting(line.value()));
-    } else if (arg.rfind("--", 0) == 0) {
-      const std::string key = keyOf(arg.substr(2));
-      if (!TrainConfig::hasKey(key)) throw std::invalid_argument("unknown option " + arg + " (--list-keys lists the keys)");
-      a.overrides.emplace_back(key, line.value());
-    } else if (isSetting(arg)) {
-      a.overrides.emplace_back(arg.substr(0, arg.find('=')), arg.substr(arg.find('=') + 1));
-    } else {
-      a.bags.push_back(arg);
-    }
+// Every key of the YAML is an option too: --KEY VALUE, KEY in dash-case (--val-bags); the YAML's
+// own spelling (--val_bags) is the deprecated alias.
+void addKeyOptions(CommandLine& cl, Arguments& a) {
+  TrainConfig defaults;
+  const options::Fields fields = trainConfigFields(defaults);  // refers to `defaults`: only read here
+  for (const auto& f : fields.all()) {
+    const std::string key = f.key;
+    cl.option("--" + dashCase(key), "VALUE", f.doc, options::valueText(f),
+              [&a, key](const std::string& v) { a.overrides.emplace_back(key, v); });
+    if (key.find('_') != std::string::npos) cl.alias("--" + key);
   }
-  return a;
 }
 
 // A model config given by name only ("model_lite.yaml") is also looked up in the package's config/.
@@ -105,9 +69,34 @@ void applyOverrides(TrainConfig& c, const Arguments& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  Arguments args;
+  CommandLine cl("listereo_train", "[--config FILE] [--resume [CHECKPOINT]] [--KEY VALUE | --set KEY=VALUE]... [BAG...]",
+                 "Trains LiStereo from rosbags: self-supervised, or supervised with --gt-topic; resumable; data-parallel\n"
+                 "with --world-size/--rank over c10d. Writes to output_dir: checkpoint.pt, model.pt, train_log.csv,\n"
+                 "val_log.csv, curves.png, train_config.yaml. SIGINT/SIGTERM write a checkpoint and exit (a second one kills).\n"
+                 "Every key of the training YAML is an option too, in dash-case (--val-bags for val_bags); what each\n"
+                 "key does: config/train.yaml and train/train_config.h.");
+  cl.positional("BAG... | KEY=VALUE", "training bags (replace train_bags); KEY=VALUE sets a key, as a launch file's args do",
+                [&](const std::string& arg) {
+                  if (isSetting(arg)) args.overrides.push_back(options::splitSetting(arg));
+                  else args.bags.push_back(arg);
+                });
+  cl.option("--config", args.config, "FILE", "training YAML (default: the package's config/train.yaml)");
+  cl.option("--resume", "CHECKPOINT",
+            "continue an interrupted run exactly (default CHECKPOINT: <output_dir>/checkpoint.pt);\n"
+            "settings come from the checkpoint, only run keys (epochs, threads, ...) may change",
+            "", [&](const std::string& v) {
+              args.resume = true;
+              args.resume_path = v;
+            })
+      .optionalValue([](const std::string& next) { return fs::path(next).extension() != ".bag" && !isSetting(next); });
+  cl.option("--set", "KEY=VALUE", "set any key (lists as [a, b] or a,b); KEY as the YAML spells it", "",
+            [&](const std::string& v) { args.overrides.push_back(options::splitSetting(v)); });
+  cl.flag("--print-config", args.print_config, "print the effective configuration and exit");
+  cl.flag("--list-keys", args.list_keys, "print every configuration key with its default and exit");
+  addKeyOptions(cl, args);
+  if (const auto exit_code = cl.parseOrExit(argc, argv)) return *exit_code;
   try {
-    const Arguments args = parse(argc, argv);
-    if (args.help) return usage(std::cout, 0);
     if (args.list_keys) {
       std::cout << TrainConfig().toYaml();
       return 0;

@@ -20,8 +20,7 @@ add_library(listereo_train
   validation.cpp
   trainer.cpp
   adaptation.cpp
-  online_adapter.cpp
-  command_line.cpp)
+  online_adapter.cpp)
 target_include_directories(listereo_train PUBLIC ${PROJECT_SOURCE_DIR}/include)
 # listereo_eval is defined after this folder (CMake resolves the name at generation time).
 target_link_libraries(listereo_train PUBLIC listereo_data listereo_net PRIVATE listereo_eval yaml-cpp)

@@ -1,22 +1,41 @@
 #include "listereo/train/train_config.h"
 
-#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 
-#include <yaml-cpp/yaml.h>
+#include "listereo/core/options.h"
+#include "listereo/train/train_config_fields.h"
 
 namespace listereo::train {
 namespace {
 
 namespace fs = std::filesystem;
 
-// One list of keys drives parsing, writing, overriding and comparison.
-template <class Config, class F>
-void forEachField(Config& c, F&& f) {
+// What a resumed run may change without breaking "the same run, continued": run length,
+// output cadence, threads, where it validates and writes. Data, model and optimiser keys are fixed.
+const std::set<std::string> kChangeableOnResume = {
+    "epochs", "max_steps", "checkpoint_every", "log_every", "threads", "val_bags", "val_gt_topic",
+    "val_max_frames", "val_baselines", "output_dir", "cache_dir", "rank", "master_addr", "master_port", "dist_timeout", "train_bags", "device",
+    "precision", "channels_last"};  // the speed, not the model (the loss curves: scripts/check_mixed_precision.sh)
+
+void require(bool ok, const std::string& what) { options::require(ok, "train config", what); }
+
+// Read only: the fields of a const config are never written through.
+options::Fields fieldsOf(const TrainConfig& c) { return trainConfigFields(const_cast<TrainConfig&>(c)); }
+
+std::string resolve(const fs::path& dir, const std::string& p) {
+  return p.empty() || fs::path(p).is_absolute() ? p : (dir / p).lexically_normal().string();
+}
+
+}  // namespace
+
+// One list of keys drives parsing, writing, overriding and comparison (core/options.h).
+options::Fields trainConfigFields(TrainConfig& c) {
+  options::Fields fields;
+  const auto f = [&fields](const char* key, auto& value) { fields.add(key, value); };
   f("train_bags", c.train_bags);
   f("val_bags", c.val_bags);
   f("left_image_topic", c.left_image_topic);
@@ -30,7 +49,7 @@ void forEachField(Config& c, F&& f) {
   f("self_supervised_bags", c.self_supervised_bags);
   f("val_gt_topic", c.val_gt_topic);
   f("pipeline", c.pipeline);
-  forEachPipelineKey(c.pipeline_options, [&](const char* key, auto& field, const char*) { f(key, field); });
+  forEachPipelineKey(c.pipeline_options, [&](const char* key, auto& field, const char* doc) { fields.add(key, field, doc); });
   f("max_frames", c.max_frames);
   f("cache_dir", c.cache_dir);
   f("model_config", c.model_config);
@@ -87,62 +106,8 @@ void forEachField(Config& c, F&& f) {
   f("master_port", c.master_port);
   f("backend", c.backend);
   f("dist_timeout", c.dist_timeout);
+  return fields;
 }
-
-// What a resumed run may change without breaking "the same run, continued": run length,
-// output cadence, threads, where it validates and writes. Data, model and optimiser keys are fixed.
-const std::set<std::string> kChangeableOnResume = {
-    "epochs", "max_steps", "checkpoint_every", "log_every", "threads", "val_bags", "val_gt_topic",
-    "val_max_frames", "val_baselines", "output_dir", "cache_dir", "rank", "master_addr", "master_port", "dist_timeout", "train_bags", "device",
-    "precision", "channels_last"};  // the speed, not the model (the loss curves: scripts/check_mixed_precision.sh)
-
-template <class T>
-void parse(const YAML::Node& n, T& out) {
-  out = n.as<T>();
-}
-template <class T>
-void parse(const YAML::Node& n, std::vector<T>& out) {
-  if (n.IsNull()) return out.clear();
-  if (!n.IsSequence()) throw std::invalid_argument("expected a list");
-  out = n.as<std::vector<T>>();
-}
-
-template <class T>
-std::string emit(const T& v) {
-  YAML::Emitter e;
-  if constexpr (std::is_same_v<T, std::uint64_t>) e << static_cast<unsigned long long>(v);
-  else if constexpr (std::is_same_v<T, double>) e << YAML::Precision(17) << v;
-  else if constexpr (std::is_same_v<T, std::string>) e << YAML::DoubleQuoted << v;
-  else if constexpr (std::is_same_v<T, std::vector<std::string>>) e << YAML::Flow << YAML::DoubleQuoted << v;
-  else if constexpr (std::is_same_v<T, std::vector<int>>) e << YAML::Flow << v;
-  else e << v;
-  return e.c_str();
-}
-
-template <class T>
-void parseInto(const YAML::Node& n, T& out, const std::string& key, const std::string& source) {
-  try {
-    parse(n, out);
-  } catch (const std::exception& e) {
-    throw std::invalid_argument(source + ": key '" + key + "': cannot read '" + YAML::Dump(n) + "' (" + e.what() + ")");
-  }
-}
-
-void require(bool ok, const std::string& what) {
-  if (!ok) throw std::invalid_argument("train config: " + what);
-}
-
-std::string joinKeys() {
-  std::string s;
-  for (const auto& k : TrainConfig::keys()) s += (s.empty() ? "" : ", ") + k;
-  return s;
-}
-
-std::string resolve(const fs::path& dir, const std::string& p) {
-  return p.empty() || fs::path(p).is_absolute() ? p : (dir / p).lexically_normal().string();
-}
-
-}  // namespace
 
 double TrainConfig::learningRateAt(int epoch) const {
   double lr = learning_rate;
@@ -196,79 +161,34 @@ void TrainConfig::validate() const {
 }
 
 void TrainConfig::set(const std::string& key, const std::string& value) {
-  bool found = false;
-  forEachField(*this, [&](const char* k, auto& field) {
-    if (key != k) return;
-    found = true;
-    YAML::Node n;
-    try {
-      n = YAML::Load(value);
-    } catch (const YAML::Exception& e) {
-      throw std::invalid_argument("--" + key + ": cannot parse '" + value + "': " + e.what());
-    }
-    using T = std::decay_t<decltype(field)>;
-    if constexpr (std::is_same_v<T, std::string>) {
-      field = value;  // verbatim: a topic or path is never reinterpreted as YAML
-    } else if constexpr (std::is_same_v<T, std::vector<std::string>> || std::is_same_v<T, std::vector<int>>) {
-      if (!n.IsSequence() && !n.IsNull()) n = YAML::Load("[" + value + "]");  // "a.bag,b.bag"
-      parseInto(n, field, key, "command line");
-    } else {
-      parseInto(n, field, key, "command line");
-    }
-  });
-  if (!found) throw std::invalid_argument("unknown train config key '" + key + "' (keys: " + joinKeys() + ")");
+  options::setFromText(trainConfigFields(*this), key, value, "train config");
 }
 
 bool TrainConfig::hasKey(const std::string& key) {
-  const auto k = keys();
-  return std::find(k.begin(), k.end(), key) != k.end();
+  TrainConfig c;
+  return trainConfigFields(c).find(key) != nullptr;
 }
 
 std::vector<std::string> TrainConfig::keys() {
-  std::vector<std::string> out;
   TrainConfig c;
-  forEachField(c, [&](const char* k, const auto&) { out.emplace_back(k); });
-  return out;
+  return trainConfigFields(c).keys();
 }
 
-std::string TrainConfig::toYaml() const {
-  std::string out;
-  forEachField(*this, [&](const char* k, const auto& v) { out += std::string(k) + ": " + emit(v) + "\n"; });
-  return out;
-}
+std::string TrainConfig::toYaml() const { return options::writeYaml(fieldsOf(*this)); }
 
 TrainConfig TrainConfig::fromYaml(const std::string& text, const std::string& source) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw std::invalid_argument(source + ": " + e.what());
-  }
   TrainConfig c;
-  if (root.IsNull()) return c;
-  if (!root.IsMap()) throw std::invalid_argument(source + ": expected a map of key: value");
-  for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>();
-    if (!hasKey(key)) throw std::invalid_argument(source + ": unknown key '" + key + "' (keys: " + joinKeys() + ")");
-    forEachField(c, [&](const char* k, auto& field) {
-      if (key == k) parseInto(kv.second, field, key, source);
-    });
-  }
+  options::readYaml(text, trainConfigFields(c), source);
   return c;
 }
 
 bool TrainConfig::changeableOnResume(const std::string& key) { return kChangeableOnResume.count(key) > 0; }
 
 std::string TrainConfig::differences(const TrainConfig& other, bool only_fixed_on_resume) const {
-  std::vector<std::string> mine, theirs;
-  forEachField(*this, [&](const char*, const auto& v) { mine.push_back(emit(v)); });
-  forEachField(other, [&](const char*, const auto& v) { theirs.push_back(emit(v)); });
-  const auto names = keys();
   std::string out;
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    if (mine[i] == theirs[i] || (only_fixed_on_resume && changeableOnResume(names[i]))) continue;
-    out += (out.empty() ? "" : ", ") + names[i] + ": " + theirs[i] + " -> " + mine[i];
-  }
+  for (const auto& d : options::differences(fieldsOf(*this), fieldsOf(other)))
+    if (!only_fixed_on_resume || !changeableOnResume(d.key))
+      out += (out.empty() ? "" : ", ") + d.key + ": " + d.theirs + " -> " + d.mine;
   return out;
 }
 
@@ -289,11 +209,10 @@ TrainConfig loadTrainConfig(const std::string& path) {
       throw std::invalid_argument("train config " + path + ": " + e.what());
     }
     // Start from the file, then take the train YAML's own pipeline keys again (fromYaml read and checked them).
-    const YAML::Node root = YAML::Load(text.str());
     c.pipeline_options = file;
-    forEachPipelineKey(c.pipeline_options, [&](const char* key, auto& field, const char*) {
-      if (root[key]) field = root[key].as<std::decay_t<decltype(field)>>();
-    });
+    options::Fields own;
+    forEachPipelineKey(c.pipeline_options, [&](const char* key, auto& field, const char*) { own.add(key, field); });
+    options::readYaml(text.str(), own, "train config " + path, /*unknown_keys_allowed=*/true);
   }
   c.model_config = resolve(dir, c.model_config);
   if (!c.init_weights.empty()) c.init_weights = resolve(dir, c.init_weights);

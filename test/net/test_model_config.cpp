@@ -79,7 +79,7 @@ void expectRejected(const std::string& yaml, const std::string& expected) {
 }
 
 TEST(ModelConfig, BadFilesAreRejectedWithTheField) {
-  expectRejected("disparity_binz: 193", "unknown field 'disparity_binz'");
+  expectRejected("disparity_binz: 193", "unknown key 'disparity_binz'");
   expectRejected("backbone: vgg16", "backbone");
   expectRejected("lidar_conv: dense", "lidar_conv");
   expectRejected("output_stride: 3", "output_stride");

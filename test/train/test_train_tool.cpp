@@ -145,9 +145,9 @@ class TrainTool : public ::testing::Test {
   static std::string path(const std::string& name) { return *dir_ / name; }
   /// A small run: 3 steps per epoch of 2 samples, 3 epochs, validation on val.bag.
   static std::vector<std::string> smallRun(const std::string& out) {
-    return {path("train.bag"), "--val_bags", path("val.bag"), "--model_config", path("tiny.yaml"), "--batch_size", "2",
-            "--crop_width", "256", "--crop_height", "64", "--epochs", "3", "--lr_milestones", "2", "--threads", "1",
-            "--log_every", "1", "--checkpoint_every", "0", "--output_dir", path(out), "--cache_dir", path("cache")};
+    return {path("train.bag"), "--val-bags", path("val.bag"), "--model-config", path("tiny.yaml"), "--batch-size", "2",
+            "--crop-width", "256", "--crop-height", "64", "--epochs", "3", "--lr-milestones", "2", "--threads", "1",
+            "--log-every", "1", "--checkpoint-every", "0", "--output-dir", path(out), "--cache-dir", path("cache")};
   }
   static test::TempDir* dir_;
 };
@@ -208,52 +208,52 @@ TEST_F(TrainTool, TrainsFromBagsAndIsResumableAfterSigint) {
 }
 
 TEST_F(TrainTool, CacheFollowsTheSettingsAndTheModesWork) {
-  const ToolRun first = runTool(with(smallRun("range"), {"--max_steps", "1", "--max_range", "50"}));
+  const ToolRun first = runTool(with(smallRun("range"), {"--max-steps", "1", "--max-range", "50"}));
   ASSERT_EQ(first.exit_code, 0) << first.output;
-  const ToolRun again = runTool(with(smallRun("range"), {"--max_steps", "1", "--max_range", "50"}));
+  const ToolRun again = runTool(with(smallRun("range"), {"--max-steps", "1", "--max-range", "50"}));
   EXPECT_NE(again.output.find("using the cache of " + path("train.bag")), std::string::npos) << again.output;
-  const ToolRun other = runTool(with(smallRun("range"), {"--max_steps", "1", "--max_range", "40"}));
+  const ToolRun other = runTool(with(smallRun("range"), {"--max-steps", "1", "--max-range", "40"}));
   EXPECT_NE(other.output.find("decoding " + path("train.bag")), std::string::npos)
       << "a projection setting changed: the bag is decoded again: " << other.output;
 
   // KEY=VALUE (a launch file's args) works like --KEY VALUE.
-  const ToolRun sup = runTool({path("val.bag"), "gt_topic=" + std::string(names::kDepthGt), "--model_config", path("tiny.yaml"),
-                               "--batch_size", "2", "--crop_width", "256", "--crop_height", "64", "--max_steps", "1",
-                               "--threads", "1", "--output_dir", path("sup")});
+  const ToolRun sup = runTool({path("val.bag"), "gt_topic=" + std::string(names::kDepthGt), "--model-config", path("tiny.yaml"),
+                               "--batch-size", "2", "--crop-width", "256", "--crop-height", "64", "--max-steps", "1",
+                               "--threads", "1", "--output-dir", path("sup")});
   ASSERT_EQ(sup.exit_code, 0) << sup.output;
   EXPECT_NE(sup.output.find("supervised on " + std::string(names::kDepthGt)), std::string::npos) << sup.output;
   EXPECT_NE(sup.output.find("gamma 0.001"), std::string::npos) << sup.output;
   // Supervised val.bag (it has a ground truth) mixed with train.bag self-supervised (it has none).
-  const ToolRun mix = runTool({path("val.bag"), "gt_topic=" + std::string(names::kDepthGt), "--self_supervised_bags",
-                               path("train.bag"), "--model_config", path("tiny.yaml"), "--batch_size", "2", "--crop_width",
-                               "256", "--crop_height", "64", "--max_steps", "1", "--threads", "1", "--output_dir",
-                               path("mix"), "--cache_dir", path("cache")});
+  const ToolRun mix = runTool({path("val.bag"), "gt_topic=" + std::string(names::kDepthGt), "--self-supervised-bags",
+                               path("train.bag"), "--model-config", path("tiny.yaml"), "--batch-size", "2", "--crop-width",
+                               "256", "--crop-height", "64", "--max-steps", "1", "--threads", "1", "--output-dir",
+                               path("mix"), "--cache-dir", path("cache")});
   ASSERT_EQ(mix.exit_code, 0) << mix.output;
   EXPECT_NE(mix.output.find("mixed with self-supervised bags, 8 training samples"), std::string::npos) << mix.output;
   EXPECT_NE(mix.output.find("gamma 0.01;"), std::string::npos) << mix.output;
-  const ToolRun limono = runTool(with(smallRun("limono"), {"--limono", "true", "--max_steps", "1"}));
+  const ToolRun limono = runTool(with(smallRun("limono"), {"--limono", "true", "--max-steps", "1"}));
   ASSERT_EQ(limono.exit_code, 0) << limono.output;
   EXPECT_NE(limono.output.find("LiMono"), std::string::npos) << limono.output;
   // A training bag without ground truth cannot train supervised.
-  const ToolRun none = runTool(with(smallRun("nogt"), {"--gt_topic", names::kDepthGt, "--max_steps", "1"}));
+  const ToolRun none = runTool(with(smallRun("nogt"), {"--gt-topic", names::kDepthGt, "--max-steps", "1"}));
   EXPECT_EQ(none.exit_code, 1);
   EXPECT_NE(none.output.find("has a ground truth"), std::string::npos) << none.output;
 }
 
 TEST_F(TrainTool, BadBagsAndOptionsAreClearErrors) {
-  const ToolRun topics = runTool(with(smallRun("bad1"), {"--lidar_input", "cloud", "--cloud_topic", "/velodyne_points"}));
+  const ToolRun topics = runTool(with(smallRun("bad1"), {"--lidar-input", "cloud", "--cloud-topic", "/velodyne_points"}));
   EXPECT_EQ(topics.exit_code, 1);
   EXPECT_NE(topics.output.find("topic /velodyne_points (sensor_msgs/PointCloud2) is absent"), std::string::npos)
       << topics.output;
   EXPECT_NE(topics.output.find(path("train.bag")), std::string::npos) << topics.output;
 
   writeUnsyncedBag(path("unsynced.bag"));
-  const ToolRun unsynced = runTool({path("unsynced.bag"), "--max_interval", "0.01", "--output_dir", path("bad2")});
+  const ToolRun unsynced = runTool({path("unsynced.bag"), "--max-interval", "0.01", "--output-dir", path("bad2")});
   EXPECT_EQ(unsynced.exit_code, 1);
   EXPECT_NE(unsynced.output.find("no synchronized frames"), std::string::npos) << unsynced.output;
   EXPECT_NE(unsynced.output.find(path("unsynced.bag")), std::string::npos) << unsynced.output;
 
-  const ToolRun missing = runTool({path("nope.bag"), "--output_dir", path("bad3")});
+  const ToolRun missing = runTool({path("nope.bag"), "--output-dir", path("bad3")});
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_NE(missing.output.find("does not exist"), std::string::npos) << missing.output;
 
@@ -264,11 +264,22 @@ TEST_F(TrainTool, BadBagsAndOptionsAreClearErrors) {
   for (const char* line : {"world_size: 2\n", "rank: 1\n", "master_addr: \"10.0.0.1\"\n", "master_port: 29777\n"})
     EXPECT_NE(dist.output.find(line), std::string::npos) << line << " in " << dist.output;
 
+  // The YAML's own spelling of an option still works, with a one-line note; --help lists every key.
+  const ToolRun old = runTool({"--print-config", "--max_steps", "3"});
+  EXPECT_EQ(old.exit_code, 0) << old.output;
+  EXPECT_NE(old.output.find("max_steps: 3\n"), std::string::npos) << old.output;
+  EXPECT_NE(old.output.find("listereo_train: --max_steps is deprecated, use --max-steps\n"), std::string::npos) << old.output;
+  const ToolRun help = runTool({"--help"});
+  EXPECT_EQ(help.exit_code, 0) << help.output;
+  for (const char* line : {"usage: listereo_train", "--resume [CHECKPOINT]", "--val-bags VALUE", "--epochs VALUE",
+                           "(default: 12)", "--aug-stereo-difference VALUE", "--dist-timeout VALUE"})
+    EXPECT_NE(help.output.find(line), std::string::npos) << line << " in " << help.output;
+
   const ToolRun option = runTool({path("train.bag"), "--epoch", "3"});
   EXPECT_EQ(option.exit_code, 2);
   EXPECT_NE(option.output.find("unknown option --epoch"), std::string::npos) << option.output;
 
-  const ToolRun few = runTool(with(smallRun("bad4"), {"--batch_size", "7"}));
+  const ToolRun few = runTool(with(smallRun("bad4"), {"--batch-size", "7"}));
   EXPECT_EQ(few.exit_code, 2);
   EXPECT_NE(few.output.find("6 training samples are fewer than batch 7"), std::string::npos) << few.output;
 
@@ -281,12 +292,12 @@ TEST_F(TrainTool, BadBagsAndOptionsAreClearErrors) {
 // goes on; the final save, which nothing could replace, ends the run with the error; no
 // temporary is left. A truncated checkpoint is refused on resume.
 TEST_F(TrainTool, FailedSavesAreReportedAndCorruptCheckpointsRefused) {
-  const ToolRun first = runTool(with(smallRun("saves"), {"--max_steps", "1"}));  // also fills the cache
+  const ToolRun first = runTool(with(smallRun("saves"), {"--max-steps", "1"}));  // also fills the cache
   ASSERT_EQ(first.exit_code, 0) << first.output;
   const std::string checkpoint = path("saves/checkpoint.pt");
   const auto size = fs::file_size(checkpoint);
 
-  const ToolRun full = runTool(with(smallRun("full"), {"--max_steps", "3", "--checkpoint_every", "1"}), "", size / 2);
+  const ToolRun full = runTool(with(smallRun("full"), {"--max-steps", "3", "--checkpoint-every", "1"}), "", size / 2);
   EXPECT_EQ(full.exit_code, 1) << full.output;
   EXPECT_NE(full.output.find("checkpoint at step 1 FAILED: checkpoint not saved: cannot write " +
                              path("full/checkpoint.pt") + ": writing " + path("full/checkpoint.pt.tmp.")),

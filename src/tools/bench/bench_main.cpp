@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "bench_registry.h"
+#include "listereo/core/command_line.h"
 #include "listereo/core/package_paths.h"
 
 using listereo::bench::registry;
@@ -19,34 +20,20 @@ bool matches(const std::string& pattern, const std::string& name) {
   return pattern == name;
 }
 
-int usage(const char* argv0) {
-  std::cerr << "usage: " << argv0 << " [--list] [--runs N] [--data DIR] [NAME|PREFIX*]...\n";
-  return 2;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   listereo::bench::Context ctx;
   std::vector<std::string> patterns;
   bool list = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--list") {
-      list = true;
-    } else if (a == "--runs" && i + 1 < argc) {
-      ctx.runs = std::atoi(argv[++i]);
-      if (ctx.runs < 1) return usage(argv[0]);
-    } else if (a == "--data" && i + 1 < argc) {
-      ctx.data_dir = argv[++i];
-    } else if (a == "-h" || a == "--help") {
-      return usage(argv[0]), 0;
-    } else if (a.rfind("__", 0) == 0 || a.rfind("--", 0) != 0) {
-      if (a.rfind("__", 0) != 0) patterns.push_back(a);  // ignore roslaunch's __name:= etc.
-    } else {
-      return usage(argv[0]);
-    }
-  }
+  listereo::CommandLine cl("listereo_bench", "[--list] [--runs N] [--data DIR] [NAME|PREFIX*]...",
+                           "Runs the registered benchmarks and prints one JSON object per line.");
+  cl.positional("NAME|PREFIX*", patterns, "the benchmarks to run (a trailing * matches a prefix); all by default");
+  cl.flag("--list", list, "print the benchmarks' names and descriptions and exit");
+  cl.option("--runs", "N", "timed runs per benchmark", std::to_string(ctx.runs),
+            [&](const std::string& v) { ctx.runs = static_cast<int>(listereo::parseInteger(v, 1, 1000000)); });
+  cl.option("--data", ctx.data_dir, "DIR", "the KITTI frames (default: the package's test/data)");
+  if (const auto exit_code = cl.parseOrExit(argc, argv)) return *exit_code;
   if (ctx.data_dir.empty()) ctx.data_dir = listereo::packageFile("test/data");  // the package's (run-time lookup)
   if (list) {
     for (const auto& b : registry()) std::cout << b.name << "\t" << b.description << "\n";
