@@ -1,6 +1,7 @@
 #include "listereo/core/command_line.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <set>
 #include <sstream>
 
@@ -235,14 +236,9 @@ long long parseInteger(const std::string& text, long long lo, long long hi) {
 }
 
 double parseNumber(const std::string& text) {
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || !std::isfinite(v)) throw std::invalid_argument("expected a number");
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);  // out of range: +-HUGE_VAL, not finite
+  if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v)) throw std::invalid_argument("expected a number");
   return v;
 }
 

@@ -123,6 +123,10 @@ TEST(CommandLine, NumberAndListHelpers) {
   EXPECT_EQ(errorOf([] { parseInteger("12x"); }), "expected an integer");
   EXPECT_EQ(errorOf([] { parseInteger("0", 1, 5); }), "must be in [1, 5]");
   EXPECT_EQ(errorOf([] { parseNumber("inf"); }), "expected a number");
+  EXPECT_EQ(errorOf([] { parseNumber("1e999"); }), "expected a number");
+  EXPECT_EQ(errorOf([] { parseNumber("2.5m"); }), "expected a number");
+  EXPECT_EQ(errorOf([] { parseNumber(""); }), "expected a number");
+  EXPECT_DOUBLE_EQ(parseNumber("-2.5e-1"), -0.25);
   EXPECT_EQ(splitList("a,,b"), (std::vector<std::string>{"a", "b"}));
   EXPECT_EQ(dashCase("max_frames"), "max-frames");
 }
