@@ -64,7 +64,7 @@ target_link_libraries(listereo_init_model listereo_net)
 # the replay's end condition; stamp -> received latency of any stamped topic (scripts/bench_node.sh).
 add_executable(listereo_node node_main.cpp)
 target_include_directories(listereo_node PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(listereo_node ${catkin_LIBRARIES})
+target_link_libraries(listereo_node listereo_core ${catkin_LIBRARIES})
 
 add_executable(listereo_demo_recorder demo_recorder_main.cpp)
 target_include_directories(listereo_demo_recorder PRIVATE ${catkin_INCLUDE_DIRS})
@@ -73,7 +73,7 @@ target_link_libraries(listereo_demo_recorder listereo_rosio ${catkin_LIBRARIES})
 add_executable(listereo_replay_monitor replay_monitor_main.cpp)
 target_include_directories(listereo_replay_monitor PRIVATE ${catkin_INCLUDE_DIRS}
   ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
-target_link_libraries(listereo_replay_monitor ${catkin_LIBRARIES})
+target_link_libraries(listereo_replay_monitor listereo_core ${catkin_LIBRARIES})
 add_dependencies(listereo_replay_monitor ${PROJECT_NAME}_generate_messages_cpp)
 
 add_executable(listereo_latency_probe latency_probe_main.cpp)

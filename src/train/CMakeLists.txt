@@ -16,8 +16,7 @@ add_library(listereo_train
   validation.cpp
   trainer.cpp
   adaptation.cpp
-  online_adapter.cpp
-  command_line.cpp)
+  online_adapter.cpp)
 target_include_directories(listereo_train PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(listereo_train PUBLIC listereo_data listereo_net PRIVATE listereo_eval yaml-cpp)
 # Torch's targets define USE_C10D_GLOO (this LibTorch has Gloo); NCCL only where LibTorch has CUDA.
