@@ -1,5 +1,5 @@
 # listereo_core: ROS-free and LibTorch-free (Eigen + OpenCV; yaml-cpp privately, for config/pipeline.yaml).
-add_library(listereo_core
+listereo_layer_library(listereo_core
   stereo_camera.cpp
   projection.cpp
   depth_conversions.cpp
@@ -26,13 +26,8 @@ add_library(listereo_core
   package_paths.cpp
   options.cpp
   command_line.cpp)
-target_include_directories(listereo_core PUBLIC
-  ${PROJECT_SOURCE_DIR}/include ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
+target_include_directories(listereo_core PUBLIC ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(listereo_core PUBLIC ${OpenCV_LIBS} PRIVATE yaml-cpp)
-target_compile_options(listereo_core PRIVATE -Wall -Wextra)
-install(TARGETS listereo_core
-  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
-  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   set(core_tests stereo_camera projection depth_conversions kitti_calib kitti_io metrics interpolate_background pipeline_options holdout real_geometry sparsity plot ply_io kitti_folder lidar_anchoring scan_coverage statistics visualization package_paths options command_line)

@@ -1,6 +1,6 @@
 # listereo_data: training samples, random bottom crops, LoS subsampling, augmentation (stereo flip,
 # LiDAR pattern, images), the decoded-sample cache and the per-epoch order and rank shards. ROS-free and LibTorch-free (OpenCV + core only).
-add_library(listereo_data
+listereo_layer_library(listereo_data
   training_sample.cpp
   sampling.cpp
   epoch_order.cpp
@@ -11,12 +11,7 @@ add_library(listereo_data
   image_augmentation.cpp
   stereo_flip.cpp
   augmentation.cpp)
-target_include_directories(listereo_data PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(listereo_data PUBLIC listereo_core)
-target_compile_options(listereo_data PRIVATE -Wall -Wextra)
-install(TARGETS listereo_data
-  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
-  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   foreach(t sampling epoch_order sample_cache augmentation)

@@ -1,12 +1,8 @@
 # listereo_eval: ROS-free scoring of depth-completion methods (baselines, LiStereo checkpoints) and reports.
 # baselines/: the classical methods LiStereo is scored against (nearest fill, IP-Basic, SGBM).
-add_library(listereo_eval evaluator.cpp report.cpp baseline_methods.cpp listereo_method.cpp
+listereo_layer_library(listereo_eval evaluator.cpp report.cpp baseline_methods.cpp listereo_method.cpp
   baselines/nearest_fill.cpp baselines/ip_basic.cpp baselines/sgbm_stereo.cpp)
 target_link_libraries(listereo_eval PUBLIC listereo_core listereo_net PRIVATE nlohmann_json::nlohmann_json)
-target_compile_options(listereo_eval PRIVATE -Wall -Wextra)
-install(TARGETS listereo_eval
-  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
-  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_eval_baselines ${PROJECT_SOURCE_DIR}/test/eval/test_baselines.cpp)

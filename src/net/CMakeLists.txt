@@ -24,13 +24,8 @@ set(net_sources
   double_buffered_model.cpp
   engine.cpp
   memory_tuning.cpp)
-add_library(listereo_net ${net_sources})
-target_include_directories(listereo_net PUBLIC ${PROJECT_SOURCE_DIR}/include)
+listereo_layer_library(listereo_net ${net_sources})
 target_link_libraries(listereo_net PUBLIC listereo_core ${TORCH_LIBRARIES} PRIVATE yaml-cpp)
-target_compile_options(listereo_net PRIVATE -Wall -Wextra)
-install(TARGETS listereo_net
-  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
-  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   foreach(t model_config layers net_shapes losses training checkpoint engine fill_fusion double_buffered_model

@@ -1,16 +1,12 @@
 # listereo_nodelets: the dense-depth nodelet (the only ROS node code besides src/rosio).
-add_library(listereo_nodelets dense_depth_nodelet.cpp dense_depth_processor.cpp output_messages.cpp
+listereo_layer_library(listereo_nodelets dense_depth_nodelet.cpp dense_depth_processor.cpp output_messages.cpp
   node_parameters.cpp parameter_server.cpp input_checks.cpp input_watchdog.cpp sky_fallback.cpp
   pipeline_health.cpp transport_check.cpp)
 target_include_directories(listereo_nodelets PRIVATE ${catkin_INCLUDE_DIRS}
   ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 target_link_libraries(listereo_nodelets listereo_rosio listereo_net listereo_train ${catkin_LIBRARIES})
 add_dependencies(listereo_nodelets ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
-target_compile_options(listereo_nodelets PRIVATE -Wall -Wextra)
 
-install(TARGETS listereo_nodelets
-  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
-  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 install(FILES ${PROJECT_SOURCE_DIR}/nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)

@@ -1,7 +1,7 @@
 # listereo_rosio: the only library that includes ROS headers (the layering of README "Layout"): message
 # conversions, the kitti2bag-layout bag writer, the bag reader with its message_filters sync,
 # and the KITTI importer behind the kitti_to_bag tool.
-add_library(listereo_rosio
+listereo_layer_library(listereo_rosio
   conversions.cpp
   kitti_bag_writer.cpp
   bag_frame_reader.cpp
@@ -9,10 +9,6 @@ add_library(listereo_rosio
   kitti_import.cpp)
 target_include_directories(listereo_rosio PUBLIC ${PROJECT_SOURCE_DIR}/include ${catkin_INCLUDE_DIRS})
 target_link_libraries(listereo_rosio PUBLIC listereo_core ${catkin_LIBRARIES})
-target_compile_options(listereo_rosio PRIVATE -Wall -Wextra)
-install(TARGETS listereo_rosio
-  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
-  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   set(ros_tests kitti_bag_writer bag_frame_reader conversions message_fuzz)

@@ -1,6 +1,6 @@
 # listereo_sim: ROS-free synthetic street scenes (core + Eigen + OpenCV, std::thread).
 find_package(Threads REQUIRED)
-add_library(listereo_sim
+listereo_layer_library(listereo_sim
   random.cpp
   primitives.cpp
   bvh.cpp
@@ -15,12 +15,7 @@ add_library(listereo_sim
   ground_truth.cpp
   generator.cpp
   sim_command_line.cpp)
-target_include_directories(listereo_sim PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(listereo_sim PUBLIC listereo_core Threads::Threads)
-target_compile_options(listereo_sim PRIVATE -Wall -Wextra)
-install(TARGETS listereo_sim
-  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
-  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   set(sim_tests geometry scene ground_truth determinism kitti_folder)

@@ -5,7 +5,7 @@
 
 find_package(Torch REQUIRED)  # here too: TORCH_CUDA_LIBRARIES below is scoped to the folder that finds it
 
-add_library(listereo_train
+listereo_layer_library(listereo_train
   train_config.cpp
   batch.cpp
   data_parallel.cpp
@@ -17,21 +17,14 @@ add_library(listereo_train
   trainer.cpp
   adaptation.cpp
   online_adapter.cpp)
-target_include_directories(listereo_train PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(listereo_train PUBLIC listereo_data listereo_net PRIVATE listereo_eval yaml-cpp)
 # Torch's targets define USE_C10D_GLOO (this LibTorch has Gloo); NCCL only where LibTorch has CUDA.
 if(TORCH_CUDA_LIBRARIES)
   target_compile_definitions(listereo_train PRIVATE USE_C10D_NCCL LISTEREO_WITH_NCCL)
 endif()
-target_compile_options(listereo_train PRIVATE -Wall -Wextra)
 
-add_library(listereo_train_bags bag_samples.cpp)
+listereo_layer_library(listereo_train_bags bag_samples.cpp)
 target_link_libraries(listereo_train_bags PUBLIC listereo_data PRIVATE listereo_rosio)
-target_compile_options(listereo_train_bags PRIVATE -Wall -Wextra)
-
-install(TARGETS listereo_train listereo_train_bags
-  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
-  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   foreach(t config log batch trainer distributed adaptation online_adapter)

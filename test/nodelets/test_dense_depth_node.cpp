@@ -128,6 +128,16 @@ class DenseDepthNodeTest : public ::testing::Test {
     broadcaster.sendTransform(tf_static_.transforms);
   }
 
+  // Once the node subscribes to its inputs (an output has a subscriber): the static tf, and time for it
+  // to arrive. False when the node did not subscribe within 10 s.
+  static bool inputsSubscribedWithTf() {
+    if (!waitFor([] { return pub_left_.getNumSubscribers() > 0 && pub_cloud_.getNumSubscribers() > 0; }, 10.0))
+      return false;
+    broadcastTf();
+    ros::WallDuration(0.5).sleep();
+    return true;
+  }
+
   // Publishes one set; `skip_right_info` leaves that input out.
   static void publish(InputMsgs m, const ros::Time& stamp, bool skip_right_info = false) {
     m.stamp(stamp);
@@ -239,9 +249,7 @@ TEST_F(DenseDepthNodeTest, ReplayedFrameGivesConsistentOutputs) {
   auto s5 = nh_->subscribe("/listereo/disparity", 1, &Latest<stereo_msgs::DisparityImage>::cb, &disparity);
   auto s6 = nh_->subscribe("/listereo/points", 1, &Latest<sensor_msgs::PointCloud2>::cb, &points);
   auto s7 = nh_->subscribe("/listereo/stats", 1, &Latest<FusionStats>::cb, &stats);
-  ASSERT_TRUE(waitFor([] { return pub_left_.getNumSubscribers() > 0 && pub_cloud_.getNumSubscribers() > 0; }, 10.0));
-  broadcastTf();
-  ros::WallDuration(0.5).sleep();
+  ASSERT_TRUE(inputsSubscribedWithTf());
 
   const ros::Time t = nextStamp();
   publish(good_, t);
@@ -339,9 +347,7 @@ TEST_F(DenseDepthNodeTest, ReplayedFrameGivesConsistentOutputs) {
 TEST_F(DenseDepthNodeTest, OfflineEvaluatorSeesTheNodesSparseDepth) {
   Latest<sensor_msgs::Image> sparse;
   auto sub = nh_->subscribe("/listereo/sparse_depth/image", 1, &Latest<sensor_msgs::Image>::cb, &sparse);
-  ASSERT_TRUE(waitFor([] { return pub_left_.getNumSubscribers() > 0 && pub_cloud_.getNumSubscribers() > 0; }, 10.0));
-  broadcastTf();
-  ros::WallDuration(0.5).sleep();
+  ASSERT_TRUE(inputsSubscribedWithTf());
   const ros::Time t = nextStamp();
   publish(good_, t);
   ASSERT_TRUE(waitFor([&] { return sparse.get() && sparse.get()->header.stamp == t; }));
@@ -379,9 +385,7 @@ TEST_F(DenseDepthNodeTest, OfflineEvaluatorSeesTheNodesSparseDepth) {
 TEST_F(DenseDepthNodeTest, BadInputMatrix) {
   Latest<sensor_msgs::Image> depth;
   auto sub = nh_->subscribe("/listereo/depth/image", 1, &Latest<sensor_msgs::Image>::cb, &depth);
-  ASSERT_TRUE(waitFor([] { return pub_left_.getNumSubscribers() > 0 && pub_cloud_.getNumSubscribers() > 0; }, 10.0));
-  broadcastTf();
-  ros::WallDuration(0.5).sleep();
+  ASSERT_TRUE(inputsSubscribedWithTf());
 
   const int pid = pidOf("/listereo/dense_depth");
   ASSERT_TRUE(alive(pid)) << "no process answers for /listereo/dense_depth";
@@ -490,9 +494,7 @@ TEST_F(DenseDepthNodeTest, ARepeatedSetIsProcessedOnce) {
   auto sub = nh_->subscribe<FusionStats>("/listereo/stats", 10, [&](const listereo::FusionStatsConstPtr& m) {
     if (m->header.stamp == t) ++count;
   });
-  ASSERT_TRUE(waitFor([] { return pub_left_.getNumSubscribers() > 0 && pub_cloud_.getNumSubscribers() > 0; }, 10.0));
-  broadcastTf();
-  ros::WallDuration(0.5).sleep();
+  ASSERT_TRUE(inputsSubscribedWithTf());
   const ros::Time since = ros::Time::now();
   publish(good_, t);
   ASSERT_TRUE(waitFor([&] { return count.load() == 1; }));
@@ -510,9 +512,7 @@ TEST_F(DenseDepthNodeTest, ReconfigureChangesTheNextFrame) {
   auto s1 = nh_->subscribe("/listereo/depth/image", 1, &Latest<sensor_msgs::Image>::cb, &depth);
   auto s2 = nh_->subscribe("/listereo/sparse_depth/image", 1, &Latest<sensor_msgs::Image>::cb, &sparse);
   auto s3 = nh_->subscribe("/listereo/stats", 1, &Latest<FusionStats>::cb, &stats);
-  ASSERT_TRUE(waitFor([] { return pub_left_.getNumSubscribers() > 0 && pub_cloud_.getNumSubscribers() > 0; }, 10.0));
-  broadcastTf();
-  ros::WallDuration(0.5).sleep();
+  ASSERT_TRUE(inputsSubscribedWithTf());
   auto frame = [&] {
     const ros::Time t = nextStamp();
     publish(good_, t);
