@@ -56,6 +56,14 @@ std::string metres(double v) {
 
 }  // namespace
 
+std::optional<std::string> divergence(std::int64_t step, double l1_m, double start_l1_m, double ratio) {
+  if (std::isfinite(l1_m) && !(l1_m > ratio * start_l1_m)) return std::nullopt;  // an unknown start cannot judge
+  std::ostringstream why;
+  why << "diverged at step " << step << ": L1 on the frames' own LiDAR returns " << metres(l1_m) << " > " << ratio
+      << " x the starting weights' " << metres(start_l1_m);
+  return why.str();
+}
+
 AdaptationData AdaptationData::inMemory(std::vector<data::TrainingSample> samples, std::string description) {
   AdaptationData d;
   d.size = samples.size();
@@ -230,11 +238,8 @@ AdaptationOutcome Adapter::run(const std::function<bool()>& stop_requested) {
   // The guard, after step `s`: false when it reverted.
   const auto check = [&](std::int64_t s) {
     last = probeError();
-    if (!std::isfinite(last) || last > options_.divergence_ratio * o.start_l1_m) {
-      std::ostringstream why;
-      why << "diverged at step " << s << ": L1 on the frames' own LiDAR returns " << metres(last) << " > "
-          << options_.divergence_ratio << " x the starting weights' " << metres(o.start_l1_m);
-      revert(why.str());
+    if (const auto why = divergence(s, last, o.start_l1_m, options_.divergence_ratio)) {
+      revert(*why);
       return false;
     }
     if (last < best) {

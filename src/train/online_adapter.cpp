@@ -159,12 +159,9 @@ bool OnlineAdapter::check(const data::TrainingSample& frame) {
     state_.start_l1_m = start_l1;
     steps = state_.steps;
   }
-  if (std::isfinite(l1) && l1 <= options_.adaptation.divergence_ratio * start_l1) return true;
-  std::ostringstream why;
-  why.precision(3);
-  why << "diverged at step " << steps << ": L1 on the frame's own LiDAR returns " << l1 << " m > "
-      << options_.adaptation.divergence_ratio << " x the starting weights' " << start_l1 << " m";
-  revert(frame, why.str());
+  const auto why = divergence(steps, l1, start_l1, options_.adaptation.divergence_ratio);
+  if (!why) return true;
+  revert(frame, *why);
   return false;
 }
 

@@ -64,6 +64,18 @@ TEST(Adaptation, LowersTheErrorOnTheFramesOwnLidar) {
 
 // A learning rate of 1e3 blows the weights up: the guard notices on the frames' own LiDAR returns
 // (anchoring off), puts the starting weights back bit for bit, stops and says why.
+// The guard's verdict, shared by listereo_adapt and the online adapter: above the ratio or not finite is a
+// divergence (with the step and both errors in the message); at the ratio, or against an unknown start, it is not.
+TEST(Adaptation, DivergenceIsAboveTheRatioOrNotFinite) {
+  EXPECT_FALSE(divergence(3, 1.5, 1.0, 1.5));
+  EXPECT_FALSE(divergence(3, 0.2, std::nan(""), 1.5));
+  const auto why = divergence(7, 1.6, 1.0, 1.5);
+  ASSERT_TRUE(why);
+  EXPECT_EQ(*why, "diverged at step 7: L1 on the frames' own LiDAR returns 1.6 m > 1.5 x the starting weights' 1 m");
+  EXPECT_TRUE(divergence(7, std::numeric_limits<double>::infinity(), 1.0, 1.5));
+  EXPECT_TRUE(divergence(7, std::nan(""), 1.0, 1.5));
+}
+
 TEST(Adaptation, ForcedDivergenceIsRevertedToTheStartingWeights) {
   net::LiStereoNet model = tinyNet();
   const std::vector<torch::Tensor> start = weightsOf(model);

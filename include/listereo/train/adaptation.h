@@ -13,6 +13,7 @@
 #include <functional>
 #include <iosfwd>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,6 +47,11 @@ data::TrainingSample adaptationSample(const eval::MethodInput& input);
 /// trained, and a batch of 2 instead of 10 gives noisier gradients, which the smaller step offsets),
 /// self-supervised, no hold-out, no augmentation (the frames are the ones the network will see).
 TrainConfig adaptationConfig(TrainConfig base = {});
+
+/// The guard's verdict after `step`: why the weights diverged (`l1_m`, the L1 [m] on the frames' own
+/// LiDAR returns, is not finite or exceeds `ratio` x the starting weights' `start_l1_m`), or nullopt when
+/// they did not. One wording for listereo_adapt and the node's online adapter.
+std::optional<std::string> divergence(std::int64_t step, double l1_m, double start_l1_m, double ratio);
 
 struct AdaptationOptions {
   TrainConfig train = adaptationConfig();  ///< loss, Adam, batch, crop (clamped to the images), precision, threads
