@@ -1,7 +1,7 @@
 # listereo_nodelets: the dense-depth nodelet (the only ROS node code besides src/rosio).
 listereo_layer_library(listereo_nodelets dense_depth_nodelet.cpp dense_depth_processor.cpp output_messages.cpp
   node_parameters.cpp parameter_server.cpp input_checks.cpp input_watchdog.cpp sky_fallback.cpp
-  pipeline_health.cpp transport_check.cpp)
+  pipeline_health.cpp transport_check.cpp online_adaptation.cpp)
 target_include_directories(listereo_nodelets PRIVATE ${catkin_INCLUDE_DIRS}
   ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 target_link_libraries(listereo_nodelets listereo_rosio listereo_net listereo_train ${catkin_LIBRARIES})

@@ -30,10 +30,10 @@
 #include "listereo/FusionStats.h"
 #include "listereo/rosio/conversions.h"
 #include "listereo/rosio/stereo_lidar_sync.h"
-#include "listereo/train/online_adapter.h"
 #include "input_checks.h"
 #include "input_watchdog.h"
 #include "latest_slot.h"
+#include "online_adaptation.h"
 #include "output_messages.h"
 #include "parameter_server.h"
 #include "pipeline_health.h"
@@ -45,6 +45,11 @@ using sensor_msgs::CameraInfoConstPtr;
 using sensor_msgs::ImageConstPtr;
 using sensor_msgs::PointCloud2ConstPtr;
 using Clock = std::chrono::steady_clock;
+
+namespace {
+// [ms] since `t`: a stage's time for FusionStats.
+float msSince(Clock::time_point t) { return std::chrono::duration<float, std::milli>(Clock::now() - t).count(); }
+}  // namespace
 
 class DenseDepthNodelet : public nodelet::Nodelet {
  public:
@@ -477,12 +482,12 @@ void DenseDepthNodelet::processSet(const InputSet& in) {
         if (const std::string problem = nodelets::frameIdProblem(what, id); !problem.empty())
           throw std::invalid_argument(problem);
     });
-    stats.conversion_ms = std::chrono::duration<float, std::milli>(Clock::now() - t_conversion).count();
+    stats.conversion_ms = msSince(t_conversion);
     const auto t_tf = Clock::now();
     Eigen::Isometry3d T_cam_lidar;
     if (!lookupExtrinsic(in.cloud->header.frame_id, in.left->header.frame_id, in.cloud->header.stamp, T_cam_lidar))
       return;
-    stats.tf_ms = std::chrono::duration<float, std::milli>(Clock::now() - t_tf).count();
+    stats.tf_ms = msSince(t_tf);
     result = &processor_->process(left, right, points, StereoLidarRig{camera, T_cam_lidar});
     const ProjectionCounts& c = result->counts;
     if (c.total == 0 && throttle("empty cloud"))
@@ -493,7 +498,7 @@ void DenseDepthNodelet::processSet(const InputSet& in) {
                    c.total, c.non_finite, c.out_of_range, c.behind, c.outside_image);
   } else {
     const cv::Mat sparse = stage("sparse depth", [&] { return listereo::rosio::depthImageFromMsg(*in.sparse); });
-    stats.conversion_ms = std::chrono::duration<float, std::milli>(Clock::now() - t_conversion).count();
+    stats.conversion_ms = msSince(t_conversion);
     result = stage("sparse depth", [&] { return &processor_->processSparse(left, right, sparse, camera); });
     if (const std::string problem = nodelets::sparseDepthProblem(sparse); !problem.empty() && throttle("empty sparse"))
       NODELET_WARN("%s", problem.c_str());
@@ -513,27 +518,10 @@ void DenseDepthNodelet::processSet(const InputSet& in) {
   }
 }
 
-namespace {
-// The adapter's state as /diagnostics reports it (diagnose), into the frame's stats.
-void setAdaptationStats(const train::OnlineAdapterState& a, FusionStats& stats) {
-  stats.adaptation_on = true;
-  stats.adaptation_steps = static_cast<std::uint64_t>(a.steps);
-  stats.adaptation_last_loss = static_cast<float>(a.last_loss);
-  stats.adaptation_l1_m = static_cast<float>(a.last_l1_m);
-  stats.adaptation_start_l1_m = static_cast<float>(a.start_l1_m);
-  stats.adaptation_reverts = static_cast<std::uint64_t>(a.reverts);
-  stats.adaptation_weights_published = static_cast<std::uint64_t>(a.published);
-  stats.adaptation_frames_dropped = static_cast<std::uint64_t>(a.dropped);
-  stats.adaptation_frames_without_lidar = static_cast<std::uint64_t>(a.without_lidar);
-  stats.adaptation_s_per_step = static_cast<float>(a.seconds_per_step);
-}
-}  // namespace
-
 void DenseDepthNodelet::publish(const InputSet& in, const cv::Mat& left_bgr, const StereoCamera& camera,
                                 const nodelets::DenseDepthResult& r, Clock::time_point frame_start,
                                 FusionStats& stats) {
   const auto t0 = Clock::now();
-  auto msSince = [](Clock::time_point t) { return std::chrono::duration<float, std::milli>(Clock::now() - t).count(); };
   const std_msgs::Header& header = in.left->header;  // every output carries the left image's stamp and frame
   if (pub_depth_.getNumSubscribers()) {
     pub_depth_.publish(listereo::rosio::depthImageToMsg(r.depth, header), *in.left_info);
@@ -564,7 +552,7 @@ void DenseDepthNodelet::publish(const InputSet& in, const cv::Mat& left_bgr, con
   stats.above_scan_fraction = static_cast<float>(r.above_scan_fraction);
   stats.frames_dropped = slot_.dropped();
   stats.device = processor_->engine().device().str();
-  if (adapter_) setAdaptationStats(adapter_->state(), stats);
+  if (adapter_) nodelets::setAdaptationStats(adapter_->state(), stats);
   stats.total_ms = msSince(frame_start);
   pub_stats_.publish(stats);
 
@@ -592,21 +580,7 @@ void DenseDepthNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& st
   stat.add("frames dropped", slot_.dropped());
   stat.add("last latency [ms]", last_latency_ms_);
   stat.add("device", processor_->engine().device().str());
-  if (adapter_) {
-    const train::OnlineAdapterState a = adapter_->state();
-    stat.add("adaptation steps", a.steps);
-    stat.add("adaptation last loss", a.last_loss);
-    stat.add("adaptation L1 on own LiDAR [m] (adapted / starting)", std::to_string(a.last_l1_m) + " / " +
-                                                                      std::to_string(a.start_l1_m));
-    stat.add("adaptation reverts", a.reverts);
-    stat.add("adaptation frames dropped", a.dropped);
-    stat.add("adaptation frames without LiDAR", a.without_lidar);
-    stat.add("adaptation weights published", a.published);
-    stat.add("adaptation saves", a.saves);
-    stat.add("adaptation s/step", a.seconds_per_step);
-    if (!a.last_revert.empty()) stat.add("adaptation last revert", a.last_revert);
-    if (!a.last_error.empty()) stat.add("adaptation last error", a.last_error);
-  }
+  if (adapter_) nodelets::addAdaptationDiagnostics(adapter_->state(), stat);
 }
 
 }  // namespace listereo

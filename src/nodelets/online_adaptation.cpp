@@ -1,0 +1,33 @@
+#include "online_adaptation.h"
+
+namespace listereo::nodelets {
+
+void setAdaptationStats(const train::OnlineAdapterState& a, FusionStats& stats) {
+  stats.adaptation_on = true;
+  stats.adaptation_steps = static_cast<std::uint64_t>(a.steps);
+  stats.adaptation_last_loss = static_cast<float>(a.last_loss);
+  stats.adaptation_l1_m = static_cast<float>(a.last_l1_m);
+  stats.adaptation_start_l1_m = static_cast<float>(a.start_l1_m);
+  stats.adaptation_reverts = static_cast<std::uint64_t>(a.reverts);
+  stats.adaptation_weights_published = static_cast<std::uint64_t>(a.published);
+  stats.adaptation_frames_dropped = static_cast<std::uint64_t>(a.dropped);
+  stats.adaptation_frames_without_lidar = static_cast<std::uint64_t>(a.without_lidar);
+  stats.adaptation_s_per_step = static_cast<float>(a.seconds_per_step);
+}
+
+void addAdaptationDiagnostics(const train::OnlineAdapterState& a, diagnostic_updater::DiagnosticStatusWrapper& stat) {
+  stat.add("adaptation steps", a.steps);
+  stat.add("adaptation last loss", a.last_loss);
+  stat.add("adaptation L1 on own LiDAR [m] (adapted / starting)",
+           std::to_string(a.last_l1_m) + " / " + std::to_string(a.start_l1_m));
+  stat.add("adaptation reverts", a.reverts);
+  stat.add("adaptation frames dropped", a.dropped);
+  stat.add("adaptation frames without LiDAR", a.without_lidar);
+  stat.add("adaptation weights published", a.published);
+  stat.add("adaptation saves", a.saves);
+  stat.add("adaptation s/step", a.seconds_per_step);
+  if (!a.last_revert.empty()) stat.add("adaptation last revert", a.last_revert);
+  if (!a.last_error.empty()) stat.add("adaptation last error", a.last_error);
+}
+
+}  // namespace listereo::nodelets
