@@ -26,7 +26,7 @@ lidar_skip: false             # true: the LiDAR branch's 1/4 features join the d
 fill_fusion_channels: 0       # 16: a full-resolution choice, per pixel, between the network's disparity and two LiDAR
                               # fills (not in the paper; docs/network.md "Fill fusion"): trained from scratch for 25 min,
                               # it took the fills and lost to nearest fill (docs/experiments.md)
-fill_levels: 6                # the fills reach up to 64 px from a return
+fill_levels: 6                # the fill fusion tells distances to a return apart up to 64 px
 stereo: true
 lidar_conv: regular
 d_max: 100.0

@@ -18,6 +18,8 @@ listereo_layer_library(listereo_core
   visualization.cpp
   sparsity.cpp
   lidar_anchoring.cpp
+  nearest_fill.cpp
+  ip_basic.cpp
   scan_coverage.cpp
   statistics.cpp
   plot.cpp

@@ -1,7 +1,8 @@
 # listereo_eval: ROS-free scoring of depth-completion methods (baselines, LiStereo checkpoints) and reports.
-# baselines/: the classical methods LiStereo is scored against (nearest fill, IP-Basic, SGBM).
+# baselines/: SGBM, the stereo-only method LiStereo is scored against; the LiDAR-only fills (nearest, IP-Basic) are in
+# core, since the network's fill fusion uses them too.
 listereo_layer_library(listereo_eval evaluator.cpp report.cpp baseline_methods.cpp listereo_method.cpp
-  baselines/nearest_fill.cpp baselines/ip_basic.cpp baselines/sgbm_stereo.cpp)
+  baselines/sgbm_stereo.cpp)
 target_link_libraries(listereo_eval PUBLIC listereo_core listereo_net PRIVATE nlohmann_json::nlohmann_json)
 
 if(CATKIN_ENABLE_TESTING)

@@ -2,8 +2,8 @@
 #include <functional>
 #include <stdexcept>
 
-#include "listereo/eval/baselines/ip_basic.h"
-#include "listereo/eval/baselines/nearest_fill.h"
+#include "listereo/core/ip_basic.h"
+#include "listereo/core/nearest_fill.h"
 #include "listereo/eval/baselines/sgbm_stereo.h"
 #include "listereo/eval/depth_method.h"
 

@@ -2,45 +2,61 @@
 
 #include <stdexcept>
 
-namespace listereo::net {
-namespace F = torch::nn::functional;
+#include <opencv2/core.hpp>
 
-LidarFill lidarFill(const torch::Tensor& lidar_disparity, int levels) {
-  if (!lidar_disparity.defined() || lidar_disparity.dim() != 4 || lidar_disparity.size(1) != 1)
-    throw std::invalid_argument("lidarFill: the LiDAR disparity must be [B,1,H,W]");
-  if (levels < 0) throw std::invalid_argument("lidarFill: levels must be >= 0");
-  // No gradient flows into the LiDAR; the fill is a fixed function of the input.
+#include "listereo/core/ip_basic.h"
+#include "listereo/core/nearest_fill.h"
+
+namespace listereo::net {
+namespace {
+
+// A [H,W] float32 CPU tensor as a cv::Mat that shares its memory (the tensor must outlive the view).
+cv::Mat view(const torch::Tensor& plane) {
+  return cv::Mat(static_cast<int>(plane.size(0)), static_cast<int>(plane.size(1)), CV_32FC1, plane.data_ptr<float>());
+}
+
+// f*B / depth where depth > 0, at most the network's ceiling, else 0.
+void toDisparity(const cv::Mat& depth, double focal_baseline, double max_disparity, cv::Mat& disparity) {
+  cv::Mat d;
+  cv::divide(focal_baseline, cv::max(depth, 1e-3), d);
+  d = cv::min(d, max_disparity);
+  d.setTo(0, depth <= 0);
+  d.copyTo(disparity);
+}
+
+}  // namespace
+
+LidarFill lidarFill(const torch::Tensor& sparse_inverted, const torch::Tensor& focal_baseline, double d_max,
+                    double max_disparity) {
+  if (!sparse_inverted.defined() || sparse_inverted.dim() != 4 || sparse_inverted.size(1) != 1)
+    throw std::invalid_argument("lidarFill: the sparse input must be [B,1,H,W]");
+  const int64_t B = sparse_inverted.size(0), H = sparse_inverted.size(2), W = sparse_inverted.size(3);
+  if (!focal_baseline.defined() || focal_baseline.numel() != B)
+    throw std::invalid_argument("lidarFill: one f*B per sample is needed");
+  // No gradient flows into the LiDAR; the fills are fixed functions of the input. OpenCV runs on the host: on a
+  // GPU this costs one copy of the sparse plane each way, small beside the network.
   const torch::NoGradGuard no_grad;
-  const torch::Tensor d = lidar_disparity.contiguous();
-  const int64_t H = d.size(2), W = d.size(3);
-  const auto bilinear =
-      F::InterpolateFuncOptions().size(std::vector<int64_t>{H, W}).mode(torch::kBilinear).align_corners(false);
-  const auto nearest_up = F::InterpolateFuncOptions().size(std::vector<int64_t>{H, W}).mode(torch::kNearest);
-  torch::Tensor count = (d > 0).to(d.dtype()), sum = d, nearest = d;
-  LidarFill fill;
-  fill.mean = torch::zeros_like(d);
-  fill.nearest = torch::zeros_like(d);
-  fill.level = torch::full_like(d, static_cast<double>(levels));
-  torch::Tensor filled = torch::zeros_like(d, d.options().dtype(torch::kBool));
-  for (int l = 0; l <= levels; ++l) {
-    if (l > 0) {
-      // Means of the 2x2 cells: the ratio sum/count is that of the sums; ceil mode keeps odd borders.
-      const auto pool = F::AvgPool2dFuncOptions(2).stride(2).ceil_mode(true);
-      sum = F::avg_pool2d(sum, pool);
-      count = F::avg_pool2d(count, pool);
-      nearest = F::max_pool2d(nearest, F::MaxPool2dFuncOptions(2).stride(2).ceil_mode(true));
-    }
-    const torch::Tensor s = l == 0 ? sum : F::interpolate(sum, bilinear);
-    const torch::Tensor c = l == 0 ? count : F::interpolate(count, bilinear);
-    const torch::Tensor n = l == 0 ? nearest : F::interpolate(nearest, nearest_up);
-    const torch::Tensor fresh = (c > 1e-6) & (n > 0) & filled.logical_not();
-    fill.mean = torch::where(fresh, s / c.clamp_min(1e-6), fill.mean);
-    fill.nearest = torch::where(fresh, n, fill.nearest);
-    fill.level = torch::where(fresh, torch::full_like(d, static_cast<double>(l)), fill.level);
-    filled = filled.logical_or(fresh);
+  const torch::Tensor inverted = sparse_inverted.detach().to(torch::kCPU, torch::kFloat32).contiguous();
+  const torch::Tensor fb = focal_baseline.detach().to(torch::kCPU, torch::kFloat64).reshape({B}).contiguous();
+  const auto cpu = torch::TensorOptions().dtype(torch::kFloat32);
+  torch::Tensor nearest = torch::zeros({B, 1, H, W}, cpu), ip_basic = torch::zeros({B, 1, H, W}, cpu),
+                distance = torch::empty({B, 1, H, W}, cpu);
+  IpBasicOptions ip_options;
+  ip_options.max_depth = static_cast<float>(d_max);
+  for (int64_t b = 0; b < B; ++b) {
+    const cv::Mat inv = view(inverted[b][0]);
+    cv::Mat depth = static_cast<float>(d_max) - inv;  // [m] at the returns
+    depth.setTo(0, inv <= 0);
+    cv::Mat dist;
+    const cv::Mat nearest_depth = nearestFill(depth, &dist);
+    dist.copyTo(view(distance[b][0]));
+    cv::Mat out_nearest = view(nearest[b][0]), out_ip = view(ip_basic[b][0]);
+    const double f_b = fb[b].item<double>();
+    toDisparity(nearest_depth, f_b, max_disparity, out_nearest);
+    toDisparity(ipBasicComplete(depth, ip_options), f_b, max_disparity, out_ip);
   }
-  fill.filled = filled.to(d.dtype());
-  return fill;
+  const auto options = sparse_inverted.options();
+  return LidarFill{nearest.to(options), ip_basic.to(options), distance.to(options)};
 }
 
 }  // namespace listereo::net

@@ -65,7 +65,7 @@ LiStereoNetImpl::LiStereoNetImpl(const ModelConfig& c) : config_(c) {
   }
   if (upsampling) upsampling->startAsBilinear();
   if (c.fill_fusion_channels > 0)
-    fill_fusion = register_module("fill_fusion", FillFusion(c.fill_fusion_channels, c.fill_levels, c.maxDisparity(), s));
+    fill_fusion = register_module("fill_fusion", FillFusion(c.fill_fusion_channels, c.fill_levels, c.maxDisparity(), c.d_max, s));
 }
 
 NetOutput LiStereoNetImpl::forward(const torch::Tensor& left, const torch::Tensor& right,
@@ -167,9 +167,7 @@ NetOutput LiStereoNetImpl::forward(const torch::Tensor& left, const torch::Tenso
   }
   if (fill_fusion) {
     StageScope scope("fill_fusion");
-    const torch::Tensor lidar_full =
-        lidarDisparity(sparse_inverted, focal_baseline, config_.d_max, config_.maxDisparity(), 1).disparity;
-    FillFusionOutput fused = fill_fusion->forward(out.disparity, left, lidar_full);
+    FillFusionOutput fused = fill_fusion->forward(out.disparity, left, sparse_inverted, focal_baseline);
     out.disparity_network = out.disparity;
     out.depth_network = disparityToDepth(out.disparity_network, focal_baseline, config_.d_max);
     out.fill_weights = fused.weights;

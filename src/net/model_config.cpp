@@ -87,7 +87,7 @@ void ModelConfig::validate() const {
   require(refinement_channels >= 0, "refinement_channels must be >= 0 (0: no refinement)");
   require(upsampling_channels >= 0, "upsampling_channels must be >= 0 (0: bilinear)");
   require(fill_fusion_channels >= 0, "fill_fusion_channels must be >= 0 (0: no fill fusion)");
-  require(fill_levels >= 0 && fill_levels <= 10, "fill_levels must be in 0..10 (cells up to 2^fill_levels px)");
+  require(fill_levels >= 0 && fill_levels <= 10, "fill_levels must be in 0..10 (distances to a return up to 2^fill_levels px)");
   require(!lidar_skip || lidar_conv == LidarConv::regular, "lidar_skip needs lidar_conv: regular");
   require(d_max > 0.f, "d_max must be > 0 [m]");
   require(leaky_relu_slope >= 0.f && leaky_relu_slope < 1.f, "leaky_relu_slope must be in [0, 1)");

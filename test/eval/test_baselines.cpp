@@ -12,8 +12,8 @@
 #include "listereo/core/kitti/velodyne_bin.h"
 #include "listereo/core/metrics.h"
 #include "listereo/core/projection.h"
-#include "listereo/eval/baselines/ip_basic.h"
-#include "listereo/eval/baselines/nearest_fill.h"
+#include "listereo/core/ip_basic.h"
+#include "listereo/core/nearest_fill.h"
 #include "listereo/eval/baselines/sgbm_stereo.h"
 
 using namespace listereo;

@@ -9,7 +9,7 @@
 
 #include "listereo/core/kitti/calib.h"
 #include "listereo/core/kitti/velodyne_bin.h"
-#include "listereo/eval/baselines/ip_basic.h"
+#include "listereo/core/ip_basic.h"
 #include "listereo/eval/evaluator.h"
 #include "listereo/eval/report.h"
 

@@ -2,6 +2,8 @@
 // the network that carries it (grafted onto a trained model by copyMatchingWeights).
 #include <gtest/gtest.h>
 
+#include "listereo/core/ip_basic.h"
+#include "listereo/core/nearest_fill.h"
 #include "listereo/net/disparity_regression.h"
 #include "listereo/net/fill_fusion.h"
 #include "listereo/net/lidar_fill.h"
@@ -9,6 +11,7 @@
 #include "listereo/net/weight_transfer.h"
 #include "net_test_utils.h"
 
+using namespace listereo;
 using namespace listereo::net;
 
 namespace {
@@ -22,72 +25,100 @@ ModelConfig liteWithFill() {
   return c;
 }
 
+// One sample's sparse input as the network gets it: D_max - d at the returns [m], 0 elsewhere.
+torch::Tensor invertedInput(const cv::Mat& depth, double d_max = 100.0) {
+  torch::Tensor t = torch::from_blob(depth.data, {1, 1, depth.rows, depth.cols}, torch::kFloat32).clone();
+  return torch::where(t > 0, d_max - t, torch::zeros_like(t));
+}
+
+cv::Mat plane(const torch::Tensor& t, int64_t b = 0) {
+  const torch::Tensor p = t[b][0].contiguous();
+  return cv::Mat(static_cast<int>(p.size(0)), static_cast<int>(p.size(1)), CV_32FC1, p.data_ptr<float>()).clone();
+}
+
 }  // namespace
 
-TEST(LidarFill, ReturnsStayAndHolesTakeTheirCellsReturns) {
-  torch::Tensor d = torch::zeros({1, 1, 16, 16});
-  d[0][0][4][4] = 10.f;  // a far return ...
-  d[0][0][4][5] = 30.f;  // ... and a near one in the same 2x2 cell at level 1 (rows 4-5, columns 4-5)
-  const LidarFill f = lidarFill(d, 3);
-  EXPECT_FLOAT_EQ(pixel(f.mean, 4, 4), 10.f);
-  EXPECT_FLOAT_EQ(pixel(f.nearest, 4, 5), 30.f);
-  EXPECT_FLOAT_EQ(pixel(f.level, 4, 4), 0.f);
-  // (5, 4) is in their level-1 cell: the nearest fill is the closer return, the mean lies between.
-  EXPECT_FLOAT_EQ(pixel(f.level, 5, 4), 1.f);
-  EXPECT_FLOAT_EQ(pixel(f.nearest, 5, 4), 30.f);
-  EXPECT_GT(pixel(f.mean, 5, 4), 10.f);
-  EXPECT_LT(pixel(f.mean, 5, 4), 30.f);
-  // Farther pixels are filled at coarser levels, and beyond 2^3 px cells not at all.
-  EXPECT_GT(pixel(f.level, 0, 0), 1.f);
-  EXPECT_FLOAT_EQ(pixel(f.filled, 0, 0), 1.f);
-  EXPECT_FLOAT_EQ(pixel(f.filled, 15, 15), 0.f);
-  EXPECT_FLOAT_EQ(pixel(f.nearest, 15, 15), 0.f);
-  EXPECT_FLOAT_EQ(pixel(f.level, 15, 15), 3.f);
-  // Every filled value is one of the returns' range: the fills never extrapolate.
-  EXPECT_LE(f.nearest.max().item<float>(), 30.f);
-  EXPECT_GE(f.mean.masked_select(f.filled > 0).min().item<float>(), 10.f - 1e-4f);
+TEST(LidarFill, TheCandidatesAreTheBaselinesInDisparity) {
+  // A scan-like pattern: every 4th row, every 3rd column, depths 5..45 m.
+  cv::Mat depth = cv::Mat::zeros(40, 60, CV_32FC1);
+  for (int r = 1; r < 40; r += 4)
+    for (int c = 0; c < 60; c += 3) depth.at<float>(r, c) = 5.f + static_cast<float>((r * 7 + c * 13) % 40);
+  const double fb = 388.8;
+  const LidarFill f = lidarFill(invertedInput(depth), torch::full({1}, fb), 100.0, 192.0);
+  // Independently: the core fills in metres, then f*B / d.
+  const cv::Mat nearest_m = nearestFill(depth), ip_m = ipBasicComplete(depth);
+  const cv::Mat nearest = plane(f.nearest), ip = plane(f.ip_basic), distance = plane(f.distance);
+  for (int r = 0; r < 40; ++r)
+    for (int c = 0; c < 60; ++c) {
+      EXPECT_NEAR(nearest.at<float>(r, c), fb / nearest_m.at<float>(r, c), 1e-3) << r << "," << c;
+      const float ip_expected = ip_m.at<float>(r, c) > 0 ? static_cast<float>(fb / ip_m.at<float>(r, c)) : 0.f;
+      EXPECT_NEAR(ip.at<float>(r, c), ip_expected, 1e-3) << r << "," << c;
+    }
+  // At a return the nearest fill is the return itself, at distance 0; two rows below a ring, 2 px.
+  EXPECT_NEAR(nearest.at<float>(5, 6), fb / depth.at<float>(5, 6), 1e-3);
+  EXPECT_FLOAT_EQ(distance.at<float>(5, 6), 0.f);
+  EXPECT_NEAR(distance.at<float>(7, 6), 2.f, 0.1f);
+}
+
+TEST(LidarFill, EachSampleUsesItsOwnFocalBaselineAndTheCeiling) {
+  cv::Mat depth = cv::Mat::zeros(8, 8, CV_32FC1);
+  depth.at<float>(3, 3) = 10.f;
+  depth.at<float>(5, 5) = 0.5f;  // 0.5 m: 777 px at f*B 388.8, above a 192 px ceiling
+  const torch::Tensor input = torch::cat({invertedInput(depth), invertedInput(depth)}, 0);
+  const LidarFill f = lidarFill(input, torch::tensor({388.8, 194.4}), 100.0, 192.0);
+  EXPECT_NEAR(f.nearest[0][0][3][3].item<float>(), 38.88f, 1e-3);
+  EXPECT_NEAR(f.nearest[1][0][3][3].item<float>(), 19.44f, 1e-3);
+  EXPECT_FLOAT_EQ(f.nearest[0][0][5][5].item<float>(), 192.f);
 }
 
 TEST(LidarFill, NoReturnsFillNothing) {
-  const LidarFill f = lidarFill(torch::zeros({2, 1, 9, 13}), 6);
-  EXPECT_EQ(f.filled.sum().item<float>(), 0.f);
-  EXPECT_EQ(f.mean.abs().sum().item<float>(), 0.f);
-  EXPECT_THROW(lidarFill(torch::zeros({1, 2, 9, 13}), 2), std::invalid_argument);
+  const LidarFill f = lidarFill(torch::zeros({2, 1, 9, 13}), torch::full({2}, 388.8), 100.0, 192.0);
+  EXPECT_EQ(f.nearest.abs().sum().item<float>(), 0.f);
+  EXPECT_EQ(f.ip_basic.abs().sum().item<float>(), 0.f);
+  EXPECT_TRUE(torch::isinf(f.distance).all().item<bool>());
+  EXPECT_THROW(lidarFill(torch::zeros({1, 2, 9, 13}), torch::full({1}, 1.0), 100.0, 192.0), std::invalid_argument);
+  EXPECT_THROW(lidarFill(torch::zeros({2, 1, 9, 13}), torch::full({1}, 1.0), 100.0, 192.0), std::invalid_argument);
 }
 
-TEST(FillFusion, StartsAsAnEvenChoiceWhereTheLidarReachesAndTheNetworkElsewhere) {
+TEST(FillFusion, StartsAsAnEvenChoiceOfTheCandidatesThatReach) {
   torch::manual_seed(1);
-  FillFusion fusion(8, 2, 192.f, 0.2f);
-  torch::Tensor lidar = torch::zeros({1, 1, 32, 32});
-  lidar[0][0][2][2] = 40.f;  // reaches a 4x4 cell at most (2 levels): the far corner stays unfilled
+  FillFusion fusion(8, 2, 192.f, 100.f, 0.2f);
+  cv::Mat depth = cv::Mat::zeros(32, 32, CV_32FC1);
+  depth.at<float>(2, 2) = 10.f;  // 40 px at f*B 400; IP-Basic's kernels do not reach the far corner
+  const torch::Tensor fb = torch::full({1}, 400.0);
   const torch::Tensor network = torch::full({1, 1, 32, 32}, 10.f), image = torch::rand({1, 3, 32, 32}) * 2 - 1;
-  const FillFusionOutput out = fusion->forward(network, image, lidar);
+  const FillFusionOutput out = fusion->forward(network, image, invertedInput(depth), fb);
+  const LidarFill fill = lidarFill(invertedInput(depth), fb, 100.0, 192.0);
+  ASSERT_EQ(fill.ip_basic[0][0][31][31].item<float>(), 0.f);
   EXPECT_TRUE(torch::allclose(out.weights.sum(1), torch::ones({1, 32, 32}), 1e-5));
-  EXPECT_NEAR(pixel(out.disparity, 2, 2), (10.f + 40.f + 40.f) / 3.f, 1e-3);
-  EXPECT_NEAR(pixel(out.disparity, 31, 31), 10.f, 1e-3);
-  EXPECT_NEAR(out.weights[0][0][31][31].item<float>(), 1.f, 1e-5);
+  EXPECT_NEAR(pixel(out.disparity, 2, 2), (10.f + 40.f + pixel(fill.ip_basic, 2, 2)) / 3.f, 1e-3);
+  EXPECT_NEAR(pixel(out.disparity, 31, 31), (10.f + 40.f) / 2.f, 1e-3);
+  EXPECT_NEAR(out.weights[0][2][31][31].item<float>(), 0.f, 1e-5);
+  // Without returns the network is the only candidate.
+  const FillFusionOutput empty = fusion->forward(network, image, torch::zeros({1, 1, 32, 32}), fb);
+  EXPECT_TRUE(torch::allclose(empty.disparity, network, 1e-5, 1e-5));
 }
 
 TEST(FillFusion, LearnsToTrustTheFillWhereItIsRight) {
-  // A scene where the LiDAR fill is exact and the network is off by 5 px: a few steps on the L1
+  // A scene where the LiDAR fills are exact and the network is off by 5 px: a few steps on the L1
   // error move the weight to the fills.
   torch::manual_seed(2);
-  FillFusion fusion(8, 3, 192.f, 0.2f);
-  torch::Tensor lidar = torch::zeros({1, 1, 24, 24});
-  for (int r = 0; r < 24; r += 2) lidar[0][0][r] = 20.f;  // every second row holds returns
+  FillFusion fusion(8, 3, 192.f, 100.f, 0.2f);
+  cv::Mat depth = cv::Mat::zeros(24, 24, CV_32FC1);
+  for (int r = 0; r < 24; r += 2) depth.row(r).setTo(20.f);  // every second row holds returns: 20 px at f*B 400
+  const torch::Tensor sparse = invertedInput(depth), fb = torch::full({1}, 400.0);
   const torch::Tensor network = torch::full({1, 1, 24, 24}, 25.f), truth = torch::full({1, 1, 24, 24}, 20.f);
   const torch::Tensor image = torch::rand({1, 3, 24, 24}) * 2 - 1;
   torch::optim::Adam adam(fusion->parameters(), torch::optim::AdamOptions(1e-2));
-  const double before = (fusion->forward(network, image, lidar).disparity - truth).abs().mean().item<double>();
+  const auto error = [&] { return (fusion->forward(network, image, sparse, fb).disparity - truth).abs().mean(); };
+  const double before = error().item<double>();
   for (int i = 0; i < 60; ++i) {
     adam.zero_grad();
-    const torch::Tensor loss = (fusion->forward(network, image, lidar).disparity - truth).abs().mean();
-    loss.backward();
+    error().backward();
     adam.step();
   }
-  const double after = (fusion->forward(network, image, lidar).disparity - truth).abs().mean().item<double>();
   EXPECT_NEAR(before, 5.0 / 3.0, 1e-3);
-  EXPECT_LT(after, 0.25 * before);
+  EXPECT_LT(error().item<double>(), 0.25 * before);
 }
 
 TEST(LiStereoNet, WithFillFusionKeepsTheNetworksDisparityBesideTheFusedOne) {
@@ -102,11 +133,13 @@ TEST(LiStereoNet, WithFillFusionKeepsTheNetworksDisparityBesideTheFusedOne) {
   ASSERT_TRUE(o.disparity_network.defined());
   EXPECT_EQ(o.disparity.sizes(), (std::vector<int64_t>{1, 1, 60, 90}));
   EXPECT_EQ(o.fill_weights.sizes(), (std::vector<int64_t>{1, 3, 60, 90}));
-  // At a return (20 m: 19.44 px) the fills are the return: the fused disparity is pulled towards it.
-  const torch::Tensor at_return = sparse > 0;
-  const torch::Tensor gap_fused = (o.disparity - 388.8 / 20.0).abs().masked_select(at_return);
-  const torch::Tensor gap_network = (o.disparity_network - 388.8 / 20.0).abs().masked_select(at_return);
-  EXPECT_TRUE(torch::allclose(gap_fused, gap_network / 3.0, 1e-3, 1e-3));
+  // Untrained, the stage averages the network and the fills where both fills reach (at the returns, 20 m:
+  // 19.44 px, the nearest fill is the return itself).
+  const LidarFill fill = lidarFill(sparse, torch::full({1}, 388.8), 100.0, c.maxDisparity());
+  const torch::Tensor both = fill.ip_basic > 0;
+  const torch::Tensor mean = (o.disparity_network + fill.nearest + fill.ip_basic) / 3.0;
+  EXPECT_TRUE(torch::allclose(o.disparity.masked_select(both), mean.masked_select(both), 1e-3, 1e-3));
+  EXPECT_TRUE(torch::allclose(fill.nearest.masked_select(sparse > 0), torch::full({1}, 19.44f), 1e-3, 1e-3));
   EXPECT_TRUE(torch::isfinite(o.depth).all().item<bool>());
   // The config round trip keeps the stage.
   EXPECT_EQ(ModelConfig::fromYaml(c.toYaml()).differences(c), "");

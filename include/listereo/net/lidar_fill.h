@@ -1,27 +1,26 @@
 #pragma once
-/// @file A classical fill of the LiDAR disparity at full resolution, in LibTorch (no learning): the
-/// candidates the fill fusion (fill_fusion.h) chooses between beside the network's own disparity.
-/// A pyramid of 2x2 poolings, each level filling the pixels the finer ones left empty:
-///  - `mean`: the average disparity of the returns in the pixel's cell (normalised convolution, bilinear
-///    between cells), smooth across a surface;
-///  - `nearest`: the largest disparity (the closest return) in the cell, which keeps a foreground
-///    object's edge where the mean would blend it into the background (IP-Basic's dilation of
-///    inverted depth does the same).
-/// At a return both are the return itself.
+/// @file Classical fills of the LiDAR at full resolution (no learning): the candidates the fill fusion
+/// (fill_fusion.h) chooses between beside the network's own disparity. They are the two LiDAR-only
+/// baselines the network is scored against, run per sample on the CPU (core/nearest_fill.h, core/ip_basic.h):
+///  - `nearest`: each pixel takes its nearest return, which keeps every edge where the returns are dense;
+///  - `ip_basic`: IP-Basic's morphological fill of inverted depth, smooth across a surface and extended
+///    upwards above the top ring.
+/// At a return the nearest fill is the return itself; IP-Basic smooths the returns too (its median and bilateral).
 
 #include <torch/torch.h>
 
 namespace listereo::net {
 
 struct LidarFill {
-  torch::Tensor mean;     ///< [B,1,H,W] [px], 0 where no level reached a return
-  torch::Tensor nearest;  ///< [B,1,H,W] [px], 0 where no level reached a return
-  torch::Tensor level;    ///< [B,1,H,W] pyramid level that filled the pixel (0 = a return; `levels` = none)
-  torch::Tensor filled;   ///< [B,1,H,W] 1 where some level reached a return, else 0
+  torch::Tensor nearest;   ///< [B,1,H,W] [px] disparity; 0 where the sample has no return at all
+  torch::Tensor ip_basic;  ///< [B,1,H,W] [px] disparity; 0 where IP-Basic filled nothing
+  torch::Tensor distance;  ///< [B,1,H,W] [px] from each pixel to its nearest return (inf without returns)
 };
 
-/// @param lidar_disparity [B,1,H,W] [px] f*B/d at the returns, 0 elsewhere (lidarDisparity, scale 1)
-/// @param levels pyramid levels after the full resolution: cells up to 2^levels px wide
-LidarFill lidarFill(const torch::Tensor& lidar_disparity, int levels);
+/// @param sparse_inverted [B,1,H,W] D_max - d at the returns, 0 elsewhere (as the network's input)
+/// @param focal_baseline [B] f*B [px*m];  @param d_max [m];  @param max_disparity the network's ceiling [px]
+/// The fills are computed on the CPU and returned on the input's device and in its dtype (float32 inside).
+LidarFill lidarFill(const torch::Tensor& sparse_inverted, const torch::Tensor& focal_baseline, double d_max,
+                    double max_disparity);
 
 }  // namespace listereo::net

@@ -27,7 +27,7 @@ struct NetOutput {
                                    ///< the LiDAR fills when the model has a fill fusion
   torch::Tensor depth;             ///< [B, 1, H, W] [m] = f*B / disparity, at most d_max
   /// With the fill fusion only (else undefined): the network's own upsampled disparity [B, 1, H, W] [px] and its
-  /// depth [m], and the fusion's weights [B, 3, H, W] of the network, the mean fill and the nearest fill.
+  /// depth [m], and the fusion's weights [B, 3, H, W] of the network, the nearest fill and IP-Basic.
   torch::Tensor disparity_network, depth_network, fill_weights;
 };
 

@@ -64,7 +64,7 @@ struct ModelConfig {
   /// weighs, per pixel, the network's disparity against two classical fills of the LiDAR (net/fill_fusion.h;
   /// not in the paper; docs/network.md).
   int fill_fusion_channels = 0;
-  int fill_levels = 6;                      ///< the fills' pyramid: cells up to 2^fill_levels px wide
+  int fill_levels = 6;                      ///< the fill fusion tells distances to a return apart up to 2^fill_levels px
 
   // --- variants and constants
   bool stereo = true;                       ///< false: LiMono (no right branch, no correlation)

@@ -12,8 +12,8 @@
 #include "listereo/core/lidar_anchoring.h"
 #include "listereo/core/projection.h"
 #include "listereo/core/scan_coverage.h"
-#include "listereo/eval/baselines/ip_basic.h"
-#include "listereo/eval/baselines/nearest_fill.h"
+#include "listereo/core/ip_basic.h"
+#include "listereo/core/nearest_fill.h"
 #include "listereo/eval/baselines/sgbm_stereo.h"
 
 namespace listereo::bench {
@@ -51,12 +51,12 @@ Result timeBaseline(const Context& ctx, const std::string& name, const std::func
 const Registrar kIpBasic{"baseline_ip_basic_1242x375", "IP-Basic fast completion with extrapolation, real KITTI frame",
                          [](const Context& c) {
                            return timeBaseline(c, "baseline_ip_basic_1242x375",
-                                               [](const ObjectFrame& f) { eval::ipBasicComplete(f.sparse); });
+                                               [](const ObjectFrame& f) { ipBasicComplete(f.sparse); });
                          }};
 const Registrar kNearest{"baseline_nearest_fill_1242x375", "nearest-neighbour fill of the sparse depth, real KITTI frame",
                          [](const Context& c) {
                            return timeBaseline(c, "baseline_nearest_fill_1242x375",
-                                               [](const ObjectFrame& f) { eval::nearestFill(f.sparse); });
+                                               [](const ObjectFrame& f) { nearestFill(f.sparse); });
                          }};
 const Registrar kSgbm{"baseline_sgbm_1242x375", "OpenCV StereoSGBM (3-way, 192 disparities, 5x5), real KITTI frame",
                       [](const Context& c) {
@@ -68,7 +68,7 @@ const Registrar kSgbm{"baseline_sgbm_1242x375", "OpenCV StereoSGBM (3-way, 192 d
 // A dense depth 10 % too far stands in for the network's output: the cost does not depend on its values.
 const Registrar kAnchoring{"core_lidar_anchoring_1242x375", "LiDAR anchoring of a dense depth (Engine post-step), real KITTI frame",
                            [](const Context& c) {
-                             const cv::Mat dense = eval::ipBasicComplete(loadObjectFrame(c).sparse) * 1.1;
+                             const cv::Mat dense = ipBasicComplete(loadObjectFrame(c).sparse) * 1.1;
                              return timeBaseline(c, "core_lidar_anchoring_1242x375", [&](const ObjectFrame& f) {
                                anchorToLidar(dense, f.sparse);
                              });

@@ -11,7 +11,7 @@
 #include "bench_registry.h"
 #include "listereo/core/kitti/calib.h"
 #include "listereo/core/metrics.h"
-#include "listereo/eval/baselines/nearest_fill.h"
+#include "listereo/core/nearest_fill.h"
 #include "listereo/eval/baselines/sgbm_stereo.h"
 #include "listereo/sim/generator.h"
 
@@ -82,7 +82,7 @@ Result kittiObject(const Context& ctx) {
   const StereoLidarRig rig = loadKittiObjectCalib(dir + "calib.txt", left.size());
   const eval::StereoResult sgbm = eval::sgbmStereo(left, right, rig.camera);
   const cv::Rect crop = divisibleCrop(left.size());
-  const cv::Mat dense = eval::nearestFill(sgbm.disparity)(crop).clone();
+  const cv::Mat dense = nearestFill(sgbm.disparity)(crop).clone();
   Result r;
   r.name = "net_lowres_cost_kitti_object";
   r.threads = 1;

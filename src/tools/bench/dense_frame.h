@@ -6,7 +6,7 @@
 
 #include "listereo/core/kitti/object.h"
 #include "listereo/core/projection.h"
-#include "listereo/eval/baselines/nearest_fill.h"
+#include "listereo/core/nearest_fill.h"
 
 namespace listereo::bench {
 
@@ -22,7 +22,7 @@ inline DenseFrame denseKittiObjectFrame(const std::string& data_dir) {
       projectToSparseDepth(PointBuffer::fromFloats(scan.xyzi.data(), scan.size()), f.object.rig.T_cam_lidar,
                            f.object.rig.camera)
           .depth;
-  f.depth = eval::nearestFill(sparse);
+  f.depth = nearestFill(sparse);
   return f;
 }
 

@@ -5,7 +5,7 @@
 
 #include <opencv2/core.hpp>
 
-namespace listereo::eval {
+namespace listereo {
 
 struct IpBasicOptions {
   float max_depth = 100.f;        ///< D_max of the depth inversion [m]
@@ -19,4 +19,4 @@ struct IpBasicOptions {
 /// 5x5 median blur, bilateral (or Gaussian) blur, and inversion back.
 cv::Mat ipBasicComplete(const cv::Mat& sparse_depth, const IpBasicOptions& options = {});
 
-}  // namespace listereo::eval
+}  // namespace listereo

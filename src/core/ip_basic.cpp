@@ -1,4 +1,4 @@
-#include "listereo/eval/baselines/ip_basic.h"
+#include "listereo/core/ip_basic.h"
 
 #include <stdexcept>
 
@@ -6,7 +6,7 @@
 
 #include "listereo/core/depth_conversions.h"
 
-namespace listereo::eval {
+namespace listereo {
 namespace {
 
 // Below this an inverted value counts as empty (IP-Basic's 0.1 m threshold).
@@ -73,4 +73,4 @@ cv::Mat ipBasicComplete(const cv::Mat& sparse_depth, const IpBasicOptions& optio
   return out;
 }
 
-}  // namespace listereo::eval
+}  // namespace listereo

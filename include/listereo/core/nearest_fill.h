@@ -4,10 +4,11 @@
 
 #include <opencv2/core.hpp>
 
-namespace listereo::eval {
+namespace listereo {
 
 /// @param sparse_depth CV_32FC1 [m], 0 = none. @return CV_32FC1 [m], dense unless the input is empty
 /// (then all 0). "Nearest" by OpenCV's 5x5 chamfer distance (its Voronoi labels), close to Euclidean.
-cv::Mat nearestFill(const cv::Mat& sparse_depth);
+/// @param distance if given: CV_32FC1, each pixel's distance to that return [px] (0 at a return)
+cv::Mat nearestFill(const cv::Mat& sparse_depth, cv::Mat* distance = nullptr);
 
-}  // namespace listereo::eval
+}  // namespace listereo
