@@ -3,9 +3,10 @@
 # real KITTI frame stays an unseen test frame), supervised on the streets' ground truth with the paper's
 # photometric and smoothness terms beside it, with LiDAR pattern and image augmentation: the experiment of
 # docs/experiments.md, "Fill fusion trained from scratch on synthetic streets".
-#   scripts/train_synthetic_supervised.sh [OUT] [BUDGET_S] [MODEL_YAML] [INIT_WEIGHTS]
+#   scripts/train_synthetic_supervised.sh [OUT] [BUDGET_S] [MODEL_YAML] [INIT_WEIGHTS] [TRAIN_OPTION...]
 #   (default out/synthetic_supervised, 3600 s of wall clock, config/model_lite.yaml with fill_fusion_channels 16,
-#   from scratch; INIT_WEIGHTS: a model file to start from, e.g. an earlier run's, grafted by listereo_init_model)
+#   from scratch; INIT_WEIGHTS: a model file to start from, e.g. an earlier run's, grafted by listereo_init_model;
+#   TRAIN_OPTIONs go to listereo_train after the script's own, e.g. --fusion-depth-loss rmse)
 # The run stops at the budget (SIGINT: the trainer writes its checkpoint); the model is the checkpoint at the end of
 # the budget, chosen by nothing else. Score it with scripts/eval_protocols.sh OUT/eval OUT/train/checkpoint.pt.
 # Data (about 4.5 GB in OUT/data): 12 training streets of 30 frames whose rigs differ (camera height, focal
@@ -19,6 +20,7 @@ budget=${2:-3600}
 source "$(dirname "$0")/ros_env.sh" "${LISTEREO_TRAIN_PORT:-11574}"
 init=()
 [ -z "${4:-}" ] || init=(--init-weights "$(realpath "$4")")
+extra=("${@:5}")
 if [ -n "${3:-}" ]; then
   model_yaml=$(realpath "$3")
 else  # the lite model with the fill fusion stage
@@ -51,6 +53,6 @@ timeout -s INT "$budget" rosrun listereo listereo_train --model-config "$model_y
   "${init[@]}" --checkpoint-every 100 --val-bags "$out/data/val_999.bag" --val-max-frames 3 --seed 7 --threads 1 \
   --aug-ring-keep "[1,1,2,4]" --aug-los-min 0.6 --aug-flip 0.5 --aug-brightness 0.1 --aug-contrast 0.15 \
   --aug-gamma 0.15 --aug-colour 0.08 --aug-noise 0.01 --aug-blur 0.6 --aug-stereo-difference 0.2 \
-  "$out"/data/train_1*.bag > "$out/train.log" 2>&1 || true  # 124 = the budget, not a failure
+  "${extra[@]}" "$out"/data/train_1*.bag > "$out/train.log" 2>&1 || true  # 124 = the budget, not a failure
 tail -3 "$out/train.log"
 echo "model: $out/train/checkpoint.pt"

@@ -25,14 +25,16 @@ torch::Tensor secondDifference(const torch::Tensor& x, int64_t dim) {
 
 }  // namespace
 
-torch::Tensor sparseDepthLoss(const torch::Tensor& pred, const torch::Tensor& target) {
+torch::Tensor sparseDepthLoss(const torch::Tensor& pred, const torch::Tensor& target, DepthNorm norm) {
   requireMap(pred, "predicted depth");
   requireMap(target, "target depth");
   if (pred.sizes() != target.sizes()) throw std::invalid_argument("sparseDepthLoss: pred and target differ in shape");
   const torch::Tensor valid = (target > 0).to(pred.dtype());
   const torch::Tensor count = valid.sum();
   // sum/max(count,1) is 0 (with a gradient path) when no pixel is valid.
-  return ((pred - target).abs() * valid).sum() / count.clamp_min(1.0);
+  if (norm == DepthNorm::L1) return ((pred - target).abs() * valid).sum() / count.clamp_min(1.0);
+  // The floor keeps sqrt's gradient finite at a perfect prediction (1e-6 m^2: 1 mm).
+  return (((pred - target).square() * valid).sum() / count.clamp_min(1.0)).clamp_min(1e-6).sqrt();
 }
 
 torch::Tensor ssim(const torch::Tensor& x, const torch::Tensor& y, double L) {
@@ -103,7 +105,7 @@ LossTerms totalLoss(const torch::Tensor& disparity, const torch::Tensor& depth, 
     torch::NoGradGuard no_grad;  // logged only: no backward pass for a switched-off term
     return compute();
   };
-  t.depth = term(w.alpha, [&] { return sparseDepthLoss(depth, depth_target); });
+  t.depth = term(w.alpha, [&] { return sparseDepthLoss(depth, depth_target, w.depth_norm); });
   t.photometric = term(w.beta, [&] { return photometricLoss(left, right, disparity, w.photometric); });
   t.smooth = term(w.gamma, [&] { return smoothnessLoss(disparity, depth, left); });
   t.total = torch::scalar_tensor(0.0, disparity.options());

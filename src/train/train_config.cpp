@@ -68,6 +68,7 @@ options::Fields trainConfigFields(TrainConfig& c) {
   f("crop_height", c.crop_height);
   f("los", c.los);
   f("depth_target", c.depth_target);
+  f("fusion_depth_loss", c.fusion_depth_loss);
   f("held_out_fraction", c.held_out_fraction);
   f("held_out_seed", c.held_out_seed);
   f("alpha", c.alpha);
@@ -138,6 +139,8 @@ void TrainConfig::validate() const {
           "crop_width and crop_height must both be > 0, or both 0 (whole images)");
   require(los > 0 && los <= 1, "los must be in (0, 1]");
   require(depth_target == "input" || depth_target == "scan", "depth_target must be input or scan, got '" + depth_target + "'");
+  require(fusion_depth_loss == "l1" || fusion_depth_loss == "rmse",
+          "fusion_depth_loss must be l1 or rmse, got '" + fusion_depth_loss + "'");
   require(held_out_fraction >= 0 && held_out_fraction < 1, "held_out_fraction must be in [0, 1)");
   try {
     augmentation.validate();

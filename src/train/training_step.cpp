@@ -18,9 +18,17 @@ net::LossWeights lossWeights(const TrainConfig& config) {
   return w;
 }
 
+// The fill fusion's output: the same terms, L_depth averaged as fusion_depth_loss says.
+net::LossWeights fusedLossWeights(const TrainConfig& config) {
+  net::LossWeights w = lossWeights(config);
+  if (config.fusion_depth_loss == "rmse") w.depth_norm = net::DepthNorm::Rmse;
+  return w;
+}
+
 TrainingStep::TrainingStep(net::LiStereoNet model, const TrainConfig& config, DataParallel& parallel)
     : model_(std::move(model)),
       weights_(lossWeights(config)),
+      fused_weights_(fusedLossWeights(config)),
       parallel_(parallel),
       optimizer_(model_->parameters(), torch::optim::AdamOptions(config.learning_rate)
                                            .betas({config.adam_beta1, config.adam_beta2})
@@ -75,7 +83,8 @@ StepLosses TrainingStep::computeGradients(const Batch& batch, bool stop_requeste
   if (torch::isfinite(out.disparity).all().item<bool>()) {
     // The losses in float32 on the NCHW images (grid_sample, SSIM): only the network runs NHWC.
     const net::LossTerms terms =
-        net::totalLoss(out.disparity, out.depth, batch.left, batch.right, batch.depth_target, weights_);
+        net::totalLoss(out.disparity, out.depth, batch.left, batch.right, batch.depth_target,
+                       out.disparity_network.defined() ? fused_weights_ : weights_);
     torch::Tensor objective = terms.total;
     if (out.disparity_network.defined()) {
       // The network's own output keeps the paper's loss beside the fused one: once the fill fusion trusts the

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "listereo/net/losses.h"
 #include "net_test_utils.h"
 
@@ -139,6 +141,19 @@ TEST(SparseDepthLoss, MeanAbsoluteErrorOnValidPixelsOnly) {
   EXPECT_EQ(l.item<float>(), 0.f);
   l.backward();  // still differentiable
   EXPECT_EQ(p.grad().abs().sum().item<float>(), 0.f);
+}
+
+TEST(SparseDepthLoss, RootMeanSquareOnValidPixelsOnly) {
+  const torch::Tensor pred = torch::tensor({10.f, 20.f, 30.f, 40.f}).view({1, 1, 2, 2});
+  const torch::Tensor target = torch::tensor({12.f, 0.f, 25.f, 0.f}).view({1, 1, 2, 2});
+  EXPECT_NEAR(sparseDepthLoss(pred, target, DepthNorm::Rmse).item<float>(), std::sqrt((4.f + 25.f) / 2), 1e-5);
+  // A perfect prediction, and none at all: finite gradients.
+  torch::Tensor p = target.clone().requires_grad_(true);
+  sparseDepthLoss(p, target, DepthNorm::Rmse).backward();
+  EXPECT_TRUE(torch::isfinite(p.grad()).all().item<bool>());
+  torch::Tensor q = pred.clone().requires_grad_(true);
+  sparseDepthLoss(q, torch::zeros({1, 1, 2, 2}), DepthNorm::Rmse).backward();
+  EXPECT_EQ(q.grad().abs().sum().item<float>(), 0.f);
 }
 
 TEST(SmoothnessLoss, ZeroForPlanesAndEdgeAware) {

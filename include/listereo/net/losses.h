@@ -7,11 +7,15 @@
 
 namespace listereo::net {
 
-/// L_depth: mean |pred - target| over pixels with target > 0 [m]. The target is the sparse input
-/// depth (self-supervised) or the ground truth (supervised). 0, still differentiable, when no
+/// How L_depth averages the error: the paper's mean absolute error, or its root mean square (the KITTI ranking's
+/// RMSE; a choice stage trained on L1 picks one candidate per pixel, the median, where RMSE rewards blending).
+enum class DepthNorm { L1, Rmse };
+
+/// L_depth: mean |pred - target| (or the root mean square) over pixels with target > 0 [m]. The target is the
+/// sparse input depth (self-supervised) or the ground truth (supervised). 0, still differentiable, when no
 /// pixel is valid.
 /// @param pred, target [B, 1, H, W] [m]
-torch::Tensor sparseDepthLoss(const torch::Tensor& pred, const torch::Tensor& target);
+torch::Tensor sparseDepthLoss(const torch::Tensor& pred, const torch::Tensor& target, DepthNorm norm = DepthNorm::L1);
 
 /// SSIM on 3x3 windows (mean filters, edges replicated), per pixel and channel.
 /// @param x, y images in [0, L]: SSIM is not shift-invariant, so pass intensities, not [-1, 1] inputs
@@ -52,6 +56,7 @@ struct LossWeights {
   double beta = 0.5;    ///< L_photometric
   double gamma = 0.01;  ///< L_smooth
   PhotometricWeights photometric;
+  DepthNorm depth_norm = DepthNorm::L1;  ///< L_depth's average (the paper: L1)
   static LossWeights supervised() { return {1.0, 0.5, 0.001, {}}; }
 };
 

@@ -44,7 +44,8 @@ class TrainingStep {
 
  private:
   net::LiStereoNet model_;
-  net::LossWeights weights_;
+  net::LossWeights weights_;        ///< the network's output (the paper's L_depth: L1)
+  net::LossWeights fused_weights_;  ///< a fill fusion's output (fusion_depth_loss)
   DataParallel& parallel_;
   torch::optim::Adam optimizer_;
   bool channels_last_ = true;
