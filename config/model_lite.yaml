@@ -23,9 +23,8 @@ upsampling_channels: 0        # 32: learned convex upsampling from 1/4 instead o
                               # docs/network.md): better at 10-40 m, worse at 40-80 m in a 60-min run
 lidar_skip: false             # true: the LiDAR branch's 1/4 features join the decoder's 1/4 skip (not in the paper):
                               # a slightly better network alone, a worse one anchored, in a 60-min run
-fill_fusion_channels: 0       # 16: a full-resolution choice, per pixel, between the network's disparity and two LiDAR
-                              # fills (not in the paper; docs/network.md "Fill fusion"): trained from scratch for 25 min,
-                              # it took the fills and lost to nearest fill (docs/experiments.md)
+fill_fusion_channels: 16      # a full-resolution choice, per pixel, between the network's disparity, the nearest fill
+                              # and IP-Basic (not in the paper; docs/network.md "Fill fusion"); 0: the paper's output
 fill_levels: 6                # the fill fusion tells distances to a return apart up to 64 px
 stereo: true
 lidar_conv: regular

@@ -100,6 +100,13 @@ TrainConfig adaptationConfig(TrainConfig base) {
   return base;
 }
 
+TrainConfig fillFusionAdaptation(TrainConfig config) {
+  config.augmentation.lidar.ring_keep_every = {1, 2};
+  config.depth_target = "scan";
+  config.fusion_depth_loss = "rmse";
+  return config;
+}
+
 class Adapter::Impl {
  public:
   Impl(net::LiStereoNet model, AdaptationData data, const AdaptationOptions& options)
@@ -114,6 +121,7 @@ class Adapter::Impl {
     config_.crop_width = config_.crop_width > 0 ? std::min(config_.crop_width, size.width) : 0;
     config_.crop_height = config_.crop_height > 0 ? std::min(config_.crop_height, size.height) : 0;
     config_.batch_size = std::min<int>(config_.batch_size, static_cast<int>(data_.size));
+    if (model->fill_fusion) config_ = fillFusionAdaptation(config_);
     config_.validate();
     if (config_.threads > 0) torch::set_num_threads(config_.threads);
     const torch::Device device = model->parameters().front().device();

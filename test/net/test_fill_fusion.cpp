@@ -147,7 +147,9 @@ TEST(LiStereoNet, WithFillFusionKeepsTheNetworksDisparityBesideTheFusedOne) {
 
 TEST(WeightTransfer, GraftsATrainedNetworkOntoOneWithAnAddedStage) {
   torch::manual_seed(4);
-  LiStereoNet trained(test::shippedConfig("lite"));
+  ModelConfig plain = test::shippedConfig("lite");
+  plain.fill_fusion_channels = 0;  // the paper's output
+  LiStereoNet trained(plain);
   LiStereoNet grafted(liteWithFill());
   const WeightTransfer report = copyMatchingWeights(trained, grafted);
   EXPECT_TRUE(report.dropped.empty());

@@ -167,6 +167,7 @@ TEST(LiStereoNet, RefinementStartsAsTheIdentityAndSeesTheLidar) {
   torch::manual_seed(0);
   ModelConfig c = test::shippedConfig("lite");
   c.refinement_channels = 8;
+  c.fill_fusion_channels = 0;  // the output is the upsampled disparity itself
   LiStereoNet net(c);
   ASSERT_TRUE(net->refinement);
   torch::NoGradGuard no_grad;
@@ -193,6 +194,7 @@ TEST(LiStereoNet, ConvexUpsamplingStartsAsBilinearAndStaysWithinTheCells) {
   torch::manual_seed(0);
   ModelConfig c = test::shippedConfig("lite");
   c.upsampling_channels = 8;
+  c.fill_fusion_channels = 0;  // the output is the upsampled disparity itself
   LiStereoNet net(c);
   ASSERT_TRUE(net->upsampling);
   torch::NoGradGuard no_grad;

@@ -46,7 +46,15 @@ data::TrainingSample adaptationSample(const eval::MethodInput& input);
 /// learning rate 5e-5 (the paper's rate after its schedule halves 1e-4: the network is already
 /// trained, and a batch of 2 instead of 10 gives noisier gradients, which the smaller step offsets),
 /// self-supervised, no hold-out, no augmentation (the frames are the ones the network will see).
+/// A model with a fill fusion is adapted as fillFusionAdaptation says.
 TrainConfig adaptationConfig(TrainConfig base = {});
+
+/// `config` for a model with a fill fusion: at an input return the fused output is the nearest fill's, so the
+/// input returns alone teach the stage only to trust that fill. Every second sample therefore withholds every
+/// second ring of the input (aug_ring_keep [1, 2]) and L_depth scores the whole input (depth_target scan), with
+/// the fused output's L_depth as RMSE (fusion_depth_loss), as the shipped model was trained. Still only the
+/// frames' input: a return held out by an evaluation never reaches it.
+TrainConfig fillFusionAdaptation(TrainConfig config);
 
 /// The guard's verdict after `step`: why the weights diverged (`l1_m`, the L1 [m] on the frames' own
 /// LiDAR returns, is not finite or exceeds `ratio` x the starting weights' `start_l1_m`), or nullopt when
