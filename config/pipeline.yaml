@@ -16,5 +16,6 @@ max_interval: 0.05    # [s] largest stamp spread within one synced set (Approxim
 
 # Output
 lidar_anchoring: true # correct the network's depth towards the LiDAR returns (core/lidar_anchoring.h)
-mask_above_scan: true       # NaN depth/disparity/points above the LiDAR's top ring, where nothing constrains the network
+mask_above_scan: false      # true: NaN depth/disparity/points above the LiDAR's top ring (off: the fill fusion extends the
+                            # fills there and scores better than no depth, docs/experiments.md)
 mask_above_scan_margin: 2   # [px] rows kept above the highest return, besides half the ring spacing

@@ -30,8 +30,9 @@ replay "$out/sim_seed1000.bag" sim_seed1000 cloud
 
 echo "== 3/4 evaluation against the baselines (listereo_eval)"
 methods="nearest,ip_basic,sgbm,listereo:$model,listereo_raw:$model"  # anchored (as the node runs it) and alone
-# The shipped model saw both real bags in training (models/MODEL.md): the report marks their frames seen.
-seen=${LISTEREO_SEEN-kitti_object.bag,kitti_0023.bag}
+# The shipped model saw no real frame in training (models/MODEL.md); LISTEREO_SEEN names the bags another model saw,
+# and the report marks their frames seen.
+seen=${LISTEREO_SEEN-}
 rosrun listereo listereo_eval --bag "$out/kitti_object.bag" --bag "$out/kitti_0023.bag" --methods "$methods" \
   --seen-in-training "$seen" \
   --out "$out/eval_kitti" --visualize 2

@@ -4,14 +4,14 @@
 # (core/holdout.h), nearest fill, IP-Basic, SGBM and a LiStereo checkpoint (anchored, as the node
 # runs it, and the network alone) in one listereo_eval run per table, scored as the KITTI devkit does.
 #   scripts/eval_protocols.sh [OUT] [CHECKPOINT]     (default out/eval_protocols, models/listereo_lite.pt)
-# SEEN="kitti_object.bag,kitti_0023.bag" (the default: the shipped model saw both, models/MODEL.md) names the bags
-# the checkpoint saw in training; the reports mark each frame seen or unseen. COMPARE=OTHER.pt adds another checkpoint's
+# SEEN="kitti_object.bag,..." names the bags the checkpoint saw in training (default: none; the shipped model saw
+# no real frame, models/MODEL.md); the reports mark each frame seen or unseen. COMPARE=OTHER.pt adds another checkpoint's
 # rows (anchored and alone) to every table, measured in the same run. Needs the build (make build).
 set -euo pipefail
 out=$(mkdir -p "${1:-$(dirname "$0")/../out/eval_protocols}" && cd "${1:-$(dirname "$0")/../out/eval_protocols}" && pwd)
 source "$(dirname "$0")/ros_env.sh" "${LISTEREO_EVAL_PORT:-11575}"
 model=$(realpath "${2:-$root/models/listereo_lite.pt}")
-seen=${SEEN-kitti_object.bag,kitti_0023.bag}
+seen=${SEEN-}
 data="$root/test/fixtures"
 methods="nearest,ip_basic,sgbm,listereo:$model,listereo_raw:$model"
 if [ -n "${COMPARE:-}" ]; then
@@ -26,7 +26,7 @@ echo "== bags (skipped where they exist)"
 for s in 1000 1002; do
   [ -f "$out/sim_seed$s.bag" ] || rosrun listereo listereo_sim --out "$out/sim_seed$s.bag" --frames 8 --seed "$s"
 done
-# Held-out streets seen by a 32- and a 16-beam sensor (the same streets as scripts/train_shipped.sh's test bags).
+# Held-out streets seen by a 32- and a 16-beam sensor (the same streets as scripts/train_synthetic_supervised.sh's test bags).
 [ -f "$out/sim_seed1001_hdl32.bag" ] ||
   rosrun listereo listereo_sim --out "$out/sim_seed1001_hdl32.bag" --frames 8 --seed 1001 --lidar hdl32
 [ -f "$out/sim_seed1003_vlp16.bag" ] ||

@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # Trains a lite model from scratch on synthetic streets only (no real frame enters training, so every bundled
 # real KITTI frame stays an unseen test frame), supervised on the streets' ground truth with the paper's
-# photometric and smoothness terms beside it, with LiDAR pattern and image augmentation: the experiment of
-# docs/experiments.md, "Fill fusion trained from scratch on synthetic streets".
+# photometric and smoothness terms beside it, with LiDAR pattern and image augmentation; the fill fusion's output
+# with an RMSE L_depth (fusion_depth_loss rmse). The recipe of the shipped model (models/MODEL.md) and of
+# docs/experiments.md, "Fill fusion with the exact fills".
 #   scripts/train_synthetic_supervised.sh [OUT] [BUDGET_S] [MODEL_YAML] [INIT_WEIGHTS] [TRAIN_OPTION...]
-#   (default out/synthetic_supervised, 3600 s of wall clock, config/model_lite.yaml with fill_fusion_channels 16,
+#   (default out/synthetic_supervised, 3600 s of wall clock, config/model_lite.yaml (with the fill fusion),
 #   from scratch; INIT_WEIGHTS: a model file to start from, e.g. an earlier run's, grafted by listereo_init_model;
-#   TRAIN_OPTIONs go to listereo_train after the script's own, e.g. --fusion-depth-loss rmse)
+#   TRAIN_OPTIONs go to listereo_train after the script's own and override them, e.g. --fusion-depth-loss l1)
 # The run stops at the budget (SIGINT: the trainer writes its checkpoint); the model is the checkpoint at the end of
 # the budget, chosen by nothing else. Score it with scripts/eval_protocols.sh OUT/eval OUT/train/checkpoint.pt.
 # Data (about 4.5 GB in OUT/data): 12 training streets of 30 frames whose rigs differ (camera height, focal
@@ -21,12 +22,7 @@ source "$(dirname "$0")/ros_env.sh" "${LISTEREO_TRAIN_PORT:-11574}"
 init=()
 [ -z "${4:-}" ] || init=(--init-weights "$(realpath "$4")")
 extra=("${@:5}")
-if [ -n "${3:-}" ]; then
-  model_yaml=$(realpath "$3")
-else  # the lite model with the fill fusion stage
-  model_yaml="$out/model_lite_fill.yaml"
-  sed 's/^fill_fusion_channels: 0 .*/fill_fusion_channels: 16/' "$root/config/model_lite.yaml" > "$model_yaml"
-fi
+model_yaml=$(realpath "${3:-$root/config/model_lite.yaml}")
 mkdir -p "$out/data"
 
 echo "== data (skipped where the bag exists)"
@@ -50,7 +46,7 @@ echo "== training, ${budget} s"
 timeout -s INT "$budget" rosrun listereo listereo_train --model-config "$model_yaml" \
   --output-dir "$out/train" --gt-topic /kitti/camera_color_left/depth_gt \
   --batch-size 4 --crop-width 352 --crop-height 368 --learning-rate 3e-4 --epochs 40 --lr-milestones "[25]" \
-  "${init[@]}" --checkpoint-every 100 --val-bags "$out/data/val_999.bag" --val-max-frames 3 --seed 7 --threads 1 \
+  "${init[@]}" --fusion-depth-loss rmse --checkpoint-every 100 --val-bags "$out/data/val_999.bag" --val-max-frames 3 --seed 7 --threads 1 \
   --aug-ring-keep "[1,1,2,4]" --aug-los-min 0.6 --aug-flip 0.5 --aug-brightness 0.1 --aug-contrast 0.15 \
   --aug-gamma 0.15 --aug-colour 0.08 --aug-noise 0.01 --aug-blur 0.6 --aug-stereo-difference 0.2 \
   "${extra[@]}" "$out"/data/train_1*.bag > "$out/train.log" 2>&1 || true  # 124 = the budget, not a failure

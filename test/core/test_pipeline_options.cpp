@@ -35,7 +35,7 @@ TEST(PipelineOptions, ThePackagesFileGivesTheNodesDefaults) {
   EXPECT_DOUBLE_EQ(file.projection.min_range, 2.5);
   EXPECT_DOUBLE_EQ(file.projection.max_range, 120.0);
   EXPECT_TRUE(file.anchoring.enabled);
-  EXPECT_TRUE(file.mask_above_scan.enabled);
+  EXPECT_FALSE(file.mask_above_scan.enabled);
 }
 
 TEST(PipelineOptions, ReadsEveryKeyAndNamesWhatIsWrong) {

@@ -258,7 +258,9 @@ TEST(Engine, TheShippedModelIsAWeightsOnlyFile) {
   LiStereoNet shipped = loadModel(kShippedModel, &info);
   EXPECT_FALSE(info.has_optimizer) << "models/listereo_lite.pt must hold weights only";
   EXPECT_GT(info.metadata.steps, 0);
-  EXPECT_NE(info.metadata.data.find("kitti_0023.bag"), std::string::npos) << "what it was trained on is recorded";
+  EXPECT_NE(info.metadata.data.find("train_101.bag"), std::string::npos) << "what it was trained on is recorded";
+  for (const char* real : {"kitti_object", "kitti_0023"})  // the bundled real bags (models/MODEL.md: none was used)
+    EXPECT_EQ(info.metadata.data.find(real), std::string::npos) << real << " entered training";
   const std::string path = testing::TempDir() + "/listereo_weights_only.pt";
   saveWeights(path, shipped, info.metadata);
   const CheckpointInfo written = readCheckpointInfo(path);
@@ -298,7 +300,8 @@ TEST(Engine, ChannelsLastFoldedForwardMatchesTheReferenceOnTheRealFrame) {
 
 // bfloat16 layers (forced: emulated, and slow, where the CPU has no bf16), on a crop of the real frame to
 // keep the test short. The distribution and soft argmax stay float32; the layers' 8-bit mantissa moves
-// the depth by a median 0.5 % and at most 5 % (measured 16 Dec: 0.05 % and 1.75 %).
+// the depth by a median 1 % and at most 8 % (measured 17 Dec with the fill fusion, whose weights blend
+// candidates up to metres apart: 0.66 % and 5.1 %; 0.05 % and 1.75 % without it, 16 Dec).
 TEST(Engine, Bfloat16ForwardStaysCloseToFloat32OnTheRealFrame) {
   const KittiFrame& f = kittiFrame();
   const cv::Rect crop(400, 375 - 192, 512, 192);
@@ -318,8 +321,8 @@ TEST(Engine, Bfloat16ForwardStaysCloseToFloat32OnTheRealFrame) {
   const EngineOutput b = bf16.infer(left, right, sparse, camera);
   EXPECT_TRUE(cv::checkRange(b.depth));
   const auto [median, largest] = relativeDifference(b.depth, a.depth);
-  EXPECT_LE(median, 0.005) << "largest " << largest;
-  EXPECT_LE(largest, 0.05) << "median " << median;
+  EXPECT_LE(median, 0.01) << "largest " << largest;
+  EXPECT_LE(largest, 0.08) << "median " << median;
   std::cout << "[ measured ] bfloat16 vs float32 reference, network alone, depth: median relative difference "
             << median << ", largest " << largest << "\n";
 }

@@ -327,7 +327,7 @@ TEST_F(DenseDepthNodeTest, ReplayedFrameGivesConsistentOutputs) {
   EXPECT_FALSE(st.adaptation_on);
   EXPECT_EQ(st.adaptation_steps, 0u);
 
-  // mask_above_scan (on in config/listereo.yaml, margin as the core default): no depth and no disparity
+  // mask_above_scan (on in dense_depth.test, margin as the core default): no depth and no disparity
   // exactly above the scan's top ring, the network's depth everywhere else.
   const cv::Mat above = aboveScanMask(sm);
   const int masked = cv::countNonZero(above);

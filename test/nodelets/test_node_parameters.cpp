@@ -38,7 +38,7 @@ TEST(NodeParameters, DefaultsAndTheShippedConfigPass) {
                                {"tf_timeout", ParamValue::of(0.1)},      {"static_extrinsic", ParamValue::of(true)},
                                {"min_range", ParamValue::of(2.5)},       {"max_range", ParamValue::of(120.0)},
                                {"points_decimation", ParamValue::of(2)}, {"points_max_range", ParamValue::of(80.0)},
-                               {"mask_above_scan", ParamValue::of(true)}, {"mask_above_scan_margin", ParamValue::of(2)},
+                               {"mask_above_scan", ParamValue::of(false)}, {"mask_above_scan_margin", ParamValue::of(2)},
                                {"diagnostic_min_rate", ParamValue::of(1.0)}, {"diagnostic_max_rate", ParamValue::of(20.0)},
                                {"mask_saturated", ParamValue::of(false)}, {"diagnostic_window", ParamValue::of(10.0)},
                                {"diagnostic_warn_drop_ratio", ParamValue::of(0.2)},

@@ -29,7 +29,9 @@ struct PipelineOptions {
   ProjectionOptions projection = defaultProjection();
   SyncOptions sync;
   LidarAnchoringOptions anchoring;  ///< only `enabled` is a key; the scales are the model's (docs/network.md)
-  AboveScanMaskOptions mask_above_scan;
+  /// Off by default: the fill fusion extends the LiDAR fills above the top ring, which scores better than no depth
+  /// there (docs/experiments.md, "Fill fusion with the exact fills").
+  AboveScanMaskOptions mask_above_scan{false};
 
   /// The node's defaults: returns within 2.5 m (the ego vehicle, the mount) are dropped.
   static ProjectionOptions defaultProjection() {
