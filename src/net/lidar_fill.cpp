@@ -4,6 +4,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "listereo/core/depth_conversions.h"
 #include "listereo/core/ip_basic.h"
 #include "listereo/core/nearest_fill.h"
 
@@ -15,13 +16,9 @@ cv::Mat view(const torch::Tensor& plane) {
   return cv::Mat(static_cast<int>(plane.size(0)), static_cast<int>(plane.size(1)), CV_32FC1, plane.data_ptr<float>());
 }
 
-// f*B / depth where depth > 0, at most the network's ceiling, else 0.
+// f*B / depth where there is depth, at most the network's ceiling, else 0; into `disparity`'s memory.
 void toDisparity(const cv::Mat& depth, double focal_baseline, double max_disparity, cv::Mat& disparity) {
-  cv::Mat d;
-  cv::divide(focal_baseline, cv::max(depth, 1e-3), d);
-  d = cv::min(d, max_disparity);
-  d.setTo(0, depth <= 0);
-  d.copyTo(disparity);
+  cv::Mat(cv::min(depthToDisparity(depth, focal_baseline), max_disparity)).copyTo(disparity);
 }
 
 }  // namespace
@@ -45,8 +42,7 @@ LidarFill lidarFill(const torch::Tensor& sparse_inverted, const torch::Tensor& f
   ip_options.max_depth = static_cast<float>(d_max);
   for (int64_t b = 0; b < B; ++b) {
     const cv::Mat inv = view(inverted[b][0]);
-    cv::Mat depth = static_cast<float>(d_max) - inv;  // [m] at the returns
-    depth.setTo(0, inv <= 0);
+    const cv::Mat depth = uninvertDepth(inv, static_cast<float>(d_max));  // [m] at the returns
     cv::Mat dist;
     const cv::Mat nearest_depth = nearestFill(depth, &dist);
     dist.copyTo(view(distance[b][0]));
