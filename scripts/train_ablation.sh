@@ -7,6 +7,7 @@
 #   scripts/train_ablation.sh [OUT] [BUDGET_S] [MODEL_YAML] [CROP]
 #   (default out/ablation, 3600 s, config/model_lite.yaml, 352x368 bottom crops: WIDTHxHEIGHT; the 512x256
 #   crops of the first runs never showed the network the image above the far band, docs/experiments.md)
+# RESUME=1 continues both runs from OUT/beta*/checkpoint.pt for another BUDGET_S (a 60-minute ablation in parts).
 # LIDAR=vlp16 (or hdl32) renders the streets with that sensor instead of the HDL-64 (the cheap-LiDAR case: wide
 # gaps between the rings, where only the photometric term supervises).
 # Needs the build (make build). Data: 13 streets of 40 frames (seeds 1-13), validation street 999,
@@ -29,11 +30,13 @@ street 1002 8
 
 echo "== training, beta 0.5 and beta 0, ${budget} s each, in parallel (SIGINT at the budget writes the checkpoint)"
 for beta in 0.5 0; do
-  timeout -s INT "$budget" rosrun listereo listereo_train --model-config "$model_yaml" \
+  resume=()
+  if [ "${RESUME:-0}" = 1 ]; then resume=(--resume "$out/beta$beta/checkpoint.pt"); else : > "$out/beta$beta.log"; fi
+  timeout -s INT "$budget" rosrun listereo listereo_train "${resume[@]}" --model-config "$model_yaml" \
     --output-dir "$out/beta$beta" --cache-dir "$out/cache" --batch-size 4 --crop-width "${crop%x*}" --crop-height "${crop#*x}" \
     --learning-rate 3e-4 --epochs 20 --lr-milestones "[14]" --checkpoint-every 100 \
     --val-bags "$out/data/sim_seed999.bag" --val-max-frames 3 --seed 7 --threads 1 --beta "$beta" \
-    $(for s in $(seq 1 13); do echo "$out/data/sim_seed$s.bag"; done) > "$out/beta$beta.log" 2>&1 &
+    $(for s in $(seq 1 13); do echo "$out/data/sim_seed$s.bag"; done) >> "$out/beta$beta.log" 2>&1 &
 done
 wait || true  # timeout's exit status 124 is the budget, not a failure
 

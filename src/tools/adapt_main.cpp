@@ -76,6 +76,7 @@ int main(int argc, char** argv) {
     config.output_dir = (fs::path(args.out).parent_path().empty() ? fs::path(".") : fs::path(args.out).parent_path()).string();
     config.cache_dir = config.output_dir + "/" + fs::path(args.out).stem().string() + "_cache";
     for (const auto& [k, v] : args.overrides) config.set(k, v);
+    args.options.overrides = args.overrides;  // they also win over a fill-fusion model's scheme
     config.validate();
     args.options.train = config;
 

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "listereo/core/command_line.h"
+#include "listereo/core/options.h"
 #include "listereo/core/package_paths.h"
 #include "listereo/eval/evaluator.h"
 #include "listereo/eval/listereo_method.h"
@@ -43,6 +44,7 @@ struct Args {
   std::string pipeline;  // "": the package's config/pipeline.yaml, found at run time (package_paths.h)
   bool skip_bad_frames = false;
   std::int64_t adapt_steps = 0;  // --adapt N: each network also scored after N adaptation steps
+  std::vector<std::pair<std::string, std::string>> adapt_overrides;  // --adapt-set KEY=VALUE
 };
 
 CommandLine commandLine(Args& a) {
@@ -88,6 +90,10 @@ CommandLine commandLine(Args& a) {
             "LiDAR returns the methods get, never a held-out return or the ground truth; the\n"
             "adapted weights go to OUT/<checkpoint>_adaptN.pt, both rows in one table",
             "0", [&a](const std::string& v) { a.adapt_steps = parseInteger(v, 0); });
+  cl.option("--adapt-set", "KEY=VALUE",
+            "a training key of that adaptation, as listereo_adapt --set (e.g. learning_rate=2e-5);\n"
+            "repeatable",
+            "", [&a](const std::string& v) { a.adapt_overrides.push_back(options::splitSetting(v)); });
   cl.option("--lidar", a.lidar, "auto|cloud|sparse_depth", "the bag's LiDAR input");
   cl.option("--device", a.device, "auto|cpu|cuda", "for LiStereo checkpoints");
   cl.option("--threads", a.threads, "N", "for LiStereo checkpoints; 0 = all cores");
@@ -200,6 +206,7 @@ void addAdaptedMethods(Args& args) {
         train::AdaptationOptions o;
         o.steps = args.adapt_steps;
         o.train.threads = args.threads;
+        o.overrides = args.adapt_overrides;
         std::cerr << "listereo_eval: adapting " << checkpoint << " for " << o.steps << " steps on " << description << "\n";
         train::adaptCheckpoint(checkpoint, it->second, train::AdaptationData::inMemory(samples, description), o,
                                args.device, std::cerr);

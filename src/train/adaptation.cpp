@@ -104,6 +104,7 @@ TrainConfig fillFusionAdaptation(TrainConfig config) {
   config.augmentation.lidar.ring_keep_every = {1, 2};
   config.depth_target = "scan";
   config.fusion_depth_loss = "rmse";
+  config.freeze_fill_fusion = true;
   return config;
 }
 
@@ -122,6 +123,7 @@ class Adapter::Impl {
     config_.crop_height = config_.crop_height > 0 ? std::min(config_.crop_height, size.height) : 0;
     config_.batch_size = std::min<int>(config_.batch_size, static_cast<int>(data_.size));
     if (model->fill_fusion) config_ = fillFusionAdaptation(config_);
+    for (const auto& [key, value] : options.overrides) config_.set(key, value);
     config_.validate();
     if (config_.threads > 0) torch::set_num_threads(config_.threads);
     const torch::Device device = model->parameters().front().device();

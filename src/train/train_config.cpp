@@ -69,6 +69,7 @@ options::Fields trainConfigFields(TrainConfig& c) {
   f("los", c.los);
   f("depth_target", c.depth_target);
   f("fusion_depth_loss", c.fusion_depth_loss);
+  f("freeze_fill_fusion", c.freeze_fill_fusion);
   f("held_out_fraction", c.held_out_fraction);
   f("held_out_seed", c.held_out_seed);
   f("alpha", c.alpha);

@@ -35,7 +35,11 @@ TrainingStep::TrainingStep(net::LiStereoNet model, const TrainConfig& config, Da
                                            .eps(config.adam_eps)
                                            .weight_decay(config.weight_decay)),
       channels_last_(config.channels_last),
-      mixed_precision_(net::resolvePrecision(config.precision, model_->bins().device()) == net::Precision::bfloat16) {}
+      mixed_precision_(net::resolvePrecision(config.precision, model_->bins().device()) == net::Precision::bfloat16) {
+  // Adam and the gradient exchange skip a parameter without a gradient.
+  if (config.freeze_fill_fusion && model_->fill_fusion)
+    for (auto& p : model_->fill_fusion->parameters()) p.requires_grad_(false);
+}
 
 namespace {
 

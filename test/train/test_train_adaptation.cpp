@@ -94,6 +94,32 @@ TEST(Adaptation, ForcedDivergenceIsRevertedToTheStartingWeights) {
   EXPECT_DOUBLE_EQ(adapter.probeError(), o.start_l1_m);
 }
 
+// freeze_fill_fusion keeps a fill fusion's weights as loaded while the network below it learns; a key the user
+// sets (AdaptationOptions::overrides) wins over the scheme a fill-fusion model adapts with.
+TEST(Adaptation, AFrozenFillFusionKeepsItsWeightsWhileTheNetworkLearns) {
+  net::ModelConfig config = test::tinyModel();
+  config.fill_fusion_channels = 4;
+  config.validate();
+  const auto stageOf = [](net::LiStereoNet& m) {
+    std::vector<torch::Tensor> w;
+    for (const auto& p : m->fill_fusion->parameters()) w.push_back(p.detach().clone());
+    return w;
+  };
+  for (const bool freeze : {true, false}) {
+    torch::manual_seed(3);
+    net::LiStereoNet model(config);
+    const std::vector<torch::Tensor> start = weightsOf(model), stage = stageOf(model);
+    AdaptationOptions options = quick(4, 1e-3);
+    options.overrides = {{"freeze_fill_fusion", freeze ? "true" : "false"}};
+    std::ostringstream log;
+    Adapter adapter(model, AdaptationData::inMemory(planes(3), "planes"), options, log);
+    const AdaptationOutcome o = adapter.run();
+    ASSERT_FALSE(o.reverted) << log.str();
+    EXPECT_FALSE(sameWeights(weightsOf(adapter.model()), start)) << "the network did not learn";
+    EXPECT_EQ(sameWeights(stageOf(adapter.model()), stage), freeze) << "freeze_fill_fusion " << freeze;
+  }
+}
+
 // Weights that are no longer finite give a NaN loss and no gradient, not a crash (LibTorch's grid_sample
 // backward segfaults on NaN coordinates): the trainer and the adapter then stop on the loss.
 TEST(Adaptation, AStepOnDivergedWeightsReportsANanLoss) {

@@ -15,6 +15,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <torch/torch.h>
@@ -50,7 +51,8 @@ data::TrainingSample adaptationSample(const eval::MethodInput& input);
 TrainConfig adaptationConfig(TrainConfig base = {});
 
 /// `config` for a model with a fill fusion: at an input return the fused output is the nearest fill's, so the
-/// input returns alone teach the stage only to trust that fill. Every second sample therefore withholds every
+/// input returns alone teach the stage only to trust that fill. The stage therefore keeps the weights it learnt
+/// on dense ground truth (freeze_fill_fusion) and the network below it adapts. Every second sample withholds every
 /// second ring of the input (aug_ring_keep [1, 2]) and L_depth scores the whole input (depth_target scan), with
 /// the fused output's L_depth as RMSE (fusion_depth_loss), as the shipped model was trained. Still only the
 /// frames' input: a return held out by an evaluation never reaches it.
@@ -68,6 +70,9 @@ struct AdaptationOptions {
   int check_every = 10;           ///< steps between divergence checks (and one after the last step)
   double divergence_ratio = 1.5;  ///< revert when the probe's L1 exceeds this times the starting weights'
   int probe_samples = 2;          ///< frames in the probe (evenly spaced over the data)
+  /// Training keys the user set (listereo_adapt --set, listereo_eval --adapt-set): applied last, over `train`
+  /// and fillFusionAdaptation's choices.
+  std::vector<std::pair<std::string, std::string>> overrides;
 };
 
 struct AdaptationOutcome {

@@ -63,6 +63,8 @@ struct TrainConfig {
   /// L_depth of the fill fusion's output (fill_fusion_channels > 0): "l1" (the paper's, as on the network's own
   /// output) or "rmse" (the KITTI ranking's; the network's own output keeps L1)
   std::string fusion_depth_loss = "l1";
+  /// The fill fusion's weights stay as loaded (no gradient, no Adam step): the network below it still learns.
+  bool freeze_fill_fusion = false;
   /// Returns withheld from input and loss alike with core's holdOutSparse (the listereo_eval protocol),
   /// so a model can be fine-tuned on the frames it is later scored on without seeing the scored pixels.
   double held_out_fraction = 0;           ///< 0 = none; listereo_eval withholds 0.2
