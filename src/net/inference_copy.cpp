@@ -75,9 +75,14 @@ LiStereoNet inferenceCopy(const LiStereoNet& model, const InferenceLayout& layou
   if (layout.channels_last) foldAll(*copy);
   const auto format = layout.channels_last ? torch::MemoryFormat::ChannelsLast : torch::MemoryFormat::Contiguous;
   const auto dtype = layout.precision == Precision::bfloat16 ? torch::kBFloat16 : torch::kFloat32;
-  // Parameters only: the one buffer left after folding is the disparity bins, kept float32.
+  // Parameters, and BatchNorm's running statistics where it is not folded (LibTorch's CPU batch_norm
+  // takes one dtype); the disparity bins, the only other buffer, stay float32.
   for (auto& p : copy->parameters())
     p.set_data(p.dim() == 4 ? p.to(dtype).contiguous(format) : p.to(dtype));
+  for (const auto& m : copy->modules(/*include_self=*/false))
+    if (auto* bn = m->as<torch::nn::BatchNorm2dImpl>())
+      for (auto& b : bn->buffers())
+        if (b.is_floating_point()) b.set_data(b.to(dtype));
   return copy;
 }
 

@@ -17,7 +17,11 @@ torch::Tensor padTo(const torch::Tensor& x, int64_t hp, int64_t wp, bool replica
   const int64_t dh = hp - x.size(2), dw = wp - x.size(3);
   if (dh == 0 && dw == 0) return x;
   auto options = F::PadFuncOptions({0, dw, 0, dh});
-  return F::pad(x, replicate ? options.mode(torch::kReplicate) : options.mode(torch::kConstant));
+  if (!replicate) return F::pad(x, options.mode(torch::kConstant));
+  // LibTorch 1.13 has no bfloat16 (or half) replication pad on the CPU: pad in float32, then back.
+  if (x.scalar_type() == torch::kBFloat16 || x.scalar_type() == torch::kHalf)
+    return F::pad(x.to(torch::kFloat32), options.mode(torch::kReplicate)).to(x.scalar_type());
+  return F::pad(x, options.mode(torch::kReplicate));
 }
 
 std::string shapeOf(const torch::Tensor& t) {

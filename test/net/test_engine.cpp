@@ -91,6 +91,7 @@ TEST(Engine, ReusesItsBuffersAndMatchesTheModel) {
   LiStereoNet model = liteModel();
   EngineOptions network_alone{"cpu", 1};
   network_alone.anchoring.enabled = false;
+  network_alone.precision = "float32";  // against the float32 model (bfloat16: its own test below)
   Engine engine(model, network_alone);
   EngineOutput out;
   engine.infer(f.left, f.right, f.sparse, f.camera, out);
@@ -299,12 +300,13 @@ TEST(Engine, ChannelsLastFoldedForwardMatchesTheReferenceOnTheRealFrame) {
 }
 
 // bfloat16 layers (forced: emulated, and slow, where the CPU has no bf16), on a crop of the real frame to
-// keep the test short. The distribution and soft argmax stay float32; the layers' 8-bit mantissa moves
+// keep the test short; 189 x 509, not multiples of 8, so the network pads its bfloat16 inputs as it does
+// KITTI's 375 rows (LibTorch's CPU replication pad has no bfloat16 kernel). The distribution and soft argmax stay float32; the layers' 8-bit mantissa moves
 // the depth by a median 1 % and at most 8 % (measured 17 Dec with the fill fusion, whose weights blend
 // candidates up to metres apart: 0.66 % and 5.1 %; 0.05 % and 1.75 % without it, 16 Dec).
 TEST(Engine, Bfloat16ForwardStaysCloseToFloat32OnTheRealFrame) {
   const KittiFrame& f = kittiFrame();
-  const cv::Rect crop(400, 375 - 192, 512, 192);
+  const cv::Rect crop(400, 375 - 189, 509, 189);
   const cv::Mat left = f.left(crop).clone(), right = f.right(crop).clone(), sparse = f.sparse(crop).clone();
   StereoCamera camera = f.camera;
   camera.size = crop.size();
@@ -383,25 +385,30 @@ bool sameBits(const EngineOutput& a, const EngineOutput& b) {
 }  // namespace
 
 // Double buffered and not give the same bits on the same weights; a publish reaches the next frame, and
-// only a double-buffered Engine takes one.
+// only a double-buffered Engine takes one. In both precisions and layouts whatever this CPU resolves
+// "auto" to (bfloat16 without folding once crashed in BatchNorm on a bf16 CPU).
 TEST(Engine, DoubleBufferedGivesTheSameBitsAndPublishedWeightsReachTheNextFrame) {
   const TinyFrame f = tinyFrame();
   LiStereoNet a = tinySeeded(1), b = tinySeeded(2);
-  for (const bool channels_last : {true, false}) {
-    EngineOptions options{"cpu", 1};
-    options.channels_last = channels_last;
-    Engine plain_a(a, options), plain_b(b, options);
-    options.double_buffered = true;
-    Engine buffered(a, options);
-    const EngineOutput ref_a = plain_a.infer(f.left, f.right, f.sparse, f.camera);
-    const EngineOutput ref_b = plain_b.infer(f.left, f.right, f.sparse, f.camera);
-    ASSERT_FALSE(sameBits(ref_a, ref_b));
-    EXPECT_TRUE(sameBits(buffered.infer(f.left, f.right, f.sparse, f.camera), ref_a)) << channels_last;
-    buffered.publish(b);
-    EXPECT_EQ(buffered.weightsVersion(), 1u);
-    EXPECT_TRUE(sameBits(buffered.infer(f.left, f.right, f.sparse, f.camera), ref_b)) << channels_last;
-    EXPECT_THROW(plain_a.publish(b), std::logic_error);
-    EXPECT_EQ(plain_a.weightsVersion(), 0u);
+  for (const char* precision : {"float32", "bfloat16"}) {
+    for (const bool channels_last : {true, false}) {
+      SCOPED_TRACE(std::string(precision) + (channels_last ? ", NHWC folded" : ", NCHW"));
+      EngineOptions options{"cpu", 1};
+      options.precision = precision;
+      options.channels_last = channels_last;
+      Engine plain_a(a, options), plain_b(b, options);
+      options.double_buffered = true;
+      Engine buffered(a, options);
+      const EngineOutput ref_a = plain_a.infer(f.left, f.right, f.sparse, f.camera);
+      const EngineOutput ref_b = plain_b.infer(f.left, f.right, f.sparse, f.camera);
+      ASSERT_FALSE(sameBits(ref_a, ref_b));
+      EXPECT_TRUE(sameBits(buffered.infer(f.left, f.right, f.sparse, f.camera), ref_a)) << channels_last;
+      buffered.publish(b);
+      EXPECT_EQ(buffered.weightsVersion(), 1u);
+      EXPECT_TRUE(sameBits(buffered.infer(f.left, f.right, f.sparse, f.camera), ref_b)) << channels_last;
+      EXPECT_THROW(plain_a.publish(b), std::logic_error);
+      EXPECT_EQ(plain_a.weightsVersion(), 0u);
+    }
   }
 }
 
