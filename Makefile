@@ -45,7 +45,7 @@ screenshot: build
 	scripts/rviz_screenshot.sh
 
 # The beta 0.5 vs beta 0 ablation (docs/experiments.md, "Training ablations"): two 60-minute
-# self-supervised runs side by side, scored on held-out synthetic streets (scripts/train_ablation.sh;
+# self-supervised runs of the lite network without its fill fusion, side by side, scored on held-out synthetic streets (scripts/train_ablation.sh;
 # BUDGET=seconds per run; LIDAR=vlp16 for a 16-beam sensor, in out/ablation_vlp16).
 BUDGET ?= 3600
 LIDAR ?= hdl64

@@ -12,8 +12,9 @@
 #   scripts/online_adaptation_replay.sh [OUT]       (~15 min: rendering, 2 + 10 min of replay)
 #
 # Env: FRAMES (600), BASE_S (120), ADAPT_S (600), SEED (21), MODEL (models/listereo_lite.pt).
-# Results: OUT/summary.json, OUT/summary.md; per phase OUT/<phase>/{summary.json,frames.csv} (the
-# evaluator), OUT/<phase>.stats.csv (every FusionStats), OUT/<phase>.rss (wall s, VmRSS kB of the nodelet).
+# Results: OUT/summary.json, OUT/summary.md (with the online RMSE per minute); per phase
+# OUT/<phase>/{summary.json,frames.csv} (the evaluator), OUT/<phase>.stats.csv (every FusionStats),
+# OUT/<phase>.rss (wall s, VmRSS kB of the nodelet).
 set -euo pipefail
 out=$(mkdir -p "${1:-$(dirname "$0")/../out/online_adaptation}" && cd "${1:-$(dirname "$0")/../out/online_adaptation}" && pwd)
 source "$(dirname "$0")/ros_env.sh" "${LISTEREO_ONLINE_PORT:-11573}"
@@ -103,6 +104,7 @@ for phase in ("without_adapter", "with_adapter"):
     end = rows[-1][0] if rows else 0
     summary = json.load(open(f"{out}/{phase}/summary.json"))
     j[phase] = dict(all=window(rows, 0, 1e9), first_minute=window(rows, 0, 60), last_minute=window(rows, end - 60, end + 1),
+                    per_minute=[window(rows, 60 * k, 60 * (k + 1)) for k in range(int(end // 60) + 1)],
                     duration_s=end, latency_ms_median=summary["latency_ms"]["median"], stats=stats(phase), rss=rss(phase))
 a, b = j["without_adapter"], j["with_adapter"]
 j["network_ms_ratio_with_to_without"] = b["stats"]["network_ms_median"] / a["stats"]["network_ms_median"]
@@ -121,6 +123,9 @@ lines = ["| | without the adapter | with the adapter |", "|---|---|---|",
          f"| adapter steps / publishes / reverts | – | {b['stats']['adaptation_steps']:.0f} / {b['stats']['adaptation_weights_published']:.0f} / {b['stats']['adaptation_reverts']:.0f} |",
          f"| adapter s/step | – | {b['stats']['adaptation_s_per_step']:.1f} |",
          f"| RSS minute 2 / last minute / max [MiB] | {fmt(a['rss']['minute2_mb'])} / {fmt(a['rss']['last_minute_mb'])} / {fmt(a['rss']['max_mb'])} | {fmt(b['rss']['minute2_mb'])} / {fmt(b['rss']['last_minute_mb'])} / {fmt(b['rss']['max_mb'])} |"]
+per_minute = lambda p: " ".join(f"{fmt(m['rmse_mm'])} ({m['frames']})" for m in p["per_minute"])
+lines += ["", f"Online RMSE [mm] (frames) per minute, without the adapter: {per_minute(a)}",
+          f"with the adapter: {per_minute(b)}"]
 open(f"{out}/summary.md", "w").write("\n".join(lines) + "\n")
 print("\n".join(lines))
 PY

@@ -5,8 +5,9 @@
 # for the same wall-clock budget (both share the machine alike), then scored with listereo_eval on
 # held-out synthetic streets against the LiDAR-only IP-Basic and stereo-only SGBM baselines.
 #   scripts/train_ablation.sh [OUT] [BUDGET_S] [MODEL_YAML] [CROP]
-#   (default out/ablation, 3600 s, config/model_lite.yaml, 352x368 bottom crops: WIDTHxHEIGHT; the 512x256
-#   crops of the first runs never showed the network the image above the far band, docs/experiments.md)
+#   (default out/ablation, 3600 s, config/model_lite.yaml without its fill fusion (the paper's output, as in every
+#   ablation in docs/experiments.md; written to OUT/model_lite_no_fill_fusion.yaml), 352x368 bottom crops:
+#   WIDTHxHEIGHT; the 512x256 crops of the first runs never showed the network the image above the far band)
 # RESUME=1 continues both runs from OUT/beta*/checkpoint.pt for another BUDGET_S (a 60-minute ablation in parts).
 # LIDAR=vlp16 (or hdl32) renders the streets with that sensor instead of the HDL-64 (the cheap-LiDAR case: wide
 # gaps between the rings, where only the photometric term supervises).
@@ -15,7 +16,13 @@
 set -euo pipefail
 out=$(mkdir -p "${1:-$(dirname "$0")/../out/ablation}" && cd "${1:-$(dirname "$0")/../out/ablation}" && pwd)
 budget=${2:-3600}
-model_yaml=$(realpath "${3:-$(dirname "$0")/../config/model_lite.yaml}")
+if [ -n "${3:-}" ]; then
+  model_yaml=$(realpath "$3")
+else
+  model_yaml="$out/model_lite_no_fill_fusion.yaml"
+  sed 's/^fill_fusion_channels:.*/fill_fusion_channels: 0          # off: the ablation compares the paper'"'"'s output/' \
+    "$(dirname "$0")/../config/model_lite.yaml" > "$model_yaml"
+fi
 crop=${4:-352x368}
 lidar=${LIDAR:-hdl64}
 source "$(dirname "$0")/ros_env.sh" "${LISTEREO_ABLATION_PORT:-11573}"
