@@ -45,8 +45,9 @@ screenshot: build
 	scripts/rviz_screenshot.sh
 
 # The beta 0.5 vs beta 0 ablation (docs/experiments.md, "Training ablations"): two 60-minute
-# self-supervised runs of the lite network without its fill fusion, side by side, scored on held-out synthetic streets (scripts/train_ablation.sh;
-# BUDGET=seconds per run; LIDAR=vlp16 for a 16-beam sensor, in out/ablation_vlp16).
+# self-supervised runs of the lite network without its fill fusion, side by side, scored on held-out
+# synthetic streets (scripts/train_ablation.sh; BUDGET=seconds per run; LIDAR=vlp16 for a 16-beam
+# sensor, in out/ablation_vlp16).
 BUDGET ?= 3600
 LIDAR ?= hdl64
 ABLATION_OUT = out/ablation$(if $(filter-out hdl64,$(LIDAR)),_$(LIDAR))

@@ -301,9 +301,10 @@ TEST(Engine, ChannelsLastFoldedForwardMatchesTheReferenceOnTheRealFrame) {
 
 // bfloat16 layers (forced: emulated, and slow, where the CPU has no bf16), on a crop of the real frame to
 // keep the test short; 189 x 509, not multiples of 8, so the network pads its bfloat16 inputs as it does
-// KITTI's 375 rows (LibTorch's CPU replication pad has no bfloat16 kernel). The distribution and soft argmax stay float32; the layers' 8-bit mantissa moves
-// the depth by a median 1 % and at most 8 % (measured 17 Dec with the fill fusion, whose weights blend
-// candidates up to metres apart: 0.66 % and 5.1 %; 0.05 % and 1.75 % without it, 16 Dec).
+// KITTI's 375 rows (LibTorch's CPU replication pad has no bfloat16 kernel). The distribution and soft
+// argmax stay float32; the layers' 8-bit mantissa moves the depth by a median 1 % and at most 8 % (measured
+// 17 Dec with the fill fusion, whose weights blend candidates up to metres apart: 0.66 % and 5.1 % on vm2,
+// 0.67 % and 5.1 % on vm3; 0.05 % and 1.75 % without it, 16 Dec).
 TEST(Engine, Bfloat16ForwardStaysCloseToFloat32OnTheRealFrame) {
   const KittiFrame& f = kittiFrame();
   const cv::Rect crop(400, 375 - 189, 509, 189);
@@ -402,10 +403,10 @@ TEST(Engine, DoubleBufferedGivesTheSameBitsAndPublishedWeightsReachTheNextFrame)
       const EngineOutput ref_a = plain_a.infer(f.left, f.right, f.sparse, f.camera);
       const EngineOutput ref_b = plain_b.infer(f.left, f.right, f.sparse, f.camera);
       ASSERT_FALSE(sameBits(ref_a, ref_b));
-      EXPECT_TRUE(sameBits(buffered.infer(f.left, f.right, f.sparse, f.camera), ref_a)) << channels_last;
+      EXPECT_TRUE(sameBits(buffered.infer(f.left, f.right, f.sparse, f.camera), ref_a));
       buffered.publish(b);
       EXPECT_EQ(buffered.weightsVersion(), 1u);
-      EXPECT_TRUE(sameBits(buffered.infer(f.left, f.right, f.sparse, f.camera), ref_b)) << channels_last;
+      EXPECT_TRUE(sameBits(buffered.infer(f.left, f.right, f.sparse, f.camera), ref_b));
       EXPECT_THROW(plain_a.publish(b), std::logic_error);
       EXPECT_EQ(plain_a.weightsVersion(), 0u);
     }
