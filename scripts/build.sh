@@ -15,5 +15,12 @@ for entry in "$root"/* "$root"/.ci; do
 done
 cd "$ws"
 jobs=${LISTEREO_JOBS:-$(nproc)}
-catkin_make -j"$jobs" -DCMAKE_BUILD_TYPE=Release \
+# ccache, where installed, shares objects between clones and worktrees side by side (paths below
+# the folder above the clone are hashed relative, so the same source in another clone is a hit).
+launcher=()
+if command -v ccache >/dev/null; then
+  export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$(dirname "$root")}"
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+fi
+catkin_make -j"$jobs" -DCMAKE_BUILD_TYPE=Release "${launcher[@]}" \
   -DPYTHON_EXECUTABLE=/usr/bin/python3 -DPython3_EXECUTABLE=/usr/bin/python3 "$@"
