@@ -36,13 +36,19 @@ done
 # two single-threaded evaluations finish sooner than one with two threads beside other work.
 jobs=${JOBS:-1}
 threads=${THREADS:-$([ "$jobs" -gt 1 ] && echo 1 || echo 2)}
+rm -f "$out"/*.status  # an earlier run's
 run() {  # name, listereo_eval arguments...
   local name=$1
   shift
   echo "== $name"
-  while [ "$(jobs -rp | wc -l)" -ge "$jobs" ]; do wait -n || true; done
-  rosrun listereo listereo_eval --methods "$methods" --seen-in-training "$seen" --visualize 1 --threads "$threads" \
-    --out "$out/$name" "$@" > "$out/$name.log" 2>&1 || echo "$name failed: $out/$name.log" &
+  # A finished table's status is kept in $out/NAME.status (read at the end), so waiting here loses none.
+  while [ "$(jobs -rp | wc -l)" -ge "$jobs" ]; do wait -n || :; done
+  (
+    rc=0
+    rosrun listereo listereo_eval --methods "$methods" --seen-in-training "$seen" --visualize 1 --threads "$threads" \
+      --out "$out/$name" "$@" > "$out/$name.log" 2>&1 || rc=$?
+    echo "$rc" > "$out/$name.status"
+  ) &
 }
 # The object frame has the real HDL-64 scan: whole rings withheld, and a 16-beam sensor emulated.
 run object_rings4 --bag "$out/kitti_object.bag" --holdout rings:4
@@ -63,8 +69,17 @@ run sim_hdl32 --bag "$out/sim_seed1001_hdl32.bag"
 run sim_vlp16 --bag "$out/sim_seed1003_vlp16.bag"
 
 wait
+failed=0
+for status in "$out"/*.status; do
+  if [ "$(cat "$status")" != 0 ]; then
+    echo "$(basename "$status" .status) failed (exit $(cat "$status")): ${status%.status}.log" >&2
+    failed=1
+  fi
+done
 echo "== done: $out/*/summary.md"
 for d in "$out"/*/; do
+  [ -f "$d/summary.md" ] || continue
   echo "### $(basename "$d")"
   sed -n '/^## LoS 1$/,/^## RMSE/p' "$d/summary.md" | grep '^|'
 done
+exit "$failed"

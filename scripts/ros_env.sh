@@ -19,3 +19,16 @@ start_roscore() {  # log file
   echo "$(basename "$0"): roscore on $ROS_MASTER_URI did not come up, see $1" >&2
   return 1
 }
+
+# Waits for the budgeted run `pid` (under `timeout -s INT`) and fails unless it ended by itself (0) or
+# at its budget (124, timeout's status, after the trainer saved at the SIGINT): a crash, a refused
+# option or a failed save is not hidden. `what` and `log` name the run in the message.
+wait_budgeted() {  # pid what log
+  local rc=0
+  wait "$1" || rc=$?
+  if [ "$rc" -ne 0 ] && [ "$rc" -ne 124 ]; then
+    echo "$(basename "$0"): $2 failed (exit $rc), see $3:" >&2
+    tail -n 5 "$3" >&2
+    return "$rc"
+  fi
+}

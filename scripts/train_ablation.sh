@@ -35,6 +35,7 @@ street 999 10
 street 1000 8
 street 1002 8
 
+pids=()
 echo "== training, beta 0.5 and beta 0, ${budget} s each, in parallel (SIGINT at the budget writes the checkpoint)"
 for beta in 0.5 0; do
   resume=()
@@ -44,8 +45,11 @@ for beta in 0.5 0; do
     --learning-rate 3e-4 --epochs 20 --lr-milestones "[14]" --checkpoint-every 100 \
     --val-bags "$out/data/sim_seed999.bag" --val-max-frames 3 --seed 7 --threads 1 --beta "$beta" \
     $(for s in $(seq 1 13); do echo "$out/data/sim_seed$s.bag"; done) >> "$out/beta$beta.log" 2>&1 &
+  pids+=("$beta:$!")
 done
-wait || true  # timeout's exit status 124 is the budget, not a failure
+failed=0
+for run in "${pids[@]}"; do wait_budgeted "${run#*:}" "beta ${run%%:*}" "$out/beta${run%%:*}.log" || failed=1; done
+[ "$failed" = 0 ] || exit 1
 
 echo "== evaluation on the held-out streets 1000 and 1002"
 # listereo_eval names a method by its checkpoint's file name: one name per run.

@@ -49,6 +49,7 @@ timeout -s INT "$budget" rosrun listereo listereo_train --model-config "$model_y
   "${init[@]}" --fusion-depth-loss rmse --checkpoint-every 100 --val-bags "$out/data/val_999.bag" --val-max-frames 3 --seed 7 --threads 1 \
   --aug-ring-keep "[1,1,2,4]" --aug-los-min 0.6 --aug-flip 0.5 --aug-brightness 0.1 --aug-contrast 0.15 \
   --aug-gamma 0.15 --aug-colour 0.08 --aug-noise 0.01 --aug-blur 0.6 --aug-stereo-difference 0.2 \
-  "${extra[@]}" "$out"/data/train_1*.bag > "$out/train.log" 2>&1 || true  # 124 = the budget, not a failure
+  "${extra[@]}" "$out"/data/train_1*.bag > "$out/train.log" 2>&1 &
+wait_budgeted $! "listereo_train" "$out/train.log"
 tail -3 "$out/train.log"
 echo "model: $out/train/checkpoint.pt"

@@ -28,7 +28,9 @@ std::vector<std::string> PipelineOptions::problems() const {
                   " [m]: min_range must be less than max_range (every LiDAR return would be dropped)");
   if (!std::isfinite(p.min_depth) || !(p.min_depth > 0))
     out.push_back("min_depth = " + number(p.min_depth) + " [m]: must be > 0");
-  if (sync.queue_size < 1) out.push_back("queue_size = " + std::to_string(sync.queue_size) + ": must be >= 1");
+  if (sync.queue_size < 1 || sync.queue_size > kMaxQueueSize)
+    out.push_back("queue_size = " + std::to_string(sync.queue_size) + ": must be 1 to " + std::to_string(kMaxQueueSize) +
+                  " (messages kept per input: each holds an image or a scan of megabytes)");
   if (!std::isfinite(sync.max_interval) || !(sync.max_interval >= 0))
     out.push_back("max_interval = " + number(sync.max_interval) + " [s]: must be >= 0 (0 = unbounded)");
   if (mask_above_scan.margin < 0)

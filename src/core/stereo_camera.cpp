@@ -29,7 +29,10 @@ void require(bool ok, const std::string& msg) {
 StereoCamera StereoCamera::fromProjections(const ProjectionMatrix& P_left, const ProjectionMatrix& P_right,
                                            const cv::Size& left_size, const cv::Size& right_size) {
   require(P_left.allFinite() && P_right.allFinite(), "projection matrix has NaN or Inf entries");
-  require(left_size.width > 0 && left_size.height > 0, "empty image size");
+  require(left_size.width >= kMinImageSide && left_size.height >= kMinImageSide,
+          "image size " + std::to_string(left_size.width) + "x" + std::to_string(left_size.height) +
+              " px is below the smallest the network runs on, " + std::to_string(kMinImageSide) + "x" +
+              std::to_string(kMinImageSide) + " px");
   require(left_size == right_size, "left image is " + std::to_string(left_size.width) + "x" +
                                        std::to_string(left_size.height) + " but right image is " +
                                        std::to_string(right_size.width) + "x" +
@@ -41,6 +44,9 @@ StereoCamera StereoCamera::fromProjections(const ProjectionMatrix& P_left, const
   cam.cy = P_left(1, 2);
   cam.size = left_size;
   require(cam.fx > 0 && cam.fy > 0, "focal length must be positive (fx=" + fmt(cam.fx) + ", fy=" + fmt(cam.fy) + ")");
+  require(cam.fx <= kMaxFocalLength && cam.fy <= kMaxFocalLength,
+          "focal length fx=" + fmt(cam.fx) + ", fy=" + fmt(cam.fy) + " px is above " + fmt(kMaxFocalLength) +
+              " px: not a camera (a unit mix-up or a corrupt calibration?)");
 
   const double tol = kRelTol * cam.fx + 1e-9;
   // A rectified P is K [I | t]: no skew, last row (0 0 1 tz), identical rows 1 and 2 in both.
@@ -66,6 +72,8 @@ StereoCamera StereoCamera::fromProjections(const ProjectionMatrix& P_left, const
   cam.baseline = cam.left_offset.x() - right_offset.x();
   require(cam.baseline > 0, "baseline " + fmt(cam.baseline) +
                                 " m is not positive: the right P(0,3) must be -fx*B (are left and right swapped?)");
+  require(cam.baseline <= kMaxBaseline, "baseline " + fmt(cam.baseline) + " m is above " + fmt(kMaxBaseline) +
+                                            " m: not a stereo camera (the right P(0,3) must be -fx*B [px*m])");
   return cam;
 }
 

@@ -3,9 +3,11 @@
 #include <chrono>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <system_error>
 
 #include "listereo/core/atomic_file.h"
+#include "listereo/net/archive_code_check.h"
 
 namespace listereo::net {
 namespace fs = std::filesystem;
@@ -118,13 +120,33 @@ int64_t readInt(torch::serialize::InputArchive& a, const std::string& key, const
   return v.toInt();
 }
 
-// Tensors are mapped onto `device` (that of the network they will be loaded into).
-void openArchive(const std::string& path, OpenedArchive& out, const torch::Device& device) {
+// The file's bytes, read once: the code check and the archive reader see the same bytes.
+std::string readFileBytes(const std::string& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) throw CheckpointError("checkpoint " + path + " does not exist");
   if (!fs::is_regular_file(path, ec)) throw CheckpointError("checkpoint " + path + " is not a regular file");
+  const std::uintmax_t size = fs::file_size(path, ec);
+  constexpr std::uintmax_t kMaxBytes = std::uintmax_t{4} << 30;  // the paper's network with Adam is 250 MB
+  if (ec || size > kMaxBytes)
+    throw CheckpointError("checkpoint " + path + (ec ? " cannot be read: " + ec.message() : " is larger than 4 GiB"));
+  std::ifstream in(path, std::ios::binary);
+  std::string bytes(static_cast<std::size_t>(size), '\0');
+  if (!in.read(bytes.data(), static_cast<std::streamsize>(bytes.size())))
+    throw CheckpointError("checkpoint " + path + " cannot be read");
+  return bytes;
+}
+
+// Refuses an archive that holds code before LibTorch reads it (archive_code_check.h).
+void requireNoCode(const void* data, std::size_t size, const std::string& what) {
+  if (const std::string problem = archiveCodeProblem(data, size, what); !problem.empty()) throw CheckpointError(problem);
+}
+
+// Tensors are mapped onto `device` (that of the network they will be loaded into).
+void openArchive(const std::string& path, OpenedArchive& out, const torch::Device& device) {
+  const std::string bytes = readFileBytes(path);
+  requireNoCode(bytes.data(), bytes.size(), "checkpoint " + path);
   try {
-    out.archive.load_from(path, device);
+    out.archive.load_from(bytes.data(), bytes.size(), device);
   } catch (const c10::Error& e) {
     throw CheckpointError("checkpoint " + path + " is truncated or corrupt (cannot read the archive: " +
                           firstLine(e.what()) + ")");
@@ -186,6 +208,7 @@ void loadOptimizer(OpenedArchive& opened, torch::optim::Optimizer& optimizer, co
       throw CheckpointError("checkpoint " + path + " is corrupt: its optimizer state does not match its stored "
                             "digest; resuming from it would not continue the same run (start from its weights with "
                             "init_weights instead)");
+    requireNoCode(data, static_cast<std::size_t>(bytes.numel()), "checkpoint " + path + ": its optimizer state");
     try {
       state.load_from(data, static_cast<std::size_t>(bytes.numel()));
     } catch (const c10::Error& e) {

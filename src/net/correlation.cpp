@@ -15,11 +15,14 @@ CorrelationLayerImpl::CorrelationLayerImpl(int d) : max_displacement(d) {
 torch::Tensor CorrelationLayerImpl::forward(const torch::Tensor& left, const torch::Tensor& right) {
   if (left.dim() != 4 || left.sizes() != right.sizes())
     throw std::invalid_argument("CorrelationLayer: left and right must be [B,C,h,w] of the same shape");
-  if (left.suggest_memory_format() == torch::MemoryFormat::ChannelsLast) {
+  // Only a tensor that is not NCHW-contiguous is reordered: a [B,C,1,1] (or [B,1,h,w]) tensor is
+  // contiguous in both layouts and reports ChannelsLast after .contiguous(), so testing the suggested
+  // format alone would recurse without end on images of 8x8 px or less.
+  if (!left.is_contiguous() || !right.is_contiguous()) {
     // NCHW inside: the mean over C of NHWC features is a strided reduction per pixel, 5x slower here (vm2,
     // net_forward_lite_1242x375_t1_nhwc) than over whole planes; the features and the volume are small
-    // (32 and 25 channels at 1/8), so the two reorders cost less. The volume goes back NHWC for the concatenation.
-    return forward(left.contiguous(), right.contiguous()).contiguous(torch::MemoryFormat::ChannelsLast);
+    // (32 and 25 channels at 1/8), so the two reorders cost less. The volume goes back to the input's layout for the concatenation.
+    return forward(left.contiguous(), right.contiguous()).contiguous(left.suggest_memory_format());
   }
   const int64_t w = left.size(3);
   // Zero columns on the left of the right features: shifting by d is then one slice.

@@ -9,6 +9,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <thread>
 
 #include <boost/thread/recursive_mutex.hpp>
@@ -87,9 +88,12 @@ class DenseDepthNodelet : public nodelet::Nodelet {
   /// request is reported and answered with the running values.
   void reconfigure(ListereoNodeConfig& config, std::uint32_t level);
   void applyReconfiguration();  // worker thread, between frames
-  /// True at most once per `period` for each problem key, so that different problems are each
-  /// reported while a repeated one is throttled (ROS's *_THROTTLE throttles per call site).
-  bool throttle(const std::string& key, double period = 5.0);
+  /// True when a report may be logged (nodelets::ReportThrottle): at most once per `period` for each
+  /// problem key and a few times per period for each stage, so that different problems are each
+  /// reported while a repeated one, or one with a new frame_id each frame, is throttled (ROS's
+  /// *_THROTTLE throttles per call site).
+  bool throttle(const std::string& stage, const std::string& key, double period = 5.0);
+  bool throttle(const std::string& key, double period = 5.0) { return throttle(key, key, period); }
 
   // Parameters
   bool lidar_is_cloud_ = true;
@@ -144,7 +148,8 @@ class DenseDepthNodelet : public nodelet::Nodelet {
   std::uint64_t frames_done_ = 0;
 
   std::mutex throttle_mutex_;
-  std::map<std::string, ros::WallTime> last_report_;
+  nodelets::ReportThrottle throttle_;
+  std::set<std::string> distortion_noted_;  // frame ids whose non-zero D was noted (worker thread only)
 
   // Input watchdog: when inputs arrive but never synchronize, say which one is missing.
   std::unique_ptr<nodelets::InputWatchdog> watchdog_;
@@ -372,14 +377,9 @@ void DenseDepthNodelet::unsubscribe() {
   NODELET_DEBUG("no output has subscribers: unsubscribed from the inputs");
 }
 
-bool DenseDepthNodelet::throttle(const std::string& key, double period) {
+bool DenseDepthNodelet::throttle(const std::string& stage, const std::string& key, double period) {
   std::lock_guard<std::mutex> lock(throttle_mutex_);
-  const ros::WallTime now = ros::WallTime::now();
-  if (last_report_.size() > 256) last_report_.clear();  // keys come from messages: keep the map bounded
-  auto it = last_report_.find(key);
-  if (it != last_report_.end() && (now - it->second).toSec() < period) return false;
-  last_report_[key] = now;
-  return true;
+  return throttle_.admit(stage, key, ros::WallTime::now().toSec(), period);
 }
 
 // Bad input never stops the node: each stage that can fail names itself, the problem is
@@ -404,7 +404,7 @@ void DenseDepthNodelet::workerLoop() {
       processSet(*set);
     } catch (const StageError& e) {
       // Throttled per kind of problem, so that a second problem of the same stage is not hidden by the first.
-      if (throttle(nodelets::problemKey(e.what())))
+      if (throttle(e.stage, nodelets::problemKey(e.what())))
         NODELET_ERROR("dropping frame at %.3f: %s", set->left->header.stamp.toSec(), e.what());
     } catch (const std::exception& e) {
       if (throttle("processing")) NODELET_ERROR("dropping frame at %.3f: %s", set->left->header.stamp.toSec(), e.what());
@@ -436,7 +436,10 @@ bool DenseDepthNodelet::lookupExtrinsic(const std::string& lidar_frame, const st
                    camera_frame.c_str(), stamp.toSec(), tf_timeout_.toSec(), e.what());
     return false;
   }
-  if (extrinsic_static_) extrinsic_cache_[key] = T_cam_lidar;
+  if (extrinsic_static_) {
+    if (extrinsic_cache_.size() >= 64) extrinsic_cache_.clear();  // frame ids come from messages: bounded
+    extrinsic_cache_[key] = T_cam_lidar;
+  }
   return true;
 }
 
@@ -464,6 +467,11 @@ void DenseDepthNodelet::processSet(const InputSet& in) {
   const StereoCamera camera = stage("camera_info", [&] {
     return listereo::rosio::stereoCameraFromInfos(*in.left_info, *in.right_info);
   });
+  for (const auto* info : {in.left_info.get(), in.right_info.get()}) {
+    const std::string note = listereo::rosio::distortionProblem(*info);
+    if (!note.empty() && distortion_noted_.size() < 64 && distortion_noted_.insert(info->header.frame_id).second)
+      NODELET_INFO("%s", note.c_str());  // once per frame id: image_pipeline's rectified topics all have it
+  }
   stage("image size", [&] {
     if (left.size() != camera.size || right.size() != camera.size)
       throw std::invalid_argument("left " + std::to_string(left.cols) + "x" + std::to_string(left.rows) + " and right " +
@@ -557,7 +565,9 @@ void DenseDepthNodelet::publish(const InputSet& in, const cv::Mat& left_bgr, con
   pub_stats_.publish(stats);
 
   std::lock_guard<std::mutex> lock(stats_mutex_);
-  last_latency_ms_ = (ros::Time::now() - header.stamp).toSec() * 1e3;  // left stamp -> all outputs out
+  // Left stamp -> all outputs out, in double: a stamp far from now (sec 4294967295) is beyond the
+  // range of ros::Duration, whose subtraction throws and lost the frame's stats.
+  last_latency_ms_ = (ros::Time::now().toSec() - header.stamp.toSec()) * 1e3;
   last_saturated_fraction_ = r.saturated_fraction;
   health_->published(last_latency_ms_ * 1e-3);
   ++frames_done_;

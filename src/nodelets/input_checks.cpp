@@ -32,6 +32,18 @@ std::string problemKey(const std::string& message) {
   return key;
 }
 
+bool ReportThrottle::admit(const std::string& stage, const std::string& key, double now, double period) {
+  const auto last = last_.find(key);
+  if (last != last_.end() && now - last->second < period) return false;
+  Window& w = stages_[stage];  // stages are the node's own names: a handful
+  if (!w.open || now - w.start >= period) w = Window{now, 0, true};
+  if (w.count >= per_stage_) return false;
+  ++w.count;
+  if (last_.size() >= 256) last_.clear();  // keys come from messages: keep the map bounded
+  last_[key] = now;
+  return true;
+}
+
 bool RepeatFilter::repeated(std::int64_t image_stamp_ns, std::int64_t lidar_stamp_ns) {
   const auto stamps = std::make_pair(image_stamp_ns, lidar_stamp_ns);
   if (last_ && *last_ == stamps) return true;

@@ -3,6 +3,7 @@
 /// frame ids before any tf lookup, sparse depth without a return, a set seen before.
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 
@@ -25,6 +26,27 @@ std::string sparseSizeProblem(const cv::Size& sparse, const cv::Size& camera);
 /// The kind of problem an error message reports, for throttling: the message without its digits,
 /// so that the same problem with other sizes or stamps is one kind, and two problems are two.
 std::string problemKey(const std::string& message);
+
+/// Decides which error reports reach the log. A key (problemKey) is reported at most once per
+/// period, and a stage at most `per_stage` times per period whatever its keys: keys are made from
+/// messages, so a new bad frame_id (or encoding) in every frame must not log every frame, while two
+/// different problems of one stage are both seen.
+class ReportThrottle {
+ public:
+  explicit ReportThrottle(int per_stage = 3) : per_stage_(per_stage) {}
+  /// True when a report of `key` in `stage` may be logged at `now` [s] (any monotonic clock).
+  bool admit(const std::string& stage, const std::string& key, double now, double period);
+
+ private:
+  struct Window {
+    double start = 0;
+    int count = 0;
+    bool open = false;
+  };
+  int per_stage_;
+  std::map<std::string, double> last_;     // key -> when it was last admitted [s]
+  std::map<std::string, Window> stages_;   // stage -> its current period
+};
 
 /// Remembers the stamps of the last processed set: a set republished with the same stamps (a
 /// driver's retransmission, a bag played twice in a row) is processed once.

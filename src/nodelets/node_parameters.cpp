@@ -39,13 +39,16 @@ class Reader {
       else error(name, *v, "must be an integer >= " + std::to_string(min) + note);
     }
   }
-  /// `positive`: > 0, otherwise any finite value (range checks of the pipeline keys come later).
-  void real(const std::string& name, double& out, bool positive, const std::string& unit) {
+  /// `positive`: > 0, otherwise any finite value (range checks of the pipeline keys come later);
+  /// at most `max` (durations: ros::Duration throws beyond 2^31 s, outside any check).
+  void real(const std::string& name, double& out, bool positive, const std::string& unit,
+            double max = std::numeric_limits<double>::max()) {
     if (const ParamValue* v = find(name)) {
       const bool numeric = v->type == ParamValue::Type::kInt || v->type == ParamValue::Type::kDouble;
       const double x = v->type == ParamValue::Type::kInt ? v->i : v->d;
-      if (numeric && std::isfinite(x) && (!positive || x > 0)) out = x;
-      else error(name, *v, std::string(positive ? "must be a number > 0" : "must be a finite number") + unit);
+      const std::string bound = max < std::numeric_limits<double>::max() ? " and <= " + number(max) : "";
+      if (numeric && std::isfinite(x) && (!positive || x > 0) && x <= max) out = x;
+      else error(name, *v, std::string(positive ? "must be a number > 0" : "must be a finite number") + bound + unit);
     }
   }
   void text(const std::string& name, std::string& out) {
@@ -117,6 +120,11 @@ std::string ParamValue::describe() const {
   return s.empty() ? "a value of another type" : s;
 }
 
+// [s]: a lookup that waits longer than a minute for a transform has lost the frame long before.
+constexpr double kMaxTfTimeout = 60.0;
+// [s]: every other duration; a day is beyond any use and far inside ros::Duration's 2^31 s.
+constexpr double kMaxDuration = 86400.0;
+
 ParameterReport checkNodeParameters(const ParamValues& given, unsigned cores) {
   ParameterReport report;
   NodeParameters& p = report.values;
@@ -135,7 +143,7 @@ ParameterReport checkNodeParameters(const ParamValues& given, unsigned cores) {
   });
   r.choice("lidar_input", p.lidar_input, {"cloud", "sparse_depth"});
   r.text("image_transport", p.image_transport);
-  r.real("tf_timeout", p.tf_timeout, false, " [s]");
+  r.real("tf_timeout", p.tf_timeout, false, " [s]", kMaxTfTimeout);
   r.boolean("static_extrinsic", p.static_extrinsic);
   r.integer("points_decimation", p.points_decimation, 1, " (1 = every pixel)");
   r.real("points_max_range", p.points_max_range, true, " [m]");
@@ -144,13 +152,13 @@ ParameterReport checkNodeParameters(const ParamValues& given, unsigned cores) {
   r.real("diagnostic_max_rate", p.health.max_rate, true, " [Hz]");
   r.real("diagnostic_warn_drop_ratio", p.health.warn_drop_ratio, true, "");
   r.real("diagnostic_error_drop_ratio", p.health.error_drop_ratio, true, "");
-  r.real("diagnostic_warn_latency", p.health.warn_latency, true, " [s]");
-  r.real("diagnostic_error_latency", p.health.error_latency, true, " [s]");
-  r.real("diagnostic_window", p.health.window, true, " [s]");
+  r.real("diagnostic_warn_latency", p.health.warn_latency, true, " [s]", kMaxDuration);
+  r.real("diagnostic_error_latency", p.health.error_latency, true, " [s]", kMaxDuration);
+  r.real("diagnostic_window", p.health.window, true, " [s]", kMaxDuration);
   r.boolean("online_adaptation", p.online_adaptation);
   r.integer("adaptation_period", p.adaptation_period, 1, " (1 = every synced frame)");
   r.integer("adaptation_threads", p.adaptation_threads, 1);
-  r.real("adaptation_save_period", p.adaptation_save_period, true, " [s]");
+  r.real("adaptation_save_period", p.adaptation_save_period, true, " [s]", kMaxDuration);
   r.text("adaptation_output", p.adaptation_output);
 
   for (const std::string& e : p.pipeline.problems()) report.errors.push_back("~" + e);

@@ -1,5 +1,6 @@
 #include "listereo/rosio/conversions.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -102,6 +103,11 @@ StereoCamera stereoCameraFromInfos(const sensor_msgs::CameraInfo& left, const se
     require(info->width <= kMaxSide && info->height <= kMaxSide,
             which + ": image size " + std::to_string(info->width) + "x" + std::to_string(info->height) +
                 " is larger than an image can be");
+    constexpr std::uint32_t kMinSide = StereoCamera::kMinImageSide;
+    require(info->width >= kMinSide && info->height >= kMinSide,
+            which + ": image size " + std::to_string(info->width) + "x" + std::to_string(info->height) +
+                " px is below the smallest the network runs on, " + std::to_string(kMinSide) + "x" +
+                std::to_string(kMinSide) + " px");
   }
   const cv::Size ls(static_cast<int>(left.width), static_cast<int>(left.height));
   const cv::Size rs(static_cast<int>(right.width), static_cast<int>(right.height));
@@ -111,6 +117,16 @@ StereoCamera stereoCameraFromInfos(const sensor_msgs::CameraInfo& left, const se
     throw std::invalid_argument(std::string("camera_info P matrices (left ") + left.header.frame_id + ", right " +
                                 right.header.frame_id + "): " + e.what());
   }
+}
+
+std::string distortionProblem(const sensor_msgs::CameraInfo& info) {
+  double largest = 0;
+  for (const double d : info.D) largest = std::max(largest, std::abs(d));
+  if (largest == 0) return "";
+  return "camera_info (frame " + info.header.frame_id + ") has non-zero distortion D (largest |D| " +
+         std::to_string(largest) + ", model \"" + info.distortion_model +
+         "\"): as image_pipeline does, the images are taken as rectified and only P is used; subscribe to "
+         "image_rect_color, not image_raw, or the depth will be wrong";
 }
 
 sensor_msgs::CameraInfo cameraInfoFromStereo(const StereoCamera& camera, bool right_camera,
@@ -216,15 +232,21 @@ PointBuffer pointBufferFromCloud(const sensor_msgs::PointCloud2& cloud) {
   b.x_offset = floatFieldOffset(cloud, "x");  // also ensures point_step >= 4
   b.y_offset = floatFieldOffset(cloud, "y");
   b.z_offset = floatFieldOffset(cloud, "z");
-  const std::uint64_t row_bytes = std::uint64_t{cloud.width} * cloud.point_step;
-  require(cloud.height <= 1 || cloud.row_step == row_bytes,
-          name + ": rows are padded: row_step " + std::to_string(cloud.row_step) + " != width*point_step = " +
-              std::to_string(row_bytes) + ", not supported");
+  // The data first: a header that claims more points than the message holds (width = height = 2^30,
+  // row_step 0) is that, whatever its row_step says.
   const std::uint64_t held = cloud.data.size() / cloud.point_step;
   require(count <= held, name + ": data has " + std::to_string(cloud.data.size()) + " bytes, " + std::to_string(held) +
                              " points of point_step " + std::to_string(cloud.point_step) + ", but width*height = " +
                              std::to_string(cloud.width) + "*" + std::to_string(cloud.height) + " = " +
                              std::to_string(count) + " points");
+  const std::uint64_t row_bytes = std::uint64_t{cloud.width} * cloud.point_step;
+  require(cloud.height <= 1 || cloud.row_step == row_bytes,
+          name + (cloud.row_step < row_bytes ? ": row_step " + std::to_string(cloud.row_step) +
+                                                   " is less than width*point_step = " + std::to_string(row_bytes) +
+                                                   " (rows would overlap)"
+                                             : ": rows are padded: row_step " + std::to_string(cloud.row_step) +
+                                                   " != width*point_step = " + std::to_string(row_bytes) +
+                                                   ", not supported"));
   b.count = static_cast<std::size_t>(count);
   for (const char* intensity : {"intensity", "i"}) {
     const sensor_msgs::PointField* f = findField(cloud, intensity);

@@ -54,7 +54,10 @@ TEST(PipelineOptions, ReadsEveryKeyAndNamesWhatIsWrong) {
 
   EXPECT_NE(errorOf("min_range: 50\nmax_range: 10\n").find("min_range = 50 and max_range = 10 [m]: min_range must be less"),
             std::string::npos);
-  EXPECT_NE(errorOf("queue_size: -5\n").find("queue_size = -5: must be >= 1"), std::string::npos);
+  EXPECT_NE(errorOf("queue_size: -5\n").find("queue_size = -5: must be 1 to 100"), std::string::npos);
+  // Bounded: a huge queue grew the node's memory by gigabytes while one input was missing.
+  EXPECT_NE(errorOf("queue_size: 2000000000\n").find("queue_size = 2000000000: must be 1 to 100"), std::string::npos);
+  EXPECT_EQ(errorOf("queue_size: 100\n"), "");
   EXPECT_NE(errorOf("queue_size: ten\n").find("queue_size = 'ten' is not an integer"), std::string::npos);
   EXPECT_NE(errorOf("approximate_sync: maybe\n").find("approximate_sync = 'maybe' is not true or false"),
             std::string::npos);

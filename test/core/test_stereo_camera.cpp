@@ -90,3 +90,26 @@ TEST(StereoCamera, RejectsSwappedCameras) {
   EXPECT_THROW(StereoCamera::fromProjections(rosP(700, 600, 180, 0), rosP(700, 600, 180, 0), kSize, kSize),
                std::invalid_argument);
 }
+
+// #31: a 1x1 pair passed every check and crashed the network; fx = 1e300 was accepted silently.
+TEST(StereoCamera, RejectsTinyImagesAndImplausibleFocalLengthsOrBaselines) {
+  const auto whyNot = [](const ProjectionMatrix& l, const ProjectionMatrix& r, cv::Size size) -> std::string {
+    try {
+      StereoCamera::fromProjections(l, r, size, size);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  const ProjectionMatrix l = rosP(700, 8, 8, 0), r = rosP(700, 8, 8, -700 * 0.54);
+  EXPECT_NE(whyNot(l, r, {1, 1}).find("image size 1x1 px is below the smallest the network runs on, 16x16 px"),
+            std::string::npos);
+  EXPECT_NE(whyNot(l, r, {8, 8}).find("below the smallest"), std::string::npos);
+  EXPECT_NE(whyNot(l, r, {16, 15}).find("below the smallest"), std::string::npos);
+  EXPECT_EQ(whyNot(l, r, {16, 16}), "");
+  EXPECT_NE(whyNot(rosP(1e300, 600, 180, 0), rosP(1e300, 600, 180, -1e300 * 0.54), kSize).find("not a camera"),
+            std::string::npos);
+  EXPECT_EQ(whyNot(rosP(1e6, 600, 180, 0), rosP(1e6, 600, 180, -1e6 * 0.54), kSize), "");
+  EXPECT_NE(whyNot(rosP(700, 600, 180, 0), rosP(700, 600, 180, -700 * 500.0), kSize).find("not a stereo camera"),
+            std::string::npos);
+}

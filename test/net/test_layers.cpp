@@ -200,6 +200,20 @@ TEST(CorrelationLayer, ChannelsLastFeaturesGiveTheSameChannelsLastVolume) {
   EXPECT_TRUE(torch::allclose(nhwc, nchw, 1e-5, 1e-6));
 }
 
+// An image of 8x8 px or less gives 1x1 features: such a tensor is contiguous in both layouts and
+// reports ChannelsLast, and the layer's layout branch called itself until the stack overflowed.
+TEST(CorrelationLayer, FeaturesContiguousInBothLayoutsDoNotRecurse) {
+  torch::manual_seed(5);
+  CorrelationLayer corr(3);
+  for (const auto& shape : {std::vector<int64_t>{1, 8, 1, 1}, {2, 8, 1, 1}, {1, 1, 4, 6}, {1, 8, 1, 7}}) {
+    const torch::Tensor l = torch::randn(shape).contiguous(torch::MemoryFormat::ChannelsLast);
+    const torch::Tensor r = torch::randn(shape).contiguous(torch::MemoryFormat::ChannelsLast);
+    const torch::Tensor volume = corr->forward(l, r);
+    EXPECT_TRUE(torch::allclose(volume, corr->forward(l.contiguous(), r.contiguous()), 1e-5, 1e-6));
+    EXPECT_EQ(volume.size(1), 4);
+  }
+}
+
 // The ops between the convolutions of the forward keep NHWC inputs NHWC (else each convolution after
 // them would reorder its input back): what README's "Performance: layout, precision, threads" states.
 TEST(ChannelsLast, EveryOpBetweenTheConvolutionsKeepsIt) {

@@ -78,6 +78,18 @@ TEST(LiStereoNet, AnyInputSizeIsPaddedAndCroppedBack) {
     SCOPED_TRACE(std::to_string(h) + "x" + std::to_string(w));
     expectShapes(run(net, 1, h, w), c, 1, h, w);
   }
+  // Channels-last, as the Engine runs it: 1x1 features at 8x8 px and less crashed the correlation.
+  torch::NoGradGuard no_grad;
+  net->eval();
+  for (const int64_t side : {1, 8, 16}) {
+    SCOPED_TRACE("channels-last " + std::to_string(side));
+    const auto cl = torch::MemoryFormat::ChannelsLast;
+    const NetOutput o = net->forward(torch::rand({1, 3, side, side}).contiguous(cl),
+                                     torch::rand({1, 3, side, side}).contiguous(cl),
+                                     torch::zeros({1, 1, side, side}).contiguous(cl), 388.8);
+    EXPECT_EQ(o.depth.size(2), side);
+    EXPECT_TRUE(torch::isfinite(o.depth).all().item<bool>());
+  }
 }
 
 TEST(LiStereoNet, LiMonoHasNoRightBranchAndIgnoresTheRightImage) {

@@ -219,6 +219,22 @@ std::deque<rosgraph_msgs::Log> DenseDepthNodeTest::logs_;
 
 }  // namespace
 
+namespace {
+// Both images `side` x `side` px (their top-left corner) and camera_infos that say so.
+void shrink(InputMsgs& m, int side) {
+  for (sensor_msgs::Image* image : {&m.left, &m.right}) {
+    const std::uint32_t pixel = image->step / image->width;
+    std::vector<std::uint8_t> data;
+    for (int r = 0; r < side; ++r)
+      data.insert(data.end(), image->data.begin() + r * image->step, image->data.begin() + r * image->step + side * pixel);
+    image->width = image->height = static_cast<std::uint32_t>(side);
+    image->step = side * pixel;
+    image->data = data;
+  }
+  for (sensor_msgs::CameraInfo* info : {&m.left_info, &m.right_info}) info->width = info->height = side;
+}
+}  // namespace
+
 // Runs first (gtest keeps declaration order): nothing subscribes to an output yet.
 TEST_F(DenseDepthNodeTest, LazySubscription) {
   // Let the node come up and connect to our publishers if it (wrongly) would.
@@ -422,8 +438,9 @@ TEST_F(DenseDepthNodeTest, BadInputMatrix) {
          m.cloud.row_step = 0;
          m.cloud.data.resize(64);
        },
-       "cloud: PointCloud2 (frame " + std::string(names::kVeloFrame) + "): rows are padded: row_step 0 != "
-           "width*point_step = " + std::to_string((std::uint64_t{1} << 30) * good_.cloud.point_step)},
+       "cloud: PointCloud2 (frame " + std::string(names::kVeloFrame) + "): data has 64 bytes, " +
+           std::to_string(64 / good_.cloud.point_step) + " points of point_step " +
+           std::to_string(good_.cloud.point_step) + ", but width*height = 1073741824*1073741824"},
       {"cloud of one row claiming 2^30 points",
        [](InputMsgs& m) {
          m.cloud.width = 1u << 30;
@@ -453,6 +470,16 @@ TEST_F(DenseDepthNodeTest, BadInputMatrix) {
       {"missing tf", [](InputMsgs& m) { m.cloud.header.frame_id = "lidar_without_tf"; },
        "no transform lidar_without_tf -> " + std::string(names::kLeftFrame)},
       {"missing right camera_info", [](InputMsgs&) {}, "; missing: right camera_info (check the remappings", true},
+      // #31 item 1: a 1x1 pair passed every check and the node died in the correlation layer (SIGSEGV).
+      {"1x1 stereo pair", [](InputMsgs& m) { shrink(m, 1); },
+       "camera_info: left camera_info (frame " + std::string(names::kLeftFrame) +
+           "): image size 1x1 px is below the smallest the network runs on, 16x16 px"},
+      {"8x8 stereo pair", [](InputMsgs& m) { shrink(m, 8); }, "image size 8x8 px is below the smallest"},
+      {"camera_info with a focal length of 1e300 px",
+       [](InputMsgs& m) {
+         for (auto* info : {&m.left_info, &m.right_info}) info->P[0] = info->P[5] = 1e300;
+       },
+       "px is above 1000000 px: not a camera"},
       {"camera_info with zero focal length",
        [](InputMsgs& m) {
          for (auto* info : {&m.left_info, &m.right_info}) info->P[0] = info->P[5] = 0;
@@ -609,7 +636,7 @@ TEST_F(DenseDepthNodeTest, StartUpParametersAreCheckedAndThreadsBounded) {
                            "invalid parameter ~lidar_input = \"velodyne\" (a string): must be one of cloud, sparse_depth",
                            "invalid parameter ~min_range = 50 and max_range = 10 [m]: min_range must be less than max_range",
                            "invalid parameter ~points_decimation = 0: must be an integer >= 1",
-                           "invalid parameter ~queue_size = -5: must be >= 1", "unknown parameter ~queue_sise = 5"})
+                           "invalid parameter ~queue_size = -5: must be 1 to 100", "unknown parameter ~queue_sise = 5"})
     EXPECT_TRUE(capture.has(text)) << text;
 
   const std::string many = "/params_test/many_threads";
@@ -680,6 +707,21 @@ TEST_F(DenseDepthNodeTest, OnlineAdaptationStepsAreReportedAndSavedAtShutdown) {
   }
   EXPECT_TRUE(std::ifstream(out).good()) << "no adapted weights at " << out;
   std::remove(out.c_str());
+}
+
+// #31 item 10: the latency of a set stamped at sec 4294967295 was a ros::Duration out of range, which
+// threw after the outputs and lost the frame's stats. Last: the stamps of later sets would be older.
+TEST_F(DenseDepthNodeTest, ASetStampedAtTheEndOfTimeKeepsItsStats) {
+  const ros::Time t(4294967295u, 0);
+  std::atomic<int> stats{0};
+  auto sub = nh_->subscribe<FusionStats>("/listereo/stats", 10, [&](const listereo::FusionStatsConstPtr& m) {
+    if (m->header.stamp == t) ++stats;
+  });
+  ASSERT_TRUE(inputsSubscribedWithTf());
+  const ros::Time since = ros::Time::now();
+  publish(good_, t);
+  EXPECT_TRUE(waitFor([&] { return stats.load() == 1; })) << "no stats for the set at sec 4294967295";
+  EXPECT_FALSE(reported("out of dual 32-bit range", since));
 }
 
 int main(int argc, char** argv) {

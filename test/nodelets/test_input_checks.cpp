@@ -36,6 +36,28 @@ TEST(InputChecks, ProblemKeysIgnoreNumbersButNotTheProblem) {
   EXPECT_NE(problemKey("cloud: data has 64 bytes"), problemKey("cloud: rows are padded: row_step 0"));
 }
 
+TEST(ReportThrottle, ANewBadFrameIdPerFrameIsNotLoggedEveryFrame) {
+  ReportThrottle t(3);
+  int logged = 0;
+  // 10 Hz for 5 s, a different bad frame_id in every frame: one stage, 50 keys.
+  for (int i = 0; i < 50; ++i) {
+    const std::string message = "cloud frame_id \"/velo_" + std::string(1, static_cast<char>('a' + i % 26)) +
+                                std::string(1, static_cast<char>('a' + i / 26)) + "\" starts with '/'";
+    logged += t.admit("frame_id", problemKey(message), 0.1 * i, 5.0);
+  }
+  EXPECT_EQ(logged, 3);  // the stage's budget for the period
+  EXPECT_TRUE(t.admit("frame_id", problemKey("cloud frame_id \"/zz\""), 5.0, 5.0));  // the next period
+}
+
+TEST(ReportThrottle, TwoProblemsOfOneStageAreBothSeenAndARepeatIsThrottled) {
+  ReportThrottle t(3);
+  EXPECT_TRUE(t.admit("cloud", "cloud: data has  bytes", 0.0, 5.0));
+  EXPECT_TRUE(t.admit("cloud", "cloud: rows are padded", 0.1, 5.0));
+  EXPECT_FALSE(t.admit("cloud", "cloud: data has  bytes", 0.2, 5.0));
+  EXPECT_TRUE(t.admit("tf", "tf", 0.3, 5.0));  // another stage has its own budget
+  EXPECT_TRUE(t.admit("cloud", "cloud: data has  bytes", 5.1, 5.0));
+}
+
 TEST(InputChecks, ASetWithTheSameStampsIsProcessedOnce) {
   RepeatFilter f;
   EXPECT_FALSE(f.repeated(100, 98));

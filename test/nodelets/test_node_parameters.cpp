@@ -81,11 +81,21 @@ TEST(NodeParameters, UnknownEnumValuesAndBadRangesAreRefused) {
   EXPECT_EQ(about(r.errors, "max_range"), "~min_range = 50 and max_range = 10 [m]: min_range must be less than "
                                           "max_range (every LiDAR return would be dropped)");
   EXPECT_EQ(about(r.errors, "points_decimation"), "~points_decimation = 0: must be an integer >= 1 (1 = every pixel)");
-  EXPECT_EQ(about(r.errors, "queue_size"), "~queue_size = -5: must be >= 1");
+  EXPECT_EQ(about(r.errors, "queue_size").rfind("~queue_size = -5: must be 1 to 100", 0), 0u);
   EXPECT_EQ(about(r.errors, "max_interval"), "~max_interval = -0.1 [s]: must be >= 0 (0 = unbounded)");
   EXPECT_EQ(about(r.errors, "mask_above_scan_margin"), "~mask_above_scan_margin = -1 [px]: must be >= 0");
   EXPECT_EQ(r.errors.size(), 6u);
   EXPECT_FALSE(checkNodeParameters({{"tf_timeout", ParamValue::of(-1.0)}}, 8).ok());
+  EXPECT_FALSE(checkNodeParameters({{"queue_size", ParamValue::of(2000000000)}}, 8).ok());
+  // Durations beyond what ros::Duration holds threw from its constructor, after every check had passed.
+  const ParameterReport huge = checkNodeParameters({{"tf_timeout", ParamValue::of(1e10)},
+                                                    {"diagnostic_window", ParamValue::of(1e10)},
+                                                    {"adaptation_save_period", ParamValue::of(1e300)}},
+                                                   8);
+  EXPECT_EQ(about(huge.errors, "tf_timeout"), "~tf_timeout = 1e+10: must be a finite number and <= 60 [s]");
+  EXPECT_EQ(about(huge.errors, "diagnostic_window"), "~diagnostic_window = 1e+10: must be a number > 0 and <= 86400 [s]");
+  EXPECT_EQ(huge.errors.size(), 3u);
+  EXPECT_TRUE(checkNodeParameters({{"tf_timeout", ParamValue::of(60.0)}}, 8).ok());
   EXPECT_FALSE(checkNodeParameters({{"diagnostic_min_rate", ParamValue::of(30.0)}}, 8).ok());
 }
 
@@ -143,7 +153,7 @@ TEST(NodeParameters, OnlineAdaptationParameters) {
   EXPECT_EQ(about(bad.errors, "adaptation_period"),
             "~adaptation_period = 0: must be an integer >= 1 (1 = every synced frame)");
   EXPECT_EQ(about(bad.errors, "adaptation_threads"), "~adaptation_threads = \"two\" (a string): must be an integer >= 1");
-  EXPECT_EQ(about(bad.errors, "adaptation_save_period"), "~adaptation_save_period = 0: must be a number > 0 [s]");
+  EXPECT_EQ(about(bad.errors, "adaptation_save_period"), "~adaptation_save_period = 0: must be a number > 0 and <= 86400 [s]");
   EXPECT_EQ(about(bad.errors, "online_adaptation"), "~online_adaptation = 1: must be true or false");
   const ParameterReport same = checkNodeParameters(
       {{"model", ParamValue::of("/m.pt")}, {"adaptation_output", ParamValue::of("/m.pt")}}, 8);

@@ -173,7 +173,16 @@ TEST(MessageFuzz, WrappingCloudHeaderIsRefused) {
   c.row_step = 0;
   c.data.resize(64);
   const std::string msg = test::errorOf([&] { pointBufferFromCloud(c); });
-  EXPECT_NE(msg.find("row_step 0 != width*point_step = 17179869184"), std::string::npos) << msg;
+  // The data check comes first: the header claims 2^60 points whatever its row_step says.
+  EXPECT_NE(msg.find("data has 64 bytes, 4 points of point_step 16, but width*height = 1073741824*1073741824"),
+            std::string::npos)
+      << msg;
+  c.height = 2;
+  c.width = 2;
+  c.data.resize(2 * 2 * 16);
+  EXPECT_NE(test::errorOf([&] { pointBufferFromCloud(c); }).find("row_step 0 is less than width*point_step = 32"),
+            std::string::npos);
+  c.width = 1u << 30;
   c.row_step = 0;
   c.height = 1;  // row_step is not compared for one row: the data check must hold alone
   const std::string one_row = test::errorOf([&] { pointBufferFromCloud(c); });
@@ -202,4 +211,53 @@ TEST(MessageFuzz, WrappingImageHeaderIsRefused) {
   m.height = 0x80000000u / 2;  // step*height = 2^61, in 64 bits
   const std::string msg = test::errorOf([&] { colorImageFromMsg(m); });
   EXPECT_NE(msg.find("data has 64 bytes, expected step*height = 2305843009213693952"), std::string::npos) << msg;
+}
+
+// Tiny and degenerate image sizes through the node's checks (#31 item 1: a 1x1 pair passed them all
+// and crashed the network): every pair is either refused with the reason or at least
+// StereoCamera::kMinImageSide on each side, and its images then convert and project.
+TEST(MessageFuzz, TinyAndDegenerateImageSizesAreRefusedBelowTheMinimum) {
+  const StereoLidarRig rig = test::smallRig();
+  const std::vector<std::pair<std::uint32_t, std::uint32_t>> extra = {{1, 4000}, {4000, 1}, {16, 15}, {15, 16},
+                                                                     {16, 4000}, {0, 16}, {16, 0}};
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> sizes = extra;
+  for (std::uint32_t w = 0; w <= 20; ++w)
+    for (std::uint32_t h = 0; h <= 20; ++h) sizes.emplace_back(w, h);
+  int refused = 0, accepted_pairs = 0;
+  for (const auto& [w, h] : sizes) {
+    SCOPED_TRACE(std::to_string(w) + "x" + std::to_string(h));
+    StereoCamera camera = rig.camera;
+    camera.size = cv::Size(static_cast<int>(w), static_cast<int>(h));
+    sensor_msgs::CameraInfo left = cameraInfoFromStereo(camera, false, {}), right = cameraInfoFromStereo(camera, true, {});
+    left.width = right.width = w;
+    left.height = right.height = h;
+    sensor_msgs::Image image;
+    image.encoding = "bgr8";
+    image.width = w;
+    image.height = h;
+    image.step = 3 * w;
+    image.data.assign(std::size_t{image.step} * h, 128);
+    StereoCamera checked;
+    try {
+      checked = stereoCameraFromInfos(left, right);
+    } catch (const std::invalid_argument& e) {
+      ++refused;
+      const std::string m = e.what();
+      EXPECT_TRUE(w < 16 || h < 16) << m;
+      EXPECT_TRUE(m.find("no image size") != std::string::npos || m.find("below the smallest") != std::string::npos)
+          << m;
+      continue;
+    }
+    ++accepted_pairs;
+    EXPECT_GE(checked.size.width, StereoCamera::kMinImageSide);
+    EXPECT_GE(checked.size.height, StereoCamera::kMinImageSide);
+    EXPECT_EQ(colorImageFromMsg(image).size(), checked.size);
+    SparseDepth sparse;
+    const std::vector<float> xyz = {5.f, 0.f, 0.f, 1.f, 10.f, 1.f, 0.5f, 1.f};
+    const sensor_msgs::PointCloud2 cloud = cloudFromLidarScan(LidarScan{xyz, {}}, {});
+    const PointBuffer points = pointBufferFromCloud(cloud);
+    EXPECT_NO_THROW(projectToSparseDepth(points, rig.T_cam_lidar, checked, {}, sparse));
+  }
+  EXPECT_EQ(accepted_pairs, 5 * 5 + 1);  // 16..20 squared, and 16x4000
+  EXPECT_EQ(refused, static_cast<int>(sizes.size()) - accepted_pairs);
 }

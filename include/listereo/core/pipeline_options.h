@@ -17,11 +17,15 @@
 
 namespace listereo {
 
+/// Upper bound of SyncOptions::queue_size: 10 s of a 10 Hz sensor. Each kept message is an image or a
+/// scan of megabytes, per input and per subscriber queue: 100 is about 1.5 GB at KITTI's size.
+constexpr int kMaxQueueSize = 100;
+
 /// How the five inputs are matched in time (message_filters, as image_pipeline); the ROS layer's
 /// SyncPolicy is built from it.
 struct SyncOptions {
   bool approximate = true;   ///< ApproximateTime; false: ExactTime (identical stamps)
-  int queue_size = 10;       ///< messages kept per input while waiting for a match
+  int queue_size = 10;       ///< messages kept per input while waiting for a match, 1 to kMaxQueueSize
   double max_interval = 0.05;  ///< [s] ApproximateTime: largest stamp spread of one set; 0 = unbounded
 };
 

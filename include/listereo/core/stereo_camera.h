@@ -27,9 +27,19 @@ struct StereoCamera {
   /// Zero for ROS CameraInfo, whose left P has P(0,3) = 0.
   Eigen::Vector3d left_offset = Eigen::Vector3d::Zero();
 
+  /// Smallest image side accepted [px]: two cells of the network's 1/8 features, so that its
+  /// convolutions there see a neighbour (8x8 px or less gave 1x1 features and crashed the node).
+  static constexpr int kMinImageSide = 16;
+  /// Largest focal length accepted [px]: a 1242-px-wide image at 1e6 px spans 0.07 degrees; larger
+  /// values are a unit mix-up or a corrupt camera_info, and their f*B overflows the depth maths.
+  static constexpr double kMaxFocalLength = 1e6;
+  /// Largest baseline accepted [m]: a rig wider than this is not a stereo camera.
+  static constexpr double kMaxBaseline = 100.0;
+
   /// @throws std::invalid_argument when the pair is not rectified (different fy, cy or
-  ///         rotation rows), a focal length is not positive, the sizes differ or are empty,
-  ///         or the right camera is not to the right of the left one.
+  ///         rotation rows), a focal length is not positive or above kMaxFocalLength, the sizes
+  ///         differ or a side is below kMinImageSide, or the right camera is not to the right of the
+  ///         left one (or farther than kMaxBaseline).
   static StereoCamera fromProjections(const ProjectionMatrix& P_left, const ProjectionMatrix& P_right,
                                       const cv::Size& left_size, const cv::Size& right_size);
 

@@ -3,7 +3,10 @@
 /// ModelConfig the network was built from, and metadata. One torch::serialize archive per file,
 /// serialised in memory and then written atomically (checked writes, fsync, rename), so a crash or
 /// a full disk never leaves a half-written checkpoint. A digest covers every tensor (the optimizer
-/// state included) and the metadata; a file that does not match it is refused.
+/// state included) and the metadata; a file that does not match it is refused. Before LibTorch
+/// reads a file, every entry is checked to be one this package writes, with no code in it
+/// (archive_code_check.h): loading a model file never runs code from it. The digest detects
+/// corruption, not tampering: it is not a signature.
 
 #include <cstdint>
 #include <stdexcept>

@@ -30,8 +30,13 @@ ProjectionMatrix projectionFromCameraInfo(const sensor_msgs::CameraInfo& info);
 
 /// The rectified pair from the two camera_info messages (P and width/height, as
 /// stereo_image_proc uses them; K, R, D describe the unrectified cameras and are ignored).
-/// @throws std::invalid_argument when a size is zero or the pair is not rectified.
+/// @throws std::invalid_argument when a size is below StereoCamera::kMinImageSide, a focal length is
+/// not plausible, or the pair is not rectified.
 StereoCamera stereoCameraFromInfos(const sensor_msgs::CameraInfo& left, const sensor_msgs::CameraInfo& right);
+
+/// Empty, or a note that `info` has a non-zero D: normal for image_pipeline's rectified topics (they
+/// keep the raw camera's camera_info), wrong if the images are raw; said once, not per frame.
+std::string distortionProblem(const sensor_msgs::CameraInfo& info);
 
 /// camera_info of one camera of a rectified pair in the ROS convention: K from fx, fy, cx, cy
 /// (right cx = cx - doffs), R = I, D = 5 zeros (plumb_bob), P = K [I | t] with t = 0 for the
