@@ -2,13 +2,15 @@
 # baselines/: SGBM, the stereo-only method LiStereo is scored against; the LiDAR-only fills (nearest, IP-Basic) are in
 # core, since the network's fill fusion uses them too.
 listereo_layer_library(listereo_eval evaluator.cpp report.cpp baseline_methods.cpp listereo_method.cpp
-  baselines/sgbm_stereo.cpp)
+  baselines/sgbm_stereo.cpp baselines/classical_fusion.cpp)
 target_link_libraries(listereo_eval PUBLIC listereo_core listereo_net PRIVATE nlohmann_json::nlohmann_json)
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_eval_baselines ${PROJECT_SOURCE_DIR}/test/eval/test_baselines.cpp)
   target_link_libraries(test_eval_baselines listereo_eval gtest_main)
   target_compile_definitions(test_eval_baselines PRIVATE LISTEREO_TEST_DATA="${LISTEREO_DATA_DIR}")
+  catkin_add_gtest(test_eval_baselines_fusion ${PROJECT_SOURCE_DIR}/test/eval/test_baselines_fusion.cpp)
+  target_link_libraries(test_eval_baselines_fusion listereo_eval gtest_main)
   catkin_add_gtest(test_eval_evaluator ${PROJECT_SOURCE_DIR}/test/eval/test_evaluator.cpp)
   target_link_libraries(test_eval_evaluator listereo_eval gtest_main nlohmann_json::nlohmann_json)
   target_compile_definitions(test_eval_evaluator PRIVATE LISTEREO_TEST_DATA="${LISTEREO_DATA_DIR}")

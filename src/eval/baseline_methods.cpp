@@ -4,6 +4,7 @@
 
 #include "listereo/core/ip_basic.h"
 #include "listereo/core/nearest_fill.h"
+#include "listereo/eval/baselines/classical_fusion.h"
 #include "listereo/eval/baselines/sgbm_stereo.h"
 #include "listereo/eval/depth_method.h"
 
@@ -23,6 +24,8 @@ class FunctionMethod : public DepthMethod {
   std::string name_, description_;
   std::function<cv::Mat(const MethodInput&)> fn_;
 };
+
+cv::Mat sgbmHh(const MethodInput& in) { return sgbmStereo(in.left, in.right, in.camera, sgbmHhOptions()).depth; }
 
 struct BaselineSpec {
   const char* name;
@@ -44,6 +47,16 @@ const std::vector<BaselineSpec>& specs() {
        }},
       {"sgbm", "stereo only: OpenCV StereoSGBM 3-way, 192 disparities, 5x5 blocks, depth = f*B/d",
        [](const MethodInput& in) { return sgbmStereo(in.left, in.right, in.camera).depth; }},
+      {"sgbm_hh", "stereo only: OpenCV StereoSGBM MODE_HH, 128 disparities, 5x5 blocks, P1 = 8*3*25, P2 = 32*3*25, "
+                  "disp12MaxDiff 1, uniqueness 10, speckle 100/2, preFilterCap 63, depth = f*B/d capped at 100 m",
+       [](const MethodInput& in) { return sgbmHh(in); }},
+      {"fusion_range", "stereo + LiDAR, classical: sgbm_hh's depth where SGBM is valid and ip_basic's is beyond 30 m, "
+                       "ip_basic elsewhere",
+       [](const MethodInput& in) { return fusionRange(sgbmHh(in), ipBasicComplete(in.sparse)); }},
+      {"fusion_disagree", "stereo + LiDAR, classical: sgbm_hh's depth where SGBM is valid, the pixel is more than 2 px "
+                          "from the nearest input return and the two differ by more than 15 % of ip_basic's depth, "
+                          "ip_basic elsewhere",
+       [](const MethodInput& in) { return fusionDisagree(sgbmHh(in), ipBasicComplete(in.sparse), in.sparse); }},
   };
   return s;
 }

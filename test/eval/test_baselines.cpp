@@ -90,22 +90,30 @@ TEST(IpBasic, NearerReturnWinsAtAnEdge) {
   EXPECT_NEAR(ipBasicComplete(sparse, opt).at<float>(4, 4), 5.f, 0.5f);
 }
 
-TEST(Sgbm, RecoversAKnownShiftOnTexture) {
+namespace {
+
+// Random texture and its copy shifted by `shift` px: right(x) = left(x + shift), disparity `shift` everywhere.
+struct ShiftedPair {
+  cv::Mat left, right;
+  StereoCamera camera;
+};
+ShiftedPair shiftedTexture(int shift) {
   std::mt19937 rng(7);
   cv::Mat tex(120, 300, CV_8UC1);
   for (auto it = tex.begin<uchar>(); it != tex.end<uchar>(); ++it) *it = static_cast<uchar>(rng() % 256);
-  cv::Mat left, right;
-  cv::cvtColor(tex, left, cv::COLOR_GRAY2BGR);
-  right = cv::Mat::zeros(left.size(), left.type());
-  const int shift = 20;  // right(x) = left(x + 20): disparity 20 px everywhere
-  left(cv::Rect(shift, 0, left.cols - shift, left.rows)).copyTo(right(cv::Rect(0, 0, left.cols - shift, left.rows)));
-  StereoCamera cam;
-  cam.fx = cam.fy = 500;
-  cam.baseline = 0.5;
-  cam.size = left.size();
-  SgbmOptions opt;
-  opt.num_disparities = 64;
-  const StereoResult r = sgbmStereo(left, right, cam, opt);
+  ShiftedPair p;
+  cv::cvtColor(tex, p.left, cv::COLOR_GRAY2BGR);
+  p.right = cv::Mat::zeros(p.left.size(), p.left.type());
+  p.left(cv::Rect(shift, 0, p.left.cols - shift, p.left.rows)).copyTo(p.right(cv::Rect(0, 0, p.left.cols - shift, p.left.rows)));
+  p.camera.fx = p.camera.fy = 500;
+  p.camera.baseline = 0.5;
+  p.camera.size = p.left.size();
+  return p;
+}
+
+// The disparity is `shift` in the central window (at least 90 % valid, 95 % of those within 1 px) and the
+// depth f*B/d there.
+void expectShiftRecovered(const StereoResult& r, int shift) {
   int good = 0, valid = 0;
   for (int y = 10; y < 110; ++y)
     for (int x = 80; x < 280; ++x) {
@@ -117,10 +125,38 @@ TEST(Sgbm, RecoversAKnownShiftOnTexture) {
     }
   EXPECT_GT(valid, 0.9 * 100 * 200);
   EXPECT_GT(good, 0.95 * valid);
+}
+
+}  // namespace
+
+TEST(Sgbm, RecoversAKnownShiftOnTexture) {
+  const ShiftedPair p = shiftedTexture(20);
+  SgbmOptions opt;
+  opt.num_disparities = 64;
+  expectShiftRecovered(sgbmStereo(p.left, p.right, p.camera, opt), 20);
   opt.max_depth = 10.0;  // 12.5 m everywhere: capped
   double max_depth = 0;
-  cv::minMaxLoc(sgbmStereo(left, right, cam, opt).depth, nullptr, &max_depth);
+  cv::minMaxLoc(sgbmStereo(p.left, p.right, p.camera, opt).depth, nullptr, &max_depth);
   EXPECT_DOUBLE_EQ(max_depth, 10.0);
+}
+
+TEST(Sgbm, TheHhConfigurationIsIssue33sAndRecoversAKnownShift) {
+  const SgbmOptions hh = sgbmHhOptions();
+  EXPECT_EQ(hh.mode, SgbmMode::FullHH);
+  EXPECT_EQ(hh.num_disparities, 128);
+  EXPECT_EQ(hh.block_size, 5);
+  EXPECT_EQ(hh.p1_per_pixel * 3 * hh.block_size * hh.block_size, 8 * 3 * 25);
+  EXPECT_EQ(hh.p2_per_pixel * 3 * hh.block_size * hh.block_size, 32 * 3 * 25);
+  EXPECT_EQ(hh.disp12_max_diff, 1);
+  EXPECT_EQ(hh.uniqueness_ratio, 10);
+  EXPECT_EQ(hh.speckle_window, 100);
+  EXPECT_EQ(hh.speckle_range, 2);
+  EXPECT_EQ(hh.pre_filter_cap, 63);
+  const ShiftedPair p = shiftedTexture(20);
+  const StereoResult r = sgbmStereo(p.left, p.right, p.camera, hh);
+  expectShiftRecovered(r, 20);
+  // 128 disparities: the left 128 columns have no match (OpenCV marks them invalid), 64 would leave 64.
+  EXPECT_EQ(cv::countNonZero(r.disparity.colRange(0, 127)), 0);
 }
 
 TEST(Baselines, RealKittiFrameWithHeldOutLidar) {

@@ -31,7 +31,8 @@ class DepthMethod {
 };
 
 /// The built-in classical methods by name: "nearest" (nearest-neighbour fill), "ip_basic"
-/// (IP-Basic fast with extrapolation), "ip_basic_noextrap", "sgbm" (stereo only).
+/// (IP-Basic fast with extrapolation), "ip_basic_noextrap", "sgbm" and "sgbm_hh" (stereo only), and the
+/// classical fusions "fusion_range" and "fusion_disagree" (baselines/classical_fusion.h).
 /// @throws std::invalid_argument for an unknown name, listing the known ones.
 std::unique_ptr<DepthMethod> makeBaseline(const std::string& name);
 std::vector<std::string> baselineNames();

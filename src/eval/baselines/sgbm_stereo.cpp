@@ -7,6 +7,33 @@
 #include "listereo/core/depth_conversions.h"
 
 namespace listereo::eval {
+namespace {
+
+int openCvMode(SgbmMode m) {
+  switch (m) {
+    case SgbmMode::ThreeWay: return cv::StereoSGBM::MODE_SGBM_3WAY;
+    case SgbmMode::FivePath: return cv::StereoSGBM::MODE_SGBM;
+    case SgbmMode::FullHH: return cv::StereoSGBM::MODE_HH;
+  }
+  throw std::invalid_argument("sgbmStereo: unknown mode");
+}
+
+}  // namespace
+
+SgbmOptions sgbmHhOptions() {
+  SgbmOptions o;
+  o.mode = SgbmMode::FullHH;
+  o.num_disparities = 128;
+  o.block_size = 5;
+  o.p1_per_pixel = 8;
+  o.p2_per_pixel = 32;
+  o.disp12_max_diff = 1;
+  o.uniqueness_ratio = 10;
+  o.speckle_window = 100;
+  o.speckle_range = 2;
+  o.pre_filter_cap = 63;
+  return o;
+}
 
 StereoResult sgbmStereo(const cv::Mat& left, const cv::Mat& right, const StereoCamera& camera,
                         const SgbmOptions& o) {
@@ -15,9 +42,8 @@ StereoResult sgbmStereo(const cv::Mat& left, const cv::Mat& right, const StereoC
     throw std::invalid_argument("sgbmStereo: expected two 8-bit images of the same size and type");
   const int area = left.channels() * o.block_size * o.block_size;
   auto sgbm = cv::StereoSGBM::create(0, o.num_disparities, o.block_size, o.p1_per_pixel * area,
-                                     o.p2_per_pixel * area, o.disp12_max_diff, 0, o.uniqueness_ratio,
-                                     o.speckle_window, o.speckle_range,
-                                     o.three_way ? cv::StereoSGBM::MODE_SGBM_3WAY : cv::StereoSGBM::MODE_SGBM);
+                                     o.p2_per_pixel * area, o.disp12_max_diff, o.pre_filter_cap, o.uniqueness_ratio,
+                                     o.speckle_window, o.speckle_range, openCvMode(o.mode));
   cv::Mat fixed;  // CV_16S, disparity * 16, negative = invalid
   sgbm->compute(left, right, fixed);
   StereoResult r;
