@@ -1,8 +1,8 @@
 # listereo_eval: ROS-free scoring of depth-completion methods (baselines, LiStereo checkpoints) and reports.
-# baselines/: SGBM, the stereo-only method LiStereo is scored against; the LiDAR-only fills (nearest, IP-Basic) are in
-# core, since the network's fill fusion uses them too.
-listereo_layer_library(listereo_eval evaluator.cpp report.cpp baseline_methods.cpp listereo_method.cpp
-  baselines/sgbm_stereo.cpp baselines/classical_fusion.cpp)
+# baselines/: SGBM (stereo only) and the classical stereo + LiDAR fusions LiStereo is scored against; the LiDAR-only
+# fills (nearest, IP-Basic) are in core, since the network's fill fusion uses them too.
+listereo_layer_library(listereo_eval evaluator.cpp report.cpp baseline_methods.cpp listereo_method.cpp network_stages.cpp
+  candidate_weights.cpp invented_geometry.cpp baselines/sgbm_stereo.cpp baselines/classical_fusion.cpp)
 target_link_libraries(listereo_eval PUBLIC listereo_core listereo_net PRIVATE nlohmann_json::nlohmann_json)
 
 if(CATKIN_ENABLE_TESTING)
@@ -11,6 +11,15 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_eval_baselines PRIVATE LISTEREO_TEST_DATA="${LISTEREO_DATA_DIR}")
   catkin_add_gtest(test_eval_baselines_fusion ${PROJECT_SOURCE_DIR}/test/eval/test_baselines_fusion.cpp)
   target_link_libraries(test_eval_baselines_fusion listereo_eval gtest_main)
+  # The report's figures of a fusion stage's weights and of invented geometry, on constructed cases.
+  catkin_add_gtest(test_eval_figures ${PROJECT_SOURCE_DIR}/test/eval/test_candidate_weights.cpp
+    ${PROJECT_SOURCE_DIR}/test/eval/test_invented_geometry.cpp)
+  target_link_libraries(test_eval_figures listereo_eval gtest_main)
+  # A checkpoint's three outputs (listereo, listereo_fused, listereo_net) and the fill fusion's weights.
+  catkin_add_gtest(test_eval_listereo_outputs ${PROJECT_SOURCE_DIR}/test/eval/test_listereo_outputs.cpp)
+  target_link_libraries(test_eval_listereo_outputs listereo_eval gtest_main)
+  target_compile_definitions(test_eval_listereo_outputs PRIVATE LISTEREO_TEST_DATA="${LISTEREO_DATA_DIR}"
+    LISTEREO_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
   catkin_add_gtest(test_eval_evaluator ${PROJECT_SOURCE_DIR}/test/eval/test_evaluator.cpp)
   target_link_libraries(test_eval_evaluator listereo_eval gtest_main nlohmann_json::nlohmann_json)
   target_compile_definitions(test_eval_evaluator PRIVATE LISTEREO_TEST_DATA="${LISTEREO_DATA_DIR}")

@@ -61,6 +61,11 @@ cv::Mat targetWithin(const cv::Mat& target, const cv::Mat& gap_px, const DepthRa
   return out;
 }
 
+// The scored pixels of `target` in [range.min, range.max) [m] (CV_8UC1), as DepthMetricsAccumulator takes them.
+cv::Mat scoredIn(const cv::Mat& target, const DepthRange& range) {
+  return (target > 0) & (target >= range.min) & (target < range.max);
+}
+
 }  // namespace
 
 HoldoutSpec holdoutOf(const StereoLidarFrame& frame, const EvalOptions& options) {
@@ -96,6 +101,9 @@ void Evaluator::addFrame(const StereoLidarFrame& frame, const StereoLidarRig& ri
                                 std::to_string(size.height));
   const bool has_gt = !frame.depth_gt.empty();
   if (has_gt && frame.depth_gt.size() != size) throw std::invalid_argument("ground truth is not the image size");
+  const cv::Mat& no_surface = frame.no_surface;
+  if (!no_surface.empty() && (no_surface.size() != size || no_surface.type() != CV_8UC1))
+    throw std::invalid_argument("the no-surface mask is not a CV_8UC1 image of the image size");
   const Protocol protocol = has_gt ? Protocol::GroundTruth : Protocol::HeldOutLidar;
   FrameInfo info;
   info.source = source;
@@ -121,8 +129,12 @@ void Evaluator::addFrame(const StereoLidarFrame& frame, const StereoLidarRig& ri
     if (keep_panel && l == 0) panel.input = overlaySparseDepth(frame.left, input);
     cv::Mat gap_px;  // [px] to the nearest input return (Euclidean, OpenCV's 5x5 mask)
     cv::distanceTransform(input == 0, gap_px, cv::DIST_L2, cv::DIST_MASK_5);
-    std::vector<cv::Mat> gap_targets;
-    for (const auto& g : options_.gap_bins) gap_targets.push_back(targetWithin(target, gap_px, g));
+    std::vector<cv::Mat> gap_targets, bin_pixels, gap_pixels;
+    for (const auto& g : options_.gap_bins) {
+      gap_targets.push_back(targetWithin(target, gap_px, g));
+      gap_pixels.push_back(scoredIn(gap_targets.back(), {}));
+    }
+    for (const auto& b : options_.bins) bin_pixels.push_back(scoredIn(target, b));
     for (auto& m : methods_) {
       const auto t0 = std::chrono::steady_clock::now();
       const cv::Mat pred = m->complete({frame.left, frame.right, input, rig.camera});
@@ -135,15 +147,25 @@ void Evaluator::addFrame(const StereoLidarFrame& frame, const StereoLidarRig& ri
       if (inserted) {
         for (const auto& b : options_.bins) a.bins.emplace_back(b);
         a.gap_bins.resize(options_.gap_bins.size());
+        a.weight_bins.resize(options_.bins.size());
+        a.weight_gap_bins.resize(options_.gap_bins.size());
       }
       const cv::Mat filled = interpolateBackground(pred);  // the devkit's fill, once for every accumulator
       a.all.add(pred, target, filled);
       a.all_strict.add(pred, target);
       for (auto& b : a.bins) b.add(pred, target, filled);
       for (std::size_t g = 0; g < gap_targets.size(); ++g) a.gap_bins[g].add(pred, gap_targets[g], filled);
+      const CandidateWeights weights = m->candidateWeights();
+      for (std::size_t b = 0; b < bin_pixels.size(); ++b) a.weight_bins[b].add(weights, bin_pixels[b]);
+      for (std::size_t g = 0; g < gap_pixels.size(); ++g) a.weight_gap_bins[g].add(weights, gap_pixels[g]);
       a.times_ms.push_back(ms);
+      const NoSurfaceCounts sky = noSurfaceCounts(pred, no_surface);
+      const std::size_t unsupported = unsupportedPointsAhead(pred, input, rig.camera, options_.points);
+      a.no_surface += sky;
+      a.no_surface_frames += !no_surface.empty();
+      a.unsupported_points += unsupported;
       records_.push_back({frames_, frame.stamp_ns, m->name(), los, protocol, a.all.last(), a.all_strict.last(), ms,
-                          static_cast<std::size_t>(cv::countNonZero(input))});
+                          static_cast<std::size_t>(cv::countNonZero(input)), sky, unsupported});
       if (keep_panel && l == 0) {
         panel.depth[m->name()] = colorizeDepth(pred);
         panel.error[m->name()] = errorMap(pred, target);
@@ -171,7 +193,14 @@ std::vector<MethodSummary> Evaluator::summary() const {
       s.pooled = a.all.pooled();
       for (const auto& b : a.bins) s.bins.push_back(b.mean());
       for (const auto& b : a.gap_bins) s.gap_bins.push_back(b.mean());
+      for (const auto& w : a.weight_bins) s.weight_bins.push_back(w.mean());
+      for (const auto& w : a.weight_gap_bins) s.weight_gap_bins.push_back(w.mean());
+      for (const auto& w : a.weight_bins)
+        if (w.images()) s.candidates = w.names();
       s.median_time_ms = a.times_ms.empty() ? 0 : percentile(a.times_ms, 0.5);
+      s.no_surface = a.no_surface;
+      s.no_surface_frames = a.no_surface_frames;
+      s.unsupported_points = a.unsupported_points;
       out.push_back(std::move(s));
     }
   return out;

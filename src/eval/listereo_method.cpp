@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <limits>
 
+#include "listereo/eval/network_stages.h"
 #include "listereo/net/engine.h"
 
 namespace listereo::eval {
@@ -10,11 +11,9 @@ namespace {
 
 class LiStereoMethod : public DepthMethod {
  public:
-  LiStereoMethod(const std::string& checkpoint, const net::EngineOptions& options, const AboveScanMaskOptions& mask)
-      : engine_(checkpoint, options), checkpoint_(checkpoint), mask_(mask) {
-    const auto& cfg = engine_.config();
-    name_ = std::string(cfg.stereo ? "listereo" : "limono") + (options.anchoring.enabled ? "" : "_raw") + ":" +
-            std::filesystem::path(checkpoint).stem().string();
+  LiStereoMethod(const std::string& checkpoint, const net::EngineOptions& engine, const LiStereoMethodOptions& options)
+      : engine_(checkpoint, engine), checkpoint_(checkpoint), output_(options.output), mask_(options.mask) {
+    name_ = outputName(output_, engine_.config().stereo) + ":" + std::filesystem::path(checkpoint).stem().string();
   }
   std::string name() const override { return name_; }
   std::string description() const override {
@@ -24,32 +23,71 @@ class LiStereoMethod : public DepthMethod {
     const std::string data = meta.data.substr(0, meta.data.find('\n'));
     return std::string(cfg.stereo ? "LiStereo" : "LiMono") + " checkpoint " + checkpoint_ + " (config " + cfg.name +
            ", " + std::to_string(meta.steps) + " steps; trained on: " + (data.empty() ? "?" : data) + ") on " +
-           engine_.device().str() + (engine_.anchored() ? ", anchored to its LiDAR input" : ", network output alone") +
-           (mask_.enabled ? ", no depth above the scan (as the node)" : "");
+           engine_.device().str() + ", " + what() + (mask_.enabled ? ", no depth above the scan (as the node)" : "");
   }
   cv::Mat complete(const MethodInput& in) override {
-    engine_.infer(in.left, in.right, in.sparse, in.camera, out_);
-    cv::Mat depth = out_.depth.clone();  // out_ is reused by the next frame
+    cv::Mat depth;
+    if (output_ == LiStereoOutput::Network) {
+      NetworkStages stages = runNetworkStages(engine_, in.left, in.right, in.sparse, in.camera);
+      depth = stages.depth_network;
+      weights_ = stages.fill_weights.empty() ? CandidateWeights{}
+                                             : CandidateWeights{fillFusionCandidates(), std::move(stages.fill_weights)};
+    } else {
+      engine_.infer(in.left, in.right, in.sparse, in.camera, out_);
+      depth = out_.depth.clone();  // out_ is reused by the next frame
+    }
     depth.setTo(std::numeric_limits<float>::quiet_NaN(), aboveScanMask(in.sparse, mask_));
     return depth;
   }
+  CandidateWeights candidateWeights() const override { return weights_; }
 
  private:
+  // Which output this is, in words (fill_fusion_channels > 0: the model has the fill fusion stage).
+  std::string what() const {
+    const bool stage = engine_.config().fill_fusion_channels > 0;
+    switch (output_) {
+      case LiStereoOutput::Published:
+        return engine_.anchored() ? "as the node publishes it: anchored to its LiDAR input"
+                                  : "as the node publishes it: the pipeline has anchoring off";
+      case LiStereoOutput::Fused:
+        return stage ? "its final output (the fill fusion of the network with nearest fill and IP-Basic), not anchored"
+                     : "its final output, not anchored (no fill fusion stage: the network's own)";
+      case LiStereoOutput::Network:
+        return stage ? "the network's own depth before its fill fusion stage, not anchored"
+                     : "the network's own depth, not anchored (this model has no fill fusion stage: "
+                       "the same as its fused output)";
+    }
+    return "";
+  }
+
   net::Engine engine_;
   net::EngineOutput out_;
   std::string checkpoint_, name_;
+  LiStereoOutput output_;
   AboveScanMaskOptions mask_;
+  CandidateWeights weights_;
 };
 
 }  // namespace
 
-std::unique_ptr<DepthMethod> makeLiStereoMethod(const std::string& checkpoint, const std::string& device, int threads,
-                                                bool anchored, const AboveScanMaskOptions& mask) {
+std::string outputName(LiStereoOutput output, bool stereo) {
+  const std::string base = stereo ? "listereo" : "limono";
+  switch (output) {
+    case LiStereoOutput::Published: return base;
+    case LiStereoOutput::Fused: return base + "_fused";
+    case LiStereoOutput::Network: return base + "_net";
+  }
+  return base;
+}
+
+std::unique_ptr<DepthMethod> makeLiStereoMethod(const std::string& checkpoint, const LiStereoMethodOptions& options) {
   net::EngineOptions o;
-  o.anchoring.enabled = anchored;
-  o.device = device;
-  o.threads = threads;
-  return std::make_unique<LiStereoMethod>(checkpoint, o, mask);
+  o.anchoring = options.anchoring;
+  o.anchoring.enabled = options.output == LiStereoOutput::Published && options.anchoring.enabled;
+  o.device = options.device;
+  o.threads = options.threads;
+  o.precision = options.precision;
+  return std::make_unique<LiStereoMethod>(checkpoint, o, options);
 }
 
 }  // namespace listereo::eval

@@ -33,6 +33,31 @@ nlohmann::json toJson(const DepthMetrics& m) {
           {"coverage", m.coverage}, {"pixels", m.pixels}};
 }
 
+// A share as a fraction in JSON: null when there is nothing to share (no no-surface pixel).
+nlohmann::json fraction(std::size_t part, std::size_t whole) {
+  if (whole == 0) return nullptr;
+  return static_cast<double>(part) / static_cast<double>(whole);
+}
+
+nlohmann::json inventedGeometryJson(const MethodSummary& s) {
+  const NoSurfaceCounts& n = s.no_surface;
+  return {{"no_surface_frames", s.no_surface_frames},
+          {"no_surface_pixels", n.pixels},
+          {"no_surface_given_depth", fraction(n.finite, n.pixels)},
+          {"no_surface_below_15m", fraction(n.below_15m, n.pixels)},
+          {"no_surface_below_30m", fraction(n.below_30m, n.pixels)},
+          {"unsupported_points_ahead", s.unsupported_points},
+          {"unsupported_points_ahead_per_frame", fraction(s.unsupported_points, s.frames)}};
+}
+
+// {candidate: mean weight} of one bin; null for a bin without scored pixels.
+nlohmann::json weightsJson(const std::vector<std::string>& names, const std::vector<double>& means) {
+  if (means.empty()) return nullptr;
+  nlohmann::json w;
+  for (std::size_t k = 0; k < names.size(); ++k) w[names[k]] = means[k];
+  return w;
+}
+
 std::string binName(const DepthRange& b, const char* unit) {
   std::ostringstream s;
   if (std::isinf(b.max)) s << ">= " << b.min << " " << unit;
@@ -76,9 +101,43 @@ void writeJson(const std::string& dir, const Evaluator& ev, const std::vector<Me
       bj["max_px"] = ev.options().gap_bins[b].max;  // infinity is written as null
       m["gap_bins"].push_back(bj);
     }
+    if (!s.candidates.empty()) {  // a fusion stage's weights, in the bins and gap bins above
+      nlohmann::json& w = m["fill_weights"];
+      w["candidates"] = s.candidates;
+      for (const auto& b : s.weight_bins) w["bins"].push_back(weightsJson(s.candidates, b));
+      for (const auto& b : s.weight_gap_bins) w["gap_bins"].push_back(weightsJson(s.candidates, b));
+    }
+    m["invented_geometry"] = inventedGeometryJson(s);
     j["results"].push_back(m);
   }
   openOut(dir + "/summary.json") << j.dump(2) << "\n";
+}
+
+// Percent of `whole` with one decimal, or "–" when there is nothing to share.
+std::string percent(std::size_t part, std::size_t whole) {
+  return whole ? fixed(100.0 * static_cast<double>(part) / static_cast<double>(whole), 1) : "–";
+}
+
+void writeInventedGeometry(std::ostream& md, const Evaluator& ev, const std::vector<MethodSummary>& summary) {
+  const UnsupportedPointsOptions& p = ev.options().points;
+  for (double los : ev.options().los) {
+    md << "\n## Invented geometry (LoS " << los << ")\n\nNo surface: the pixels whose ground truth says there is no "
+          "surface (sky; frames with such a mask only), and the share of them a method gives a depth, and one below "
+          "15 / 30 m. Unsupported points: the method's depth as the node's `points` (every n-th pixel, n = "
+       << p.decimation << ", up to " << p.max_range << " m) more than " << p.min_height
+       << " m above the lens within " << p.ahead << " m ahead that no input return within " << p.support_radius
+       << " px and " << 100 * p.support_depth << " % of its depth supports (docs/evaluation.md).\n\n"
+       << "| method | no-surface pixels | given a depth [%] | below 15 m [%] | below 30 m [%] | unsupported points "
+          "per frame | unsupported points, all frames |\n|---|---|---|---|---|---|---|\n";
+    for (const auto& s : summary) {
+      if (s.los != los) continue;
+      const NoSurfaceCounts& n = s.no_surface;
+      md << "| " << s.method << " | " << n.pixels << " | " << percent(n.finite, n.pixels) << " | "
+         << percent(n.below_15m, n.pixels) << " | " << percent(n.below_30m, n.pixels) << " | "
+         << (s.frames ? fixed(static_cast<double>(s.unsupported_points) / static_cast<double>(s.frames), 1) : "–")
+         << " | " << s.unsupported_points << " |\n";
+    }
+  }
 }
 
 void writeMarkdown(const std::string& dir, const Evaluator& ev, const std::vector<MethodSummary>& summary,
@@ -130,6 +189,23 @@ void writeMarkdown(const std::string& dir, const Evaluator& ev, const std::vecto
       md << "\n";
     }
   };
+  // A fusion stage's mean weight of each candidate per bin: one row per method and candidate.
+  auto weightTable = [&](double los, const std::string& title, const std::vector<DepthRange>& bins, const char* unit,
+                         std::vector<std::vector<double>> MethodSummary::*of) {
+    md << "\n## Mean fill-fusion weight per " << title << " (LoS " << los << ")\n\n| method | candidate |";
+    for (const auto& b : bins) md << " " << binName(b, unit) << " |";
+    md << "\n|---|---|";
+    for (std::size_t i = 0; i < bins.size(); ++i) md << "---|";
+    md << "\n";
+    for (const auto& s : summary) {
+      if (s.los != los || s.candidates.empty()) continue;
+      for (std::size_t k = 0; k < s.candidates.size(); ++k) {
+        md << "| " << s.method << " | " << s.candidates[k] << " |";
+        for (const auto& b : s.*of) md << " " << (b.empty() ? "–" : fixed(b[k], 3)) << " |";
+        md << "\n";
+      }
+    }
+  };
   const auto rmse = [](const DepthMetrics& b, const DepthMetrics&) { return fixed(b.rmse_mm, 1); };
   const auto bias = [](const DepthMetrics& b, const DepthMetrics&) { return fixed(b.bias_mm, 1); };
   const auto share = [](const DepthMetrics& b, const DepthMetrics& all) {
@@ -144,6 +220,17 @@ void writeMarkdown(const std::string& dir, const Evaluator& ev, const std::vecto
       binTable(los, "Mean signed error [mm] (prediction - ground truth)", title, bins, unit, of, bias);
       binTable(los, "Share of the scored pixels [%]", title, bins, unit, of, share);
     }
+  const bool any_weights =
+      std::any_of(summary.begin(), summary.end(), [](const MethodSummary& s) { return !s.candidates.empty(); });
+  if (any_weights)
+    md << "\n## Fill fusion\n\nThe mean weight the fill-fusion stage gives each of its candidates over the scored "
+          "pixels (per image, averaged over images), reported with the network's own output (listereo_net).\n";
+  for (double los : any_weights ? ev.options().los : std::vector<double>{}) {
+    weightTable(los, "ground-truth distance", ev.options().bins, "m", &MethodSummary::weight_bins);
+    weightTable(los, "distance to the nearest LiDAR input pixel", ev.options().gap_bins, "px",
+                &MethodSummary::weight_gap_bins);
+  }
+  writeInventedGeometry(md, ev, summary);
   md << "\n## Methods\n\n";
   for (const auto& s : summary)
     if (s.los == ev.options().los.front()) md << "- `" << s.method << "`: " << s.description << "\n";
@@ -152,14 +239,16 @@ void writeMarkdown(const std::string& dir, const Evaluator& ev, const std::vecto
 void writeCsv(const std::string& dir, const Evaluator& ev) {
   std::ofstream csv = openOut(dir + "/frames.csv");
   csv << "frame,source,stamp_ns,method,los,protocol,holdout,seen_in_training,rmse_mm,mae_mm,irmse_1_per_km,"
-         "imae_1_per_km,delta1,coverage,rmse_miss_as_error_mm,pixels,input_pixels,time_ms\n";
+         "imae_1_per_km,delta1,coverage,rmse_miss_as_error_mm,pixels,input_pixels,time_ms,no_surface_pixels,"
+         "no_surface_given_depth,no_surface_below_15m,no_surface_below_30m,unsupported_points_ahead\n";
   for (const auto& r : ev.records()) {
     const FrameInfo& f = ev.frameInfos().at(r.frame);
     csv << r.frame << "," << f.source.name << "," << r.stamp_ns << "," << r.method << "," << r.los << ","
         << protocolName(r.protocol) << "," << f.holdout.str() << "," << f.seen_in_training << ","
         << r.metrics.rmse_mm << "," << r.metrics.mae_mm << "," << r.metrics.irmse_km << "," << r.metrics.imae_km << ","
         << r.metrics.delta1 << "," << r.metrics.coverage << "," << r.metrics_strict.rmse_mm << "," << r.metrics.pixels
-        << "," << r.input_pixels << "," << r.time_ms << "\n";
+        << "," << r.input_pixels << "," << r.time_ms << "," << r.no_surface.pixels << "," << r.no_surface.finite << ","
+        << r.no_surface.below_15m << "," << r.no_surface.below_30m << "," << r.unsupported_points << "\n";
   }
 }
 

@@ -1,8 +1,9 @@
 # listereo_rosio: the only library that includes ROS headers (the layering of README "Layout"): message
-# conversions, the kitti2bag-layout bag writer, the bag reader with its message_filters sync,
+# conversions (and the depth_gt message's no-surface mask), the kitti2bag-layout bag writer, the bag reader with its message_filters sync,
 # and the KITTI importer behind the kitti_to_bag tool.
 listereo_layer_library(listereo_rosio
   conversions.cpp
+  ground_truth_msg.cpp
   kitti_bag_writer.cpp
   bag_frame_reader.cpp
   kitti_split.cpp

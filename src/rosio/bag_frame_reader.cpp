@@ -21,6 +21,7 @@
 
 #include "bag_message_filter.h"
 #include "listereo/rosio/conversions.h"
+#include "listereo/rosio/ground_truth_msg.h"
 
 namespace listereo::rosio {
 namespace {
@@ -279,7 +280,10 @@ class BagPass {
       requireSize(frame.right, rig, "right image");
       if (s.cloud) frame.scan = lidarScanFromCloud(*s.cloud);
       if (s.depth_sparse) frame.depth_sparse = depthImageFromMsg(*s.depth_sparse);
-      if (s.depth_gt) frame.depth_gt = depthImageFromMsg(*s.depth_gt);
+      if (s.depth_gt) {
+        frame.depth_gt = depthImageFromMsg(*s.depth_gt);
+        frame.no_surface = noSurfaceFromMsg(*s.depth_gt);  // empty in bags without +Inf (written before, real data)
+      }
       if (!frame.depth_sparse.empty()) requireSize(frame.depth_sparse, rig, "sparse depth image");
       if (!frame.depth_gt.empty()) requireSize(frame.depth_gt, rig, "ground-truth depth image");
     } catch (const std::invalid_argument& e) {

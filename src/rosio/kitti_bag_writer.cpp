@@ -9,6 +9,7 @@
 #include <tf2_msgs/TFMessage.h>
 
 #include "listereo/rosio/conversions.h"
+#include "listereo/rosio/ground_truth_msg.h"
 #include "listereo/rosio/kitti_bag.h"
 
 namespace listereo::rosio {
@@ -118,6 +119,7 @@ void KittiBagWriter::write(const StereoLidarFrame& frame) {
   requireImage(frame.right, CV_8UC3, size, "right image");
   if (!frame.depth_sparse.empty()) requireImage(frame.depth_sparse, CV_32FC1, size, "depth_sparse");
   if (!frame.depth_gt.empty()) requireImage(frame.depth_gt, CV_32FC1, size, "depth_gt");
+  if (!frame.no_surface.empty()) requireImage(frame.no_surface, CV_8UC1, size, "no_surface");
   if (frame.stamp_ns <= 0 || frame.stamp_ns <= d.last_stamp_ns)
     throw std::invalid_argument("KittiBagWriter: frame " + std::to_string(d.frames) + " has stamp " +
                                 std::to_string(frame.stamp_ns) + " ns; stamps must be positive and increasing (previous " +
@@ -142,7 +144,8 @@ void KittiBagWriter::write(const StereoLidarFrame& frame) {
     if (frame.scan.size() > 0) d.bag.write(names::kCloud, stamp, cloud);
     if (!frame.depth_sparse.empty())
       d.bag.write(names::kDepthSparse, stamp, depthImageToMsg(frame.depth_sparse, left_header));
-    if (!frame.depth_gt.empty()) d.bag.write(names::kDepthGt, stamp, depthImageToMsg(frame.depth_gt, left_header));
+    if (!frame.depth_gt.empty())
+      d.bag.write(names::kDepthGt, stamp, groundTruthToMsg(frame.depth_gt, frame.no_surface, left_header));
   } catch (const rosbag::BagException& e) {
     throw std::runtime_error("writing " + d.partial_path + ": " + e.what());
   }

@@ -7,6 +7,7 @@
 #include "listereo/core/projection.h"
 #include "listereo/sim/camera_renderer.h"
 #include "listereo/sim/ground_truth.h"
+#include "listereo/sim/materials.h"
 #include "listereo/sim/random.h"
 #include "listereo/sim/scene_snapshot.h"
 
@@ -86,6 +87,7 @@ SimFrame Generator::frame(int index) const {
           .depth;
   out.depth_semi_dense = semiDenseGroundTruth(out.depth_dense, cam, rig_.T_cam_lidar, config_.lidar, config_.threads);
   out.frame.depth_gt = config_.ground_truth == GroundTruth::Dense ? out.depth_dense : out.depth_semi_dense;
+  out.frame.no_surface = out.surface_class == static_cast<std::uint8_t>(SurfaceClass::Sky);  // the renderer's rays that met nothing
   out.frame.stamp_ns = stamp(index);
   return out;
 }

@@ -56,9 +56,11 @@ CommandLine commandLine(Args& a) {
             [&a](const std::string& v) { a.sim_seed = static_cast<long>(parseInteger(v, 0)); });
   cl.option("--sim-frames", a.sim_frames, "N", "frames of the synthetic street");
   cl.option("--methods", "LIST",
-            "comma-separated: nearest, ip_basic, ip_basic_noextrap, sgbm, listereo:CHECKPOINT\n"
-            "(anchored to the LiDAR input, as the nodelet runs it), listereo_raw:CHECKPOINT\n"
-            "(the network's output alone)",
+            "comma-separated: nearest, ip_basic, ip_basic_noextrap, sgbm, sgbm_hh, fusion_range,\n"
+            "fusion_disagree, and per checkpoint: listereo:CHECKPOINT (as the nodelet publishes\n"
+            "it: anchored to the LiDAR input), listereo_fused:CHECKPOINT (its final output, after\n"
+            "its fill fusion, not anchored; listereo_raw: is the old name), listereo_net:CHECKPOINT\n"
+            "(the network's own depth before the fill fusion; with its weights per band)",
             "nearest,ip_basic,sgbm", [&a](const std::string& v) { a.methods = splitList(v); });
   cl.option("--los", "LIST", "levels of sparsity, fractions of the LiDAR pixels kept", "1", [&a](const std::string& v) {
     a.options.los.clear();
@@ -100,20 +102,35 @@ CommandLine commandLine(Args& a) {
   return cl;
 }
 
-// A checkpoint method is "listereo:FILE" (anchored, as the nodelet runs it) or "listereo_raw:FILE".
-const std::pair<std::string, bool> kNetworks[] = {{"listereo:", true}, {"listereo_raw:", false}};
+// A checkpoint method is PREFIX:FILE, one prefix per output of the network (eval/listereo_method.h).
+struct NetworkPrefix {
+  std::string prefix;
+  eval::LiStereoOutput output;
+  bool renamed = false;  // an old name, still accepted
+};
+const NetworkPrefix kNetworks[] = {{"listereo:", eval::LiStereoOutput::Published},
+                                   {"listereo_fused:", eval::LiStereoOutput::Fused},
+                                   {"listereo_net:", eval::LiStereoOutput::Network},
+                                   {"listereo_raw:", eval::LiStereoOutput::Fused, true}};
 
 std::vector<std::unique_ptr<eval::DepthMethod>> makeMethods(const Args& a) {
   std::vector<std::unique_ptr<eval::DepthMethod>> m;
   for (const auto& name : a.methods) {
     bool network = false;
-    for (const auto& [prefix, anchored] : kNetworks)
-      if (name.rfind(prefix, 0) == 0) {
-        m.push_back(eval::makeLiStereoMethod(name.substr(prefix.size()), a.device, a.threads,
-                                             anchored && a.options.pipeline.anchoring.enabled,
-                                             a.options.pipeline.mask_above_scan));
-        network = true;
-      }
+    for (const auto& n : kNetworks) {
+      if (name.rfind(n.prefix, 0) != 0) continue;
+      if (n.renamed)
+        std::cerr << "listereo_eval: listereo_raw: is renamed listereo_fused: (the fill fusion's output without "
+                     "anchoring, not the network alone: listereo_net: is that); scoring it as listereo_fused\n";
+      eval::LiStereoMethodOptions o;
+      o.device = a.device;
+      o.threads = a.threads;
+      o.output = n.output;
+      o.anchoring = a.options.pipeline.anchoring;
+      o.mask = a.options.pipeline.mask_above_scan;
+      m.push_back(eval::makeLiStereoMethod(name.substr(n.prefix.size()), o));
+      network = true;
+    }
     if (!network) m.push_back(eval::makeBaseline(name));
   }
   return m;
@@ -173,11 +190,11 @@ std::string forEachFrame(const Args& args, const FrameCallback& add) {
 void addAdaptedMethods(Args& args) {
   const auto network = [](const std::string& name) {
     for (const auto& n : kNetworks)
-      if (name.rfind(n.first, 0) == 0) return true;
+      if (name.rfind(n.prefix, 0) == 0) return true;
     return false;
   };
   if (std::none_of(args.methods.begin(), args.methods.end(), network))
-    throw std::invalid_argument("--adapt needs a listereo:CHECKPOINT or listereo_raw:CHECKPOINT method to adapt");
+    throw std::invalid_argument("--adapt needs a listereo:, listereo_fused: or listereo_net:CHECKPOINT method to adapt");
   std::vector<data::TrainingSample> samples;
   const std::string source = forEachFrame(args, [&](const StereoLidarFrame& f, const StereoLidarRig& rig,
                                                     const eval::FrameSource&) {
@@ -192,12 +209,12 @@ void addAdaptedMethods(Args& args) {
   if (samples.empty()) throw std::runtime_error("--adapt: no frame gives an input to adapt on");
   std::filesystem::create_directories(args.out);
   const std::string description = std::to_string(samples.size()) + " evaluated frames' inputs (" + source + ")";
-  std::map<std::string, std::string> adapted;  // checkpoint -> its adapted file (listereo: and listereo_raw: share it)
+  std::map<std::string, std::string> adapted;  // checkpoint -> its adapted file (the outputs of one share it)
   std::vector<std::string> methods;
   for (const auto& name : args.methods) {
     methods.push_back(name);
     for (const auto& network : kNetworks) {
-      const std::string& prefix = network.first;
+      const std::string& prefix = network.prefix;
       if (name.rfind(prefix, 0) != 0) continue;
       const std::string checkpoint = name.substr(prefix.size());
       auto [it, fresh] = adapted.try_emplace(checkpoint, args.out + "/" + std::filesystem::path(checkpoint).stem().string() +

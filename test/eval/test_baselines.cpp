@@ -111,19 +111,19 @@ ShiftedPair shiftedTexture(int shift) {
   return p;
 }
 
-// The disparity is `shift` in the central window (at least 90 % valid, 95 % of those within 1 px) and the
-// depth f*B/d there.
-void expectShiftRecovered(const StereoResult& r, int shift) {
+// The disparity is `shift` in the window of columns [first_col, 280) (at least 90 % valid, 95 % of those within
+// 1 px) and the depth f*B/d there.
+void expectShiftRecovered(const StereoResult& r, int shift, int first_col) {
   int good = 0, valid = 0;
   for (int y = 10; y < 110; ++y)
-    for (int x = 80; x < 280; ++x) {
+    for (int x = first_col; x < 280; ++x) {
       const float d = r.disparity.at<float>(y, x);
       if (d <= 0) continue;
       ++valid;
       good += std::abs(d - shift) < 1.f;
       ASSERT_NEAR(r.depth.at<float>(y, x), std::min(250.f / d, 100.f), 1e-3);
     }
-  EXPECT_GT(valid, 0.9 * 100 * 200);
+  EXPECT_GT(valid, 0.9 * 100 * (280 - first_col));
   EXPECT_GT(good, 0.95 * valid);
 }
 
@@ -133,7 +133,7 @@ TEST(Sgbm, RecoversAKnownShiftOnTexture) {
   const ShiftedPair p = shiftedTexture(20);
   SgbmOptions opt;
   opt.num_disparities = 64;
-  expectShiftRecovered(sgbmStereo(p.left, p.right, p.camera, opt), 20);
+  expectShiftRecovered(sgbmStereo(p.left, p.right, p.camera, opt), 20, 80);
   opt.max_depth = 10.0;  // 12.5 m everywhere: capped
   double max_depth = 0;
   cv::minMaxLoc(sgbmStereo(p.left, p.right, p.camera, opt).depth, nullptr, &max_depth);
@@ -154,8 +154,8 @@ TEST(Sgbm, TheHhConfigurationIsIssue33sAndRecoversAKnownShift) {
   EXPECT_EQ(hh.pre_filter_cap, 63);
   const ShiftedPair p = shiftedTexture(20);
   const StereoResult r = sgbmStereo(p.left, p.right, p.camera, hh);
-  expectShiftRecovered(r, 20);
-  // 128 disparities: the left 128 columns have no match (OpenCV marks them invalid), 64 would leave 64.
+  // 128 disparities: the left 128 columns have no match (OpenCV marks them invalid; 64 would leave 64).
+  expectShiftRecovered(r, 20, 128);
   EXPECT_EQ(cv::countNonZero(r.disparity.colRange(0, 127)), 0);
 }
 

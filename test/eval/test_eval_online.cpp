@@ -44,8 +44,11 @@ TEST(EvalOnline, OfflineAndOnlineAgreeWithinOnePercent) {
   eval::EvalOptions options;
   options.pipeline = loadPipelineOptions(std::string(LISTEREO_CONFIG_DIR) + "/pipeline.yaml");
   std::vector<std::unique_ptr<eval::DepthMethod>> methods;
-  methods.push_back(eval::makeLiStereoMethod(model, "cpu", 0, options.pipeline.anchoring.enabled,
-                                             options.pipeline.mask_above_scan));
+  eval::LiStereoMethodOptions method;
+  method.device = "cpu";
+  method.anchoring = options.pipeline.anchoring;
+  method.mask = options.pipeline.mask_above_scan;
+  methods.push_back(eval::makeLiStereoMethod(model, method));
   eval::Evaluator offline(std::move(methods), options);
   const listereo::rosio::BagFrameReader reader;
   reader.read(bag, [&](const StereoLidarFrame& f, const StereoLidarRig& rig) { offline.addFrame(f, rig); });

@@ -225,3 +225,102 @@ TEST(Evaluator, BadInputIsAClearError) {
   small.left = cv::Mat(10, 10, CV_8UC3);
   EXPECT_THROW(ev.addFrame(small, realFrame().rig), std::invalid_argument);
 }
+
+namespace {
+
+// A fusion-like method on a constructed frame: 10 m everywhere, its "network" candidate weighted 0.2 above
+// row 30 and 0.8 from there down.
+class ConstantFusion : public DepthMethod {
+ public:
+  std::string name() const override { return "constant_fusion"; }
+  std::string description() const override { return "10 m everywhere, with weights"; }
+  cv::Mat complete(const MethodInput& in) override {
+    cv::Mat network(in.sparse.size(), CV_32FC1, cv::Scalar(0.2f));
+    network.rowRange(30, network.rows).setTo(0.8f);
+    weights_ = {{"network", "fill"}, {network, 1.0 - network}};
+    return cv::Mat(in.sparse.size(), CV_32FC1, cv::Scalar(10.f));
+  }
+  CandidateWeights candidateWeights() const override { return weights_; }
+
+ private:
+  CandidateWeights weights_;
+};
+
+// 60x40 px, fy = 100, principal point row 20: rows 0-19 sky, 20-29 ground truth 5 m, 30-39 15 m; returns
+// only on the ground-truth rows (none supports a point above the lens).
+struct ConstructedFrame {
+  StereoLidarFrame frame;
+  StereoLidarRig rig;
+};
+ConstructedFrame constructedFrame() {
+  ConstructedFrame c;
+  ProjectionMatrix Pl, Pr;
+  Pl << 100, 0, 30, 0, 0, 100, 20, 0, 0, 0, 1, 0;
+  Pr = Pl;
+  Pr(0, 3) = -100 * 0.5;
+  c.rig.camera = StereoCamera::fromProjections(Pl, Pr, cv::Size(60, 40), cv::Size(60, 40));
+  StereoLidarFrame& f = c.frame;
+  f.left = cv::Mat(40, 60, CV_8UC3, cv::Scalar::all(128));
+  f.right = f.left.clone();
+  f.depth_gt = cv::Mat::zeros(40, 60, CV_32FC1);
+  f.depth_gt.rowRange(20, 30).setTo(5.f);
+  f.depth_gt.rowRange(30, 40).setTo(15.f);
+  f.depth_sparse = cv::Mat::zeros(40, 60, CV_32FC1);
+  for (int r = 21; r < 40; r += 4) f.depth_sparse.row(r).setTo(f.depth_gt.at<float>(r, 0));
+  f.no_surface = cv::Mat::zeros(40, 60, CV_8UC1);
+  f.no_surface.rowRange(0, 20).setTo(255);
+  return c;
+}
+
+}  // namespace
+
+TEST(Evaluator, ReportsAFusionStagesWeightsPerBandAndTheGeometryItInvents) {
+  const ConstructedFrame c = constructedFrame();
+  std::vector<std::unique_ptr<DepthMethod>> m;
+  m.push_back(std::make_unique<ConstantFusion>());
+  m.push_back(makeBaseline("nearest"));
+  Evaluator ev(std::move(m), {});
+  ev.addFrame(c.frame, c.rig);
+  const auto summary = ev.summary();
+  const MethodSummary& s = find(summary, "constant_fusion", 1.0);
+  ASSERT_EQ(s.candidates, (std::vector<std::string>{"network", "fill"}));
+  ASSERT_EQ(s.weight_bins.size(), 4u);
+  ASSERT_EQ(s.weight_bins[0].size(), 2u);
+  EXPECT_NEAR(s.weight_bins[0][0], 0.2, 1e-6);  // 0-10 m: the 5-m rows
+  EXPECT_NEAR(s.weight_bins[1][0], 0.8, 1e-6);  // 10-20 m: the 15-m rows
+  EXPECT_NEAR(s.weight_bins[1][1], 0.2, 1e-6);
+  EXPECT_TRUE(s.weight_bins[2].empty());         // no pixel at 20-40 m
+  // By distance to the input: the returns themselves (gap 0-2 px) lie on both kinds of rows.
+  EXPECT_GT(s.weight_gap_bins[0][0], 0.2);
+  EXPECT_LT(s.weight_gap_bins[0][0], 0.8);
+  EXPECT_TRUE(find(summary, "nearest", 1.0).candidates.empty());
+  // The sky: 20 rows x 60 px, all given 10 m: a depth, below 15 m and below 30 m.
+  EXPECT_EQ(s.no_surface.pixels, 20u * 60u);
+  EXPECT_EQ(s.no_surface.finite, 20u * 60u);
+  EXPECT_EQ(s.no_surface.below_15m, 20u * 60u);
+  EXPECT_EQ(s.no_surface_frames, 1u);
+  // 10 m in rows 0-9 is more than 1 m above the lens: every 2nd row and column of them, 5 x 30 points.
+  EXPECT_EQ(s.unsupported_points, 5u * 30u);
+  EXPECT_EQ(ev.records().front().unsupported_points, 5u * 30u);
+  EXPECT_EQ(find(summary, "nearest", 1.0).no_surface.below_15m, 20u * 60u);  // the sky takes row 21's 5 m
+
+  const std::string dir = ::testing::TempDir() + "listereo_report_fusion";
+  fs::remove_all(dir);
+  writeReport(dir, ev, "constructed frame");
+  std::ifstream in(dir + "/summary.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  const nlohmann::json& r = j["results"][0];
+  EXPECT_EQ(r["fill_weights"]["candidates"][0], "network");
+  EXPECT_NEAR(r["fill_weights"]["bins"][1]["network"].get<double>(), 0.8, 1e-6);
+  EXPECT_TRUE(r["fill_weights"]["bins"][2].is_null());
+  EXPECT_DOUBLE_EQ(r["invented_geometry"]["no_surface_below_30m"].get<double>(), 1.0);
+  EXPECT_EQ(r["invented_geometry"]["unsupported_points_ahead"], 150);
+  EXPECT_FALSE(j["results"][1].contains("fill_weights"));
+  EXPECT_TRUE(r["bins"][0].contains("bias_mm"));  // the mean signed error per band, for every method
+  std::ifstream md(dir + "/summary.md");
+  const std::string text((std::istreambuf_iterator<char>(md)), {});
+  EXPECT_NE(text.find("## Mean fill-fusion weight per ground-truth distance (LoS 1)"), std::string::npos);
+  EXPECT_NE(text.find("| constant_fusion | network | 0.200 | 0.800 | – | – |"), std::string::npos) << text;
+  EXPECT_NE(text.find("## Invented geometry (LoS 1)"), std::string::npos);
+  EXPECT_NE(text.find("| constant_fusion | 1200 | 100.0 | 100.0 | 100.0 | 150.0 | 150 |"), std::string::npos) << text;
+}

@@ -1,6 +1,7 @@
 // BagFrameReader: bags of our writer and a bag in kitti2bag's own layout, sync policies, errors.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 
 #include <geometry_msgs/TransformStamped.h>
@@ -13,6 +14,7 @@
 #include "listereo/core/kitti/calib.h"
 #include "listereo/rosio/bag_frame_reader.h"
 #include "listereo/rosio/conversions.h"
+#include "listereo/rosio/ground_truth_msg.h"
 #include "listereo/rosio/kitti_bag.h"
 #include "common/test_util.h"
 
@@ -317,4 +319,44 @@ TEST(BagFrameReader, ClearErrors) {
   EXPECT_NE(msg.find("no static transform from the LiDAR frame \"velo_link\" to the camera frame \"camera_color_left\""),
             std::string::npos)
       << msg;
+}
+
+TEST(BagFrameReader, TheNoSurfaceMaskGoesThroughTheBagAsInfAndBagsWithoutItStillLoad) {
+  test::TempDir dir;
+  const StereoLidarRig rig = test::smallRig();
+  StereoLidarFrame sky = test::smallFrame(rig, 0, kStamp0), older = test::smallFrame(rig, 1, kStamp0 + kStep);
+  sky.no_surface = cv::Mat::zeros(rig.camera.size, CV_8UC1);
+  sky.no_surface.rowRange(0, 5).setTo(255);  // the top rows see no surface; depth_gt is 0 there
+  {
+    KittiBagWriter writer(dir / "sky.bag", rig);
+    writer.write(sky);
+    writer.write(older);  // no mask: written as before
+    writer.close();
+  }
+  // In the bag: +Inf (REP 118's "too far") at the no-surface pixels, NaN where there is no ground truth, and
+  // depthImageFromMsg reads both as 0, as before.
+  rosbag::Bag bag(dir / "sky.bag");
+  std::vector<sensor_msgs::Image> gt;
+  for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(names::kDepthGt)))
+    gt.push_back(*m.instantiate<sensor_msgs::Image>());
+  ASSERT_EQ(gt.size(), 2u);
+  const cv::Mat in_bag(gt[0].height, gt[0].width, CV_32FC1, gt[0].data.data(), gt[0].step);
+  EXPECT_TRUE(std::isinf(in_bag.at<float>(2, 7)) && in_bag.at<float>(2, 7) > 0);
+  EXPECT_TRUE(std::isnan(in_bag.at<float>(8, 7)));
+  EXPECT_EQ(depthImageFromMsg(gt[0]).at<float>(2, 7), 0.f);
+  EXPECT_TRUE(noSurfaceFromMsg(gt[1]).empty());
+
+  const auto read = readAll(dir / "sky.bag");
+  ASSERT_EQ(read.size(), 2u);
+  const StereoLidarFrame& f = read[0].first;
+  ASSERT_FALSE(f.no_surface.empty());
+  EXPECT_EQ(cv::norm(f.no_surface, sky.no_surface, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(f.depth_gt, sky.depth_gt, cv::NORM_INF), 0.0);
+  EXPECT_TRUE(read[1].first.no_surface.empty());  // not known
+  EXPECT_EQ(cv::norm(read[1].first.depth_gt, older.depth_gt, cv::NORM_INF), 0.0);
+  // A mask of the wrong size is refused before anything is written.
+  StereoLidarFrame bad = test::smallFrame(rig, 2, kStamp0 + 2 * kStep);
+  bad.no_surface = cv::Mat::zeros(4, 4, CV_8UC1);
+  KittiBagWriter writer(dir / "bad.bag", rig);
+  EXPECT_THROW(writer.write(bad), std::invalid_argument);
 }

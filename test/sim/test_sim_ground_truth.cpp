@@ -207,6 +207,17 @@ TEST(SimGroundTruth, SemiDenseIsTheDenseDepthInsideTheLidarFieldOfView) {
   EXPECT_EQ(f.frame.depth_gt.data, semi.data);
 }
 
+TEST(SimGroundTruth, TheNoSurfaceMaskIsTheSkyAndOnlyTheSky) {
+  // "No surface" is explicit (#34): the pixels whose ray met nothing, which depth_gt alone cannot tell from
+  // "no ground truth" (0 in both). A street has sky above, and surfaces below the horizon.
+  const SimFrame f = render(5, 0);
+  ASSERT_EQ(f.frame.no_surface.type(), CV_8UC1);
+  ASSERT_EQ(f.frame.no_surface.size(), f.depth_dense.size());
+  EXPECT_EQ(cv::countNonZero(f.frame.no_surface != (f.depth_dense == 0)), 0);
+  EXPECT_GT(cv::countNonZero(f.frame.no_surface.rowRange(0, 20)), 1000);
+  EXPECT_EQ(cv::countNonZero(f.frame.no_surface.rowRange(f.depth_dense.rows - 40, f.depth_dense.rows)), 0);
+}
+
 TEST(SimGroundTruth, TheMaskAboveTheScanHidesNoGroundTruthButTheRowsAboveIt) {
   // The nodelet's mask (core/scan_coverage.h, default options) against the generator's semi-dense
   // ground truth, which covers the LiDAR's field of view plus half a ring step. The VLP-16's +15 deg

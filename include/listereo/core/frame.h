@@ -18,6 +18,9 @@ struct StereoLidarFrame {
   LidarScan scan;             ///< may be empty where only a projected depth exists
   cv::Mat depth_sparse;       ///< CV_32FC1 [m], 0 = none: the projected scan (KITTI velodyne_raw), optional
   cv::Mat depth_gt;           ///< CV_32FC1 [m], 0 = none: ground truth, optional
+  /// CV_8UC1, 255 where the ground truth knows there is no surface at all (sky: depth_gt is 0 there, and +Inf,
+  /// REP 118's "too far", in the bag's depth_gt message); empty = not known (real data, older bags).
+  cv::Mat no_surface;
 };
 
 /// A sequence: one rig and its frames in time order.

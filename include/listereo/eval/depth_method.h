@@ -19,6 +19,12 @@ struct MethodInput {
   const StereoCamera& camera;
 };
 
+/// Per-pixel weights a method's fusion stage gave each of its candidates.
+struct CandidateWeights {
+  std::vector<std::string> names;  ///< e.g. network, nearest, ip_basic
+  std::vector<cv::Mat> maps;       ///< CV_32FC1 per name, of the image's size, in [0, 1], summing to 1 per pixel
+};
+
 class DepthMethod {
  public:
   virtual ~DepthMethod() = default;
@@ -28,6 +34,8 @@ class DepthMethod {
   virtual std::string description() const = 0;
   /// Dense depth CV_32FC1 [m]; 0 or NaN where the method gives nothing (counted as misses).
   virtual cv::Mat complete(const MethodInput& in) = 0;
+  /// The weights of the last complete() call; empty for a method without a learned fusion stage.
+  virtual CandidateWeights candidateWeights() const { return {}; }
 };
 
 /// The built-in classical methods by name: "nearest" (nearest-neighbour fill), "ip_basic"

@@ -20,7 +20,9 @@
 #include "listereo/core/holdout.h"
 #include "listereo/core/metrics.h"
 #include "listereo/core/pipeline_options.h"
+#include "listereo/eval/candidate_weights.h"
 #include "listereo/eval/depth_method.h"
+#include "listereo/eval/invented_geometry.h"
 
 namespace listereo::eval {
 
@@ -44,6 +46,8 @@ struct EvalOptions {
   /// Names of frame sources (bag file names) whose frames the evaluated networks saw in training:
   /// the report marks each frame seen or unseen.
   std::vector<std::string> seen_in_training;
+  /// The published points counted for invented geometry (the node's points_decimation and points_max_range).
+  UnsupportedPointsOptions points;
 };
 
 /// Where a frame came from, for the report.
@@ -74,6 +78,8 @@ struct FrameRecord {
   DepthMetrics metrics_strict;  ///< a miss as an error
   double time_ms = 0;  ///< the method's complete() call
   std::size_t input_pixels = 0;
+  NoSurfaceCounts no_surface;            ///< the frame's no-surface pixels (none without the mask)
+  std::size_t unsupported_points = 0;  ///< published points > 1 m above the lens, < 15 m ahead, no return supports
 };
 
 struct MethodSummary {
@@ -86,6 +92,13 @@ struct MethodSummary {
   std::vector<DepthMetrics> bins;    ///< mean per distance bin (frames without pixels in a bin are skipped)
   std::vector<DepthMetrics> gap_bins;  ///< mean per bin of distance to the nearest LiDAR input pixel
   double median_time_ms = 0;
+  /// A fusion stage's mean weight per candidate (names in candidates) in each bin and gap bin, over the scored
+  /// pixels; empty for a method that reports none (DepthMethod::candidateWeights) or a bin without pixels.
+  std::vector<std::string> candidates;
+  std::vector<std::vector<double>> weight_bins, weight_gap_bins;
+  NoSurfaceCounts no_surface;           ///< over every frame with a no-surface mask
+  std::size_t no_surface_frames = 0;    ///< frames with a no-surface mask (StereoLidarFrame::no_surface)
+  std::size_t unsupported_points = 0;   ///< over every frame (FrameRecord::unsupported_points)
 };
 
 /// Side-by-side images of one frame: input, and per method colourized depth and error map.
@@ -127,7 +140,10 @@ class Evaluator {
   struct Accumulators {
     DepthMetricsAccumulator all, all_strict{{}, MissPolicy::kAsError};
     std::vector<DepthMetricsAccumulator> bins, gap_bins;
+    std::vector<CandidateWeightMeans> weight_bins, weight_gap_bins;
     std::vector<double> times_ms;
+    NoSurfaceCounts no_surface;
+    std::size_t no_surface_frames = 0, unsupported_points = 0;
   };
   std::vector<std::unique_ptr<DepthMethod>> methods_;
   EvalOptions options_;

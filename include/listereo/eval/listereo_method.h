@@ -1,9 +1,10 @@
 #pragma once
-/// @file A LiStereo (or LiMono) checkpoint as an evaluation method.
+/// @file A LiStereo (or LiMono) checkpoint as an evaluation method, in one of three outputs.
 
 #include <memory>
 #include <string>
 
+#include "listereo/core/lidar_anchoring.h"
 #include "listereo/core/scan_coverage.h"
 #include "listereo/eval/depth_method.h"
 
@@ -15,13 +16,30 @@ inline AboveScanMaskOptions disabledMask() {
   return o;
 }
 
-/// Loads `checkpoint` with the inference Engine. The method's name is "listereo" (or "limono"
-/// for a checkpoint whose config has stereo = false), "_raw" appended when `anchored` is false (the
-/// network's output without LiDAR anchoring, core/lidar_anchoring.h), then ":" and the file's stem.
-/// `mask` blanks (NaN) the depth above the LiDAR's top ring, as the nodelet publishes it.
+/// Which output of a checkpoint is scored.
+enum class LiStereoOutput {
+  Published,  ///< "listereo": as the node publishes it (its anchoring, when the pipeline has it on)
+  Fused,      ///< "listereo_fused": the network's final output (after its fill fusion, if it has one), not anchored
+  Network,    ///< "listereo_net": the network's own depth before the fill fusion, not anchored (= Fused without the stage)
+};
+
+/// The name of an output in --methods and the report: "listereo", "listereo_fused", "listereo_net"
+/// ("limono..." for a checkpoint whose config has stereo = false).
+std::string outputName(LiStereoOutput output, bool stereo = true);
+
+struct LiStereoMethodOptions {
+  std::string device = "auto";  ///< as net::EngineOptions
+  int threads = 0;              ///< as net::EngineOptions; 0 = all cores
+  std::string precision = "auto";  ///< as net::EngineOptions (auto: bfloat16 where the CPU has it, as the node)
+  LiStereoOutput output = LiStereoOutput::Published;
+  LidarAnchoringOptions anchoring;  ///< of the Published output (the pipeline's); the others are never anchored
+  /// Blanks (NaN) the depth above the LiDAR's top ring in every output, as the nodelet publishes it.
+  AboveScanMaskOptions mask = disabledMask();
+};
+
+/// Loads `checkpoint` with the inference Engine. The method's name is outputName() then ":" and the file's
+/// stem. The Network output reports the fill fusion's weights (DepthMethod::candidateWeights).
 /// @throws std::runtime_error when the checkpoint cannot be loaded (missing, corrupt, ...).
-std::unique_ptr<DepthMethod> makeLiStereoMethod(const std::string& checkpoint, const std::string& device = "auto",
-                                                int threads = 0, bool anchored = true,
-                                                const AboveScanMaskOptions& mask = disabledMask());
+std::unique_ptr<DepthMethod> makeLiStereoMethod(const std::string& checkpoint, const LiStereoMethodOptions& options = {});
 
 }  // namespace listereo::eval
