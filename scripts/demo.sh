@@ -29,7 +29,8 @@ replay "$out/kitti_0023.bag" kitti_0023 sparse_depth
 replay "$out/sim_seed1000.bag" sim_seed1000 cloud
 
 echo "== 3/4 evaluation against the baselines (listereo_eval)"
-methods="nearest,ip_basic,sgbm,listereo:$model,listereo_raw:$model"  # anchored (as the node runs it) and alone
+# As the node publishes it (anchored), its fused output without anchoring, and the network before its fill fusion.
+methods="nearest,ip_basic,sgbm,listereo:$model,listereo_fused:$model,listereo_net:$model"
 # The shipped model saw no real frame in training (models/MODEL.md); LISTEREO_SEEN names the bags another model saw,
 # and the report marks their frames seen.
 seen=${LISTEREO_SEEN-}

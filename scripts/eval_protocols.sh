@@ -1,22 +1,24 @@
 #!/usr/bin/env bash
 # The evaluation tables of README, docs/BENCHMARKS.md and models/MODEL.md, reproducible: the bundled
 # real KITTI frames and held-out synthetic streets, every hold-out protocol of listereo_eval
-# (core/holdout.h), nearest fill, IP-Basic, SGBM and a LiStereo checkpoint (anchored, as the node
-# runs it, and the network alone) in one listereo_eval run per table, scored as the KITTI devkit does.
+# (core/holdout.h), nearest fill, IP-Basic, SGBM (two configurations), the two classical fusions of SGBM-HH and
+# IP-Basic, and a LiStereo checkpoint (as the node publishes it, its fused output without anchoring, and the
+# network's own depth before its fill fusion) in one listereo_eval run per table, scored as the KITTI devkit does.
 #   scripts/eval_protocols.sh [OUT] [CHECKPOINT]     (default out/eval_protocols, models/listereo_lite.pt)
 # SEEN="kitti_object.bag,..." names the bags the checkpoint saw in training (default: none; the shipped model saw
 # no real frame, models/MODEL.md); the reports mark each frame seen or unseen. COMPARE=OTHER.pt adds another checkpoint's
-# rows (anchored and alone) to every table, measured in the same run. Needs the build (make build).
+# rows (its three outputs) to every table, measured in the same run. Needs the build (make build).
 set -euo pipefail
 out=$(mkdir -p "${1:-$(dirname "$0")/../out/eval_protocols}" && cd "${1:-$(dirname "$0")/../out/eval_protocols}" && pwd)
 source "$(dirname "$0")/ros_env.sh" "${LISTEREO_EVAL_PORT:-11575}"
 model=$(realpath "${2:-$root/models/listereo_lite.pt}")
 seen=${SEEN-}
 data="$root/test/fixtures"
-methods="nearest,ip_basic,sgbm,listereo:$model,listereo_raw:$model"
+methods="nearest,ip_basic,sgbm,sgbm_hh,fusion_range,fusion_disagree"
+methods="$methods,listereo:$model,listereo_fused:$model,listereo_net:$model"
 if [ -n "${COMPARE:-}" ]; then
   other=$(realpath "$COMPARE")
-  methods="$methods,listereo:$other,listereo_raw:$other"
+  methods="$methods,listereo:$other,listereo_fused:$other,listereo_net:$other"
 fi
 
 echo "== bags (skipped where they exist)"

@@ -52,7 +52,7 @@ echo "== evaluation on the held-out streets 1000 and 1002"
 methods="nearest,ip_basic,sgbm"
 for beta in 0.5 0; do
   cp "$out/beta$beta/checkpoint.pt" "$out/beta$beta.pt"
-  methods="$methods,listereo:$out/beta$beta.pt,listereo_raw:$out/beta$beta.pt"
+  methods="$methods,listereo:$out/beta$beta.pt,listereo_fused:$out/beta$beta.pt"  # no fill fusion: fused = the network
 done
 rosrun listereo listereo_eval --bag "$out/data/sim_seed1000.bag" --bag "$out/data/sim_seed1002.bag" \
   --methods "$methods" --out "$out/eval" --threads 2

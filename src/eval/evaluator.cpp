@@ -92,6 +92,9 @@ Evaluator::Evaluator(std::vector<std::unique_ptr<DepthMethod>> methods, EvalOpti
                                     "' (a checkpoint method is named after its file: give the files distinct names)");
   for (double los : options_.los)
     if (!(los > 0 && los <= 1)) throw std::invalid_argument("Evaluator: LoS must be in (0, 1], got " + std::to_string(los));
+  if (options_.points.decimation < 1)
+    throw std::invalid_argument("Evaluator: points decimation must be >= 1, got " +
+                                std::to_string(options_.points.decimation));
 }
 
 void Evaluator::addFrame(const StereoLidarFrame& frame, const StereoLidarRig& rig, const FrameSource& source) {

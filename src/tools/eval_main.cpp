@@ -96,6 +96,10 @@ CommandLine commandLine(Args& a) {
             "a training key of that adaptation, as listereo_adapt --set (e.g. learning_rate=2e-5);\n"
             "repeatable",
             "", [&a](const std::string& v) { a.adapt_overrides.push_back(options::splitSetting(v)); });
+  cl.option("--points-decimation", a.options.points.decimation, "N",
+            "the node's points_decimation, for the invented-geometry count of published points");
+  cl.option("--points-max-range", "M", "[m] the node's points_max_range, for that count", "80",
+            [&a](const std::string& v) { a.options.points.max_range = static_cast<float>(parseNumber(v)); });
   cl.option("--lidar", a.lidar, "auto|cloud|sparse_depth", "the bag's LiDAR input");
   cl.option("--device", a.device, "auto|cpu|cuda", "for LiStereo checkpoints");
   cl.option("--threads", a.threads, "N", "for LiStereo checkpoints; 0 = all cores");
