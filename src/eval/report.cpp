@@ -33,8 +33,8 @@ nlohmann::json toJson(const DepthMetrics& m) {
           {"coverage", m.coverage}, {"pixels", m.pixels}};
 }
 
-// A share as a fraction in JSON: null when there is nothing to share (no no-surface pixel).
-nlohmann::json fraction(std::size_t part, std::size_t whole) {
+// part / whole in JSON: null when whole is 0 (no no-surface pixel, no frame).
+nlohmann::json ratio(std::size_t part, std::size_t whole) {
   if (whole == 0) return nullptr;
   return static_cast<double>(part) / static_cast<double>(whole);
 }
@@ -43,11 +43,11 @@ nlohmann::json inventedGeometryJson(const MethodSummary& s) {
   const NoSurfaceCounts& n = s.no_surface;
   return {{"no_surface_frames", s.no_surface_frames},
           {"no_surface_pixels", n.pixels},
-          {"no_surface_given_depth", fraction(n.finite, n.pixels)},
-          {"no_surface_below_15m", fraction(n.below_15m, n.pixels)},
-          {"no_surface_below_30m", fraction(n.below_30m, n.pixels)},
+          {"no_surface_given_depth", ratio(n.finite, n.pixels)},
+          {"no_surface_below_15m", ratio(n.below_15m, n.pixels)},
+          {"no_surface_below_30m", ratio(n.below_30m, n.pixels)},
           {"unsupported_points_ahead", s.unsupported_points},
-          {"unsupported_points_ahead_per_frame", fraction(s.unsupported_points, s.frames)}};
+          {"unsupported_points_ahead_per_frame", ratio(s.unsupported_points, s.frames)}};
 }
 
 // {candidate: mean weight} of one bin; null for a bin without scored pixels.
@@ -240,7 +240,8 @@ void writeCsv(const std::string& dir, const Evaluator& ev) {
   std::ofstream csv = openOut(dir + "/frames.csv");
   csv << "frame,source,stamp_ns,method,los,protocol,holdout,seen_in_training,rmse_mm,mae_mm,irmse_1_per_km,"
          "imae_1_per_km,delta1,coverage,rmse_miss_as_error_mm,pixels,input_pixels,time_ms,no_surface_pixels,"
-         "no_surface_given_depth,no_surface_below_15m,no_surface_below_30m,unsupported_points_ahead\n";
+         "no_surface_pixels_with_depth,no_surface_pixels_below_15m,no_surface_pixels_below_30m,"
+         "unsupported_points_ahead\n";
   for (const auto& r : ev.records()) {
     const FrameInfo& f = ev.frameInfos().at(r.frame);
     csv << r.frame << "," << f.source.name << "," << r.stamp_ns << "," << r.method << "," << r.los << ","
