@@ -39,6 +39,7 @@ struct Args {
   std::string out = "out/eval";
   std::size_t max_frames = 0;
   std::string device = "auto";
+  std::string precision = "auto";
   int threads = 0;
   std::string lidar = "auto";
   std::string pipeline;  // "": the package's config/pipeline.yaml, found at run time (package_paths.h)
@@ -102,6 +103,7 @@ CommandLine commandLine(Args& a) {
             [&a](const std::string& v) { a.options.points.max_range = static_cast<float>(parseNumber(v)); });
   cl.option("--lidar", a.lidar, "auto|cloud|sparse_depth", "the bag's LiDAR input");
   cl.option("--device", a.device, "auto|cpu|cuda", "for LiStereo checkpoints");
+  cl.option("--precision", a.precision, "auto|float32|bfloat16", "for LiStereo checkpoints, as the node's precision");
   cl.option("--threads", a.threads, "N", "for LiStereo checkpoints; 0 = all cores");
   return cl;
 }
@@ -128,6 +130,7 @@ std::vector<std::unique_ptr<eval::DepthMethod>> makeMethods(const Args& a) {
                      "anchoring, not the network alone: listereo_net: is that); scoring it as listereo_fused\n";
       eval::LiStereoMethodOptions o;
       o.device = a.device;
+      o.precision = a.precision;
       o.threads = a.threads;
       o.output = n.output;
       o.anchoring = a.options.pipeline.anchoring;
