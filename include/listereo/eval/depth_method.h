@@ -19,6 +19,12 @@ struct MethodInput {
   const StereoCamera& camera;
 };
 
+/// Per-pixel weights a method's fusion stage gave each of its candidates.
+struct CandidateWeights {
+  std::vector<std::string> names;  ///< e.g. network, nearest, ip_basic
+  std::vector<cv::Mat> maps;       ///< CV_32FC1 per name, of the image's size, in [0, 1], summing to 1 per pixel
+};
+
 class DepthMethod {
  public:
   virtual ~DepthMethod() = default;
@@ -28,10 +34,13 @@ class DepthMethod {
   virtual std::string description() const = 0;
   /// Dense depth CV_32FC1 [m]; 0 or NaN where the method gives nothing (counted as misses).
   virtual cv::Mat complete(const MethodInput& in) = 0;
+  /// The weights of the last complete() call; empty for a method without a learned fusion stage.
+  virtual CandidateWeights candidateWeights() const { return {}; }
 };
 
 /// The built-in classical methods by name: "nearest" (nearest-neighbour fill), "ip_basic"
-/// (IP-Basic fast with extrapolation), "ip_basic_noextrap", "sgbm" (stereo only).
+/// (IP-Basic fast with extrapolation), "ip_basic_noextrap", "sgbm" and "sgbm_hh" (stereo only), and the
+/// classical fusions "fusion_range" and "fusion_disagree" (baselines/classical_fusion.h).
 /// @throws std::invalid_argument for an unknown name, listing the known ones.
 std::unique_ptr<DepthMethod> makeBaseline(const std::string& name);
 std::vector<std::string> baselineNames();
