@@ -79,8 +79,8 @@ std::string archiveCodeProblem(const void* bytes, std::size_t size, const std::s
       // Long lines are refused before the regex, whose backtracking recurses per character.
       if (line.size() > kMaxLine || !std::regex_match(line, declaration()))
         return what + " holds code (" + excerpt(record) + ", line " + std::to_string(line_no) + ": '" + excerpt(line) +
-               "'): refused without loading it, since loading would run it. The model files this package writes "
-               "declare attributes only; rewrite the file from weights you trust (docs/training.md)";
+               "'): refused without loading it, since loading would run it. The files listereo writes declare "
+               "attributes only: this one was changed after it was written (README, \"Reliability\")";
       start = end + 1;
     }
   }
