@@ -25,6 +25,8 @@ listereo_layer_library(listereo_core
   plot.cpp
   ply_io.cpp
   atomic_file.cpp
+  write_signals.cpp
+  image_file.cpp
   package_paths.cpp
   options.cpp
   command_line.cpp)
@@ -32,7 +34,7 @@ target_include_directories(listereo_core PUBLIC ${EIGEN3_INCLUDE_DIRS} ${OpenCV_
 target_link_libraries(listereo_core PUBLIC ${OpenCV_LIBS} PRIVATE yaml-cpp)
 
 if(CATKIN_ENABLE_TESTING)
-  set(core_tests stereo_camera projection depth_conversions kitti_calib kitti_io metrics interpolate_background pipeline_options holdout real_geometry sparsity plot ply_io kitti_folder lidar_anchoring scan_coverage statistics visualization package_paths options command_line)
+  set(core_tests stereo_camera projection depth_conversions kitti_calib kitti_io metrics interpolate_background pipeline_options holdout real_geometry sparsity plot ply_io kitti_folder lidar_anchoring scan_coverage statistics visualization package_paths options command_line atomic_file)
   foreach(t ${core_tests})
     catkin_add_gtest(test_core_${t} ${PROJECT_SOURCE_DIR}/test/core/test_${t}.cpp)
     target_link_libraries(test_core_${t} listereo_core gtest_main pthread)

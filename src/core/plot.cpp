@@ -9,6 +9,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "listereo/core/image_file.h"
+
 namespace listereo {
 namespace {
 
@@ -117,7 +119,7 @@ cv::Mat renderLinePlot(const std::vector<PlotSeries>& series, const PlotOptions&
 }
 
 void writeLinePlot(const std::string& path, const std::vector<PlotSeries>& series, const PlotOptions& options) {
-  if (!cv::imwrite(path, renderLinePlot(series, options))) throw std::runtime_error("cannot write plot " + path);
+  writeImageFile(path, renderLinePlot(series, options));
 }
 
 }  // namespace listereo

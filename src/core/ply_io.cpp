@@ -1,16 +1,17 @@
 #include "listereo/core/ply_io.h"
 
 #include <cmath>
-#include <fstream>
+#include <sstream>
 #include <stdexcept>
+
+#include "listereo/core/atomic_file.h"
 
 namespace listereo {
 
 std::size_t writePly(const std::string& path, const OrganizedCloud& cloud) {
   std::size_t n = 0;
   for (const auto& p : cloud.points) n += std::isfinite(p.z);
-  std::ofstream out(path, std::ios::binary);
-  if (!out) throw std::runtime_error("cannot write " + path);
+  std::ostringstream out;  // written whole through an AtomicFile
   out << "ply\nformat binary_little_endian 1.0\ncomment listereo dense depth, left optical frame [m]\n"
       << "element vertex " << n << "\nproperty float x\nproperty float y\nproperty float z\n"
       << "property uchar red\nproperty uchar green\nproperty uchar blue\nend_header\n";
@@ -21,7 +22,7 @@ std::size_t writePly(const std::string& path, const OrganizedCloud& cloud) {
     out.write(reinterpret_cast<const char*>(xyz), sizeof xyz);
     out.write(reinterpret_cast<const char*>(rgb), sizeof rgb);
   }
-  if (!out) throw std::runtime_error("cannot write " + path);
+  writeFileAtomically(path, out.str());
   return n;
 }
 

@@ -1,5 +1,4 @@
 #include <cstdio>
-#include <filesystem>
 #include <stdexcept>
 
 #include <boost/make_shared.hpp>
@@ -8,13 +7,13 @@
 #include <rosbag/exceptions.h>
 #include <tf2_msgs/TFMessage.h>
 
+#include "listereo/core/atomic_file.h"
 #include "listereo/rosio/conversions.h"
 #include "listereo/rosio/kitti_bag.h"
 
 namespace listereo::rosio {
 namespace {
 
-namespace fs = std::filesystem;
 namespace names = kitti_names;
 
 constexpr const char* kCallerId = "/listereo_kitti_bag_writer";
@@ -62,6 +61,7 @@ std_msgs::Header header(const std::string& frame_id, const ros::Time& stamp, std
 
 struct KittiBagWriter::Impl {
   std::string path, partial_path;
+  std::unique_ptr<AtomicFileByName> file;  ///< rosbag opens by name: it writes in a private folder
   StereoLidarRig rig;
   rosbag::Bag bag;
   bool open = false;
@@ -87,18 +87,22 @@ struct KittiBagWriter::Impl {
       bag.close();
     } catch (...) {
     }
-    std::error_code ec;
-    fs::remove(partial_path, ec);
+    file.reset();  // removes the partial bag and its folder
   }
 };
 
 KittiBagWriter::KittiBagWriter(const std::string& path, const StereoLidarRig& rig, BagCompression compression)
     : impl_(std::make_unique<Impl>()) {
   impl_->path = path;
-  impl_->partial_path = path + ".partial";
   impl_->rig = rig;
   if (rig.camera.fx <= 0 || rig.camera.size.empty() || rig.camera.baseline <= 0)
     throw std::invalid_argument("KittiBagWriter: calibration has no camera (fx, size and baseline must be positive)");
+  try {
+    impl_->file = std::make_unique<AtomicFileByName>(path);
+  } catch (const FileWriteError& e) {
+    throw std::runtime_error("cannot create bag " + path + ": " + e.what());
+  }
+  impl_->partial_path = impl_->file->path();
   try {
     impl_->bag.open(impl_->partial_path, rosbag::bagmode::Write);
   } catch (const rosbag::BagException& e) {
@@ -160,13 +164,8 @@ void KittiBagWriter::close() {
     throw std::runtime_error("closing " + d.partial_path + ": " + e.what());
   }
   d.open = false;
-  std::error_code ec;
-  fs::rename(d.partial_path, d.path, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(d.partial_path, ignored);
-    throw std::runtime_error("cannot move " + d.partial_path + " to " + d.path + ": " + ec.message());
-  }
+  d.file->commit();  // on failure the destructor of d.file removes the partial bag
+  d.file.reset();
 }
 
 std::size_t KittiBagWriter::framesWritten() const { return impl_->frames; }

@@ -6,6 +6,8 @@
 #include <map>
 #include <stdexcept>
 
+#include "listereo/core/atomic_file.h"
+
 namespace listereo::rosio {
 namespace {
 
@@ -101,7 +103,7 @@ std::vector<ImportReport> importKittiSplits(const std::string& raw_root, const s
   std::vector<Job> jobs;
   std::map<std::string, KittiRawDrive> drives;
   for (const std::string& list : list_files) {
-    const std::string part = fs::path(list).stem().string();
+    const std::string part = fileInFolder(out_dir, fs::path(list).stem().string(), "frame list " + list + ": its name");
     std::map<std::string, std::vector<int>> by_drive;
     for (const KittiFrameRef& f : readKittiFrameList(list)) by_drive[f.drive].push_back(f.frame);
     for (auto& [drive, frame_ids] : by_drive) {
@@ -115,7 +117,7 @@ std::vector<ImportReport> importKittiSplits(const std::string& raw_root, const s
       for (const int i : frame_ids)
         if (!std::binary_search(d.frames.begin(), d.frames.end(), i))
           throw std::runtime_error(list + ": frame " + std::to_string(i) + " of " + drive + " is not in " + d.dir);
-      jobs.push_back({(fs::path(out_dir) / part / (drive + ".bag")).string(), drive, frame_ids});
+      jobs.push_back({(fs::path(part) / (drive + ".bag")).string(), drive, frame_ids});
     }
   }
   std::vector<ImportReport> reports;

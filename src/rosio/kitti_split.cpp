@@ -10,6 +10,8 @@
 #include <regex>
 #include <stdexcept>
 
+#include "listereo/core/atomic_file.h"
+
 namespace listereo::rosio {
 namespace {
 
@@ -74,13 +76,13 @@ std::vector<KittiFrameRef> readKittiFrameList(const std::string& path) {
 }
 
 void writeKittiFrameList(const std::string& path, const std::vector<KittiFrameRef>& frames) {
-  std::ofstream out(path);
+  std::string out;
   char buf[16];
   for (const KittiFrameRef& f : frames) {
     std::snprintf(buf, sizeof(buf), "%010d", f.frame);
-    out << f.drive << " " << buf << "\n";
+    out += f.drive + " " + buf + "\n";
   }
-  if (!out) throw std::runtime_error("cannot write frame list " + path);
+  writeFileAtomically(path, out);
 }
 
 std::vector<KittiFrameRef> listAnnotatedFrames(const std::string& root) {

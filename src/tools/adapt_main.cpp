@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "listereo/core/write_signals.h"
 #include "listereo/core/command_line.h"
 #include "listereo/core/options.h"
 #include "listereo/core/package_paths.h"
@@ -59,6 +60,7 @@ CommandLine commandLine(Arguments& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  listereo::ignoreWriteSignals();  // a write past a file-size limit or to a closed pipe is an error, not a death
   Arguments args;
   CommandLine cl = commandLine(args);
   const auto check = [&] {

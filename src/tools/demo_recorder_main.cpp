@@ -15,6 +15,7 @@
 #include <opencv2/imgproc.hpp>
 #include <ros/ros.h>
 
+#include "listereo/core/write_signals.h"
 #include "listereo/core/command_line.h"
 #include "listereo/core/depth_conversions.h"
 #include "listereo/core/kitti/png.h"
@@ -102,6 +103,7 @@ class Recorder {
 }  // namespace
 
 int main(int argc, char** argv) {
+  listereo::ignoreWriteSignals();  // a write past a file-size limit or to a closed pipe is an error, not a death
   listereo::CommandLine cl("listereo_demo_recorder", "[_out:=DIR] [_max_frames:=N] [_idle_timeout:=S]", R"(
 Writes what the nodelet publishes to a folder, frame by frame: colourized and KITTI 16-bit depth PNGs,
 the dense cloud as PLY and a 2x2 panel. Topics: left/image, left/camera_info, depth, sparse (exact stamps).

@@ -17,6 +17,7 @@
 #include <ros/ros.h>
 #include <sensor_msgs/Image.h>
 
+#include "listereo/core/write_signals.h"
 #include "listereo/FusionStats.h"
 #include "listereo/core/command_line.h"
 #include "listereo/core/metrics.h"
@@ -131,6 +132,7 @@ class OnlineEvaluator {
 }  // namespace
 
 int main(int argc, char** argv) {
+  listereo::ignoreWriteSignals();  // a write past a file-size limit or to a closed pipe is an error, not a death
   listereo::CommandLine cl("listereo_eval_node", "[_out:=DIR] [_method:=NAME] [_idle_timeout:=S]", R"(
 Scores the nodelet's depth against a ground-truth topic frame by frame (matched by stamp), records the
 end-to-end latency and the frames the nodelet dropped, and writes summary.json + summary.md at shutdown,

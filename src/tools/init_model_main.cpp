@@ -10,11 +10,13 @@
 
 #include <torch/torch.h>
 
+#include "listereo/core/write_signals.h"
 #include "listereo/core/command_line.h"
 #include "listereo/net/checkpoint.h"
 #include "listereo/net/weight_transfer.h"
 
 int main(int argc, char** argv) {
+  listereo::ignoreWriteSignals();  // a write past a file-size limit or to a closed pipe is an error, not a death
   std::string config_path, out, from;
   long long seed = 1;
   listereo::CommandLine cl("listereo_init_model", "--config MODEL.yaml --out CHECKPOINT.pt [--seed N] [--from TRAINED.pt]",

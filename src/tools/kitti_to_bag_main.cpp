@@ -10,7 +10,9 @@
 #include <string>
 #include <vector>
 
+#include "listereo/core/atomic_file.h"
 #include "listereo/core/command_line.h"
+#include "listereo/core/write_signals.h"
 #include "listereo/rosio/kitti_import.h"
 
 namespace fs = std::filesystem;
@@ -94,16 +96,26 @@ unsigned long long toNumber(const std::string& text, const std::string& option) 
   return v;
 }
 
-/// "5-100" or "5,6,9" -> file numbers.
-std::vector<int> parseFrames(const std::string& s) {
+/// "5-100" or "5,6,9" -> file numbers of `drive`: each is checked against its last frame before a range is
+/// expanded (a number past 2^31 wrapped to frame 0; a range to 2^31 - 1 did not fit in memory).
+std::vector<int> parseFrames(const std::string& s, const KittiRawDrive& drive) {
+  const int last = drive.frames.empty() ? -1 : drive.frames.back();
+  const auto frame = [&](const std::string& text) {
+    const unsigned long long v = toNumber(text, "--frames");
+    if (last < 0 || v > static_cast<unsigned long long>(last))
+      throw std::invalid_argument("--frames: " + text + " is past the last frame of " + drive.dir + " (" +
+                                  std::to_string(last) + "; its image_02/data holds " +
+                                  std::to_string(drive.frames.size()) + " frames)");
+    return static_cast<int>(v);
+  };
   std::vector<int> out;
   for (const std::string& tok : splitList(s)) {
     const auto dash = tok.find('-');
     if (dash == std::string::npos) {
-      out.push_back(static_cast<int>(toNumber(tok, "--frames")));
+      out.push_back(frame(tok));
     } else {
-      const int a = static_cast<int>(toNumber(tok.substr(0, dash), "--frames"));
-      const int b = static_cast<int>(toNumber(tok.substr(dash + 1), "--frames"));
+      const int a = frame(tok.substr(0, dash));
+      const int b = frame(tok.substr(dash + 1));
       if (b < a) throw std::invalid_argument("--frames: range \"" + tok + "\" ends before it starts");
       for (int i = a; i <= b; ++i) out.push_back(i);
     }
@@ -158,7 +170,7 @@ int run(const Args& a) {
   raw.depth_roots = a.depth_roots;
   if (a.command == "raw") {
     const KittiRawDrive drive = openKittiRawDrive(a.input, raw);
-    printReport(importKittiRawDrive(drive, a.out, a.frames.empty() ? std::vector<int>{} : parseFrames(a.frames), options));
+    printReport(importKittiRawDrive(drive, a.out, a.frames.empty() ? std::vector<int>{} : parseFrames(a.frames, drive), options));
   } else if (a.command == "object") {
     printReport(importKittiObjectFrames(listKittiObjectFrames(a.input, splitList(a.ids)), a.out, options));
   } else if (a.command == "split") {
@@ -168,11 +180,13 @@ int run(const Args& a) {
     for (const std::string& s : splitList(a.sizes)) sizes.push_back(toNumber(s, "--sizes"));
     const std::vector<std::string> names = splitList(a.names);
     if (names.size() != sizes.size()) throw std::invalid_argument("--names and --sizes differ in length");
+    std::vector<std::string> paths;  // checked before anything is read or written
+    for (const std::string& name : names) paths.push_back(fileInFolder(a.out_dir, name + ".txt", "--names: list name"));
     const std::vector<KittiFrameRef> all = listAnnotatedFrames(a.depth_roots.front());
     const auto parts = randomSplit(all, sizes, toNumber(a.seed, "--seed"));
     fs::create_directories(a.out_dir);
     for (std::size_t i = 0; i < parts.size(); ++i) {
-      const std::string path = (fs::path(a.out_dir) / (names[i] + ".txt")).string();
+      const std::string& path = paths[i];
       writeKittiFrameList(path, parts[i]);
       std::cout << "wrote " << path << ": " << parts[i].size() << " of " << all.size() << " frames (seed " << a.seed
                 << ")\n";
@@ -184,6 +198,7 @@ int run(const Args& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  listereo::ignoreWriteSignals();  // a write past a file-size limit or to a closed pipe is an error, not a death
   Args a;
   CommandLine cl = commandLine(a);
   if (const auto exit_code = cl.parseOrExit(argc, argv, [&] { checkUsage(a); })) return *exit_code;

@@ -18,6 +18,7 @@
 #include <sensor_msgs/PointCloud2.h>
 #include <stereo_msgs/DisparityImage.h>
 
+#include "listereo/core/write_signals.h"
 #include "listereo/core/command_line.h"
 #include "listereo/core/statistics.h"
 
@@ -98,6 +99,7 @@ class LatencyProbe {
 }  // namespace
 
 int main(int argc, char** argv) {
+  listereo::ignoreWriteSignals();  // a write past a file-size limit or to a closed pipe is an error, not a death
   listereo::CommandLine cl("listereo_latency_probe", "topic:=OUTPUT [input:=IMAGE] [_type:=image|disparity|cloud] [_out:=FILE] ...", R"(
 End-to-end latency of a perception node as its consumer sees it: per message on `topic`, the wall time
 from the arrival of the input image with the same stamp (`input`) to the arrival of the output.

@@ -3,9 +3,11 @@
 #include <nodelet/loader.h>
 #include <ros/ros.h>
 
+#include "listereo/core/write_signals.h"
 #include "listereo/core/command_line.h"
 
 int main(int argc, char** argv) {
+  listereo::ignoreWriteSignals();  // a write past a file-size limit or to a closed pipe is an error, not a death
   listereo::CommandLine cl("listereo_node", "[_model:=FILE] [_PARAMETER:=VALUE]... [TOPIC:=REMAPPED]...",
                            "Runs listereo/DenseDepthNodelet in its own process, for users who do not run a nodelet manager.\n"
                            "Its parameters and topics are the nodelet's: README.md, \"Running the node\", and\n"

@@ -7,6 +7,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "listereo/core/write_signals.h"
 #include "listereo/core/command_line.h"
 #include "listereo/core/kitti/calib.h"
 #include "listereo/core/kitti/png.h"
@@ -20,6 +21,7 @@ namespace fs = std::filesystem;
 using namespace listereo;
 
 int main(int argc, char** argv) {
+  listereo::ignoreWriteSignals();  // a write past a file-size limit or to a closed pipe is an error, not a death
   std::string frame, config;  // default: the package's (found at run time, package_paths.h)
   std::string out_dir = "out/demo";
   CommandLine cl("listereo_project", "[--frame DIR] [--out DIR] [--config FILE]",

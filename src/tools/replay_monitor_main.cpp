@@ -15,6 +15,7 @@
 #include <ros/ros.h>
 #include <sensor_msgs/Image.h>
 
+#include "listereo/core/write_signals.h"
 #include "listereo/FusionStats.h"
 #include "listereo/core/command_line.h"
 
@@ -31,6 +32,7 @@ std::set<ros::Time> leftStamps(const std::string& bag_path, const std::string& t
 }  // namespace
 
 int main(int argc, char** argv) {
+  listereo::ignoreWriteSignals();  // a write past a file-size limit or to a closed pipe is an error, not a death
   listereo::CommandLine cl("listereo_replay_monitor", "_bag:=FILE [_left_topic:=TOPIC] [_idle_timeout:=S] [_startup_timeout:=S]", R"(
 Ends a replay once the nodelet's outputs (`stats`) for the bag's last frame are out (exit 0); exits 1
 when no frame came out for too long, naming how far it got.

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "listereo/core/atomic_file.h"
+#include "listereo/core/write_signals.h"
 #include "listereo/core/command_line.h"
 #include "listereo/core/package_paths.h"
 #include "listereo/net/checkpoint.h"
@@ -69,6 +71,7 @@ void applyOverrides(TrainConfig& c, const Arguments& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  listereo::ignoreWriteSignals();  // a write past a file-size limit or to a closed pipe is an error, not a death
   Arguments args;
   CommandLine cl("listereo_train", "[--config FILE] [--resume [CHECKPOINT]] [--KEY VALUE | --set KEY=VALUE]... [BAG...]",
                  "Trains LiStereo from rosbags: self-supervised, or supervised with --gt-topic; resumable; data-parallel\n"
@@ -137,7 +140,7 @@ int main(int argc, char** argv) {
     if (config.train_bags.empty()) throw std::invalid_argument("no training bags: give them as arguments or train_bags");
 
     fs::create_directories(config.output_dir);
-    if (config.rank == 0) std::ofstream(config.output_dir + "/train_config.yaml") << config.toYaml();
+    if (config.rank == 0) writeFileAtomically(config.output_dir + "/train_config.yaml", config.toYaml());
     std::ostream quiet(nullptr);  // ranks > 0 print nothing (a stream without a buffer drops its input)
     std::ostream& out = config.rank == 0 ? std::cout : quiet;
     const auto stop = [] { return StopSignal::requested(); };

@@ -8,11 +8,14 @@
 #include <map>
 #include <sstream>
 #include <stdexcept>
+#include <unistd.h>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "listereo/core/atomic_file.h"
+#include "listereo/core/image_file.h"
 #include "listereo/core/plot.h"
 
 namespace listereo::train {
@@ -49,9 +52,14 @@ double number(const std::vector<std::string>& row, std::size_t i, const std::str
   }
 }
 
-std::FILE* openLog(const std::string& path, const char* mode) {
-  std::FILE* f = std::fopen(path.c_str(), mode);
-  if (!f) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+// A stream over `fd` (which it then owns), or an error naming `path`.
+std::FILE* openLog(int fd, const std::string& path, const char* mode) {
+  std::FILE* f = fd >= 0 ? ::fdopen(fd, mode) : nullptr;
+  if (!f) {
+    const int err = errno;
+    if (fd >= 0) ::close(fd);
+    throw std::runtime_error("cannot write " + path + ": " + std::strerror(err));
+  }
   return f;
 }
 
@@ -67,15 +75,19 @@ void writeValRow(std::FILE* f, const ValidationRecord& r) {
                m.delta1, m.coverage);
 }
 
-// Rewrites a log with the kept rows (temp + rename: a crash now leaves the old or the new file).
+// Rewrites a log with the kept rows through an AtomicFile (a crash leaves the old or the new file, a
+// planted link is not followed) and returns the new file open for appending.
 template <class Record, class Write>
-void rewrite(const std::string& path, const char* header, const std::vector<Record>& rows, Write write) {
-  const std::string tmp = path + ".tmp";
-  std::FILE* f = openLog(tmp, "w");
+std::FILE* rewrite(const std::string& path, const char* header, const std::vector<Record>& rows, Write write) {
+  AtomicFile file(path);
+  std::FILE* f = openLog(::dup(file.descriptor()), file.temporaryPath(), "w");
   std::fprintf(f, "%s\n", header);
   for (const auto& r : rows) write(f, r);
-  if (std::fclose(f) != 0) throw std::runtime_error("cannot write " + tmp);
-  fs::rename(tmp, path);
+  const bool failed = std::ferror(f) != 0;
+  if (std::fclose(f) != 0 || failed)
+    throw FileWriteError("cannot write " + path + ": writing " + file.temporaryPath() + " failed: " +
+                         std::strerror(errno) + "; " + path + " is unchanged");
+  return openLog(file.commitKeepingOpen(), path, "a");
 }
 
 // Mean of the last `window` values at each point: per-step losses are noisy.
@@ -101,10 +113,8 @@ TrainingLog::TrainingLog(const std::string& dir, std::int64_t keep_until_step) :
       for (const auto& r : readValidations(valLogPath()))
         if (r.step <= keep_until_step) validations_.push_back(r);
   }
-  rewrite(trainLogPath(), kTrainHeader, steps_, writeTrainRow);
-  rewrite(valLogPath(), kValHeader, validations_, writeValRow);
-  train_ = openLog(trainLogPath(), "a");
-  val_ = openLog(valLogPath(), "a");
+  train_ = rewrite(trainLogPath(), kTrainHeader, steps_, writeTrainRow);
+  val_ = rewrite(valLogPath(), kValHeader, validations_, writeValRow);
 }
 
 TrainingLog::~TrainingLog() {
@@ -221,7 +231,7 @@ void TrainingLog::writePlot(const std::string& path) const {
                                    valPanel("validation MAE", "MAE [mm]", &DepthMetrics::mae_mm)},
               bottom);
   cv::vconcat(top, bottom, all);
-  if (!cv::imwrite(path, all)) throw std::runtime_error("cannot write " + path);
+  writeImageFile(path, all);
 }
 
 }  // namespace listereo::train

@@ -87,6 +87,24 @@ TEST(KittiCalib, MalformedLineIsAClearError) {
   EXPECT_NE(errorOf([&] { CalibFile::load(bad_number).numbers("T", 3); }).find("non-numeric"), std::string::npos);
 }
 
+// A binary file given as a calibration: the error quotes a short excerpt with its bytes escaped, never
+// the raw bytes (a terminal would run the escape sequences) nor the whole line.
+TEST(KittiCalib, ABinaryFileIsQuotedEscapedAndShort) {
+  std::string binary = "\x1b]0;owned\x07\x1b[2J";
+  for (int i = 0; i < 2000; ++i) binary += static_cast<char>(0x80 + i % 100);
+  const std::string path = writeTemp("binary_calib.txt", binary + "\n");
+  const std::string err = errorOf([&] { CalibFile::load(path); });
+  EXPECT_NE(err.find("binary_calib.txt:1: expected \"key: values\", got \"\\x1b]0;owned\\x07\\x1b[2J\\x80"),
+            std::string::npos)
+      << err;
+  EXPECT_NE(err.find("(2014 bytes)"), std::string::npos) << err;
+  EXPECT_LT(err.size(), 400u);
+  for (const char c : err) EXPECT_TRUE(c >= 0x20 && c < 0x7f) << "raw byte " << static_cast<int>(c) << " in the message";
+  const std::string bad_value = writeTemp("binary_value_calib.txt", "T: 1 2 \x1b[2J\n");
+  EXPECT_NE(errorOf([&] { CalibFile::load(bad_value).numbers("T", 3); }).find("non-numeric value \"\\x1b[2J\""),
+            std::string::npos);
+}
+
 TEST(KittiCalib, NonRotationExtrinsicIsRejected) {
   const std::string path = writeTemp("calib_velo_scaled.txt",
                                      "R: 2 0 0 0 1 0 0 0 1\nT: 0 0 0\n");

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <map>
 
 #include <opencv2/imgproc.hpp>
@@ -15,6 +16,7 @@
 #include <tf2_eigen/tf2_eigen.h>
 #include <tf2_msgs/TFMessage.h>
 
+#include "listereo/core/atomic_file.h"
 #include "listereo/rosio/conversions.h"
 #include "listereo/rosio/kitti_bag.h"
 #include "common/test_util.h"
@@ -42,11 +44,11 @@ TEST(KittiBagWriter, TwoFramesReadBackWithRosbag) {
     writer.write(f0);
     writer.write(f1);
     EXPECT_EQ(writer.framesWritten(), 2u);
-    EXPECT_TRUE(fs::exists(dir / "out.bag.partial"));
+    EXPECT_TRUE(fs::exists(temporaryPathOf(dir / "out.bag") + "/out.bag"));
     EXPECT_FALSE(fs::exists(dir / "out.bag"));
     writer.close();
   }
-  EXPECT_FALSE(fs::exists(dir / "out.bag.partial"));
+  EXPECT_FALSE(fs::exists(temporaryPathOf(dir / "out.bag")));
 
   rosbag::Bag bag(dir / "out.bag", rosbag::bagmode::Read);
   rosbag::View view(bag);
@@ -181,5 +183,33 @@ TEST(KittiBagWriter, RejectsBadFramesWithoutWritingHalfAFrame) {
 
 TEST(KittiBagWriter, UnwritableFolderIsAClearError) {
   const std::string msg = test::errorOf([] { KittiBagWriter w("/nonexistent_dir/x.bag", test::smallRig()); });
-  EXPECT_NE(msg.find("cannot create bag /nonexistent_dir/x.bag.partial"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("cannot create bag /nonexistent_dir/x.bag: cannot write /nonexistent_dir/x.bag: cannot create the "
+                     "folder /nonexistent_dir/x.bag.tmp."),
+            std::string::npos)
+      << msg;
+}
+
+// The partial bag's name was fixed (<out>.bag.partial), so a link planted there made the writer
+// overwrite its target. Now it is written in a folder the writer creates itself: old and new planted
+// names are left alone, their targets unchanged.
+TEST(KittiBagWriter, APlantedSymlinkIsNotWrittenThrough) {
+  test::TempDir dir;
+  const std::string victim = dir / "victim.txt";
+  { std::ofstream(victim) << "precious"; }
+  fs::create_symlink(victim, dir / "out.bag.partial");
+  {
+    KittiBagWriter writer(dir / "out.bag", test::smallRig());
+    writer.write(test::smallFrame(test::smallRig(), 0, kStamp0));
+    writer.close();
+  }
+  std::ifstream in(victim);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), "precious");
+  EXPECT_TRUE(fs::is_symlink(dir / "out.bag.partial"));
+  rosbag::Bag bag(dir / "out.bag", rosbag::bagmode::Read);
+  EXPECT_EQ(rosbag::View(bag, rosbag::TopicQuery(names::kLeftImage)).size(), 1u);
+
+  fs::create_symlink(dir.path(), temporaryPathOf(dir / "second.bag"));
+  const std::string msg = test::errorOf([&] { KittiBagWriter w(dir / "second.bag", test::smallRig()); });
+  EXPECT_NE(msg.find("File exists"), std::string::npos) << msg;
+  EXPECT_FALSE(fs::exists(dir / "second.bag"));
 }

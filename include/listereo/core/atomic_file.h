@@ -1,6 +1,9 @@
 #pragma once
-/// @file Replacing a file the user owns whole or not at all: the bytes go to a temporary in the
-/// same folder with checked writes, are fsync'ed, and the temporary is renamed over the target.
+/// @file Every file the tools write goes through here: its bytes go to a temporary beside the target
+/// that this process creates itself (O_CREAT | O_EXCL | O_NOFOLLOW: a planted file or symlink there is
+/// never followed, truncated or reused), are written with checked writes and fsync'ed, and the temporary
+/// is renamed over the target. A target that is itself a symlink is replaced by the rename (the link
+/// goes, its target is untouched). Temporaries a dead process left behind are removed first.
 
 #include <cstddef>
 #include <stdexcept>
@@ -13,10 +16,83 @@ struct FileWriteError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// Writes `size` bytes to `path` atomically: `path` + ".tmp.<pid>" is written in chunks (each
-/// write's result checked, so a full disk or a file-size limit mid-stream is caught), fsync'ed,
-/// closed and renamed onto `path`. On any failure the temporary is removed and `path` keeps its
-/// previous content. @throws FileWriteError
+/// The temporary of `target` for this process: `target` + ".tmp.<pid>".
+std::string temporaryPathOf(const std::string& target);
+
+/// Removes the temporaries `target` + ".tmp.<pid>" (files, or the folders of AtomicFileByName) that a
+/// process no longer running left behind (kill -9, a signal, a power cut): only those owned by this
+/// user, never a symlink, never one of a live process. Returns how many were removed. Called by the
+/// writers below before they create their own.
+int removeStaleTemporaries(const std::string& target);
+
+/// One file being written: the temporary is created by the constructor, written by write(), renamed
+/// onto the target by commit(); destroyed without commit() it is removed and the target keeps its
+/// previous content. @throws FileWriteError from every step, naming the target and the temporary.
+class AtomicFile {
+ public:
+  explicit AtomicFile(std::string target);
+  ~AtomicFile();
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+
+  /// Checked, in 1 MiB calls: a failure part-way (ENOSPC, EFBIG) surfaces at the write that hits it.
+  void write(const void* data, std::size_t size);
+  void write(const std::string& bytes) { write(bytes.data(), bytes.size()); }
+  /// fsync, close, rename onto the target, fsync of the folder.
+  void commit();
+  /// As commit(), but the descriptor stays open, positioned at the end, and the caller owns it (an
+  /// append-only log goes on writing to the file it just replaced).
+  int commitKeepingOpen();
+
+  /// The temporary's descriptor, for writers that format through a FILE* (fdopen of a dup()) before commit().
+  int descriptor() const { return fd_; }
+  const std::string& target() const { return target_; }
+  const std::string& temporaryPath() const { return tmp_; }
+
+ private:
+  void sync(const char* step);
+  void rename();
+  [[noreturn]] void fail(const std::string& step, int err) const;
+
+  std::string target_, tmp_;
+  int fd_ = -1;
+  bool done_ = false;
+};
+
+/// For writers that can only open a file by name (rosbag::Bag): they write path() =
+/// `target.tmp.<pid>/<file name>`, in a folder this process creates with mode 0700 (mkdir fails on
+/// anything already there and follows no link, and nobody else can plant a file inside it); commit()
+/// fsyncs that file, renames it onto the target and removes the folder; destroyed without commit()
+/// both are removed. @throws FileWriteError
+class AtomicFileByName {
+ public:
+  explicit AtomicFileByName(std::string target);
+  ~AtomicFileByName();
+  AtomicFileByName(const AtomicFileByName&) = delete;
+  AtomicFileByName& operator=(const AtomicFileByName&) = delete;
+
+  const std::string& path() const { return file_; }
+  void commit();
+
+ private:
+  std::string target_, folder_, file_;
+  bool done_ = false;
+};
+
+/// Writes `size` bytes to `path` through an AtomicFile. @throws FileWriteError
 void writeFileAtomically(const std::string& path, const void* data, std::size_t size);
+inline void writeFileAtomically(const std::string& path, const std::string& bytes) {
+  writeFileAtomically(path, bytes.data(), bytes.size());
+}
+
+/// `folder`/`name` for a file name the user gave (a list's, a run's): @throws std::invalid_argument naming
+/// `what` and `name` unless it is one plain file name (not empty, no '/', not "." or ".."), so that it
+/// cannot write outside `folder`.
+std::string fileInFolder(const std::string& folder, const std::string& name, const std::string& what);
+
+/// Throws FileWriteError (naming `folder` and the reason) unless a file can be created in `folder`
+/// the way AtomicFile creates one: a probe temporary is created and removed. For start-up checks of
+/// outputs written much later.
+void requireWritableFolder(const std::string& folder, const std::string& what);
 
 }  // namespace listereo

@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "listereo/core/atomic_file.h"
+
 namespace listereo {
 namespace {
 
@@ -45,9 +47,22 @@ std::vector<double> rowMajor(const Eigen::MatrixXd& m) {
   return v;
 }
 
-std::ofstream openText(const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("cannot write " + path);
+// At most 40 bytes of `text` for an error message, quoted, other than printable ASCII as \xNN: a binary
+// file given as a calibration must not write raw bytes (terminal escapes) to the terminal.
+std::string excerpt(const std::string& text) {
+  constexpr std::size_t kMax = 40;
+  std::string out = "\"";
+  for (std::size_t i = 0; i < text.size() && i < kMax; ++i) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    if (c >= 0x20 && c < 0x7f && c != '"' && c != '\\') {
+      out += static_cast<char>(c);
+    } else {
+      char buf[5];
+      std::snprintf(buf, sizeof buf, "\\x%02x", c);
+      out += buf;
+    }
+  }
+  out += text.size() > kMax ? "\"... (" + std::to_string(text.size()) + " bytes)" : "\"";
   return out;
 }
 
@@ -72,8 +87,8 @@ CalibFile CalibFile::parse(const std::string& text, const std::string& name) {
     if (trim(line).empty()) continue;
     const auto colon = line.find(':');
     if (colon == std::string::npos || trim(line.substr(0, colon)).empty())
-      throw std::runtime_error(name + ":" + std::to_string(line_no) + ": expected \"key: values\", got \"" +
-                               trim(line) + "\"");
+      throw std::runtime_error(name + ":" + std::to_string(line_no) + ": expected \"key: values\", got " +
+                               excerpt(trim(line)) + " (not a KITTI calibration file?)");
     f.entries_[trim(line.substr(0, colon))] = trim(line.substr(colon + 1));
   }
   return f;
@@ -94,7 +109,7 @@ std::vector<double> CalibFile::numbers(const std::string& key, std::size_t count
       used = 0;
     }
     if (used != tok.size() || !std::isfinite(x))
-      throw std::runtime_error(name_ + ": key " + key + " has a non-numeric value \"" + tok + "\"");
+      throw std::runtime_error(name_ + ": key " + key + " has a non-numeric value " + excerpt(tok));
     v.push_back(x);
   }
   if (v.size() != count)
@@ -161,7 +176,7 @@ void writeKittiRawCalib(const std::string& date_dir, const StereoLidarRig& rig) 
   const std::vector<double> size = {static_cast<double>(cam.size.width), static_cast<double>(cam.size.height)};
   const std::vector<double> identity = rowMajor(Eigen::Matrix3d::Identity());
 
-  std::ofstream c = openText(date_dir + "/calib_cam_to_cam.txt");
+  std::ostringstream c;
   c << "calib_time: written by listereo\ncorner_dist: " << numbers({0.0995}) << "\n";
   for (int k = 0; k < 4; ++k) {
     const Eigen::Matrix3d& Kk = (k % 2 == 1) ? K_right : K;
@@ -179,17 +194,17 @@ void writeKittiRawCalib(const std::string& date_dir, const StereoLidarRig& rig) 
       << "R_rect_" << id << ": " << numbers(identity) << "\n"
       << "P_rect_" << id << ": " << numbers(rowMajor(P)) << "\n";
   }
-  if (!c.flush()) throw std::runtime_error("cannot write " + date_dir + "/calib_cam_to_cam.txt");
+  writeFileAtomically(date_dir + "/calib_cam_to_cam.txt", c.str());
 
   // KITTI's chain is p_cam2 = R_rect_00 * (R p_velo + T) + left_offset; here R_rect_00 = I.
   const Eigen::Vector3d T = rig.T_cam_lidar.translation() - cam.left_offset;
-  std::ofstream v = openText(date_dir + "/calib_velo_to_cam.txt");
+  std::ostringstream v;
   v << "calib_time: written by listereo\n"
     << "R: " << numbers(rowMajor(rig.T_cam_lidar.linear())) << "\n"
     << "T: " << numbers({T.x(), T.y(), T.z()}) << "\n"
     << "delta_f: " << numbers({0, 0}) << "\n"
     << "delta_c: " << numbers({0, 0}) << "\n";
-  if (!v.flush()) throw std::runtime_error("cannot write " + date_dir + "/calib_velo_to_cam.txt");
+  writeFileAtomically(date_dir + "/calib_velo_to_cam.txt", v.str());
 }
 
 }  // namespace listereo

@@ -7,6 +7,8 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "listereo/core/image_file.h"
+
 namespace listereo {
 namespace {
 
@@ -35,7 +37,7 @@ void writePng16(const std::string& path, const cv::Mat& value, const char* what)
       d[c] = static_cast<std::uint16_t>(std::min(v, 65535.0));
     }
   }
-  if (!cv::imwrite(path, raw)) throw std::runtime_error("cannot write " + std::string(what) + " PNG " + path);
+  writeImageFile(path, raw);
 }
 
 }  // namespace
@@ -57,8 +59,6 @@ cv::Mat readColorPng(const std::string& path, const cv::Size& expected, const st
   return img;
 }
 
-void writeColorPng(const std::string& path, const cv::Mat& image) {
-  if (!cv::imwrite(path, image)) throw std::runtime_error("cannot write " + path);
-}
+void writeColorPng(const std::string& path, const cv::Mat& image) { writeImageFile(path, image); }
 
 }  // namespace listereo

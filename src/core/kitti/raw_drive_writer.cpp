@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "listereo/core/atomic_file.h"
 #include "listereo/core/kitti/calib.h"
 #include "listereo/core/kitti/png.h"
 #include "listereo/core/kitti/raw_drive.h"
@@ -14,12 +15,6 @@ namespace fs = std::filesystem;
 
 namespace listereo {
 namespace {
-
-std::ofstream openText(const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("cannot write " + path);
-  return out;
-}
 
 void createFolder(const std::string& path) {
   std::error_code ec;
@@ -46,8 +41,6 @@ KittiRawDriveWriter::KittiRawDriveWriter(const std::string& date_dir, const std:
   half_sweep_ns_ = static_cast<std::int64_t>(std::llround(0.5e9 / rate_hz));
   for (const char* sub : {"image_02/data", "image_03/data"}) createFolder(drive_dir_ + "/" + sub);
   writeKittiRawCalib(date_dir, rig_);
-  stamps_left_ = openText(drive_dir_ + "/image_02/timestamps.txt");
-  stamps_right_ = openText(drive_dir_ + "/image_03/timestamps.txt");
 }
 
 KittiRawDriveWriter::~KittiRawDriveWriter() {
@@ -68,9 +61,6 @@ void KittiRawDriveWriter::write(const StereoLidarFrame& f) {
   if (frames_ == 0 && scan) {
     scans_ = true;
     createFolder(drive_dir_ + "/velodyne_points/data");
-    stamps_velo_ = openText(drive_dir_ + "/velodyne_points/timestamps.txt");
-    stamps_velo_start_ = openText(drive_dir_ + "/velodyne_points/timestamps_start.txt");
-    stamps_velo_end_ = openText(drive_dir_ + "/velodyne_points/timestamps_end.txt");
   } else if (scan != scans_) {
     throw std::invalid_argument("KittiRawDriveWriter: frame " + std::to_string(frames_) +
                                 (scans_ ? " has no scan" : " has a scan") + " unlike frame 0");
@@ -88,22 +78,23 @@ void KittiRawDriveWriter::write(const StereoLidarFrame& f) {
     writeDepthPng(folder + "/" + png, *depth);
   }
   const std::string stamp = formatKittiTimestamp(f.stamp_ns);
-  stamps_left_ << stamp << "\n";
-  stamps_right_ << stamp << "\n";
+  stamps_ += stamp + "\n";
   if (scan) {
-    stamps_velo_ << stamp << "\n";
-    stamps_velo_start_ << formatKittiTimestamp(f.stamp_ns - half_sweep_ns_) << "\n";
-    stamps_velo_end_ << formatKittiTimestamp(f.stamp_ns + half_sweep_ns_) << "\n";
+    stamps_velo_start_ += formatKittiTimestamp(f.stamp_ns - half_sweep_ns_) + "\n";
+    stamps_velo_end_ += formatKittiTimestamp(f.stamp_ns + half_sweep_ns_) + "\n";
   }
   ++frames_;
 }
 
 void KittiRawDriveWriter::close() {
-  for (std::ofstream* s : {&stamps_left_, &stamps_right_, &stamps_velo_, &stamps_velo_start_, &stamps_velo_end_}) {
-    if (!s->is_open()) continue;
-    s->close();
-    if (s->fail()) throw std::runtime_error("cannot write the timestamps of " + drive_dir_);
-  }
+  if (closed_) return;
+  closed_ = true;
+  writeFileAtomically(drive_dir_ + "/image_02/timestamps.txt", stamps_);
+  writeFileAtomically(drive_dir_ + "/image_03/timestamps.txt", stamps_);
+  if (!scans_) return;
+  writeFileAtomically(drive_dir_ + "/velodyne_points/timestamps.txt", stamps_);
+  writeFileAtomically(drive_dir_ + "/velodyne_points/timestamps_start.txt", stamps_velo_start_);
+  writeFileAtomically(drive_dir_ + "/velodyne_points/timestamps_end.txt", stamps_velo_end_);
 }
 
 }  // namespace listereo

@@ -3,6 +3,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "listereo/core/atomic_file.h"
+
 namespace listereo {
 
 LidarScan readVelodyneBin(const std::string& path) {
@@ -22,10 +24,7 @@ LidarScan readVelodyneBin(const std::string& path) {
 }
 
 void writeVelodyneBin(const std::string& path, const LidarScan& scan) {
-  std::ofstream out(path, std::ios::binary);
-  out.write(reinterpret_cast<const char*>(scan.xyzi.data()),
-            static_cast<std::streamsize>(scan.xyzi.size() * sizeof(float)));
-  if (!out) throw std::runtime_error("cannot write Velodyne scan " + path);
+  writeFileAtomically(path, scan.xyzi.data(), scan.xyzi.size() * sizeof(float));
 }
 
 }  // namespace listereo

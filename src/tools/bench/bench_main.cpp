@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "bench_registry.h"
+#include "listereo/core/write_signals.h"
 #include "listereo/core/command_line.h"
 #include "listereo/core/package_paths.h"
 
@@ -23,6 +24,7 @@ bool matches(const std::string& pattern, const std::string& name) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  listereo::ignoreWriteSignals();  // a write past a file-size limit or to a closed pipe is an error, not a death
   listereo::bench::Context ctx;
   std::vector<std::string> patterns;
   bool list = false;

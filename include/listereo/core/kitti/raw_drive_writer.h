@@ -37,7 +37,7 @@ class KittiRawDriveWriter {
   ///         frame has a scan where frame 0 had none or the other way round,
   ///         std::runtime_error when a file cannot be written.
   void write(const StereoLidarFrame& frame);
-  /// Flushes the timestamp files (also done by the destructor).
+  /// Writes the timestamp files (also done by the destructor).
   void close();
   ~KittiRawDriveWriter();
 
@@ -47,7 +47,9 @@ class KittiRawDriveWriter {
  private:
   StereoLidarRig rig_;
   std::string drive_dir_;
-  std::ofstream stamps_left_, stamps_right_, stamps_velo_, stamps_velo_start_, stamps_velo_end_;
+  // The timestamp files' lines (the cameras' and the scans' stamps are the same), written whole by close().
+  std::string stamps_, stamps_velo_start_, stamps_velo_end_;
+  bool closed_ = false;
   std::int64_t half_sweep_ns_ = 50000000;
   std::size_t frames_ = 0;
   bool scans_ = false;  ///< frame 0 had a scan
