@@ -57,9 +57,10 @@ pid_t pidOfTemporary(const std::string& entry, const std::string& prefix) {
   return pid > 0 ? pid : -1;
 }
 
-// Removes a stale folder of AtomicFileByName: its entries (unlinkat removes a link, not what it names),
-// then the folder; opened with O_NOFOLLOW so that a folder swapped for a link is not entered.
-bool removeTemporaryFolder(int parent, const char* name) {
+// Removes a stale folder of AtomicFileByName, but only when it holds nothing other than what that writer
+// puts there (one regular file named `file`, ours): anything else in it is not ours to remove. Opened
+// with O_NOFOLLOW so that a folder swapped for a link is not entered.
+bool removeTemporaryFolder(int parent, const char* name, const std::string& file) {
   const int fd = ::openat(parent, name, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
   if (fd < 0) return false;
   DIR* d = ::fdopendir(fd);
@@ -67,10 +68,18 @@ bool removeTemporaryFolder(int parent, const char* name) {
     ::close(fd);
     return false;
   }
-  while (const dirent* e = ::readdir(d))
-    if (std::strcmp(e->d_name, ".") != 0 && std::strcmp(e->d_name, "..") != 0) ::unlinkat(fd, e->d_name, 0);
+  bool ours = true, has_file = false;
+  while (const dirent* e = ::readdir(d)) {
+    if (std::strcmp(e->d_name, ".") == 0 || std::strcmp(e->d_name, "..") == 0) continue;
+    struct stat st {};
+    has_file = file == e->d_name && ::fstatat(fd, e->d_name, &st, AT_SYMLINK_NOFOLLOW) == 0 && S_ISREG(st.st_mode) &&
+               st.st_uid == ::geteuid();
+    ours = ours && has_file;
+  }
+  const bool removed = ours && (!has_file || ::unlinkat(fd, file.c_str(), 0) == 0) &&
+                       ::unlinkat(parent, name, AT_REMOVEDIR) == 0;
   ::closedir(d);
-  return ::unlinkat(parent, name, AT_REMOVEDIR) == 0;
+  return removed;
 }
 
 // Renames `from` onto `target`, then fsyncs the folder so that the rename itself is durable (a failure of
@@ -112,7 +121,7 @@ int removeStaleTemporaries(const std::string& target) {
     if (S_ISREG(st.st_mode))
       removed += ::unlinkat(dir, e->d_name, 0) == 0;
     else if (S_ISDIR(st.st_mode))
-      removed += removeTemporaryFolder(dir, e->d_name);
+      removed += removeTemporaryFolder(dir, e->d_name, name);
     // A symlink or anything else is not ours to remove.
   }
   ::closedir(d);
@@ -226,19 +235,21 @@ void writeFileAtomically(const std::string& path, const void* data, std::size_t 
 std::string fileInFolder(const std::string& folder, const std::string& name, const std::string& what) {
   if (name.empty() || name == "." || name == ".." || name.find('/') != std::string::npos ||
       name.find('\0') != std::string::npos)
-    throw std::invalid_argument(what + " \"" + name + "\" is not a plain file name (no '/', not . or ..): it would be written outside " + folder);
+    throw std::invalid_argument(what + " \"" + name + "\" is not a plain file name (no '/', not . or ..): it would be " +
+                                "written outside " + folder);
   return (std::filesystem::path(folder) / name).string();
 }
 
-void requireWritableFolder(const std::string& folder, const std::string& what) {
+void requireWritable(const std::string& path, const std::string& what) {
+  const std::string folder = folderOf(path);
+  const std::string why = what + " " + path + " cannot be written: its folder " + folder;
   struct stat st {};
-  if (::stat(folder.c_str(), &st) != 0)
-    throw FileWriteError(what + " " + folder + " cannot be written: " + reason(errno));
-  if (!S_ISDIR(st.st_mode)) throw FileWriteError(what + " " + folder + " cannot be written: not a folder");
+  if (::stat(folder.c_str(), &st) != 0) throw FileWriteError(why + ": " + reason(errno));
+  if (!S_ISDIR(st.st_mode)) throw FileWriteError(why + " is not a folder");
   try {
-    AtomicFile probe((std::filesystem::path(folder) / ".listereo_write_probe").string());
+    AtomicFile probe(path);  // removed again: never committed
   } catch (const FileWriteError& e) {
-    throw FileWriteError(what + " " + folder + " cannot be written: " + e.what());
+    throw FileWriteError(what + " " + path + " cannot be written: " + e.what());
   }
 }
 

@@ -13,6 +13,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "listereo/core/atomic_file.h"
+
 namespace listereo::data {
 namespace {
 
@@ -33,16 +35,18 @@ std::uint64_t fnv1a64(const std::string& s) {
   return h;
 }
 
+// Through an AtomicFile (core/atomic_file.h), buffered: the cache appears whole or not at all, and a
+// file planted at the temporary's name is not followed.
 class Writer {
  public:
-  explicit Writer(const std::string& path) : path_(path), out_(path, std::ios::binary | std::ios::trunc) {
-    if (!out_) throw std::runtime_error("sample cache: cannot create " + path + ": " + std::strerror(errno));
-  }
+  explicit Writer(const std::string& path) : file_(path) {}
   template <class T>
   void put(const T& v) { bytes(&v, sizeof v); }
   void bytes(const void* p, std::size_t n) {
-    out_.write(static_cast<const char*>(p), static_cast<std::streamsize>(n));
+    const auto* c = static_cast<const char*>(p);
+    buffer_.insert(buffer_.end(), c, c + n);
     offset_ += n;
+    if (buffer_.size() >= kBufferBytes) flush();
   }
   void image(const cv::Mat& m) {
     for (int r = 0; r < m.rows; ++r) bytes(m.ptr(r), m.cols * m.elemSize());  // rows: m may be a view
@@ -71,14 +75,18 @@ class Writer {
   }
   std::uint64_t offset() const { return offset_; }
   void finish() {
-    out_.flush();
-    if (!out_) throw std::runtime_error("sample cache: writing " + path_ + " failed (disk full?)");
-    out_.close();
+    flush();
+    file_.commit();
   }
 
  private:
-  std::string path_;
-  std::ofstream out_;
+  static constexpr std::size_t kBufferBytes = std::size_t{4} << 20;  // 4 MiB
+  void flush() {
+    file_.write(buffer_.data(), buffer_.size());
+    buffer_.clear();
+  }
+  AtomicFile file_;
+  std::vector<char> buffer_;
   std::uint64_t offset_ = 0;
 };
 
@@ -185,10 +193,9 @@ SampleCache SampleCache::openOrBuild(const std::string& file, const std::string&
     }
   }
   if (const fs::path dir = fs::path(file).parent_path(); !dir.empty()) fs::create_directories(dir);
-  // Per process: data-parallel ranks on one machine may build the same cache at once.
-  const std::string partial = file + ".partial." + std::to_string(::getpid());
-  try {
-    Writer w(partial);
+  // The temporary is per process: data-parallel ranks on one machine may build the same cache at once.
+  {
+    Writer w(file);
     w.bytes(kMagic, sizeof kMagic);
     w.put(kVersion);
     w.put(kByteOrder);
@@ -221,11 +228,6 @@ SampleCache SampleCache::openOrBuild(const std::string& file, const std::string&
     w.put(index_offset);
     w.bytes(kEndMagic, sizeof kEndMagic);
     w.finish();
-    fs::rename(partial, file);
-  } catch (...) {
-    std::error_code ec;
-    fs::remove(partial, ec);
-    throw;
   }
   if (rebuilt) *rebuilt = true;
   return open(file);

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <iomanip>
 #include <sstream>
@@ -13,6 +12,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "listereo/core/atomic_file.h"
+#include "listereo/core/image_file.h"
 #include "listereo/core/plot.h"
 #include "listereo/core/visualization.h"
 
@@ -20,12 +21,6 @@ namespace fs = std::filesystem;
 
 namespace listereo::eval {
 namespace {
-
-std::ofstream openOut(const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("cannot write " + path);
-  return out;
-}
 
 nlohmann::json toJson(const DepthMetrics& m) {
   return {{"rmse_mm", m.rmse_mm}, {"mae_mm", m.mae_mm}, {"bias_mm", m.bias_mm}, {"irmse_1_per_km", m.irmse_km},
@@ -78,12 +73,12 @@ void writeJson(const std::string& dir, const Evaluator& ev, const std::vector<Me
     }
     j["results"].push_back(m);
   }
-  openOut(dir + "/summary.json") << j.dump(2) << "\n";
+  writeFileAtomically(dir + "/summary.json", j.dump(2) + "\n");
 }
 
 void writeMarkdown(const std::string& dir, const Evaluator& ev, const std::vector<MethodSummary>& summary,
                    const std::string& source) {
-  std::ofstream md = openOut(dir + "/summary.md");
+  std::ostringstream md;  // written whole, atomically, at the end
   md << "# Evaluation\n\nSource: `" << source << "`, " << ev.frames() << " frames.\n"
      << "Scoring: KITTI devkit, per image then averaged over images; a method's invalid pixels are filled as the devkit "
         "fills them (interpolateBackground) and every pixel with a target is scored. `coverage` is the share of those "
@@ -147,10 +142,11 @@ void writeMarkdown(const std::string& dir, const Evaluator& ev, const std::vecto
   md << "\n## Methods\n\n";
   for (const auto& s : summary)
     if (s.los == ev.options().los.front()) md << "- `" << s.method << "`: " << s.description << "\n";
+  writeFileAtomically(dir + "/summary.md", md.str());
 }
 
 void writeCsv(const std::string& dir, const Evaluator& ev) {
-  std::ofstream csv = openOut(dir + "/frames.csv");
+  std::ostringstream csv;  // written whole, atomically, at the end
   csv << "frame,source,stamp_ns,method,los,protocol,holdout,seen_in_training,rmse_mm,mae_mm,irmse_1_per_km,"
          "imae_1_per_km,delta1,coverage,rmse_miss_as_error_mm,pixels,input_pixels,time_ms\n";
   for (const auto& r : ev.records()) {
@@ -161,6 +157,7 @@ void writeCsv(const std::string& dir, const Evaluator& ev) {
         << r.metrics.delta1 << "," << r.metrics.coverage << "," << r.metrics_strict.rmse_mm << "," << r.metrics.pixels
         << "," << r.input_pixels << "," << r.time_ms << "\n";
   }
+  writeFileAtomically(dir + "/frames.csv", csv.str());
 }
 
 void writePlots(const std::string& dir, const Evaluator& ev, const std::vector<MethodSummary>& summary) {
@@ -213,7 +210,7 @@ void writePanels(const std::string& dir, const Evaluator& ev) {
     cv::vconcat(rows, panel);
     std::ostringstream name;
     name << dir << "/frame_" << std::setw(4) << std::setfill('0') << p.frame << ".png";
-    if (!cv::imwrite(name.str(), panel)) throw std::runtime_error("cannot write " + name.str());
+    writeImageFile(name.str(), panel);
   }
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <deque>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <map>
 #include <set>
@@ -320,6 +321,16 @@ std::string policyText(const SyncPolicy& p) {
   return s.str();
 }
 
+// Why rosbag may have refused `path`: a file that starts as a bag but cannot be opened was cut short
+// (a recorder killed, a copy interrupted) and has no index, which `rosbag reindex` rebuilds.
+std::string unopenableBagHint(const std::string& path) {
+  static const std::string kMagic = "#ROSBAG V2.0\n";
+  std::ifstream in(path, std::ios::binary);
+  std::string head(kMagic.size(), '\0');
+  if (!in.read(head.data(), static_cast<std::streamsize>(head.size())) || head != kMagic) return "not a bag, or corrupt";
+  return "a truncated or unindexed bag: `rosbag reindex " + path + "` rebuilds its index";
+}
+
 }  // namespace
 
 BagFrameReader::BagFrameReader(BagReaderOptions options) : options_(std::move(options)) {
@@ -332,7 +343,7 @@ BagReadSummary BagFrameReader::read(const std::string& path, const FrameCallback
   try {
     bag.open(path, rosbag::bagmode::Read);
   } catch (const rosbag::BagException& e) {
-    throw std::runtime_error("cannot open bag " + path + " (not a bag, or corrupt): " + e.what());
+    throw std::runtime_error("cannot open bag " + path + " (" + unopenableBagHint(path) + "): " + e.what());
   }
   const auto types = topicTypes(bag);
   const BagTopics& t = options_.topics;

@@ -7,10 +7,10 @@
 #include <utility>
 #include <vector>
 
-#include "listereo/core/write_signals.h"
 #include "listereo/core/command_line.h"
 #include "listereo/core/options.h"
 #include "listereo/core/package_paths.h"
+#include "listereo/core/write_signals.h"
 #include "listereo/train/adaptation.h"
 #include "listereo/train/bag_samples.h"
 #include "listereo/train/stop_signal.h"

@@ -15,12 +15,13 @@
 #include <opencv2/imgproc.hpp>
 #include <ros/ros.h>
 
-#include "listereo/core/write_signals.h"
 #include "listereo/core/command_line.h"
 #include "listereo/core/depth_conversions.h"
+#include "listereo/core/image_file.h"
 #include "listereo/core/kitti/png.h"
 #include "listereo/core/ply_io.h"
 #include "listereo/core/visualization.h"
+#include "listereo/core/write_signals.h"
 #include "listereo/rosio/conversions.h"
 
 namespace {
@@ -67,7 +68,7 @@ class Recorder {
       std::ostringstream base;
       base << out_ << "/frame_" << std::setw(4) << std::setfill('0') << frames_;
       const cv::Mat colour = listereo::colorizeDepth(depth);
-      cv::imwrite(base.str() + "_depth.png", colour);
+      listereo::writeImageFile(base.str() + "_depth.png", colour);
       listereo::writeDepthPng(base.str() + "_depth16.png", depth);
       if (max_frames_ == 0 || frames_ < max_frames_) {
         const listereo::OrganizedCloud cloud = listereo::backProject(depth, left, cam, 1, 80.f);
@@ -82,7 +83,7 @@ class Recorder {
                                        "dense cloud (from behind, above)", 0.9),
                     bottom);
         cv::vconcat(top, bottom, panel);
-        cv::imwrite(base.str() + "_panel.png", panel);
+        listereo::writeImageFile(base.str() + "_panel.png", panel);
       }
       ++frames_;
       ROS_INFO("recorded frame %d at %.3f", frames_, depth_msg->header.stamp.toSec());

@@ -16,10 +16,10 @@
 #include <utility>
 #include <vector>
 
-#include "listereo/core/write_signals.h"
 #include "listereo/core/command_line.h"
 #include "listereo/core/options.h"
 #include "listereo/core/package_paths.h"
+#include "listereo/core/write_signals.h"
 #include "listereo/eval/evaluator.h"
 #include "listereo/eval/listereo_method.h"
 #include "listereo/eval/report.h"

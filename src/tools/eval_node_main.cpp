@@ -17,11 +17,12 @@
 #include <ros/ros.h>
 #include <sensor_msgs/Image.h>
 
-#include "listereo/core/write_signals.h"
 #include "listereo/FusionStats.h"
+#include "listereo/core/atomic_file.h"
 #include "listereo/core/command_line.h"
 #include "listereo/core/metrics.h"
 #include "listereo/core/statistics.h"
+#include "listereo/core/write_signals.h"
 #include "listereo/rosio/conversions.h"
 
 namespace {
@@ -46,9 +47,10 @@ class OnlineEvaluator {
     std::lock_guard<std::mutex> lock(mutex_);
     std::filesystem::create_directories(out_);
     {  // before summary.json, which tells a reader that the report is complete
-      std::ofstream csv(out_ + "/frames.csv");
+      std::ostringstream csv;
       csv << "stamp_s,wall_s,rmse_mm,mae_mm\n" << std::fixed;
       for (const FrameScore& f : frames_) csv << f.stamp_s << "," << f.wall_s << "," << f.rmse_mm << "," << f.mae_mm << "\n";
+      listereo::writeFileAtomically(out_ + "/frames.csv", csv.str());
     }
     const listereo::DepthMetrics m = acc_.mean();
     auto pct = [&](double q) { return listereo::percentile(latencies_ms_, q); };  // NaN (JSON null) without frames
@@ -64,12 +66,13 @@ class OnlineEvaluator {
                           {"imae_1_per_km", m.imae_km},
                           {"coverage", m.coverage},
                           {"pixels", m.pixels}}}};
-    std::ofstream(out_ + "/summary.json") << j.dump(2) << "\n";
-    std::ofstream md(out_ + "/summary.md");
+    listereo::writeFileAtomically(out_ + "/summary.json", j.dump(2) + "\n");
+    std::ostringstream md;
     md << "# Online evaluation (through the nodelet)\n\n| method | frames | RMSE mm | MAE mm | iRMSE 1/km | iMAE 1/km "
           "| latency median ms | p95 ms | dropped |\n|---|---|---|---|---|---|---|---|---|\n| "
        << method_ << " | " << acc_.images() << " | " << m.rmse_mm << " | " << m.mae_mm << " | " << m.irmse_km << " | "
        << m.imae_km << " | " << pct(0.5) << " | " << pct(0.95) << " | " << dropped_ << " |\n";
+    listereo::writeFileAtomically(out_ + "/summary.md", md.str());
     ROS_INFO("online evaluation: %zu frames scored, RMSE %.1f mm; report in %s", acc_.images(), m.rmse_mm, out_.c_str());
   }
 

@@ -10,8 +10,8 @@
 
 #include <torch/torch.h>
 
-#include "listereo/core/write_signals.h"
 #include "listereo/core/command_line.h"
+#include "listereo/core/write_signals.h"
 #include "listereo/net/checkpoint.h"
 #include "listereo/net/weight_transfer.h"
 

@@ -181,7 +181,7 @@ int run(const Args& a) {
     const std::vector<std::string> names = splitList(a.names);
     if (names.size() != sizes.size()) throw std::invalid_argument("--names and --sizes differ in length");
     std::vector<std::string> paths;  // checked before anything is read or written
-    for (const std::string& name : names) paths.push_back(fileInFolder(a.out_dir, name + ".txt", "--names: list name"));
+    for (const std::string& name : names) paths.push_back(fileInFolder(a.out_dir, name, "--names: list name") + ".txt");
     const std::vector<KittiFrameRef> all = listAnnotatedFrames(a.depth_roots.front());
     const auto parts = randomSplit(all, sizes, toNumber(a.seed, "--seed"));
     fs::create_directories(a.out_dir);

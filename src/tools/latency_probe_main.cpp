@@ -18,9 +18,10 @@
 #include <sensor_msgs/PointCloud2.h>
 #include <stereo_msgs/DisparityImage.h>
 
-#include "listereo/core/write_signals.h"
+#include "listereo/core/atomic_file.h"
 #include "listereo/core/command_line.h"
 #include "listereo/core/statistics.h"
+#include "listereo/core/write_signals.h"
 
 namespace {
 
@@ -51,7 +52,7 @@ class LatencyProbe {
                               {"inputs", inputs_},
                               {"rate_hz", wall > 0 ? (received_ - 1) / wall : 0.0},
                               {"latency_ms", {{"median", pct(0.5)}, {"p95", pct(0.95)}, {"max", pct(1.0)}}}};
-    std::ofstream(out_) << j.dump(2) << "\n";
+    listereo::writeFileAtomically(out_, j.dump(2) + "\n");
     ROS_INFO("%s: %zu messages, latency median %.1f ms, p95 %.1f ms -> %s", topic_.c_str(), received_, pct(0.5),
              pct(0.95), out_.c_str());
   }

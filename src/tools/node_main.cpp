@@ -3,8 +3,8 @@
 #include <nodelet/loader.h>
 #include <ros/ros.h>
 
-#include "listereo/core/write_signals.h"
 #include "listereo/core/command_line.h"
+#include "listereo/core/write_signals.h"
 
 int main(int argc, char** argv) {
   listereo::ignoreWriteSignals();  // a write past a file-size limit or to a closed pipe is an error, not a death

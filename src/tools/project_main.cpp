@@ -7,8 +7,8 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "listereo/core/write_signals.h"
 #include "listereo/core/command_line.h"
+#include "listereo/core/image_file.h"
 #include "listereo/core/kitti/calib.h"
 #include "listereo/core/kitti/png.h"
 #include "listereo/core/kitti/velodyne_bin.h"
@@ -16,6 +16,7 @@
 #include "listereo/core/pipeline_options.h"
 #include "listereo/core/projection.h"
 #include "listereo/core/visualization.h"
+#include "listereo/core/write_signals.h"
 
 namespace fs = std::filesystem;
 using namespace listereo;
@@ -45,8 +46,8 @@ int main(int argc, char** argv) {
 
     fs::create_directories(out_dir);
     writeDepthPng(out_dir + "/sparse_depth.png", sparse.depth);
-    cv::imwrite(out_dir + "/sparse_depth_color.png", overlaySparseDepth(cv::Mat::zeros(left.size(), CV_8UC3), sparse.depth));
-    cv::imwrite(out_dir + "/sparse_overlay.png", overlaySparseDepth(left, sparse.depth));
+    writeImageFile(out_dir + "/sparse_depth_color.png", overlaySparseDepth(cv::Mat::zeros(left.size(), CV_8UC3), sparse.depth));
+    writeImageFile(out_dir + "/sparse_overlay.png", overlaySparseDepth(left, sparse.depth));
 
     const ProjectionCounts& c = sparse.counts;
     std::cout << "camera: fx=" << rig.camera.fx << " px, baseline=" << rig.camera.baseline << " m, "

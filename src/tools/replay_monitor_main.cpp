@@ -15,9 +15,9 @@
 #include <ros/ros.h>
 #include <sensor_msgs/Image.h>
 
-#include "listereo/core/write_signals.h"
 #include "listereo/FusionStats.h"
 #include "listereo/core/command_line.h"
+#include "listereo/core/write_signals.h"
 
 namespace {
 

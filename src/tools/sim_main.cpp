@@ -8,8 +8,8 @@
 #include <memory>
 #include <unistd.h>
 
-#include "listereo/core/write_signals.h"
 #include "listereo/core/kitti/raw_drive_writer.h"
+#include "listereo/core/write_signals.h"
 #include "listereo/rosio/kitti_bag.h"
 #include "listereo/sim/generator.h"
 #include "listereo/sim/sim_command_line.h"

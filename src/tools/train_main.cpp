@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "listereo/core/atomic_file.h"
-#include "listereo/core/write_signals.h"
 #include "listereo/core/command_line.h"
 #include "listereo/core/package_paths.h"
+#include "listereo/core/write_signals.h"
 #include "listereo/net/checkpoint.h"
 #include "listereo/train/bag_samples.h"
 #include "listereo/train/stop_signal.h"

@@ -7,6 +7,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "listereo/core/atomic_file.h"
 #include "listereo/net/inference_copy.h"
 
 namespace listereo::train {
@@ -47,6 +48,14 @@ OnlineAdapter::OnlineAdapter(const net::LiStereoNet& start, OnlineAdaptationOpti
     throw std::invalid_argument("online adaptation: divergence_ratio must be > 1");
   if (!options_.output.empty() && !options_.model_path.empty())
     refuseOverwritingTheStartingWeights(options_.model_path, options_.output);
+  // Found now, not at the first save (by default 300 s on): a missing or read-only folder.
+  if (!options_.output.empty()) {
+    try {
+      requireWritable(options_.output, "online adaptation: the output");
+    } catch (const FileWriteError& e) {
+      throw std::invalid_argument(e.what());
+    }
+  }
   if (!publish_) publish_ = [](const net::LiStereoNet&) {};
   if (!log_) log_ = [](const std::string&) {};
   start_ = plainCopy(start);

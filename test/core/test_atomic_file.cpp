@@ -87,16 +87,18 @@ TEST(AtomicFile, AFailedWriteLeavesNoTemporaryAndTheTargetIntact) {
 
 // Temporaries left by kill -9 pile up no more: the next write of the target removes those of dead
 // processes (a file, or a folder of AtomicFileByName) and of an earlier process with our own pid, and
-// keeps a live process's, a symlink and other names.
+// keeps a live process's, a symlink, a folder with other content and other names.
 TEST(AtomicFile, StaleTemporariesOfDeadProcessesAreRemovedOthersKept) {
   test::TempDir dir;
   const std::string path = dir / "checkpoint.pt", victim = dir / "victim.txt";
   writeAll(victim, "precious");
-  const pid_t dead = deadPid(), dead2 = deadPid(), dead3 = deadPid();
+  const pid_t dead = deadPid(), dead2 = deadPid(), dead3 = deadPid(), dead4 = deadPid();
   writeAll(tmpOf(path, dead), "truncated");
   fs::create_directories(tmpOf(path, dead2));
   writeAll(tmpOf(path, dead2) + "/checkpoint.pt", "partial bag");
   fs::create_symlink(victim, tmpOf(path, dead3));
+  fs::create_directories(tmpOf(path, dead4));
+  writeAll(tmpOf(path, dead4) + "/x", "not what a writer puts there");
   const std::string live = tmpOf(path, 1), other = path + ".tmp.12x", own_earlier = tmpOf(dir / "log.csv", ::getpid());
   writeAll(live, "pid 1 is alive");
   writeAll(other, "not a temporary");
@@ -106,6 +108,7 @@ TEST(AtomicFile, StaleTemporariesOfDeadProcessesAreRemovedOthersKept) {
   EXPECT_FALSE(fs::exists(tmpOf(path, dead)));
   EXPECT_FALSE(fs::exists(tmpOf(path, dead2)));
   EXPECT_TRUE(fs::is_symlink(tmpOf(path, dead3)));
+  EXPECT_TRUE(fs::exists(tmpOf(path, dead4) + "/x"));
   EXPECT_EQ(readAll(victim), "precious");
   EXPECT_TRUE(fs::exists(live));
   EXPECT_TRUE(fs::exists(other));
@@ -125,7 +128,7 @@ TEST(AtomicFile, TheTemporaryOfAWriteInFlightIsNotStale) {
 
 TEST(AtomicFileByName, WritesThroughAPrivateFolderAndRefusesAPlantedOne) {
   test::TempDir dir;
-  const std::string path = dir / "out.bag", victim = dir / "victim.txt";
+  const std::string path = dir / "out.bag";
   {
     AtomicFileByName f(path);
     EXPECT_EQ(fs::status(fs::path(f.path()).parent_path()).permissions() & fs::perms::all, fs::perms::owner_all);
@@ -138,31 +141,34 @@ TEST(AtomicFileByName, WritesThroughAPrivateFolderAndRefusesAPlantedOne) {
   EXPECT_FALSE(fs::exists(temporaryPathOf(path)));
   EXPECT_EQ(readAll(path), "bag");
 
-  writeAll(victim, "precious");
-  fs::create_symlink(dir.path(), temporaryPathOf(path));  // a link to a folder: the bag would land in it
+  fs::create_symlink(dir.path(), temporaryPathOf(path));  // a link to a folder: the bag would land there
   const std::string msg = test::errorOf([&] { AtomicFileByName f(path); });
   EXPECT_NE(msg.find("cannot create the folder " + temporaryPathOf(path)), std::string::npos) << msg;
   EXPECT_TRUE(fs::is_symlink(temporaryPathOf(path)));
 }
 
-TEST(AtomicFile, AnUnwritableFolderIsFoundByTheProbe) {
+TEST(AtomicFile, AnUnwritableOutputIsFoundByTheProbe) {
   test::TempDir dir;
-  EXPECT_NO_THROW(requireWritableFolder(dir.path().string(), "output"));
-  EXPECT_TRUE(fs::is_empty(dir.path())) << "the probe is removed";
-  std::string msg = test::errorOf([&] { requireWritableFolder(dir / "missing", "output"); });
-  EXPECT_NE(msg.find("output " + (dir / "missing") + " cannot be written: No such file or directory"), std::string::npos)
+  const pid_t dead = deadPid();
+  writeAll(tmpOf(dir / "out.pt", dead), "left by kill -9");
+  EXPECT_NO_THROW(requireWritable(dir / "out.pt", "output"));
+  EXPECT_TRUE(fs::is_empty(dir.path())) << "the probe is removed, and the stale temporary with it";
+  std::string msg = test::errorOf([&] { requireWritable(dir / "missing/out.pt", "output"); });
+  EXPECT_NE(msg.find("output " + (dir / "missing/out.pt") + " cannot be written: its folder " + (dir / "missing") +
+                     ": No such file or directory"),
+            std::string::npos)
       << msg;
   writeAll(dir / "file", "");
-  msg = test::errorOf([&] { requireWritableFolder(dir / "file", "output"); });
-  EXPECT_NE(msg.find("not a folder"), std::string::npos) << msg;
+  msg = test::errorOf([&] { requireWritable(dir / "file/out.pt", "output"); });
+  EXPECT_NE(msg.find("is not a folder"), std::string::npos) << msg;
   // Root ignores mode bits; sysfs refuses new files to root as well.
   const std::string read_only = ::geteuid() == 0 ? "/sys" : dir / "ro";
   if (::geteuid() != 0) {
     fs::create_directories(read_only);
     fs::permissions(read_only, fs::perms::owner_read | fs::perms::owner_exec);
   }
-  msg = test::errorOf([&] { requireWritableFolder(read_only, "output"); });
-  EXPECT_NE(msg.find("output " + read_only + " cannot be written: cannot write"), std::string::npos) << msg;
+  msg = test::errorOf([&] { requireWritable(read_only + "/out.pt", "output"); });
+  EXPECT_NE(msg.find("output " + read_only + "/out.pt cannot be written: cannot write"), std::string::npos) << msg;
 }
 
 // In a child, without any SIG_IGN of its own: a write past RLIMIT_FSIZE is EFBIG, reported like a full

@@ -97,7 +97,7 @@ TEST(SampleCache, RoundTripIsExact) {
   ASSERT_EQ(cache.size(), 3u);
   for (std::size_t i = 0; i < 3; ++i) expectSame(cache.read(i), samples[i]);
   EXPECT_THROW(cache.read(3), std::out_of_range);
-  EXPECT_FALSE(fs::exists(file + ".partial." + std::to_string(::getpid())));
+  EXPECT_FALSE(fs::exists(file + ".tmp." + std::to_string(::getpid())));
   // A view (crop of a larger image) is stored by rows, not as its parent's memory.
   TrainingSample big = randomSample(4, true, 50, 90);
   const cv::Rect window(5, 7, 40, 24);

@@ -281,6 +281,18 @@ TEST(BagFrameReader, SkipsAFrameWithAMissingImage) {
   EXPECT_EQ(read[2].first.stamp_ns, kStamp0 + 3 * kStep);
 }
 
+// A bag cut short (a recorder killed, a copy interrupted) has no index: the error says so and names the fix.
+TEST(BagFrameReader, ATruncatedBagGetsTheReindexHint) {
+  test::TempDir dir;
+  writeOurBag(dir / "cut.bag", test::smallRig(), 3);
+  std::filesystem::resize_file(dir / "cut.bag", std::filesystem::file_size(dir / "cut.bag") / 2);
+  const std::string msg = test::errorOf([&] { readAll(dir / "cut.bag"); });
+  EXPECT_NE(msg.find("cannot open bag " + (dir / "cut.bag") + " (a truncated or unindexed bag: `rosbag reindex " +
+                     (dir / "cut.bag") + "` rebuilds its index)"),
+            std::string::npos)
+      << msg;
+}
+
 TEST(BagFrameReader, ClearErrors) {
   test::TempDir dir;
   BagFrameReader reader;
@@ -289,8 +301,9 @@ TEST(BagFrameReader, ClearErrors) {
             std::string::npos);
 
   std::ofstream(dir / "garbage.bag") << "this is not a bag";
-  EXPECT_NE(test::errorOf([&] { reader.read(dir / "garbage.bag", ignore); }).find("cannot open bag"),
-            std::string::npos);
+  std::string garbage = test::errorOf([&] { reader.read(dir / "garbage.bag", ignore); });
+  EXPECT_NE(garbage.find("cannot open bag " + (dir / "garbage.bag") + " (not a bag, or corrupt)"), std::string::npos)
+      << garbage;
 
   const StereoLidarRig rig = test::smallRig();
   writeOurBag(dir / "ours.bag", rig, 2);

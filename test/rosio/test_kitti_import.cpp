@@ -327,11 +327,53 @@ TEST(KittiToBagTool, ConvertsAndFailsCleanly) {
 
   fs::create_directories(dir / "out");
   EXPECT_EQ(run("raw " + kDrive + " -o " + (dir / "out/x.bag") + " --frames 2-9"), 1);
-  EXPECT_NE(log().find("kitti_to_bag: KITTI raw drive 2011_09_26_drive_0023_sync has no frame 7"), std::string::npos)
+  EXPECT_NE(log().find("kitti_to_bag: --frames: 9 is past the last frame of " + kDrive + " (6; its image_02/data holds 7 "
+                       "frames)"),
+            std::string::npos)
       << log();
   EXPECT_EQ(run("raw /nonexistent -o " + (dir / "out/x.bag")), 1);
   EXPECT_EQ(run("raw " + kDrive + " -o " + (dir / "out/x.bag") + " --compression zip"), 1);
   EXPECT_NE(log().find("--compression must be none, lz4 or bz2"), std::string::npos) << log();
   EXPECT_EQ(run("convert " + kDrive), 2);  // usage
   EXPECT_TRUE(folderHasNoBag(dir / "out"));
+}
+
+// Numbers are checked against the drive before a range is expanded (4294967296 wrapped to frame 0; 0-2147483647
+// ended in std::bad_alloc), and a list name may not leave --out-dir.
+TEST(KittiToBagTool, RefusesFramesPastTheDriveAndNamesOutsideTheOutputFolder) {
+  test::TempDir dir;
+  const std::string tool = KITTI_TO_BAG;
+  const auto run = [&](const std::string& args) {
+    const int status = std::system((tool + " " + args + " >" + (dir / "log.txt") + " 2>&1").c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+  const auto log = [&] {
+    std::ifstream in(dir / "log.txt");
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  fs::create_directories(dir / "out");
+  for (const std::string frames : {"4294967296", "0-2147483647", "3,18446744073709551616"}) {
+    EXPECT_EQ(run("raw " + kDrive + " -o " + (dir / "out/x.bag") + " --frames " + frames), 1) << frames;
+    EXPECT_NE(log().find("kitti_to_bag: --frames: "), std::string::npos) << log();
+    EXPECT_EQ(log().find("bad_alloc"), std::string::npos) << log();
+  }
+  EXPECT_NE(log().find("is not a non-negative integer"), std::string::npos) << log();  // past 2^64
+  EXPECT_TRUE(folderHasNoBag(dir / "out"));
+
+  const fs::path gt = dir.path() / "val/2011_09_26_drive_0002_sync/proj_depth/groundtruth/image_02";
+  fs::create_directories(gt);
+  for (int i = 0; i < 4; ++i) writeDepthPng((gt / ("000000000" + std::to_string(i) + ".png")).string(), cv::Mat::zeros(4, 4, CV_32FC1));
+  fs::create_directories(dir / "a/b/lists");
+  EXPECT_EQ(run("make-split --depth-root " + (dir / "val") + " --out-dir " + (dir / "a/b/lists") +
+                " --sizes 2,2 --names ok,../../escaped"),
+            1);
+  EXPECT_NE(log().find("kitti_to_bag: --names: list name \"../../escaped\" is not a plain file name"), std::string::npos)
+      << log();
+  EXPECT_FALSE(fs::exists(dir / "escaped.txt"));
+  EXPECT_FALSE(fs::exists(dir / "a/b/lists/ok.txt")) << "checked before anything is written";
+  ASSERT_EQ(run("make-split --depth-root " + (dir / "val") + " --out-dir " + (dir / "a/b/lists") +
+                " --sizes 2,2 --names ok,also_ok"),
+            0)
+      << log();
+  EXPECT_TRUE(fs::exists(dir / "a/b/lists/also_ok.txt"));
 }

@@ -12,7 +12,10 @@
 #include <fstream>
 #include <future>
 #include <thread>
+#include <unistd.h>
 
+#include "listereo/core/atomic_file.h"
+#include "listereo/core/write_signals.h"
 #include "listereo/net/checkpoint.h"
 #include "listereo/net/inference_copy.h"
 #include "listereo/train/online_adapter.h"
@@ -155,7 +158,7 @@ TEST(OnlineAdapter, SavesAtStopNeverOverTheModelAndAFailedSaveKeepsThePreviousFi
   OnlineAdapter adapter(start, o, {}, {});
   adapter.offer(plane(2));
   waitFor(adapter, [](const OnlineAdapterState& s) { return s.steps == 1; });
-  std::signal(SIGXFSZ, SIG_IGN);  // a write past the limit then fails with EFBIG instead of killing
+  ignoreWriteSignals();  // as the nodelet does when it is loaded: a write past the limit is EFBIG, not SIGXFSZ
   rlimit old{};
   ::getrlimit(RLIMIT_FSIZE, &old);
   const rlimit limited{before.size() / 2, old.rlim_max};
@@ -170,6 +173,39 @@ TEST(OnlineAdapter, SavesAtStopNeverOverTheModelAndAFailedSaveKeepsThePreviousFi
   for (const auto& e : std::filesystem::directory_iterator(dir.path))
     temporaries += e.path().filename().string().rfind("adapted.pt.tmp", 0) == 0;
   EXPECT_EQ(temporaries, 0);
+}
+
+// An output that cannot be written is refused when the adapter starts (the nodelet's FATAL at start-up),
+// not at the first save minutes later: a missing folder, a read-only one (root ignores mode bits, so
+// there sysfs, which refuses new files to root too), a folder that is a file.
+TEST(OnlineAdapter, AnUnwritableOutputIsRefusedAtStartUp) {
+  test::TempDir dir("online_adapter_unwritable");
+  { std::ofstream(dir / "file") << ""; }
+  std::string read_only = "/sys";
+  if (::geteuid() != 0) {
+    read_only = dir / "ro";
+    std::filesystem::create_directories(read_only);
+    std::filesystem::permissions(read_only, std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
+  }
+  for (const auto& [output, why] : {std::pair{dir / "missing/adapted.pt", std::string(": No such file or directory")},
+                                    std::pair{read_only + "/adapted.pt", std::string("cannot create ")},
+                                    std::pair{dir / "file/adapted.pt", std::string(" is not a folder")}}) {
+    OnlineAdaptationOptions o = quick(1e-3);
+    o.output = output;
+    try {
+      OnlineAdapter adapter(tinyNet(), o, {}, {});
+      ADD_FAILURE() << "accepted " << output;
+    } catch (const std::invalid_argument& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find("online adaptation: the output " + output + " cannot be written"), std::string::npos) << msg;
+      EXPECT_NE(msg.find(why), std::string::npos) << msg;
+    }
+  }
+  OnlineAdaptationOptions o = quick(1e-3);
+  o.output = dir / "adapted.pt";
+  { OnlineAdapter adapter(tinyNet(), o, {}, {}); }
+  EXPECT_FALSE(std::filesystem::exists(dir / "adapted.pt")) << "the probe leaves nothing behind";
+  EXPECT_FALSE(std::filesystem::exists(temporaryPathOf(dir / "adapted.pt")));
 }
 
 // The adapter thread's intra-op count is its own: the process-wide count (the Engine's) is put back.

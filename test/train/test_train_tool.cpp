@@ -32,8 +32,8 @@ struct ToolRun {
 };
 
 /// Runs the tool; with `interrupt_at` set, sends SIGINT once a line containing it was printed;
-/// with `file_size_limit` [bytes], no file it writes may grow beyond that (RLIMIT_FSIZE: a write
-/// past it fails with EFBIG, as on a full disk).
+/// with `file_size_limit` [bytes], no file it writes may grow beyond that (RLIMIT_FSIZE). SIGXFSZ is
+/// left as it is: the tool itself must turn it into EFBIG (ignoreWriteSignals), or it dies of it.
 ToolRun runTool(const std::vector<std::string>& args, const std::string& interrupt_at = "",
                 rlim_t file_size_limit = 0, const char* tool = LISTEREO_TRAIN_TOOL) {
   int fds[2];
@@ -44,7 +44,7 @@ ToolRun runTool(const std::vector<std::string>& args, const std::string& interru
     ::dup2(fds[1], 2);
     ::close(fds[0]);
     if (file_size_limit > 0) {
-      ::signal(SIGXFSZ, SIG_IGN);  // inherited through exec
+      ::signal(SIGXFSZ, SIG_DFL);  // as from a shell: a signal ignored here would be inherited through exec
       const rlimit lim{file_size_limit, file_size_limit};
       ::setrlimit(RLIMIT_FSIZE, &lim);
     }
@@ -310,6 +310,20 @@ TEST_F(TrainTool, FailedSavesAreReportedAndCorruptCheckpointsRefused) {
   EXPECT_NE(full.output.find("listereo_train: checkpoint not saved"), std::string::npos) << full.output;
   EXPECT_EQ(train::TrainingLog::readSteps(path("full/train_log.csv")).size(), 3u) << "training stopped at the failure";
   for (const auto& e : fs::directory_iterator(path("full")))
+    EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << "left behind: " << e.path();
+
+  // Resumed under the limit: every save fails, the run ends with exit 1, the checkpoint it resumed from
+  // is intact and no temporary is left (before, SIGXFSZ killed it with a truncated checkpoint.pt.tmp.<pid>).
+  const std::string saved = readAll(checkpoint);
+  const ToolRun limited = runTool({"--resume", checkpoint, "--max-steps", "3", "--checkpoint-every", "1"}, "", size / 2);
+  EXPECT_EQ(limited.exit_code, 1) << limited.output;
+  EXPECT_NE(limited.output.find("listereo_train: checkpoint not saved: cannot write " + checkpoint + ": writing " +
+                                checkpoint + ".tmp."),
+            std::string::npos)
+      << limited.output;
+  EXPECT_NE(limited.output.find("File too large"), std::string::npos) << limited.output;
+  EXPECT_EQ(readAll(checkpoint), saved) << "the checkpoint resumed from was damaged";
+  for (const auto& e : fs::directory_iterator(path("saves")))
     EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << "left behind: " << e.path();
 
   std::string bytes;

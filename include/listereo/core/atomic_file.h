@@ -19,8 +19,9 @@ struct FileWriteError : std::runtime_error {
 /// The temporary of `target` for this process: `target` + ".tmp.<pid>".
 std::string temporaryPathOf(const std::string& target);
 
-/// Removes the temporaries `target` + ".tmp.<pid>" (files, or the folders of AtomicFileByName) that a
-/// process no longer running left behind (kill -9, a signal, a power cut): only those owned by this
+/// Removes the temporaries `target` + ".tmp.<pid>" that a process no longer running left behind (kill -9,
+/// a signal, a power cut; or an earlier process with this process's pid, as in containers): a regular
+/// file, or a folder of AtomicFileByName holding nothing but its one file; only those owned by this
 /// user, never a symlink, never one of a live process. Returns how many were removed. Called by the
 /// writers below before they create their own.
 int removeStaleTemporaries(const std::string& target);
@@ -90,9 +91,10 @@ inline void writeFileAtomically(const std::string& path, const std::string& byte
 /// cannot write outside `folder`.
 std::string fileInFolder(const std::string& folder, const std::string& name, const std::string& what);
 
-/// Throws FileWriteError (naming `folder` and the reason) unless a file can be created in `folder`
-/// the way AtomicFile creates one: a probe temporary is created and removed. For start-up checks of
-/// outputs written much later.
-void requireWritableFolder(const std::string& folder, const std::string& what);
+/// For start-up checks of an output written much later (minutes into a run): throws FileWriteError,
+/// naming `what`, `path` and the reason, unless `path` can be written the way AtomicFile writes it (its
+/// folder exists, and a temporary can be created there: one is created and removed; stale ones of dead
+/// processes go too). `path` itself is not touched.
+void requireWritable(const std::string& path, const std::string& what);
 
 }  // namespace listereo

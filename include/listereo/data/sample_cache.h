@@ -31,8 +31,9 @@ class SampleCache {
   using Producer = std::function<void(const Sink& sink)>;
 
   /// Opens `file` when it is a complete cache built for `key`; otherwise runs `producer` into a
-  /// new file (written as file + ".partial.<pid>", renamed when complete, so an interrupted
-  /// build leaves the previous cache or nothing, and two processes building it do not collide). `rebuilt`, when given, says which happened.
+  /// new file (written as file + ".tmp.<pid>" through core/atomic_file.h, renamed when complete, so an
+  /// interrupted build leaves the previous cache or nothing, and two processes building it do not
+  /// collide). `rebuilt`, when given, says which happened.
   /// @throws whatever the producer throws (the partial file is removed), std::runtime_error on I/O errors.
   static SampleCache openOrBuild(const std::string& file, const std::string& key, const Producer& producer,
                                  bool* rebuilt = nullptr);

@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "bench_registry.h"
-#include "listereo/core/write_signals.h"
 #include "listereo/core/command_line.h"
 #include "listereo/core/package_paths.h"
+#include "listereo/core/write_signals.h"
 
 using listereo::bench::registry;
 
