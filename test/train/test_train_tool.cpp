@@ -313,8 +313,13 @@ TEST_F(TrainTool, FailedSavesAreReportedAndCorruptCheckpointsRefused) {
     EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << "left behind: " << e.path();
 
   // Resumed under the limit: every save fails, the run ends with exit 1, the checkpoint it resumed from
-  // is intact and no temporary is left (before, SIGXFSZ killed it with a truncated checkpoint.pt.tmp.<pid>).
+  // is intact and no temporary is left (before, SIGXFSZ killed it with a truncated checkpoint.pt.tmp.<pid>),
+  // nor the one a killed run had left.
   const std::string saved = readAll(checkpoint);
+  const pid_t dead = ::fork();  // a pid no process has: the temporary of a run killed with kill -9
+  if (dead == 0) ::_exit(0);
+  ::waitpid(dead, nullptr, 0);
+  std::ofstream(checkpoint + ".tmp." + std::to_string(dead)) << "truncated";
   const ToolRun limited = runTool({"--resume", checkpoint, "--max-steps", "3", "--checkpoint-every", "1"}, "", size / 2);
   EXPECT_EQ(limited.exit_code, 1) << limited.output;
   EXPECT_NE(limited.output.find("listereo_train: checkpoint not saved: cannot write " + checkpoint + ": writing " +
