@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -99,7 +100,8 @@ TEST(KittiCalib, ABinaryFileIsQuotedEscapedAndShort) {
       << err;
   EXPECT_NE(err.find("(2014 bytes)"), std::string::npos) << err;
   EXPECT_LT(err.size(), 400u);
-  for (const char c : err) EXPECT_TRUE(c >= 0x20 && c < 0x7f) << "raw byte " << static_cast<int>(c) << " in the message";
+  EXPECT_EQ(std::count_if(err.begin(), err.end(), [](char c) { return c < 0x20 || c >= 0x7f; }), 0)
+      << "raw bytes in the message";
   const std::string bad_value = writeTemp("binary_value_calib.txt", "T: 1 2 \x1b[2J\n");
   EXPECT_NE(errorOf([&] { CalibFile::load(bad_value).numbers("T", 3); }).find("non-numeric value \"\\x1b[2J\""),
             std::string::npos);
