@@ -58,6 +58,17 @@ StereoLidarSequence syntheticDrive(const std::string& date_dir, const std::strin
   return seq;
 }
 
+std::string readText(const std::string& path) {
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+/// kitti_to_bag's exit code with `args`, its stdout and stderr in `log`.
+int runKittiToBag(const std::string& args, const std::string& log) {
+  const int status = std::system((std::string(KITTI_TO_BAG) + " " + args + " >" + log + " 2>&1").c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
 bool folderHasNoBag(const fs::path& dir) {
   for (const auto& e : fs::recursive_directory_iterator(dir)) {
     const std::string name = e.path().filename().string();
@@ -295,15 +306,8 @@ TEST(KittiSplit, ListsAndThePapersRandomSplit) {
 
 TEST(KittiToBagTool, ConvertsAndFailsCleanly) {
   test::TempDir dir;
-  const std::string tool = KITTI_TO_BAG;
-  const auto run = [&](const std::string& args) {
-    const int status = std::system((tool + " " + args + " >" + (dir / "log.txt") + " 2>&1").c_str());
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  };
-  const auto log = [&] {
-    std::ifstream in(dir / "log.txt");
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  };
+  const auto run = [&](const std::string& args) { return runKittiToBag(args, dir / "log.txt"); };
+  const auto log = [&] { return readText(dir / "log.txt"); };
   ASSERT_EQ(run("raw " + kDrive + " -o " + (dir / "0023.bag") + " --compression lz4"), 0) << log();
   EXPECT_NE(log().find("wrote " + (dir / "0023.bag") + ": 7 frames (0 with a scan, 7 with sparse depth"),
             std::string::npos)
@@ -342,15 +346,8 @@ TEST(KittiToBagTool, ConvertsAndFailsCleanly) {
 // ended in std::bad_alloc), and a list name may not leave --out-dir.
 TEST(KittiToBagTool, RefusesFramesPastTheDriveAndNamesOutsideTheOutputFolder) {
   test::TempDir dir;
-  const std::string tool = KITTI_TO_BAG;
-  const auto run = [&](const std::string& args) {
-    const int status = std::system((tool + " " + args + " >" + (dir / "log.txt") + " 2>&1").c_str());
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  };
-  const auto log = [&] {
-    std::ifstream in(dir / "log.txt");
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  };
+  const auto run = [&](const std::string& args) { return runKittiToBag(args, dir / "log.txt"); };
+  const auto log = [&] { return readText(dir / "log.txt"); };
   fs::create_directories(dir / "out");
   for (const std::string frames : {"4294967296", "0-2147483647", "3,18446744073709551616"}) {
     EXPECT_EQ(run("raw " + kDrive + " -o " + (dir / "out/x.bag") + " --frames " + frames), 1) << frames;
