@@ -114,7 +114,12 @@ TrainingLog::TrainingLog(const std::string& dir, std::int64_t keep_until_step) :
         if (r.step <= keep_until_step) validations_.push_back(r);
   }
   train_ = rewrite(trainLogPath(), kTrainHeader, steps_, writeTrainRow);
-  val_ = rewrite(valLogPath(), kValHeader, validations_, writeValRow);
+  try {
+    val_ = rewrite(valLogPath(), kValHeader, validations_, writeValRow);
+  } catch (...) {
+    std::fclose(train_);  // the destructor does not run for a constructor that throws
+    throw;
+  }
 }
 
 TrainingLog::~TrainingLog() {

@@ -95,6 +95,22 @@ TEST(TrainingLog, ResumeDropsRowsAfterTheCheckpointAndAppends) {
   EXPECT_TRUE(TrainingLog::readSteps((dir.path / "train_log.csv").string()).empty());
 }
 
+// The logs' temporaries had a fixed name (train_log.csv.tmp): a link planted there had its target
+// truncated and overwritten. A link at that name or at the one used now is left alone, its target intact.
+TEST(TrainingLog, APlantedSymlinkIsNotWrittenThrough) {
+  TempDir dir;
+  const fs::path victim = dir.path / "victim.txt";
+  std::ofstream(victim) << "precious";
+  fs::create_symlink(victim, dir.path / "train_log.csv.tmp");
+  { TrainingLog log(dir.path.string(), -1); log.add(step(1)); }
+  fs::create_symlink(victim, dir.path / ("val_log.csv.tmp." + std::to_string(::getpid())));
+  EXPECT_THROW(TrainingLog(dir.path.string(), -1), std::runtime_error);
+  std::ifstream in(victim);
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), "precious");
+  EXPECT_TRUE(fs::is_symlink(dir.path / "train_log.csv.tmp"));
+  EXPECT_EQ(TrainingLog::readSteps((dir.path / "train_log.csv").string()).size(), 0u) << "rewritten by the second log";
+}
+
 TEST(TrainingLog, ForeignFileIsAnError) {
   TempDir dir;
   std::ofstream(dir.path / "train_log.csv") << "a,b,c\n1,2,3\n";
