@@ -292,8 +292,15 @@ TEST_F(TrainTool, BadBagsAndOptionsAreClearErrors) {
 // goes on; the final save, which nothing could replace, ends the run with the error; no
 // temporary is left. A truncated checkpoint is refused on resume.
 TEST_F(TrainTool, FailedSavesAreReportedAndCorruptCheckpointsRefused) {
+  // A link planted at train_config.yaml is replaced (the policy for a target that is a link), its
+  // target untouched (before, the configuration was written through it).
+  fs::create_directories(path("saves"));
+  std::ofstream(path("victim.txt")) << "precious";
+  fs::create_symlink(path("victim.txt"), path("saves/train_config.yaml"));
   const ToolRun first = runTool(with(smallRun("saves"), {"--max-steps", "1"}));  // also fills the cache
   ASSERT_EQ(first.exit_code, 0) << first.output;
+  EXPECT_EQ(readAll(path("victim.txt")), "precious");
+  EXPECT_FALSE(fs::is_symlink(path("saves/train_config.yaml")));
   const std::string checkpoint = path("saves/checkpoint.pt");
   const auto size = fs::file_size(checkpoint);
 
