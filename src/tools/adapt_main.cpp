@@ -10,6 +10,7 @@
 #include "listereo/core/command_line.h"
 #include "listereo/core/options.h"
 #include "listereo/core/package_paths.h"
+#include "listereo/core/write_signals.h"
 #include "listereo/train/adaptation.h"
 #include "listereo/train/bag_samples.h"
 #include "listereo/train/stop_signal.h"
@@ -59,6 +60,7 @@ CommandLine commandLine(Arguments& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  listereo::ignoreWriteSignals();  // a write past a file-size limit or to a closed pipe is an error, not a death
   Arguments args;
   CommandLine cl = commandLine(args);
   const auto check = [&] {

@@ -19,6 +19,7 @@
 #include "listereo/core/command_line.h"
 #include "listereo/core/options.h"
 #include "listereo/core/package_paths.h"
+#include "listereo/core/write_signals.h"
 #include "listereo/eval/evaluator.h"
 #include "listereo/eval/listereo_method.h"
 #include "listereo/eval/report.h"
@@ -244,6 +245,7 @@ void addAdaptedMethods(Args& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  listereo::ignoreWriteSignals();  // a write past a file-size limit or to a closed pipe is an error, not a death
   Args args;
   CommandLine cl = commandLine(args);
   const auto check = [&] {

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -85,6 +86,25 @@ TEST(KittiCalib, MalformedLineIsAClearError) {
   EXPECT_NE(err.find("malformed_calib.txt:2"), std::string::npos) << err;
   const std::string bad_number = writeTemp("bad_number_calib.txt", "T: 1 2 x3\n");
   EXPECT_NE(errorOf([&] { CalibFile::load(bad_number).numbers("T", 3); }).find("non-numeric"), std::string::npos);
+}
+
+// A binary file given as a calibration: the error quotes a short excerpt with its bytes escaped, never
+// the raw bytes (a terminal would run the escape sequences) nor the whole line.
+TEST(KittiCalib, ABinaryFileIsQuotedEscapedAndShort) {
+  std::string binary = "\x1b]0;owned\x07\x1b[2J";
+  for (int i = 0; i < 2000; ++i) binary += static_cast<char>(0x80 + i % 100);
+  const std::string path = writeTemp("binary_calib.txt", binary + "\n");
+  const std::string err = errorOf([&] { CalibFile::load(path); });
+  EXPECT_NE(err.find("binary_calib.txt:1: expected \"key: values\", got \"\\x1b]0;owned\\x07\\x1b[2J\\x80"),
+            std::string::npos)
+      << err;
+  EXPECT_NE(err.find("(2014 bytes)"), std::string::npos) << err;
+  EXPECT_LT(err.size(), 400u);
+  EXPECT_EQ(std::count_if(err.begin(), err.end(), [](char c) { return c < 0x20 || c >= 0x7f; }), 0)
+      << "raw bytes in the message";
+  const std::string bad_value = writeTemp("binary_value_calib.txt", "T: 1 2 \x1b[2J\n");
+  EXPECT_NE(errorOf([&] { CalibFile::load(bad_value).numbers("T", 3); }).find("non-numeric value \"\\x1b[2J\""),
+            std::string::npos);
 }
 
 TEST(KittiCalib, NonRotationExtrinsicIsRejected) {

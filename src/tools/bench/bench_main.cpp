@@ -10,6 +10,7 @@
 #include "bench_registry.h"
 #include "listereo/core/command_line.h"
 #include "listereo/core/package_paths.h"
+#include "listereo/core/write_signals.h"
 
 using listereo::bench::registry;
 
@@ -23,6 +24,7 @@ bool matches(const std::string& pattern, const std::string& name) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  listereo::ignoreWriteSignals();  // a write past a file-size limit or to a closed pipe is an error, not a death
   listereo::bench::Context ctx;
   std::vector<std::string> patterns;
   bool list = false;
