@@ -6,6 +6,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "listereo/core/atomic_file.h"
 #include "listereo/core/options.h"
 
 namespace listereo::net {
@@ -127,9 +128,12 @@ ModelConfig loadModelConfig(const std::string& path) {
 }
 
 void saveModelConfig(const ModelConfig& config, const std::string& path) {
-  std::ofstream out(path);
-  out << config.toYaml();
-  if (!out) throw std::runtime_error("cannot write model config " + path);
+  const std::string yaml = config.toYaml();
+  try {
+    writeFileAtomically(path, yaml);  // never through a planted link, whole or not at all
+  } catch (const FileWriteError& e) {
+    throw std::runtime_error(std::string("cannot write model config: ") + e.what());
+  }
 }
 
 }  // namespace listereo::net

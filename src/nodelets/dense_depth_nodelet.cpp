@@ -29,6 +29,7 @@
 
 #include "dense_depth_processor.h"
 #include "listereo/FusionStats.h"
+#include "listereo/core/write_signals.h"
 #include "listereo/rosio/conversions.h"
 #include "listereo/rosio/stereo_lidar_sync.h"
 #include "input_checks.h"
@@ -162,6 +163,7 @@ class DenseDepthNodelet : public nodelet::Nodelet {
 };
 
 void DenseDepthNodelet::onInit() {
+  ignoreWriteSignals();  // the adapted weights' write past a file-size limit fails instead of killing the manager
   ros::NodeHandle& nh = getNodeHandle();
   ros::NodeHandle& pnh = getPrivateNodeHandle();
   in_nh_ = nh;
