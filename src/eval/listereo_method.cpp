@@ -3,8 +3,8 @@
 #include <filesystem>
 #include <limits>
 
-#include "listereo/eval/network_stages.h"
 #include "listereo/net/engine.h"
+#include "listereo/net/fill_fusion.h"
 
 namespace listereo::eval {
 namespace {
@@ -26,15 +26,14 @@ class LiStereoMethod : public DepthMethod {
            engine_.device().str() + ", " + what() + (mask_.enabled ? ", no depth above the scan (as the node)" : "");
   }
   cv::Mat complete(const MethodInput& in) override {
-    cv::Mat depth;
-    if (output_ == LiStereoOutput::Network) {
-      NetworkStages stages = runNetworkStages(engine_, in.left, in.right, in.sparse, in.camera);
-      depth = stages.depth_network;
-      weights_ = stages.fill_weights.empty() ? CandidateWeights{}
-                                             : CandidateWeights{fillFusionCandidates(), std::move(stages.fill_weights)};
-    } else {
-      engine_.infer(in.left, in.right, in.sparse, in.camera, out_);
-      depth = out_.depth.clone();  // out_ is reused by the next frame
+    engine_.infer(in.left, in.right, in.sparse, in.camera, out_);
+    // Clones: out_ is reused by the next frame.
+    const bool network = output_ == LiStereoOutput::Network && !out_.depth_network.empty();
+    cv::Mat depth = (network ? out_.depth_network : out_.depth).clone();
+    weights_ = CandidateWeights{};
+    if (output_ == LiStereoOutput::Network && !out_.fill_weights.empty()) {
+      weights_.names = net::fillFusionCandidates();
+      for (const cv::Mat& w : out_.fill_weights) weights_.maps.push_back(w.clone());
     }
     depth.setTo(std::numeric_limits<float>::quiet_NaN(), aboveScanMask(in.sparse, mask_));
     return depth;

@@ -58,8 +58,8 @@ void Engine::publish(const LiStereoNet& weights) {
   buffers_->publish(weights);
 }
 
-const torch::Tensor& Engine::networkInput(const torch::Tensor& cpu, torch::Tensor& buffer) {
-  const auto dtype = layout_.precision == Precision::bfloat16 ? torch::kBFloat16 : torch::kFloat32;
+const torch::Tensor& Engine::networkInput(const torch::Tensor& cpu, torch::Tensor& buffer, bool keep_float32) {
+  const auto dtype = layout_.precision == Precision::bfloat16 && !keep_float32 ? torch::kBFloat16 : torch::kFloat32;
   if (device_.is_cpu() && dtype == torch::kFloat32) return cpu;
   const auto format = layout_.channels_last ? torch::MemoryFormat::ChannelsLast : torch::MemoryFormat::Contiguous;
   if (!buffer.defined() || buffer.sizes() != cpu.sizes())
@@ -103,7 +103,8 @@ void Engine::infer(const cv::Mat& left, const cv::Mat& right, const cv::Mat& spa
   LiStereoNet& model = lease ? lease->model() : model_;
   const torch::Tensor& left_in = networkInput(left_, left_dev_);
   const torch::Tensor right_in = c.stereo ? networkInput(right_, right_dev_) : torch::Tensor();
-  const torch::Tensor& sparse_in = networkInput(sparse_, sparse_dev_);
+  // Float32: the fill fusion's exact fills are built from it in metres (the network casts it for its branch).
+  const torch::Tensor& sparse_in = networkInput(sparse_, sparse_dev_, true);
   t.preprocessing_ms = clock.lap();
   const NetOutput net = model->forward(left_in, right_in, sparse_in, focal_baseline_);
   t.network_ms = clock.lap();
@@ -113,6 +114,11 @@ void Engine::infer(const cv::Mat& left, const cv::Mat& right, const cv::Mat& spa
   tensorToMat(net.depth, out.depth);
   tensorToMat(net.disparity, out.disparity);
   tensorToMat(confidence, out.confidence);
+  out.fill_weights.resize(net.fill_weights.defined() ? net.fill_weights.size(1) : 0);
+  if (net.depth_network.defined()) tensorToMat(net.depth_network, out.depth_network);
+  else out.depth_network.release();
+  for (std::size_t k = 0; k < out.fill_weights.size(); ++k)
+    tensorToMat(net.fill_weights.narrow(1, static_cast<int64_t>(k), 1), out.fill_weights[k]);
   t.output_ms = clock.lap();
   if (anchoring_.enabled && !sparse_depth.empty()) {
     // The anchored depth stays within the network's range, disparity in [f*B / d_max, max disparity],

@@ -2,6 +2,11 @@
 
 namespace listereo::net {
 
+const std::vector<std::string>& fillFusionCandidates() {
+  static const std::vector<std::string> names = {"network", "nearest", "ip_basic"};
+  return names;
+}
+
 FillFusionImpl::FillFusionImpl(int width, int levels_, float max_d, float d_max_, float slope)
     : levels(levels_), max_disparity(max_d), d_max(d_max_) {
   // Inputs: the image (3), the three candidates, the distance to the nearest return and where IP-Basic filled,

@@ -97,7 +97,9 @@ NetOutput LiStereoNetImpl::forward(const torch::Tensor& left, const torch::Tenso
   // convolutions); padding returns NCHW, so the padded inputs are brought back to it.
   const auto format = left.suggest_memory_format();
   const torch::Tensor l = padTo(left, Hp, Wp, true).contiguous(format);
-  const torch::Tensor lidar = padTo(sparse_inverted, Hp, Wp, false).contiguous(format);
+  // The layers' precision for the branch; the fill fusion below takes the sparse depth as given (the
+  // Engine keeps it float32: in bfloat16 every return nearer than 36 m was rounded to 0.5 m).
+  const torch::Tensor lidar = padTo(sparse_inverted.to(left.scalar_type()), Hp, Wp, false).contiguous(format);
 
   BranchFeatures lf;
   {

@@ -14,7 +14,7 @@
 #include "listereo/core/nearest_fill.h"
 #include "listereo/core/projection.h"
 #include "listereo/eval/listereo_method.h"
-#include "listereo/eval/network_stages.h"
+#include "listereo/net/fill_fusion.h"
 #include "listereo/net/checkpoint.h"
 
 using namespace listereo;
@@ -84,7 +84,7 @@ TEST(LiStereoOutputs, TheFusedOutputIsTheStagesWeightedSumOfTheNetworkAndTheTwoF
   const cv::Mat network = run(kModel, LiStereoOutput::Network, &net_method);
   const cv::Mat fused = run(kModel, LiStereoOutput::Fused), published = run(kModel, LiStereoOutput::Published);
   const CandidateWeights w = net_method->candidateWeights();
-  ASSERT_EQ(w.names, fillFusionCandidates());
+  ASSERT_EQ(w.names, net::fillFusionCandidates());
   ASSERT_EQ(w.names, (std::vector<std::string>{"network", "nearest", "ip_basic"}));
   const Crop& c = crop();
   const double fb = c.camera.focalBaseline();

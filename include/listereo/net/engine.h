@@ -50,6 +50,10 @@ struct EngineOutput {
   cv::Mat depth;       ///< [m], in (0, d_max]
   cv::Mat disparity;   ///< [px]
   cv::Mat confidence;  ///< (0, 1]: depthSpreadConfidence, upsampled to the input like the disparity
+  /// A model with the fill fusion stage: the network's own depth [m] before it, not anchored, and the
+  /// weight per pixel the stage gives each candidate (fillFusionCandidates() order). Empty without the stage.
+  cv::Mat depth_network;
+  std::vector<cv::Mat> fill_weights;
   EngineTimings timings;
 };
 
@@ -102,8 +106,9 @@ class Engine {
 
  private:
   void setUp(const EngineOptions& options);
-  // The network's input: `cpu` itself, or its copy on the device / in bfloat16 in a reused buffer.
-  const torch::Tensor& networkInput(const torch::Tensor& cpu, torch::Tensor& buffer);
+  // The network's input: `cpu` itself, or its copy on the device / in bfloat16 (unless `keep_float32`)
+  // in a reused buffer.
+  const torch::Tensor& networkInput(const torch::Tensor& cpu, torch::Tensor& buffer, bool keep_float32 = false);
 
   LiStereoNet model_{nullptr};
   std::unique_ptr<DoubleBufferedModel> buffers_;  // double_buffered: the copies frames run on

@@ -6,12 +6,18 @@
 /// blurs the edges that a fill keeps next to dense returns; with this stage the output is never
 /// bound to that blur where the LiDAR is dense, and uses stereo between the rings (docs/network.md).
 
+#include <string>
+#include <vector>
+
 #include <torch/torch.h>
 
 #include "listereo/net/layers.h"
 #include "listereo/net/lidar_fill.h"
 
 namespace listereo::net {
+
+/// The candidates in the order of FillFusionOutput::weights' channels: "network", "nearest", "ip_basic".
+const std::vector<std::string>& fillFusionCandidates();
 
 struct FillFusionOutput {
   torch::Tensor disparity;  ///< [B,1,H,W] [px] the weighted sum of the candidates
