@@ -639,6 +639,24 @@ TEST_F(DenseDepthNodeTest, StartUpParametersAreCheckedAndThreadsBounded) {
                            "invalid parameter ~queue_size = -5: must be 1 to 100", "unknown parameter ~queue_sise = 5"})
     EXPECT_TRUE(capture.has(text)) << text;
 
+  // #31 items 4, 6, 7: a huge queue grew RSS by gigabytes; a huge tf_timeout threw from ros::Duration with no
+  // message; an unwritable adaptation_output was found only at the first save, minutes later.
+  const std::string huge = "/params_test/huge";
+  ros::param::set(huge + "/model", model);
+  ros::param::set(huge + "/queue_size", 2000000000);
+  ros::param::set(huge + "/tf_timeout", 1e10);
+  EXPECT_FALSE(loader.load(huge, "listereo/DenseDepthNodelet", {}, {})) << "started with a huge queue_size";
+  for (const char* text : {"invalid parameter ~queue_size = 2000000000: must be 1 to 100",
+                           "invalid parameter ~tf_timeout = 1e+10: must be a finite number and <= 60 [s]"})
+    EXPECT_TRUE(capture.has(text)) << text;
+  const std::string unwritable = "/params_test/unwritable";
+  ros::param::set(unwritable + "/model", model);
+  ros::param::set(unwritable + "/online_adaptation", true);
+  ros::param::set(unwritable + "/adaptation_output", std::string("/nonexistent_folder/adapted.pt"));
+  EXPECT_FALSE(loader.load(unwritable, "listereo/DenseDepthNodelet", {}, {})) << "started with an unwritable output";
+  EXPECT_TRUE(capture.has("cannot start the online adaptation")) << "no message about the adaptation output";
+  EXPECT_TRUE(capture.has("/nonexistent_folder")) << "the message does not name the folder";
+
   const std::string many = "/params_test/many_threads";
   ros::param::set(many + "/model", model);
   ros::param::set(many + "/threads", 100000);

@@ -271,6 +271,26 @@ TEST(Conversions, CameraInfoRoundTrip) {
   EXPECT_NE(swapped.find("not positive"), std::string::npos) << swapped;
 }
 
+// image_pipeline's rectified topics keep the raw camera's camera_info (D non-zero): only P is used, which the
+// node says once; a D of zeros (this package's bags) says nothing.
+TEST(Conversions, ANonZeroDistortionIsNotedNotRefused) {
+  StereoCamera cam;
+  cam.fx = cam.fy = 700;
+  cam.cx = 320;
+  cam.cy = 240;
+  cam.baseline = 0.5;
+  cam.size = cv::Size(640, 480);
+  sensor_msgs::CameraInfo l = cameraInfoFromStereo(cam, false, {}), r = cameraInfoFromStereo(cam, true, {});
+  EXPECT_EQ(distortionProblem(l), "");
+  l.header.frame_id = "cam_left";
+  l.D = {-0.37, 0.2, 0.0, 0.0, 0.0};
+  const std::string note = distortionProblem(l);
+  EXPECT_NE(note.find("camera_info (frame cam_left) has non-zero distortion D (largest |D| 0.37"), std::string::npos)
+      << note;
+  EXPECT_NE(note.find("subscribe to image_rect_color, not image_raw"), std::string::npos) << note;
+  EXPECT_NO_THROW(stereoCameraFromInfos(l, r));
+}
+
 TEST(Conversions, StampsAreExact) {
   const std::int64_t ns = 1317043079287203584;
   const ros::Time t = rosTimeFromNs(ns);
