@@ -11,26 +11,51 @@
   <!-- replay.launch plays the bag once the nodelet listens: a one-frame bag played while the model
        still loads would lose its only frame. -->
   <arg name="max_frames" default="3" doc="PLY clouds and panels for the first N frames" />
-  <!-- Online adaptation (listereo.launch): empty keeps the params file's value. -->
-  <arg name="online_adaptation" default="" doc="true: fine-tune the network on the incoming frames" />
+  <!-- The node's parameters, as in listereo.launch (see its docs): empty keeps the params file's value.
+       The include passes every argument on (pass_all_args), so each reaches the node. -->
+  <arg name="params" default="$(find listereo)/config/listereo.yaml" doc="see listereo.launch" />
+  <arg name="pipeline" default="$(find listereo)/config/pipeline.yaml" doc="see listereo.launch" />
+  <arg name="image_pipeline_names" default="false" doc="see listereo.launch (the recorder reads depth/image)" />
+
+  <arg name="device" default="" />
+  <arg name="precision" default="" />
+  <arg name="threads" default="" />
+  <arg name="image_transport" default="" />
+  <arg name="approximate_sync" default="false" doc="kitti_to_bag and listereo_sim stamp a frame's topics alike" />
+  <arg name="queue_size" default="" />
+  <arg name="max_interval" default="" />
+  <arg name="min_range" default="" />
+  <arg name="max_range" default="" />
+  <arg name="min_depth" default="" />
+  <arg name="tf_timeout" default="" />
+  <arg name="static_extrinsic" default="" />
+  <arg name="lidar_anchoring" default="" />
+  <arg name="mask_above_scan" default="" />
+  <arg name="mask_above_scan_margin" default="" />
+  <arg name="mask_saturated" default="" />
+  <arg name="points_decimation" default="" />
+  <arg name="points_max_range" default="" />
+  <arg name="diagnostic_window" default="" />
+  <arg name="diagnostic_min_rate" default="" />
+  <arg name="diagnostic_max_rate" default="" />
+  <arg name="diagnostic_warn_drop_ratio" default="" />
+  <arg name="diagnostic_error_drop_ratio" default="" />
+  <arg name="diagnostic_warn_latency" default="" />
+  <arg name="diagnostic_error_latency" default="" />
+  <arg name="online_adaptation" default="" />
   <arg name="adaptation_period" default="" />
   <arg name="adaptation_threads" default="" />
   <arg name="adaptation_save_period" default="" />
   <arg name="adaptation_output" default="" />
 
-  <include file="$(find listereo)/launch/replay.launch">
+  <include file="$(find listereo)/launch/replay.launch" pass_all_args="true">
     <arg name="bag" value="$(arg bag)" />
     <arg name="model" value="$(arg model)" />
     <arg name="lidar_input" value="$(arg lidar_input)" />
     <arg name="rate" value="$(arg rate)" />
     <arg name="rviz" value="$(arg rviz)" />
-    <arg name="approximate_sync" value="false" />  <!-- kitti_to_bag and listereo_sim stamp a frame's topics alike -->
+    <arg name="approximate_sync" value="$(arg approximate_sync)" />
     <arg name="monitor" value="false" />  <!-- the recorder ends the launch, once it has written the last frame -->
-    <arg name="online_adaptation" value="$(arg online_adaptation)" />
-    <arg name="adaptation_period" value="$(arg adaptation_period)" />
-    <arg name="adaptation_threads" value="$(arg adaptation_threads)" />
-    <arg name="adaptation_save_period" value="$(arg adaptation_save_period)" />
-    <arg name="adaptation_output" value="$(arg adaptation_output)" />
   </include>
 
   <node pkg="listereo" type="listereo_demo_recorder" name="recorder" output="screen" required="true">

@@ -9,20 +9,47 @@
   <arg name="out" default="$(env PWD)/out/eval_online" />
   <arg name="model" default="$(find listereo)/models/listereo_lite.pt" />
   <arg name="params" default="$(find listereo)/config/listereo.yaml" />
-  <arg name="device" default="auto" />
+  <arg name="device" default="" doc="cpu, cuda or auto; empty: the params file's (auto)" />
   <arg name="depth_gt" default="/kitti/camera_color_left/depth_gt" />
   <arg name="lidar_input" default="cloud" doc="cloud, or sparse_depth for bags with projected depth only" />
   <!-- replay.launch plays the bag once the nodelet and the evaluator listen (the model loads first). -->
   <arg name="evaluator_required" default="true" doc="the launch ends with the evaluator" />
   <arg name="approximate_sync" default="" doc="empty: the params file's (the evaluator waits for every frame itself)" />
-  <!-- Online adaptation (listereo.launch): empty keeps the params file's value. -->
-  <arg name="online_adaptation" default="" doc="true: fine-tune the network on the incoming frames" />
+  <!-- The node's parameters, as in listereo.launch (see its docs): empty keeps the params file's value.
+       The include passes every argument on (pass_all_args), so each reaches the node. -->
+  <arg name="pipeline" default="$(find listereo)/config/pipeline.yaml" doc="see listereo.launch" />
+  <arg name="image_pipeline_names" default="false" doc="see listereo.launch (the evaluator reads depth/image)" />
+
+  <arg name="precision" default="" />
+  <arg name="threads" default="" />
+  <arg name="image_transport" default="" />
+  <arg name="queue_size" default="" />
+  <arg name="max_interval" default="" />
+  <arg name="min_range" default="" />
+  <arg name="max_range" default="" />
+  <arg name="min_depth" default="" />
+  <arg name="tf_timeout" default="" />
+  <arg name="static_extrinsic" default="" />
+  <arg name="lidar_anchoring" default="" />
+  <arg name="mask_above_scan" default="" />
+  <arg name="mask_above_scan_margin" default="" />
+  <arg name="mask_saturated" default="" />
+  <arg name="points_decimation" default="" />
+  <arg name="points_max_range" default="" />
+  <arg name="diagnostic_window" default="" />
+  <arg name="diagnostic_min_rate" default="" />
+  <arg name="diagnostic_max_rate" default="" />
+  <arg name="diagnostic_warn_drop_ratio" default="" />
+  <arg name="diagnostic_error_drop_ratio" default="" />
+  <arg name="diagnostic_warn_latency" default="" />
+  <arg name="diagnostic_error_latency" default="" />
+  <arg name="online_adaptation" default="" />
   <arg name="adaptation_period" default="" />
   <arg name="adaptation_threads" default="" />
   <arg name="adaptation_save_period" default="" />
   <arg name="adaptation_output" default="" />
 
-  <include file="$(find listereo)/launch/replay.launch">
+  <include file="$(find listereo)/launch/replay.launch" pass_all_args="true">
     <arg name="bag" value="$(arg bag)" />
     <arg name="rate" value="$(arg rate)" />
     <arg name="loop" value="$(arg loop)" />
@@ -33,11 +60,6 @@
     <arg name="extra_topics" value="$(arg depth_gt)" />
     <arg name="approximate_sync" value="$(arg approximate_sync)" />
     <arg name="monitor" value="false" />  <!-- the evaluator ends the launch, with its report -->
-    <arg name="online_adaptation" value="$(arg online_adaptation)" />
-    <arg name="adaptation_period" value="$(arg adaptation_period)" />
-    <arg name="adaptation_threads" value="$(arg adaptation_threads)" />
-    <arg name="adaptation_save_period" value="$(arg adaptation_save_period)" />
-    <arg name="adaptation_output" value="$(arg adaptation_output)" />
   </include>
 
   <arg name="idle_timeout" default="10.0" doc="[s] without depth after the first frame: the replay is over" />

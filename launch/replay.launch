@@ -4,20 +4,23 @@
        the player starts once the nodelet listens (the model loads first), ExactTime releases each
        frame's set as soon as it is complete (the last one included), and the launch ends when
        listereo_replay_monitor has seen the outputs of the bag's last frame (the player is held
-       until then). kitti2bag's own newer layout (/kitti/camera_color/left/image_rect_color, ...):
-       layout:=camera_color; any other names: the *_topic arguments. -->
+       until then); with rviz:=true it stays up until rviz is closed. kitti2bag's own newer layout
+       (/kitti/camera_color/left/image_rect_color, ...): layout:=camera_color; any other names: the
+       *_topic arguments. -->
   <arg name="bag" doc="the bag to play" />
   <arg name="rate" default="1.0" doc="rosbag play rate" />
   <arg name="model" default="$(find listereo)/models/listereo_lite.pt" />
   <arg name="params" default="$(find listereo)/config/listereo.yaml" />
-  <arg name="device" default="auto" />
+  <arg name="device" default="" doc="cpu, cuda or auto; empty: the params file's (auto)" />
   <arg name="rviz" default="false" />
   <arg name="lidar_input" default="cloud" doc="cloud, or sparse_depth for bags with projected depth only" />
   <arg name="loop" default="false" doc="play forever (no monitor: the launch runs until Ctrl-C)" />
   <arg name="approximate_sync" default="false" doc="false: ExactTime, for bags whose topics share one stamp per
        frame (this package's); true for bags whose camera and LiDAR stamps differ (kitti2bag's own): a bag's last
        set then waits for a later message and is lost" />
-  <arg name="monitor" default="$(eval str(loop).lower() not in ('true', '1'))" doc="end the launch once the last frame's outputs are out" />
+  <arg name="monitor" default="$(eval str(loop).lower() not in ('true', '1') and str(rviz).lower() not in ('true', '1'))"
+       doc="end the launch once the last frame's outputs are out; off by default with loop or rviz (with rviz the launch
+       stays up until rviz is closed)" />
   <arg name="player_required" default="false" doc="end the launch when the player ends (the monitor does it better)" />
   <arg name="layout" default="kitti_to_bag" doc="kitti_to_bag (this package's tools, kitti2bag's first names) or camera_color (newer kitti2bag)" />
   <arg name="left_image_topic" default="$(eval '/kitti/camera_color/left/image_rect_color' if layout == 'camera_color' else '/kitti/camera_color_left/image_raw')" />
@@ -29,8 +32,35 @@
   <arg name="extra_topics" default="" doc="more bag topics to play (e.g. a ground-truth depth for evaluate.launch)" />
   <arg name="play_args" default="" doc="more rosbag play options" />
   <arg name="fixed_frame" default="velo_link" doc="rviz's fixed frame (base_link in bags written since REP 105 frames)" />
-  <!-- Online adaptation (listereo.launch): empty keeps the params file's value. -->
-  <arg name="online_adaptation" default="" doc="true: fine-tune the network on the incoming frames" />
+  <!-- The node's parameters, as in listereo.launch (see its docs): empty keeps the params file's value.
+       The include passes every argument on (pass_all_args), so each reaches the node. -->
+  <arg name="pipeline" default="$(find listereo)/config/pipeline.yaml" doc="see listereo.launch" />
+  <arg name="image_pipeline_names" default="false" doc="see listereo.launch" />
+
+  <arg name="precision" default="" />
+  <arg name="threads" default="" />
+  <arg name="image_transport" default="" />
+  <arg name="queue_size" default="" />
+  <arg name="max_interval" default="" />
+  <arg name="min_range" default="" />
+  <arg name="max_range" default="" />
+  <arg name="min_depth" default="" />
+  <arg name="tf_timeout" default="" />
+  <arg name="static_extrinsic" default="" />
+  <arg name="lidar_anchoring" default="" />
+  <arg name="mask_above_scan" default="" />
+  <arg name="mask_above_scan_margin" default="" />
+  <arg name="mask_saturated" default="" />
+  <arg name="points_decimation" default="" />
+  <arg name="points_max_range" default="" />
+  <arg name="diagnostic_window" default="" />
+  <arg name="diagnostic_min_rate" default="" />
+  <arg name="diagnostic_max_rate" default="" />
+  <arg name="diagnostic_warn_drop_ratio" default="" />
+  <arg name="diagnostic_error_drop_ratio" default="" />
+  <arg name="diagnostic_warn_latency" default="" />
+  <arg name="diagnostic_error_latency" default="" />
+  <arg name="online_adaptation" default="" />
   <arg name="adaptation_period" default="" />
   <arg name="adaptation_threads" default="" />
   <arg name="adaptation_save_period" default="" />
@@ -45,7 +75,7 @@
   <node pkg="rosbag" type="play" name="player" output="screen" required="$(arg player_required)"
         args="--clock --rate $(arg rate) $(arg loop_flag) --wait-for-subscribers $(arg play_args) --bags=$(arg bag) --topics $(arg topics)" />
 
-  <include file="$(find listereo)/launch/listereo.launch">
+  <include file="$(find listereo)/launch/listereo.launch" pass_all_args="true">
     <arg name="model" value="$(arg model)" />
     <arg name="params" value="$(arg params)" />
     <arg name="device" value="$(arg device)" />
@@ -57,11 +87,6 @@
     <arg name="right_info" value="$(arg right_info_topic)" />
     <arg name="velodyne_points" value="$(arg velodyne_topic)" />
     <arg name="sparse_depth_in" value="$(arg sparse_depth_topic)" />
-    <arg name="online_adaptation" value="$(arg online_adaptation)" />
-    <arg name="adaptation_period" value="$(arg adaptation_period)" />
-    <arg name="adaptation_threads" value="$(arg adaptation_threads)" />
-    <arg name="adaptation_save_period" value="$(arg adaptation_save_period)" />
-    <arg name="adaptation_output" value="$(arg adaptation_output)" />
   </include>
 
   <node if="$(arg monitor)" pkg="listereo" type="listereo_replay_monitor" name="replay_monitor" output="screen" required="true">
@@ -74,5 +99,6 @@
     <arg name="fixed_frame" value="$(arg fixed_frame)" />
     <arg name="left_image" value="$(arg left_image_topic)" />
     <arg name="velodyne_points" value="$(arg velodyne_topic)" />
+    <arg name="required" value="$(eval str(monitor).lower() not in ('true', '1'))" />  <!-- closing rviz ends the replay -->
   </include>
 </launch>

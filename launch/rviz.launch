@@ -5,6 +5,7 @@
   <arg name="ns" default="listereo" doc="the nodelet's namespace (listereo.launch's ns)" />
   <arg name="left_image" default="/stereo/left/image_rect_color" />
   <arg name="velodyne_points" default="/velodyne_points" />
-  <node pkg="listereo" type="listereo_rviz" name="rviz"
+  <arg name="required" default="false" doc="true: closing rviz ends the launch" />
+  <node pkg="listereo" type="listereo_rviz" name="rviz" required="$(arg required)"
         args="--fixed-frame $(arg fixed_frame) --ns $(arg ns) --left-image $(arg left_image) --velodyne-points $(arg velodyne_points)" />
 </launch>

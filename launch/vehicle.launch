@@ -10,11 +10,39 @@
   <arg name="manager" default="vehicle_manager" />
   <arg name="model" default="$(find listereo)/models/listereo_lite.pt" />
   <arg name="params" default="$(find listereo)/config/listereo.yaml" />
-  <arg name="device" default="auto" />
+  <arg name="device" default="" doc="cpu, cuda or auto; empty: the params file's (auto)" />
   <arg name="rviz" default="false" />
   <arg name="image_pipeline_names" default="false" doc="also see listereo.launch" />
-  <!-- Online adaptation (listereo.launch): empty keeps the params file's value. -->
-  <arg name="online_adaptation" default="" doc="true: fine-tune the network on the incoming frames" />
+  <!-- The node's parameters, as in listereo.launch (see its docs): empty keeps the params file's value.
+       The include passes every argument on (pass_all_args), so each reaches the node. -->
+  <arg name="pipeline" default="$(find listereo)/config/pipeline.yaml" doc="see listereo.launch" />
+
+  <arg name="precision" default="" />
+  <arg name="threads" default="" />
+  <arg name="lidar_input" default="" />
+  <arg name="image_transport" default="" />
+  <arg name="approximate_sync" default="" />
+  <arg name="queue_size" default="" />
+  <arg name="max_interval" default="" />
+  <arg name="min_range" default="" />
+  <arg name="max_range" default="" />
+  <arg name="min_depth" default="" />
+  <arg name="tf_timeout" default="" />
+  <arg name="static_extrinsic" default="" />
+  <arg name="lidar_anchoring" default="" />
+  <arg name="mask_above_scan" default="" />
+  <arg name="mask_above_scan_margin" default="" />
+  <arg name="mask_saturated" default="" />
+  <arg name="points_decimation" default="" />
+  <arg name="points_max_range" default="" />
+  <arg name="diagnostic_window" default="" />
+  <arg name="diagnostic_min_rate" default="" />
+  <arg name="diagnostic_max_rate" default="" />
+  <arg name="diagnostic_warn_drop_ratio" default="" />
+  <arg name="diagnostic_error_drop_ratio" default="" />
+  <arg name="diagnostic_warn_latency" default="" />
+  <arg name="diagnostic_error_latency" default="" />
+  <arg name="online_adaptation" default="" />
   <arg name="adaptation_period" default="" />
   <arg name="adaptation_threads" default="" />
   <arg name="adaptation_save_period" default="" />
@@ -99,7 +127,7 @@
     </node>
   </group>
 
-  <include file="$(find listereo)/launch/listereo.launch">
+  <include file="$(find listereo)/launch/listereo.launch" pass_all_args="true">
     <arg name="manager" value="/$(arg manager)" />
     <arg name="model" value="$(arg model)" />
     <arg name="params" value="$(arg params)" />
@@ -108,11 +136,6 @@
     <arg name="right" value="/stereo/right" />
     <arg name="velodyne_points" value="/velodyne_points" />
     <arg name="image_pipeline_names" value="$(arg image_pipeline_names)" />
-    <arg name="online_adaptation" value="$(arg online_adaptation)" />
-    <arg name="adaptation_period" value="$(arg adaptation_period)" />
-    <arg name="adaptation_threads" value="$(arg adaptation_threads)" />
-    <arg name="adaptation_save_period" value="$(arg adaptation_save_period)" />
-    <arg name="adaptation_output" value="$(arg adaptation_output)" />
   </include>
 
   <include if="$(arg rviz)" file="$(find listereo)/launch/rviz.launch">

@@ -4,8 +4,11 @@ includes, node command lines, remaps and parameters are resolved as `roslaunch` 
 checks what the vehicle and replay launches start, the image_pipeline remaps and the rviz config
 built from launch arguments. Run by ctest (launch_files) with the package on ROS_PACKAGE_PATH."""
 import os
+import re
 import subprocess
 import sys
+
+import yaml
 
 import roslaunch.config
 import roslaunch.xmlloader
@@ -85,9 +88,15 @@ if nodes:
            "/kitti/camera_color_right/image_raw /kitti/camera_color_right/camera_info /kitti/velo/pointcloud" in player,
            "replay topics: " + player)
     expect(nodes["/player"].required is False, "the player must not end the launch")
-    expect("/replay_monitor" in nodes and nodes["/replay_monitor"].required, "replay.launch: no required monitor")
+    # With rviz the launch stays up until the user closes rviz: no monitor to end it after the last frame.
+    expect("/replay_monitor" not in nodes, "replay.launch rviz:=true: the monitor would close rviz after the bag")
+    expect(nodes["/rviz"].required, "replay.launch rviz:=true: closing rviz must end the launch")
     expect(params.get("/listereo/dense_depth/approximate_sync") is False, "replay.launch: ExactTime by default")
     expect("--fixed-frame velo_link" in nodes["/rviz"].args, "replay rviz: " + nodes["/rviz"].args)
+nodes, _ = load("replay.launch", "bag:=/x.bag")
+expect(nodes and "/replay_monitor" in nodes and nodes["/replay_monitor"].required, "replay.launch: no required monitor")
+nodes, _ = load("replay.launch", "bag:=/x.bag", "rviz:=true", "monitor:=true")
+expect(nodes and "/replay_monitor" in nodes and not nodes["/rviz"].required, "replay.launch rviz:=true monitor:=true")
 nodes, _ = load("replay.launch", "bag:=/x.bag", "loop:=true")
 expect(nodes and "/replay_monitor" not in nodes and "--loop" in nodes["/player"].args, "replay.launch loop:=true")
 nodes, _ = load("replay.launch", "bag:=/x.bag", "lidar_input:=sparse_depth", "extra_topics:=/gt")
@@ -101,20 +110,74 @@ if nodes:
     expect(("left/image_rect_color", "/kitti/camera_color/left/image_rect_color")
            in remaps(nodes["/listereo/dense_depth"]), "layout:=camera_color node remaps")
 
-# Online adaptation: every launch file that starts the nodelet passes the adapter's arguments through to it,
-# and without them the params file's values hold.
-adapt = {"online_adaptation": True, "adaptation_period": 3, "adaptation_threads": 2, "adaptation_save_period": 60.0,
-         "adaptation_output": "/tmp/adapted.pt"}
-defaults = {"online_adaptation": False, "adaptation_period": 10, "adaptation_threads": 1,
-            "adaptation_save_period": 300.0, "adaptation_output": ""}
-for name, required in (("listereo.launch", []), ("replay.launch", ["bag:=/x.bag"]), ("evaluate.launch", ["bag:=/x.bag"]),
-                       ("demo.launch", ["bag:=/x.bag", "out:=/tmp/x"]), ("vehicle.launch", ["velodyne_calibration:=/x.yaml"])):
-    for given, want in ((adapt, adapt), ({}, defaults)):
-        _, params = load(name, *(required + ["%s:=%s" % (k, str(v).lower() if v is True else v) for k, v in given.items()]))
-        for k, v in want.items():
+# Every node parameter is a launch argument of every launch file that starts the nodelet, and reaches it:
+# roslaunch ignores an argument no file declares (`replay.launch mask_above_scan:=true` once left it false).
+# The parameters are read from the node's own schema (node_parameters.cpp, pipeline_options.h), so one added
+# there without its launch argument fails here. Without the arguments, the params files' values hold.
+def node_parameters():
+    """name -> Python type, from the Reader calls of checkNodeParameters and the keys of forEachPipelineKey."""
+    kinds = {"boolean": bool, "integer": int, "real": float, "text": str, "choice": str}
+    src = open(os.path.join(ROOT, "src", "nodelets", "node_parameters.cpp")).read()
+    found = {n: kinds[k] for k, n in re.findall(r'\br\.(boolean|integer|real|text|choice)\("(\w+)"', src)}
+    pipeline_keys = re.findall(r'\bv\("(\w+)", o\.', open(os.path.join(ROOT, "include", "listereo", "core",
+                                                                       "pipeline_options.h")).read())
+    for k in pipeline_keys:
+        found[k] = type(YAML_DEFAULTS[k]) if k in YAML_DEFAULTS else float
+    return found
+
+
+YAML_DEFAULTS = {}
+for f in ("pipeline.yaml", "listereo.yaml"):
+    YAML_DEFAULTS.update(yaml.safe_load(open(os.path.join(ROOT, "config", f))) or {})
+PARAMS = node_parameters()
+expect(len(PARAMS) >= 30 and "mask_above_scan" in PARAMS and "queue_size" in PARAMS and "model" in PARAMS,
+       "the node's parameters were not found in node_parameters.cpp / pipeline_options.h: %s" % sorted(PARAMS))
+
+
+def test_value(name, kind):
+    """A value unlike the default, as text for the command line and as the node must get it."""
+    if kind is bool:
+        v = not YAML_DEFAULTS.get(name, False)
+        return str(v).lower(), v
+    if kind is int:
+        return "7", 7
+    if kind is float:
+        return "12.5", 12.5
+    return "/tmp/given_" + name, "/tmp/given_" + name
+
+
+def declared_args(name):
+    import xml.etree.ElementTree as ET
+    return {a.get("name"): a.get("default") for a in ET.parse(os.path.join(LAUNCH, name)).getroot().findall("arg")}
+
+
+pipeline_file = os.path.join(os.environ.get("TMPDIR", "/tmp"), "check_launch_pipeline_%d.yaml" % os.getpid())
+with open(pipeline_file, "w") as f:
+    f.write("queue_size: 99\n")
+starters = (("listereo.launch", []), ("replay.launch", ["bag:=/x.bag"]), ("evaluate.launch", ["bag:=/x.bag"]),
+            ("demo.launch", ["bag:=/x.bag", "out:=/tmp/x"]), ("vehicle.launch", ["velodyne_calibration:=/x.yaml"]))
+for name, required in starters:
+    args = declared_args(name)
+    for k in sorted(set(PARAMS) | {"params", "pipeline", "image_pipeline_names"}):
+        expect(k in args, "%s declares no argument %s (roslaunch would ignore %s:=...)" % (name, k, k))
+    given = {k: test_value(k, kind) for k, kind in PARAMS.items() if k in args}
+    _, params = load(name, *(required + ["%s:=%s" % (k, text) for k, (text, _) in given.items()]))
+    for k, (_, want) in given.items():
+        got = params.get("/listereo/dense_depth/" + k)
+        expect(got == want and type(got) is type(want),
+               "%s %s:=%s: /listereo/dense_depth/%s is %r, expected %r" % (name, k, given[k][0], k, got, want))
+    _, params = load(name, *required)
+    for k in PARAMS:
+        if k in YAML_DEFAULTS and args.get(k) == "":
             got = params.get("/listereo/dense_depth/" + k)
-            expect(got == v and type(got) is type(v),
-                   "%s %s: /listereo/dense_depth/%s is %r, expected %r" % (name, "with" if given else "without", k, got, v))
+            expect(got == YAML_DEFAULTS[k], "%s without %s:=: /listereo/dense_depth/%s is %r, the params files say %r"
+                   % (name, k, k, got, YAML_DEFAULTS[k]))
+    _, params = load(name, *(required + ["pipeline:=" + pipeline_file]))
+    expect(params.get("/listereo/dense_depth/queue_size") == 99, "%s pipeline:=FILE does not reach the node" % name)
+    nodes, _ = load(name, *(required + ["image_pipeline_names:=true"]))
+    expect(nodes and ("points", "points2") in remaps(nodes["/listereo/dense_depth"]),
+           "%s image_pipeline_names:=true does not reach the node" % name)
+os.remove(pipeline_file)
 
 # rviz follows the launch arguments (topics, the nodelet's namespace, the fixed frame).
 text = subprocess.run([os.path.join(ROOT, "nodes", "listereo_rviz"), "--print", "--config",
