@@ -41,6 +41,10 @@
 
   <build_depend>message_generation</build_depend>
   <exec_depend>message_runtime</exec_depend>
+  <!-- vehicle.launch: static_transform_publisher (tf2_ros's node, which Debian ships in tf2-tools, the
+       tf2_tools key; elsewhere tf2_tools depends on tf2_ros) and image_proc's debayer and rectify nodelets. -->
+  <exec_depend>tf2_tools</exec_depend>
+  <exec_depend>image_proc</exec_depend>
 
   <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>
