@@ -5,8 +5,12 @@
        stereo_image_proc's rectification (image_proc debayer + rectify per camera), the LiStereo
        nodelet and optionally rviz. Frames follow REP 105: base_link -> velodyne, base_link -> the
        left camera's optical frame, from the *_pose arguments ("x y z yaw pitch roll" [m, rad]).
-       The drivers are not dependencies of this package: install ros-velodyne, uvc-camera and
-       stereo-image-proc (or their ros-noetic-* packages) on the vehicle. -->
+       The drivers are not dependencies of this package, and Debian 12 packages neither velodyne nor
+       uvc_camera: build them in your workspace (or use ros-noetic-velodyne, ros-noetic-uvc-camera), or
+       driver:=false (both off; camera_driver / velodyne_driver for one) with your own drivers or a bag
+       publishing /velodyne_points (PointCloud2) and stereo/{left,right}/image_raw + camera_info
+       (README, "A whole vehicle"). On Debian the transforms need tf2-tools and the rectification
+       libimage-proc-dev (its nodelets' plugin description); package.xml declares both. -->
   <arg name="manager" default="vehicle_manager" />
   <arg name="model" default="$(find listereo)/models/listereo_lite.pt" />
   <arg name="params" default="$(find listereo)/config/listereo.yaml" />
@@ -50,7 +54,10 @@
 
   <!-- Velodyne -->
   <arg name="velodyne_model" default="64E" doc="velodyne_driver's model: 64E, 64E_S3, 32E, VLP16, ..." />
-  <arg name="velodyne_calibration" doc="velodyne_pointcloud's calibration YAML, e.g. the 64e_utexas.yaml in velodyne_pointcloud/params" />
+  <arg name="driver" default="true" doc="false: start neither driver (yours, or a bag, publish their topics)" />
+  <arg name="velodyne_driver" default="$(arg driver)" doc="velodyne_driver + velodyne_pointcloud, publishing /velodyne_points" />
+  <arg name="velodyne_calibration" default="" doc="velodyne_pointcloud's calibration YAML (needed with velodyne_driver), e.g.
+       the 64e_utexas.yaml (HDL-64E) or VLP16db.yaml in velodyne_pointcloud/params" />
   <arg name="velodyne_ip" default="" doc="empty: the first device that sends" />
   <arg name="velodyne_port" default="2368" />
   <arg name="velodyne_rpm" default="600.0" />
@@ -58,7 +65,7 @@
   <arg name="velodyne_pose" default="0 0 1.73 0 0 0" doc="base_link -> velodyne: x y z yaw pitch roll" />
 
   <!-- Stereo camera -->
-  <arg name="driver" default="true" doc="start uvc_camera's stereo node; false: your driver publishes stereo/*" />
+  <arg name="camera_driver" default="$(arg driver)" doc="uvc_camera's stereo node; false: your driver publishes stereo/*" />
   <arg name="left_device" default="/dev/video0" />
   <arg name="right_device" default="/dev/video1" />
   <arg name="width" default="1280" />
@@ -76,14 +83,14 @@
   <node pkg="tf2_ros" type="static_transform_publisher" name="base_to_camera"
         args="$(arg camera_pose) base_link $(arg camera_frame)" />
 
-  <node pkg="nodelet" type="nodelet" name="velodyne_driver" args="load velodyne_driver/DriverNodelet $(arg manager)">
+  <node if="$(arg velodyne_driver)" pkg="nodelet" type="nodelet" name="velodyne_driver" args="load velodyne_driver/DriverNodelet $(arg manager)">
     <param name="model" value="$(arg velodyne_model)" />
     <param name="device_ip" value="$(arg velodyne_ip)" />
     <param name="port" value="$(arg velodyne_port)" />
     <param name="rpm" value="$(arg velodyne_rpm)" />
     <param name="frame_id" value="$(arg velodyne_frame)" />
   </node>
-  <node pkg="nodelet" type="nodelet" name="velodyne_transform" args="load velodyne_pointcloud/TransformNodelet $(arg manager)">
+  <node if="$(arg velodyne_driver)" pkg="nodelet" type="nodelet" name="velodyne_transform" args="load velodyne_pointcloud/TransformNodelet $(arg manager)">
     <param name="model" value="$(arg velodyne_model)" />
     <param name="calibration" value="$(arg velodyne_calibration)" />
     <param name="min_range" value="0.9" />
@@ -94,7 +101,7 @@
   </node>
 
   <group ns="stereo">
-    <node if="$(arg driver)" pkg="uvc_camera" type="uvc_stereo_node" name="camera">
+    <node if="$(arg camera_driver)" pkg="uvc_camera" type="uvc_stereo_node" name="camera">
       <param name="left/device" value="$(arg left_device)" />
       <param name="right/device" value="$(arg right_device)" />
       <param name="width" value="$(arg width)" />

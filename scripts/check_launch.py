@@ -67,8 +67,14 @@ if nodes:
         expect(text in dd, "vehicle.launch's listereo: expected '%s' in '%s'" % (text, dd))
     expect("--fixed-frame base_link --ns listereo --left-image /stereo/left/image_rect_color "
            "--velodyne-points /velodyne_points" in nodes["/rviz"].args, "vehicle rviz arguments: " + nodes["/rviz"].args)
-nodes, _ = load("vehicle.launch", "velodyne_calibration:=/x.yaml", "driver:=false")
-expect("/stereo/camera" not in nodes, "vehicle.launch driver:=false still starts the camera driver")
+# driver:=false: neither driver (Debian packages neither), the rest as with them.
+nodes, _ = load("vehicle.launch", "driver:=false")
+for n in ("/stereo/camera", "/velodyne_driver", "/velodyne_transform"):
+    expect(n not in nodes, "vehicle.launch driver:=false still starts %s" % n)
+for n in ("/vehicle_manager", "/base_to_velodyne", "/base_to_camera", "/stereo/left_rectify_color", "/listereo/dense_depth"):
+    expect(n in nodes, "vehicle.launch driver:=false starts no %s" % n)
+nodes, _ = load("vehicle.launch", "velodyne_calibration:=/x.yaml", "camera_driver:=false")
+expect("/stereo/camera" not in nodes and "/velodyne_driver" in nodes, "vehicle.launch camera_driver:=false")
 
 # image_pipeline's output names on request.
 nodes, _ = load("listereo.launch", "image_pipeline_names:=true")

@@ -17,6 +17,7 @@ if(CATKIN_ENABLE_TESTING)
     node_parameters.cpp)
   target_include_directories(test_nodelets_node_parameters PRIVATE ${PROJECT_SOURCE_DIR}/src/nodelets)
   target_link_libraries(test_nodelets_node_parameters listereo_core gtest_main)
+  target_compile_definitions(test_nodelets_node_parameters PRIVATE LISTEREO_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
   catkin_add_gtest(test_nodelets_input_checks ${PROJECT_SOURCE_DIR}/test/nodelets/test_input_checks.cpp
     input_checks.cpp input_watchdog.cpp sky_fallback.cpp)
   target_include_directories(test_nodelets_input_checks PRIVATE ${PROJECT_SOURCE_DIR}/src/nodelets)
@@ -66,6 +67,9 @@ if(CATKIN_ENABLE_TESTING)
   add_custom_target(listereo_test_bag_one_frame DEPENDS ${one_frame_bag})
   add_dependencies(tests listereo_test_bag_one_frame listereo_replay_monitor listereo_nodelets)
   add_test(NAME replay_one_frame_bag COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_replay.sh ${one_frame_bag} ${test_model})
+  # vehicle.launch driver:=false on the one-frame bag: its transforms, image_proc's rectification and the nodelet
+  # bring up depth with Debian's packages only (scripts/check_vehicle.sh).
+  add_test(NAME vehicle_launch_bag COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_vehicle.sh ${one_frame_bag} ${test_model})
   # On the 3-frame synthetic bag of src/eval (listereo_test_bag).
   add_test(NAME replay_multi_frame_bag COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_replay.sh
     ${CATKIN_DEVEL_PREFIX}/share/${PROJECT_NAME}/test_bags/sim_seed5_3.bag ${test_model})
