@@ -82,7 +82,7 @@ class DenseDepthNodelet : public nodelet::Nodelet {
   void publish(const InputSet& in, const cv::Mat& left_bgr, const StereoCamera& camera,
                const nodelets::DenseDepthResult& r, Clock::time_point frame_start, FusionStats& stats);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
-  void watchInputs(const ros::TimerEvent&);
+  void watchInputs(const ros::WallTimerEvent&);
   /// dynamic_reconfigure: the new values through the start-up checks (checkReconfiguration); a refused
   /// request is reported and answered with the running values.
   void reconfigure(ListereoNodeConfig& config, std::uint32_t level);
@@ -148,7 +148,7 @@ class DenseDepthNodelet : public nodelet::Nodelet {
 
   // Input watchdog: when inputs arrive but never synchronize, say which one is missing.
   std::unique_ptr<nodelets::InputWatchdog> watchdog_;
-  ros::Timer watchdog_timer_;
+  ros::WallTimer watchdog_timer_;
   nodelets::RepeatFilter repeats_;  // worker thread only
 
   // Cached per (lidar frame, camera frame) when the transform is static (a rigid LiDAR-camera mount)
@@ -224,9 +224,13 @@ void DenseDepthNodelet::onInit() {
   extrinsic_static_ = param.static_extrinsic;
   decimation_ = param.points_decimation;
   points_max_range_ = param.points_max_range;
+  // Named with the topics they resolve to (remaps included): the user sees which remap is wrong.
+  auto input = [&](const char* what, const char* topic) { return std::string(what) + " (" + nh.resolveName(topic) + ")"; };
   watchdog_ = std::make_unique<nodelets::InputWatchdog>(
-      std::vector<std::string>{"left image", "left camera_info", "right image", "right camera_info", "LiDAR input"},
-      sync_policy_.queue_size, 3.0);
+      std::vector<std::string>{input("left image", "left/image_rect_color"), input("left camera_info", "left/camera_info"),
+                               input("right image", "right/image_rect_color"), input("right camera_info", "right/camera_info"),
+                               lidar_is_cloud_ ? input("LiDAR cloud", "velodyne_points") : input("sparse depth", "sparse_depth_in")},
+      3.0);  // [s] of silence; with the 1 s diagnostic period a missing input is on /diagnostics within 4 s
 
   connectSync();
   tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
@@ -261,7 +265,7 @@ void DenseDepthNodelet::onInit() {
   diagnostics_timer_ =
       nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->force_update(); });
 
-  watchdog_timer_ = nh.createTimer(ros::Duration(1.0), &DenseDepthNodelet::watchInputs, this);
+  watchdog_timer_ = nh.createWallTimer(ros::WallDuration(1.0), &DenseDepthNodelet::watchInputs, this);  // not /clock
   // Starts from the values on the parameter server (those just checked) and calls reconfigure() once.
   reconfigure_server_ =
       std::make_unique<dynamic_reconfigure::Server<ListereoNodeConfig>>(reconfigure_mutex_, pnh);
@@ -412,9 +416,16 @@ void DenseDepthNodelet::workerLoop() {
   }
 }
 
-void DenseDepthNodelet::watchInputs(const ros::TimerEvent&) {
-  const std::string problem = watchdog_->check(ros::WallTime::now().toSec());
-  if (!problem.empty() && throttle("sync", 10.0)) NODELET_WARN("%s", problem.c_str());
+void DenseDepthNodelet::watchInputs(const ros::WallTimerEvent&) {
+  const double now = ros::WallTime::now().toSec();
+  {
+    std::lock_guard<std::mutex> lock(connect_mutex_);
+    watchdog_->listening(subscribed_, now);
+  }
+  const nodelets::InputReport r = watchdog_->check(now);
+  if (r.level == 0 || !throttle("inputs", 10.0)) return;
+  if (r.level >= 2) NODELET_ERROR("%s", r.message.c_str());
+  else NODELET_WARN("%s", r.message.c_str());
 }
 
 bool DenseDepthNodelet::lookupExtrinsic(const std::string& lidar_frame, const std::string& camera_frame,
@@ -569,8 +580,12 @@ void DenseDepthNodelet::diagnose(diagnostic_updater::DiagnosticStatusWrapper& st
     std::lock_guard<std::mutex> lock(connect_mutex_);
     subscribed = subscribed_;
   }
+  const double now = ros::WallTime::now().toSec();
+  watchdog_->listening(subscribed, now);
+  const nodelets::InputReport inputs = watchdog_->check(now);
   std::lock_guard<std::mutex> lock(stats_mutex_);
-  const nodelets::HealthStatus health = health_->assess(slot_.dropped(), subscribed, transport_error_);
+  const nodelets::HealthStatus health =
+      health_->assess(slot_.dropped(), subscribed, {{inputs.level, inputs.message}, {1, transport_error_}});
   stat.summary(health.level, health.message);
   stat.add("output rate [Hz] (wall clock)", health.rate);
   stat.add("drop ratio", health.drop_ratio);

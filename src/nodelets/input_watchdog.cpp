@@ -6,45 +6,82 @@
 
 namespace listereo::nodelets {
 
-InputWatchdog::InputWatchdog(std::vector<std::string> names, std::size_t queue_size, double window)
+InputWatchdog::InputWatchdog(std::vector<std::string> names, double window)
     : names_(std::move(names)),
-      queue_size_(queue_size),
       window_(window),
+      last_(names_.size(), -1.0),
       since_set_(names_.size(), 0),
-      ever_(names_.size(), false) {}
+      first_since_set_(names_.size(), -1.0) {}
+
+void InputWatchdog::listening(bool on, double now) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!on) {
+    armed_ = -1;
+    return;
+  }
+  if (armed_ >= 0) return;
+  armed_ = now;
+  last_set_ = -1;
+  std::fill(since_set_.begin(), since_set_.end(), 0);
+  std::fill(first_since_set_.begin(), first_since_set_.end(), -1.0);
+  // Messages from just before arming count (the subscription precedes the first check); stragglers
+  // of an earlier subscription do not make an input look stopped.
+  for (double& t : last_)
+    if (t < now - window_) t = -1;
+}
 
 void InputWatchdog::received(std::size_t i, double now) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (i >= names_.size()) throw std::out_of_range("InputWatchdog: no input " + std::to_string(i));
-  ++since_set_[i];
-  ever_[i] = true;
-  if (first_ < 0) first_ = now;
+  last_[i] = now;
+  if (since_set_[i]++ == 0) first_since_set_[i] = now;
 }
 
 void InputWatchdog::synchronized(double now) {
   std::lock_guard<std::mutex> lock(mutex_);
   std::fill(since_set_.begin(), since_set_.end(), 0);
+  std::fill(first_since_set_.begin(), first_since_set_.end(), -1.0);
   last_set_ = now;
-  first_ = -1;
 }
 
-std::string InputWatchdog::check(double now) const {
+InputReport InputWatchdog::check(double now) const {
   std::lock_guard<std::mutex> lock(mutex_);
-  const std::size_t most = names_.empty() ? 0 : *std::max_element(since_set_.begin(), since_set_.end());
-  // Nothing is overdue until an input overflowed the synchronizer's queue, for longer than the window.
-  if (most <= queue_size_ || first_ < 0 || now - std::max(first_, last_set_) < window_) return "";
+  InputReport r;
+  if (armed_ < 0 || names_.empty()) return r;
+  const int listened = static_cast<int>(now - armed_);
+  auto silent = [&](std::size_t i) { return last_[i] < 0 || now - last_[i] >= window_; };
+  auto state = [&](std::size_t i) {
+    return last_[i] < 0 ? names_[i] + " never arrived (" + std::to_string(listened) + " s since subscribing)"
+                        : names_[i] + " stopped " + std::to_string(static_cast<int>(now - last_[i])) + " s ago";
+  };
+  std::vector<std::size_t> quiet;
+  for (std::size_t i = 0; i < names_.size(); ++i)
+    if (silent(i)) quiet.push_back(i);
+  // Every input had a window's time to arrive.
+  if (now - armed_ < window_) return r;
+
   std::ostringstream s;
-  s << "inputs arrive but no synchronized set for " << static_cast<int>(now - std::max(first_, last_set_))
-    << " s; messages since the last set: ";
-  std::string missing;
-  for (std::size_t i = 0; i < names_.size(); ++i) {
-    s << (i ? ", " : "") << names_[i] << " " << since_set_[i];
-    if (since_set_[i] == 0)
-      missing += (missing.empty() ? "" : ", ") + names_[i] + (ever_[i] ? "" : " (never received)");
+  if (quiet.size() == names_.size()) {
+    r.level = 1;
+    s << "no input: ";
+    for (std::size_t k = 0; k < quiet.size(); ++k) s << (k ? ", " : "") << state(quiet[k]);
+    s << " (check the remappings and that the drivers or the bag run)";
+  } else if (!quiet.empty()) {
+    // Without that input no set can form: no output at all.
+    r.level = 2;
+    s << "missing input: ";
+    for (std::size_t k = 0; k < quiet.size(); ++k) s << (k ? ", " : "") << state(quiet[k]);
+    s << "; the other inputs arrive (check the remapping and the driver of the missing one)";
+  } else if (std::all_of(since_set_.begin(), since_set_.end(), [](std::size_t n) { return n > 0; }) &&
+             now - *std::max_element(first_since_set_.begin(), first_since_set_.end()) >= window_) {
+    // Every input has arrived for a whole window since the last set, and still none formed.
+    r.level = 2;
+    s << "every input arrives but no synchronized set for " << static_cast<int>(now - std::max(armed_, last_set_))
+      << " s: stamps too far apart? (check approximate_sync and max_interval); messages since the last set: ";
+    for (std::size_t i = 0; i < names_.size(); ++i) s << (i ? ", " : "") << names_[i] << " " << since_set_[i];
   }
-  s << "; missing: " << (missing.empty() ? "none: stamps too far apart?" : missing)
-    << " (check the remappings, approximate_sync and max_interval)";
-  return s.str();
+  r.message = s.str();
+  return r;
 }
 
 }  // namespace listereo::nodelets

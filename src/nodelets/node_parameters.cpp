@@ -6,6 +6,8 @@
 #include <set>
 #include <sstream>
 
+#include "listereo/core/package_paths.h"
+
 namespace listereo::nodelets {
 namespace {
 
@@ -123,6 +125,15 @@ ParameterReport checkNodeParameters(const ParamValues& given, unsigned cores) {
   Reader r(given, report);
   constexpr int kAnyInt = std::numeric_limits<int>::min();
   r.text("model", p.model);
+  // No ~model: the shipped model of the package found at run time (package_paths.h: LISTEREO_SHARE_DIR, the
+  // install space, ROS_PACKAGE_PATH), so a plain rosrun works from any folder, installed or in a devel space.
+  if (p.model.empty()) {
+    try {
+      p.model = packageFile(kShippedModel);
+    } catch (const std::exception& e) {
+      report.errors.push_back("~model is not set and the shipped model was not found: " + std::string(e.what()));
+    }
+  }
   r.text("device", p.device);
   r.choice("precision", p.precision, {"auto", "float32", "bfloat16"});
   r.integer("threads", p.threads, 0, " (0 = all cores)");

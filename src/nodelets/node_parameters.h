@@ -34,8 +34,11 @@ struct ParamValue {
 using ParamValues = std::map<std::string, ParamValue>;
 
 /// The node's settings; the defaults are those of config/listereo.yaml.
+/// The model the node runs without ~model, relative to the package folder (core/package_paths.h).
+inline constexpr const char* kShippedModel = "models/listereo_lite.pt";
+
 struct NodeParameters {
-  std::string model;
+  std::string model;  ///< empty in ~model: packageFile(kShippedModel), resolved by checkNodeParameters
   std::string device = "auto";
   std::string precision = "auto";  ///< auto | float32 | bfloat16 (net/engine.h)
   int threads = 0;  ///< LibTorch intra-op threads, 0 = all cores; at most the cores present

@@ -34,6 +34,13 @@ void PipelineHealth::forget(Clock::time_point now) {
 
 HealthStatus PipelineHealth::assess(std::uint64_t dropped_total, bool expecting_output, const std::string& extra_warning,
                                     Clock::time_point now) {
+  std::vector<HealthProblem> problems;
+  if (!extra_warning.empty()) problems.push_back({1, extra_warning});
+  return assess(dropped_total, expecting_output, problems, now);
+}
+
+HealthStatus PipelineHealth::assess(std::uint64_t dropped_total, bool expecting_output,
+                                    const std::vector<HealthProblem>& given, Clock::time_point now) {
   if (dropped_.empty()) dropped_.emplace_back(start_, 0);
   dropped_.emplace_back(now, dropped_total);
   forget(now);
@@ -52,7 +59,8 @@ HealthStatus PipelineHealth::assess(std::uint64_t dropped_total, bool expecting_
     s.level = std::max(s.level, level);
     problems += (problems.empty() ? "" : "; ") + what;
   };
-  if (!extra_warning.empty()) report(1, extra_warning);
+  for (const HealthProblem& p : given)
+    if (p.level > 0 && !p.message.empty()) report(p.level, p.message);
   if (s.drop_ratio >= t_.error_drop_ratio) report(2, format("%.0f%% of the frames dropped (error at %.0f%%)", 100 * s.drop_ratio, 100 * t_.error_drop_ratio));
   else if (s.drop_ratio >= t_.warn_drop_ratio) report(1, format("%.0f%% of the frames dropped (warn at %.0f%%)", 100 * s.drop_ratio, 100 * t_.warn_drop_ratio));
   if (published > 0 && s.latency >= t_.error_latency) report(2, format("latency %.2f s (error at %.2f s)", s.latency, t_.error_latency));

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <deque>
 #include <string>
+#include <vector>
 
 namespace listereo::nodelets {
 
@@ -28,6 +29,12 @@ struct HealthStatus {
   double latency = 0;      ///< [s] mean in the window
 };
 
+/// A standing problem another part of the node found (a missing input, a transport plugin), at its level.
+struct HealthProblem {
+  std::uint8_t level = 1;  ///< 1 WARN, 2 ERROR
+  std::string message;
+};
+
 class PipelineHealth {
  public:
   using Clock = std::chrono::steady_clock;
@@ -40,6 +47,10 @@ class PipelineHealth {
   /// `expecting_output`: someone subscribes (lazy subscription: no subscriber, no output, no alarm).
   /// `extra_warning`: a standing configuration problem to report at WARN (empty: none).
   HealthStatus assess(std::uint64_t dropped_total, bool expecting_output, const std::string& extra_warning = "",
+                      Clock::time_point now = Clock::now());
+  /// The same with `problems` (each at its level, reported first, in order: the input watchdog's
+  /// report names why nothing is published, which the rate and drops cannot).
+  HealthStatus assess(std::uint64_t dropped_total, bool expecting_output, const std::vector<HealthProblem>& problems,
                       Clock::time_point now = Clock::now());
 
   const HealthThresholds& thresholds() const { return t_; }

@@ -682,6 +682,50 @@ TEST_F(DenseDepthNodeTest, OnlineAdaptationStepsAreReportedAndSavedAtShutdown) {
   std::remove(out.c_str());
 }
 
+// An input withheld (the right camera_info; issue 34), with a queue_size no frame rate fills in seconds (issue 31,
+// item 4): /diagnostics names it at WARN or ERROR within 5 s of the node's start, not level 0 "waiting for input".
+TEST_F(DenseDepthNodeTest, AWithheldInputIsOnDiagnosticsWithinFiveSeconds) {
+  std::string model;
+  ASSERT_TRUE(ros::param::get("/listereo/dense_depth/model", model));
+  const std::string ns = "/watchdog_test", name = ns + "/dense_depth";
+  ros::param::set(name + "/model", model);
+  ros::param::set(name + "/queue_size", 1000000);
+  const std::string withheld = ns + "/withheld/camera_info";  // nobody publishes it
+  const nodelet::M_string remap = {{ns + "/left/image_rect_color", names::kLeftImage},
+                                   {ns + "/right/image_rect_color", names::kRightImage},
+                                   {ns + "/left/camera_info", names::kLeftInfo},
+                                   {ns + "/right/camera_info", withheld},
+                                   {ns + "/velodyne_points", names::kCloud}};
+  std::mutex m;
+  diagnostic_msgs::DiagnosticStatus seen;
+  ros::Subscriber diagnostics = nh_->subscribe<diagnostic_msgs::DiagnosticArray>(
+      "/diagnostics", 20, [&](const diagnostic_msgs::DiagnosticArrayConstPtr& a) {
+        for (const auto& status : a->status)
+          if (status.name.find("watchdog_test") != std::string::npos && status.name.find("LiStereo pipeline") != std::string::npos) {
+            std::lock_guard<std::mutex> l(m);
+            if (seen.level < diagnostic_msgs::DiagnosticStatus::WARN) seen = status;
+          }
+      });
+  Latest<sensor_msgs::Image> depth_msg;  // a subscriber: the node subscribes to its inputs (lazy subscription)
+  ros::Subscriber depth = nh_->subscribe(ns + "/depth/image", 1, &Latest<sensor_msgs::Image>::cb, &depth_msg);
+  nodelet::Loader loader(false);
+  ASSERT_TRUE(loader.load(name, "listereo/DenseDepthNodelet", remap, {}));
+  const ros::WallTime started = ros::WallTime::now();  // the model is loaded; the subscription follows
+  const bool reported = waitFor([&] {
+    publish(good_, nextStamp(), /*skip_right_info=*/true);
+    ros::WallDuration(0.1).sleep();
+    std::lock_guard<std::mutex> l(m);
+    return seen.level >= diagnostic_msgs::DiagnosticStatus::WARN;
+  }, 5.0);
+  const double after = (ros::WallTime::now() - started).toSec();
+  std::lock_guard<std::mutex> l(m);
+  EXPECT_TRUE(reported) << "after " << after << " s /diagnostics still says level " << int(seen.level) << " \""
+                        << seen.message << "\"";
+  EXPECT_NE(seen.message.find("right camera_info (" + withheld + ") never arrived"), std::string::npos) << seen.message;
+  EXPECT_EQ(seen.message.find("left image"), std::string::npos) << "only the withheld input is named: " << seen.message;
+  loader.clear();
+}
+
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
   ros::init(argc, argv, "test_dense_depth_node");

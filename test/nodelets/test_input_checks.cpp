@@ -45,49 +45,104 @@ TEST(InputChecks, ASetWithTheSameStampsIsProcessedOnce) {
   EXPECT_FALSE(f.repeated(100, 98));
 }
 
-TEST(InputWatchdog, NamesTheMissingInputOnceTheQueueOverflows) {
-  InputWatchdog w({"left image", "right image", "LiDAR input"}, 3, 3.0);
-  EXPECT_EQ(w.check(100.0), "");
-  // Images at 10 Hz, no cloud: within the queue the synchronizer may still match; beyond, it drops.
-  double t = 100.0;
-  for (int i = 0; i < 3; ++i, t += 0.1) {
+// Inputs at 1 Hz, the right camera_info never: named after the window, from 3 messages on (the old
+// watchdog waited for more messages than the synchronizer's queue holds, so a huge queue_size hid it).
+TEST(InputWatchdog, NamesAnInputThatNeverArrivesWhateverTheQueue) {
+  InputWatchdog w({"left image", "right camera_info", "LiDAR cloud"}, 3.0);
+  w.listening(true, 100.0);
+  for (double t = 100.0; t < 103.0; t += 1.0) {
     w.received(0, t);
-    w.received(1, t);
+    w.received(2, t);
   }
-  EXPECT_EQ(w.check(t + 5), "") << "3 messages fit the queue of 3";
-  for (int i = 0; i < 40; ++i, t += 0.1) {
-    w.received(0, t);
-    w.received(1, t);
-  }
-  const std::string report = w.check(t);
-  EXPECT_EQ(report, "inputs arrive but no synchronized set for 4 s; messages since the last set: left image 43, "
-                    "right image 43, LiDAR input 0; missing: LiDAR input (never received) (check the remappings, "
-                    "approximate_sync and max_interval)");
-  w.synchronized(t);
-  EXPECT_EQ(w.check(t + 10), "");
+  EXPECT_EQ(w.check(102.9).level, 0) << "within the window every input may still come";
+  const InputReport r = w.check(103.0);
+  EXPECT_EQ(r.level, 2);
+  EXPECT_EQ(r.message, "missing input: right camera_info never arrived (3 s since subscribing); the other inputs "
+                       "arrive (check the remapping and the driver of the missing one)");
+  w.received(1, 103.1);
+  EXPECT_EQ(w.check(103.2).level, 0) << w.check(103.2).message;
 }
 
-TEST(InputWatchdog, APauseOrASlowLargeMessageIsNotReported) {
-  InputWatchdog w({"left image", "LiDAR input"}, 10, 3.0);
-  w.received(0, 10.0);
-  w.received(1, 10.0);
-  w.synchronized(10.0);
-  // A pause of 20 s, then the inputs come back: the first image alone is no failure.
-  w.received(0, 30.0);
-  EXPECT_EQ(w.check(31.0), "");
-  EXPECT_EQ(w.check(40.0), "") << "one message since the last set";
-  // A large cloud in transfer for 4 s while images arrive at 2 Hz: they wait in the queue.
-  for (int i = 0; i < 8; ++i) w.received(0, 30.5 + 0.5 * i);
-  EXPECT_EQ(w.check(34.5), "");
-  w.received(1, 34.6);
-  w.synchronized(34.6);
-  EXPECT_EQ(w.check(40.0), "");
-  // Every input arrives but nothing synchronizes (stamps too far apart).
-  for (int i = 0; i < 12; ++i) {
-    w.received(0, 41.0 + 0.1 * i);
-    w.received(1, 41.0 + 0.1 * i);
+TEST(InputWatchdog, NamesAnInputThatStops) {
+  InputWatchdog w({"left image", "right camera_info", "LiDAR cloud"}, 3.0);
+  w.listening(true, 0.0);
+  double t = 0.0;
+  for (; t < 10.0; t += 0.1) {
+    for (std::size_t i = 0; i < 3; ++i) w.received(i, t);
+    w.synchronized(t);
   }
-  EXPECT_NE(w.check(45.0).find("missing: none: stamps too far apart?"), std::string::npos) << w.check(45.0);
+  const double stop = t - 0.1;
+  for (; t < 20.0; t += 0.1) {
+    w.received(0, t);
+    w.received(2, t);
+    EXPECT_EQ(w.check(t).level, t - stop < 3.0 ? 0 : 2) << t << ": " << w.check(t).message;
+  }
+  EXPECT_NE(w.check(t).message.find("right camera_info stopped 10 s ago"), std::string::npos) << w.check(t).message;
+  EXPECT_EQ(w.check(t).message.find("left image"), std::string::npos) << "only the missing input is named";
+}
+
+// Not subscribed (lazy subscription): nothing is expected, nothing reported. Subscribed and every input
+// silent: a warning naming each (drivers down, a bag not yet playing or at its end), not an error.
+TEST(InputWatchdog, SilentWhileNotListeningAndAllSilentIsAWarning) {
+  InputWatchdog w({"left image", "LiDAR cloud"}, 3.0);
+  EXPECT_EQ(w.check(1000.0).level, 0);
+  w.listening(false, 1000.0);
+  EXPECT_EQ(w.check(2000.0).level, 0);
+  w.listening(true, 2000.0);
+  w.listening(true, 2001.0);  // the periodic call: still armed since 2000
+  InputReport r = w.check(2003.0);
+  EXPECT_EQ(r.level, 1);
+  EXPECT_EQ(r.message, "no input: left image never arrived (3 s since subscribing), LiDAR cloud never arrived (3 s "
+                       "since subscribing) (check the remappings and that the drivers or the bag run)");
+  w.received(0, 2004.0);
+  w.received(1, 2004.0);
+  w.synchronized(2004.0);
+  EXPECT_EQ(w.check(2005.0).level, 0);
+  r = w.check(2010.0);
+  EXPECT_EQ(r.level, 1);
+  EXPECT_NE(r.message.find("left image stopped 6 s ago, LiDAR cloud stopped 6 s ago"), std::string::npos) << r.message;
+  w.listening(false, 2011.0);
+  EXPECT_EQ(w.check(2020.0).level, 0);
+}
+
+// A straggler of an earlier subscription does not count for the next one.
+TEST(InputWatchdog, ReArmingForgetsOldMessages) {
+  InputWatchdog w({"left image", "LiDAR cloud"}, 3.0);
+  w.listening(true, 0.0);
+  w.received(0, 1.0);
+  w.received(1, 1.0);
+  w.listening(false, 2.0);
+  w.received(1, 2.5);
+  w.listening(true, 100.0);
+  w.received(0, 100.5);
+  w.received(0, 102.5);
+  const InputReport r = w.check(103.0);
+  EXPECT_EQ(r.level, 2);
+  EXPECT_NE(r.message.find("LiDAR cloud never arrived (3 s since subscribing)"), std::string::npos) << r.message;
+}
+
+// A cloud every 2.5 s (a slow transfer, a slow sensor) is within the window; every input arriving
+// without a set for a window is an error (ExactTime with stamps apart), whatever the queue holds.
+TEST(InputWatchdog, SlowInputIsNoFailureButNoSetIs) {
+  InputWatchdog w({"left image", "LiDAR cloud"}, 3.0);
+  w.listening(true, 0.0);
+  for (int k = 0; k < 100; ++k) {  // images at 10 Hz, a cloud (and a set) every 2.5 s
+    w.received(0, 0.1 * k);
+    if (k % 25 == 0) {
+      w.received(1, 0.1 * k);
+      w.synchronized(0.1 * k);
+    }
+    EXPECT_EQ(w.check(0.1 * k).level, 0) << 0.1 * k << " s: " << w.check(0.1 * k).message;
+  }
+  // From 10 s both at 10 Hz, no set since 7.5 s: reported once both have arrived for the window.
+  for (int k = 100; k <= 130; ++k) {
+    w.received(0, 0.1 * k);
+    w.received(1, 0.1 * k);
+    if (k < 130) EXPECT_EQ(w.check(0.1 * k).level, 0) << 0.1 * k << " s: " << w.check(0.1 * k).message;
+  }
+  const InputReport r = w.check(13.0);
+  EXPECT_EQ(r.level, 2);
+  EXPECT_NE(r.message.find("every input arrives but no synchronized set for 5 s"), std::string::npos) << r.message;
 }
 
 TEST(SkyFallback, LastScanTopThenTheHorizon) {

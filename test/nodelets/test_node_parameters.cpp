@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 
 #include "node_parameters.h"
 
@@ -10,6 +12,9 @@ using namespace listereo::nodelets;
 using listereo::PipelineOptions;
 
 namespace {
+
+// Without ~model the checks resolve the package's shipped model: this checkout's, unless one is set.
+[[maybe_unused]] const int kShareDir = setenv("LISTEREO_SHARE_DIR", LISTEREO_CONFIG_DIR "/..", 0);
 
 // The one error (or warning) that mentions `name`, or "" when none does.
 std::string about(const std::vector<std::string>& messages, const std::string& name) {
@@ -154,4 +159,23 @@ TEST(NodeParameters, OnlineAdaptationParameters) {
   EXPECT_EQ(on.values.adaptation_threads, 4);
   EXPECT_NE(about(on.warnings, "adaptation_threads").find("more than the 4 cores"), std::string::npos);
   EXPECT_NE(about(on.warnings, "online_adaptation").find("not saved"), std::string::npos);
+}
+
+// Without ~model the node runs the shipped model of the package found at run time (package_paths.h), so
+// `rosrun listereo listereo_node` works from any folder; without one found it is refused, naming ~model.
+TEST(NodeParameters, NoModelIsTheShippedOne) {
+  const ParameterReport r = checkNodeParameters({}, 8);
+  ASSERT_TRUE(r.ok()) << r.errors.front();
+  EXPECT_TRUE(std::filesystem::equivalent(r.values.model, LISTEREO_CONFIG_DIR "/../models/listereo_lite.pt"))
+      << r.values.model;
+  EXPECT_EQ(checkNodeParameters({{"model", ParamValue::of("/m.pt")}}, 8).values.model, "/m.pt");
+
+  const std::string saved = std::getenv("LISTEREO_SHARE_DIR");
+  setenv("LISTEREO_SHARE_DIR", "/nonexistent", 1);
+  const ParameterReport missing = checkNodeParameters({}, 8);
+  setenv("LISTEREO_SHARE_DIR", saved.c_str(), 1);
+  EXPECT_FALSE(missing.ok());
+  EXPECT_NE(about(missing.errors, "model").find("~model is not set and the shipped model was not found: "
+                                                "LISTEREO_SHARE_DIR=/nonexistent"), std::string::npos)
+      << about(missing.errors, "model");
 }

@@ -82,3 +82,20 @@ TEST(PipelineHealth, ConfigurationWarningIsReported) {
   EXPECT_EQ(s.level, 1);
   EXPECT_NE(s.message.find("'compressed'"), std::string::npos);
 }
+
+// A missing input (the input watchdog's report) is what /diagnostics says while nothing is published:
+// at its own level, first, instead of level 0 "waiting for input".
+TEST(PipelineHealth, ProblemsAtTheirLevelFirst) {
+  PipelineHealth h(thresholds(), at(0));
+  HealthStatus s = h.assess(0, true, std::vector<HealthProblem>{{2, "missing input: right camera_info never arrived"},
+                                                                {1, "no plugin"}, {0, "ignored"}, {1, ""}},
+                            at(4));
+  EXPECT_EQ(s.level, 2);
+  EXPECT_EQ(s.message, "missing input: right camera_info never arrived; no plugin");
+  s = h.assess(0, true, std::vector<HealthProblem>{{1, "no input: left image never arrived"}}, at(5));
+  EXPECT_EQ(s.level, 1);
+  EXPECT_EQ(s.message, "no input: left image never arrived");
+  s = h.assess(0, true, std::vector<HealthProblem>{}, at(6));
+  EXPECT_EQ(s.level, 0);
+  EXPECT_EQ(s.message, "waiting for input");
+}

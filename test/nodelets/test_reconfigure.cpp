@@ -2,6 +2,7 @@
 // a reconfigured DenseDepthProcessor: the next frame follows the new values.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <set>
 
 #include <opencv2/imgcodecs.hpp>
@@ -18,6 +19,9 @@ using namespace listereo;
 using namespace listereo::nodelets;
 
 namespace {
+
+// The checks resolve a missing ~model to the package's shipped one: this checkout's, unless one is set.
+[[maybe_unused]] const int kShareDir = setenv("LISTEREO_SHARE_DIR", LISTEREO_CONFIG_DIR "/..", 0);
 
 std::string joinedErrors(const ParameterReport& r) {
   std::string all;
