@@ -17,23 +17,26 @@ void InputWatchdog::listening(bool on, double now) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (!on) {
     armed_ = -1;
+    unarmed_first_ = -1;
     return;
   }
   if (armed_ >= 0) return;
-  armed_ = now;
+  armed_ = unarmed_first_ >= 0 && unarmed_first_ > now - window_ ? std::min(unarmed_first_, now) : now;
+  unarmed_first_ = -1;
   last_set_ = -1;
   std::fill(since_set_.begin(), since_set_.end(), 0);
   std::fill(first_since_set_.begin(), first_since_set_.end(), -1.0);
   // Messages from just before arming count (the subscription precedes the first check); stragglers
   // of an earlier subscription do not make an input look stopped.
   for (double& t : last_)
-    if (t < now - window_) t = -1;
+    if (t < armed_ - window_) t = -1;
 }
 
 void InputWatchdog::received(std::size_t i, double now) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (i >= names_.size()) throw std::out_of_range("InputWatchdog: no input " + std::to_string(i));
   last_[i] = now;
+  if (armed_ < 0 && unarmed_first_ < 0) unarmed_first_ = now;
   if (since_set_[i]++ == 0) first_since_set_[i] = now;
 }
 

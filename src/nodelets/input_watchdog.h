@@ -27,8 +27,9 @@ class InputWatchdog {
   /// @param window [s] an input silent this long while the node listens is reported
   InputWatchdog(std::vector<std::string> names, double window);
 
-  /// The node subscribes to its inputs (true) or not; the watchdog is armed from the first `true`
-  /// after a `false` (any clock, the same for every call).
+  /// The node subscribes to its inputs (true) or not (any clock, the same for every call). Called
+  /// periodically: armed from the first `true`, or from the first message before it (the subscription
+  /// began then, up to a period earlier), so that a missing input is reported a window after it.
   void listening(bool on, double now);
   /// A message of input `i` arrived at `now` [s].
   void received(std::size_t i, double now);
@@ -47,6 +48,7 @@ class InputWatchdog {
   std::vector<std::size_t> since_set_;  // messages per input since the last set
   std::vector<double> first_since_set_;  // [s] per input, its first message since the last set, -1 = none
   double armed_ = -1;                   // [s] since when the node listens, -1 = not listening
+  double unarmed_first_ = -1;           // [s] first message while not armed (the subscription's start), -1 = none
   double last_set_ = -1;                // [s], -1 = none since armed
 };
 

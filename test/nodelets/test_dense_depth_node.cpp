@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <deque>
 #include <fstream>
 #include <mutex>
@@ -718,6 +719,7 @@ TEST_F(DenseDepthNodeTest, AWithheldInputIsOnDiagnosticsWithinFiveSeconds) {
     return seen.level >= diagnostic_msgs::DiagnosticStatus::WARN;
   }, 5.0);
   const double after = (ros::WallTime::now() - started).toSec();
+  std::printf("withheld input on /diagnostics after %.1f s\n", after);
   std::lock_guard<std::mutex> l(m);
   EXPECT_TRUE(reported) << "after " << after << " s /diagnostics still says level " << int(seen.level) << " \""
                         << seen.message << "\"";

@@ -105,6 +105,20 @@ TEST(InputWatchdog, SilentWhileNotListeningAndAllSilentIsAWarning) {
   EXPECT_EQ(w.check(2020.0).level, 0);
 }
 
+// Armed from the first message when it precedes the periodic call: the subscription began then, so the
+// report comes a window after it, not up to a period later.
+TEST(InputWatchdog, ArmedFromTheFirstMessage) {
+  InputWatchdog w({"left image", "LiDAR cloud"}, 3.0);
+  w.listening(false, 9.0);
+  w.received(0, 9.3);
+  w.listening(true, 10.0);
+  w.received(0, 11.3);
+  EXPECT_EQ(w.check(12.2).level, 0);
+  const InputReport r = w.check(12.3);
+  EXPECT_EQ(r.level, 2);
+  EXPECT_NE(r.message.find("LiDAR cloud never arrived (3 s since subscribing)"), std::string::npos) << r.message;
+}
+
 // A straggler of an earlier subscription does not count for the next one.
 TEST(InputWatchdog, ReArmingForgetsOldMessages) {
   InputWatchdog w({"left image", "LiDAR cloud"}, 3.0);
