@@ -6,8 +6,8 @@
 # image_proc's debayer + rectify (libimage-proc-dev) feed the nodelet, and a depth image must come out.
 #   scripts/check_vehicle.sh BAG [MODEL]     (the package on ROS_PACKAGE_PATH; ctest: vehicle_launch_bag)
 set -euo pipefail
-bag=$1
-model=${2:-}
+bag=$(realpath "$1")
+model=${2:+$(realpath "$2")}  # absolute: the nodes run in ROS_HOME
 export PATH="/usr/bin:/bin:$PATH"
 tmp=$(mktemp -d)
 pids=()
@@ -78,9 +78,12 @@ rosbag play --loop --wait-for-subscribers -q \
   /kitti/camera_color_left/camera_info /kitti/camera_color_right/image_raw /kitti/camera_color_right/camera_info \
   /kitti/velo/pointcloud >"$tmp/play.log" 2>&1 &
 pids+=($!)
+# Until the depth image, or a node that cannot start (no need to wait out the timeout then).
+broken="cannot launch node|Failed to load nodelet|required process .* has died"
+while kill -0 "$waiter" 2>/dev/null && ! grep -qE "$broken" "$tmp/vehicle.log"; do sleep 0.5; done
 status=0
-wait "$waiter" || status=$?
-if [ $status -ne 0 ] || grep -q "cannot launch node" "$tmp/vehicle.log"; then
+if kill -0 "$waiter" 2>/dev/null; then status=1; else wait "$waiter" || status=$?; fi
+if [ $status -ne 0 ] || grep -qE "$broken" "$tmp/vehicle.log"; then
   echo "check_vehicle: vehicle.launch driver:=false on $bag brought up no depth: $(cat "$tmp/depth.txt")" >&2
   grep -E "cannot launch|ERROR|FATAL|Failed to load" "$tmp/vehicle.log" | head -n 10 >&2 || true
   tail -n 20 "$tmp/vehicle.log" >&2
