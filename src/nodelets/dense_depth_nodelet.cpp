@@ -146,7 +146,7 @@ class DenseDepthNodelet : public nodelet::Nodelet {
   std::mutex throttle_mutex_;
   std::map<std::string, ros::WallTime> last_report_;
 
-  // Input watchdog: when inputs arrive but never synchronize, say which one is missing.
+  // Input watchdog: names an input that never arrived or stopped, or sets that never form (input_watchdog.h).
   std::unique_ptr<nodelets::InputWatchdog> watchdog_;
   ros::WallTimer watchdog_timer_;
   nodelets::RepeatFilter repeats_;  // worker thread only
