@@ -453,7 +453,8 @@ TEST_F(DenseDepthNodeTest, BadInputMatrix) {
        "empty cloud (0 points)"},
       {"missing tf", [](InputMsgs& m) { m.cloud.header.frame_id = "lidar_without_tf"; },
        "no transform lidar_without_tf -> " + std::string(names::kLeftFrame)},
-      {"missing right camera_info", [](InputMsgs&) {}, "; missing: right camera_info (check the remappings", true},
+      {"missing right camera_info", [](InputMsgs&) {},
+       "missing input: right camera_info (" + std::string(names::kRightInfo) + ") stopped ", true},
       {"camera_info with zero focal length",
        [](InputMsgs& m) {
          for (auto* info : {&m.left_info, &m.right_info}) info->P[0] = info->P[5] = 0;
@@ -466,8 +467,7 @@ TEST_F(DenseDepthNodeTest, BadInputMatrix) {
     c.spoil(bad);
     const ros::Time t_bad = nextStamp();
     const ros::Time since = ros::Time::now();
-    // The watchdog case needs inputs to keep arriving without ever synchronizing, for more sets than the
-    // synchronizer's queue (10 in config/listereo.yaml) and longer than its 3 s window.
+    // The watchdog case needs the other inputs to keep arriving for longer than its 3 s window.
     const int repeats = c.skip_right_info ? 40 : 1;
     bool seen = false;
     for (int i = 0; i < repeats && !seen; ++i) {
