@@ -29,7 +29,8 @@
   <arg name="device" default="" doc="cpu, cuda or auto" />
   <arg name="precision" default="" doc="auto, float32 or bfloat16" />
   <arg name="threads" default="" doc="LibTorch intra-op threads; 0 = all cores" />
-  <!-- Inputs and sync (pipeline.yaml's keys: listereo_train and listereo_eval read that file too) -->
+  <!-- Inputs and sync (approximate_sync, queue_size, max_interval and the rest down to mask_above_scan_margin
+       are pipeline.yaml's keys, which listereo_train and listereo_eval read too) -->
   <arg name="lidar_input" default="" doc="cloud (velodyne_points), or sparse_depth (a 32FC1 image on sparse_depth_in)" />
   <arg name="image_transport" default="" doc="raw, compressed, ... for the image inputs" />
   <arg name="approximate_sync" default="" doc="false = ExactTime, for bags whose topics share one stamp per frame (kitti_to_bag, listereo_sim): ApproximateTime holds a bag's last frame back" />

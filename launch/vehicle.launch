@@ -1,10 +1,9 @@
 <launch>
   <!-- LiStereo on a vehicle, everything in one nodelet manager: a Velodyne (velodyne_driver +
-       velodyne_pointcloud), a stereo camera (uvc_camera's stereo node; any driver publishing
-       stereo/{left,right}/image_raw + camera_info works: driver:=false and start your own),
-       stereo_image_proc's rectification (image_proc debayer + rectify per camera), the LiStereo
-       nodelet and optionally rviz. Frames follow REP 105: base_link -> velodyne, base_link -> the
-       left camera's optical frame, from the *_pose arguments ("x y z yaw pitch roll" [m, rad]).
+       velodyne_pointcloud), a stereo camera (uvc_camera's stereo node), stereo_image_proc's
+       rectification (image_proc debayer + rectify per camera), the LiStereo nodelet and optionally
+       rviz. Frames follow REP 105: base_link -> velodyne, base_link -> the left camera's optical
+       frame, from the *_pose arguments ("x y z yaw pitch roll" [m, rad], or "x y z qx qy qz qw").
        The drivers are not dependencies of this package, and Debian 12 packages neither velodyne nor
        uvc_camera: build them in your workspace (or use ros-noetic-velodyne, ros-noetic-uvc-camera), or
        driver:=false (both off; camera_driver / velodyne_driver for one) with your own drivers or a bag
