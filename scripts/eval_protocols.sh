@@ -7,7 +7,8 @@
 #   scripts/eval_protocols.sh [OUT] [CHECKPOINT]     (default out/eval_protocols, models/listereo_lite.pt)
 # SEEN="kitti_object.bag,..." names the bags the checkpoint saw in training (default: none; the shipped model saw
 # no real frame, models/MODEL.md); the reports mark each frame seen or unseen. COMPARE=OTHER.pt adds another checkpoint's
-# rows (its three outputs) to every table, measured in the same run. Needs the build (make build).
+# rows (its three outputs) to every table, measured in the same run. PRECISION=float32|bfloat16 (default auto, as the
+# node: bfloat16 layers on a CPU that has them) for the checkpoints. Needs the build (make build).
 set -euo pipefail
 out=$(mkdir -p "${1:-$(dirname "$0")/../out/eval_protocols}" && cd "${1:-$(dirname "$0")/../out/eval_protocols}" && pwd)
 source "$(dirname "$0")/ros_env.sh" "${LISTEREO_EVAL_PORT:-11575}"
@@ -48,6 +49,7 @@ run() {  # name, listereo_eval arguments...
   (
     rc=0
     rosrun listereo listereo_eval --methods "$methods" --seen-in-training "$seen" --visualize 1 --threads "$threads" \
+      --precision "${PRECISION:-auto}" \
       --out "$out/$name" "$@" > "$out/$name.log" 2>&1 || rc=$?
     echo "$rc" > "$out/$name.status"
   ) &
