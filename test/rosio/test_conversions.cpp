@@ -274,12 +274,7 @@ TEST(Conversions, CameraInfoRoundTrip) {
 // image_pipeline's rectified topics keep the raw camera's camera_info (D non-zero): only P is used, which the
 // node says once; a D of zeros (this package's bags) says nothing.
 TEST(Conversions, ANonZeroDistortionIsNotedNotRefused) {
-  StereoCamera cam;
-  cam.fx = cam.fy = 700;
-  cam.cx = 320;
-  cam.cy = 240;
-  cam.baseline = 0.5;
-  cam.size = cv::Size(640, 480);
+  const StereoCamera cam = test::smallRig().camera;
   sensor_msgs::CameraInfo l = cameraInfoFromStereo(cam, false, {}), r = cameraInfoFromStereo(cam, true, {});
   EXPECT_EQ(distortionProblem(l), "");
   l.header.frame_id = "cam_left";
