@@ -15,6 +15,8 @@ lidar_input: auto          # auto (cloud when the bag has it) | cloud | sparse_d
 gt_topic: ""               # ground truth 32FC1 [m] for training: set it to train supervised
 self_supervised_bags: []   # with gt_topic: more training bags read WITHOUT ground truth (self-supervised), mixed in
 val_gt_topic: /kitti/camera_color_left/depth_gt           # validation scores it where a frame has it
+real_pairs: []             # folders of real rectified stereo pairs (no LiDAR, no ground truth): photometric + smoothness only
+real_pair_share: 0.25      # with real_pairs: share of each batch's slots drawn from them, in (0, 1)
 pipeline: pipeline.yaml    # projection ranges and sync, as the node runs them (its keys can be overridden here)
 max_frames: 0              # frames per bag, 0 = all
 cache_dir: ""              # decoded samples; "" = <output_dir>/cache

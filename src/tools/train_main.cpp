@@ -12,6 +12,7 @@
 #include "listereo/core/write_signals.h"
 #include "listereo/net/checkpoint.h"
 #include "listereo/train/bag_samples.h"
+#include "listereo/train/real_pair_samples.h"
 #include "listereo/train/stop_signal.h"
 #include "listereo/train/train_config_fields.h"
 #include "listereo/train/trainer.h"
@@ -146,11 +147,15 @@ int main(int argc, char** argv) {
     const auto stop = [] { return StopSignal::requested(); };
     BagSamples train = loadBagSamples(config.train_bags, config, BagRole::kTraining, out, stop);
     addBagSamples(train, config.self_supervised_bags, config, BagRole::kSelfSupervisedTraining, out, stop);
+    RealPairSamples real = loadRealPairSamples(config, out, stop);  // never validated
     // Rank 0 alone validates.
     BagSamples val = config.rank == 0 ? loadBagSamples(config.val_bags, config, BagRole::kValidation, out, stop)
                                       : BagSamples{};
 
-    Trainer trainer(config, model, {std::move(train.samples), std::move(val.samples), train.description}, out);
+    const std::string description =
+        train.description + (real.description.empty() || train.description.empty() ? "" : ", ") + real.description;
+    Trainer trainer(config, model, {std::move(train.samples), std::move(val.samples), description, std::move(real.samples)},
+                    out);
     if (args.resume) trainer.resume(checkpoint);
     const TrainOutcome outcome = trainer.run(stop);
     if (outcome.status == TrainOutcome::Status::kStopped) return StopSignal::signal() > 0 ? 128 + StopSignal::signal() : 130;

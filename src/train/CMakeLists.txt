@@ -7,6 +7,7 @@ find_package(Torch REQUIRED)  # here too: TORCH_CUDA_LIBRARIES below is scoped t
 
 listereo_layer_library(listereo_train
   train_config.cpp
+  real_pair_samples.cpp
   batch.cpp
   data_parallel.cpp
   stop_signal.cpp
@@ -27,12 +28,13 @@ listereo_layer_library(listereo_train_bags bag_samples.cpp)
 target_link_libraries(listereo_train_bags PUBLIC listereo_data PRIVATE listereo_rosio)
 
 if(CATKIN_ENABLE_TESTING)
-  foreach(t config log batch trainer distributed adaptation online_adapter)
+  foreach(t config log batch trainer distributed adaptation online_adapter real_pairs)
     catkin_add_gtest(test_train_${t} ${PROJECT_SOURCE_DIR}/test/train/test_train_${t}.cpp)
     target_link_libraries(test_train_${t} listereo_train gtest_main)
     target_compile_definitions(test_train_${t} PRIVATE LISTEREO_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
   endforeach()
   target_link_libraries(test_train_adaptation listereo_eval)
+  target_include_directories(test_train_real_pairs PRIVATE ${PROJECT_SOURCE_DIR}/test)  # common/
   target_compile_definitions(test_train_distributed PRIVATE $<$<BOOL:${TORCH_CUDA_LIBRARIES}>:LISTEREO_WITH_NCCL>)
 
   catkin_add_gtest(test_train_bag_description ${PROJECT_SOURCE_DIR}/test/train/test_train_bag_description.cpp)

@@ -40,8 +40,6 @@ rosio::BagReaderOptions readerOptions(const TrainConfig& c, BagRole role) {
 
 ProjectionOptions projectionOptions(const TrainConfig& c) { return c.pipeline_options.projection; }
 
-std::string cacheDir(const TrainConfig& c) { return c.cache_dir.empty() ? c.output_dir + "/cache" : c.cache_dir; }
-
 }  // namespace
 
 std::string bagCacheKey(const std::string& bag, const TrainConfig& c, BagRole role) {
@@ -80,7 +78,7 @@ void addBagSamples(BagSamples& result, const std::vector<std::string>& bags, con
   for (const std::string& bag : bags) {
     if (!fs::is_regular_file(bag)) throw std::runtime_error("bag " + bag + " does not exist");
     // A bag read in another role (without its ground truth) keeps its own cache: both stay valid.
-    const std::string file = cacheDir(config) + "/" + (role == BagRole::kSelfSupervisedTraining ? "self_" : "") +
+    const std::string file = config.cacheFolder() + "/" + (role == BagRole::kSelfSupervisedTraining ? "self_" : "") +
                              data::cacheFileName(bag);
     std::size_t frames = 0, skipped = 0;
     const auto t0 = std::chrono::steady_clock::now();

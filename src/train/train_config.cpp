@@ -48,6 +48,8 @@ options::Fields trainConfigFields(TrainConfig& c) {
   f("gt_topic", c.gt_topic);
   f("self_supervised_bags", c.self_supervised_bags);
   f("val_gt_topic", c.val_gt_topic);
+  f("real_pairs", c.real_pairs);
+  f("real_pair_share", c.real_pair_share);
   f("pipeline", c.pipeline);
   forEachPipelineKey(c.pipeline_options, [&](const char* key, auto& field, const char* doc) { fields.add(key, field, doc); });
   f("max_frames", c.max_frames);
@@ -124,6 +126,11 @@ void TrainConfig::validate() const {
   require(self_supervised_bags.empty() || supervised(),
           "self_supervised_bags mix self-supervised bags into supervised training: set gt_topic too "
           "(without it every bag is self-supervised: add them to train_bags)");
+  require(real_pairs.empty() || (real_pair_share > 0 && real_pair_share < 1),
+          "real_pair_share must be in (0, 1) (the share of each batch from real_pairs), got " +
+              std::to_string(real_pair_share));
+  require(real_pairs.empty() || (crop_width > 0 && crop_height > 0),
+          "real_pairs need crops (crop_width, crop_height > 0): a batch holds one size, and pairs and streets differ");
   try {
     pipeline_options.validate();
   } catch (const std::invalid_argument& e) {
@@ -222,6 +229,7 @@ TrainConfig loadTrainConfig(const std::string& path) {
   if (!c.init_weights.empty()) c.init_weights = resolve(dir, c.init_weights);
   for (auto& b : c.train_bags) b = resolve(dir, b);
   for (auto& b : c.val_bags) b = resolve(dir, b);
+  for (auto& p : c.real_pairs) p = resolve(dir, p);
   return c;
 }
 

@@ -26,11 +26,12 @@ double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>
 
 // The trainer's part of a checkpoint, kept in CheckpointMetadata::data as YAML.
 std::string trainingState(const TrainConfig& config, const std::string& description, std::size_t samples,
-                          std::int64_t steps_per_epoch, double elapsed_s) {
+                          std::size_t real_pairs, std::int64_t steps_per_epoch, double elapsed_s) {
   YAML::Emitter e;
   e << YAML::BeginMap;
   e << YAML::Key << "data" << YAML::Value << description;
   e << YAML::Key << "samples" << YAML::Value << static_cast<unsigned long long>(samples);
+  e << YAML::Key << "real_pairs" << YAML::Value << static_cast<unsigned long long>(real_pairs);
   e << YAML::Key << "steps_per_epoch" << YAML::Value << static_cast<long long>(steps_per_epoch);
   e << YAML::Key << "elapsed_s" << YAML::Value << elapsed_s;
   e << YAML::Key << "train_config" << YAML::Value << YAML::Literal << config.toYaml();
@@ -57,6 +58,7 @@ TrainingCheckpoint readTrainingCheckpoint(const std::string& path) {
   try {
     c.config = TrainConfig::fromYaml(state["train_config"].as<std::string>(), "checkpoint " + path);
     c.samples = state["samples"].as<std::size_t>();
+    c.real_pairs = state["real_pairs"] ? state["real_pairs"].as<std::size_t>() : 0;
     c.elapsed_s = state["elapsed_s"].as<double>();
   } catch (const std::exception& e) {
     throw net::CheckpointError("checkpoint " + path + ": bad training state (" + e.what() + ")");
@@ -74,9 +76,10 @@ Trainer::Trainer(TrainConfig config, net::ModelConfig model_config, TrainingData
   device_ = net::resolveDevice(config_.device);
   for (const auto& b : config_.val_baselines) eval::makeBaseline(b);  // an unknown name fails now, not after an epoch
 
+  if (data_.real_pairs.size() > 0 && config_.real_pairs.empty())
+    throw std::invalid_argument("Trainer: real stereo pairs given, but real_pairs is empty in the configuration");
   // Fails early, with the numbers, when there is not one full batch per rank.
-  steps_per_epoch_ = static_cast<std::int64_t>(
-      data::EpochPlan(data_.train.size(), config_.batch_size, config_.rank, config_.world_size, config_.seed, 0).steps());
+  steps_per_epoch_ = static_cast<std::int64_t>(epochPlan(0).steps());
   total_steps_ = steps_per_epoch_ * config_.epochs;
 
   torch::manual_seed(config_.seed);
@@ -113,6 +116,10 @@ Trainer::Trainer(TrainConfig config, net::ModelConfig model_config, TrainingData
          << "), " << threads << " threads on " << device_ << "\n"
          << (config_.init_weights.empty() ? "" : "  weights from " + config_.init_weights + " (fine-tuning)\n")
          << (config_.augmentation.enabled() ? "  augmentation on (aug_* keys, train_config.yaml)\n" : "")
+         << (data_.real_pairs.size() > 0
+                 ? "  " + std::to_string(data_.real_pairs.size()) + " real stereo pairs, " +
+                       std::to_string(config_.real_pair_share) + " of the batch slots (photometric and smoothness only)\n"
+                 : "")
          << "  loss weights alpha " << config_.alpha << " beta " << config_.beta << " gamma "
          << config_.smoothnessWeight() << "; output " << config_.output_dir << "\n";
   }
@@ -131,6 +138,9 @@ void Trainer::resume(const std::string& checkpoint) {
   if (stored.samples != data_.train.size())
     throw net::CheckpointError("checkpoint " + checkpoint + " was trained on " + std::to_string(stored.samples) +
                                " samples, the training bags now give " + std::to_string(data_.train.size()));
+  if (stored.real_pairs != data_.real_pairs.size())
+    throw net::CheckpointError("checkpoint " + checkpoint + " was trained with " + std::to_string(stored.real_pairs) +
+                               " real stereo pairs, real_pairs now give " + std::to_string(data_.real_pairs.size()));
   net::loadCheckpoint(checkpoint, step_->model(), &step_->optimizer());  // checks the model config
   steps_ = stored.steps;
   elapsed_s_ = stored.elapsed_s;
@@ -140,19 +150,27 @@ void Trainer::resume(const std::string& checkpoint) {
          << ", " << formatDuration(elapsed_s_) << " trained)\n";
 }
 
+data::MixedEpochPlan Trainer::epochPlan(int epoch) const {
+  const double share = data_.real_pairs.size() > 0 ? config_.real_pair_share : 0;
+  return data::MixedEpochPlan(data_.train.size(), data_.real_pairs.size(), share,
+                              static_cast<std::size_t>(config_.batch_size), config_.rank, config_.world_size,
+                              config_.seed, epoch);
+}
+
 Batch Trainer::loadBatch(int epoch, std::int64_t step_in_epoch) const {
-  const data::EpochPlan plan(data_.train.size(), config_.batch_size, config_.rank, config_.world_size, config_.seed,
-                             epoch);
   std::vector<data::TrainingSample> samples;
-  for (std::size_t i : plan.batch(static_cast<std::size_t>(step_in_epoch)))
-    samples.push_back(prepareSample(data_.train.read(i), config_, epoch, i));
+  for (const data::MixedSlot& slot : epochPlan(epoch).batch(static_cast<std::size_t>(step_in_epoch))) {
+    const data::SampleSet& source = slot.secondary ? data_.real_pairs : data_.train;
+    samples.push_back(prepareSample(source.read(slot.index), config_, epoch, slot.draw));
+  }
   return makeBatch(samples, step_->model()->config().d_max, supervisionOf(config_)).to(device_);
 }
 
 void Trainer::save(const std::string& path, bool with_optimizer) {
   if (!leader()) return;
   net::CheckpointMetadata meta;
-  meta.data = trainingState(config_, data_.description, data_.train.size(), steps_per_epoch_, elapsed_s_);
+  meta.data = trainingState(config_, data_.description, data_.train.size(), data_.real_pairs.size(), steps_per_epoch_,
+                            elapsed_s_);
   meta.steps = steps_;
   meta.epoch = steps_ / steps_per_epoch_;
   meta.revision = "listereo_train";

@@ -30,6 +30,9 @@ enum class Supervision {
   kGroundTruth,  ///< the ground truth; each sample must have one (supervised)
   kMixed,        ///< the ground truth where a sample has one, else as kSelf (synthetic + real batches)
 };
+// A sample without returns and without ground truth (a real stereo pair, a frame without LiDAR) has an
+// all-zero target under kSelf and kMixed: it adds nothing to L_depth (net/losses.h: no valid pixel, no
+// error), only to the photometric and smoothness terms. Under kGroundTruth it is refused.
 
 /// Stacks prepared samples (same size, e.g. crops) into one batch. Targets beyond d_max are
 /// dropped: the input inversion drops such returns and the network's depth is at most d_max, so

@@ -31,6 +31,11 @@ struct TrainConfig {
   /// recordings self-supervised. Needs gt_topic. Batches then mix the two in proportion to their samples.
   std::vector<std::string> self_supervised_bags;
   std::string val_gt_topic = "/kitti/camera_color_left/depth_gt";  ///< scored when a val frame has it
+  /// Folders of real rectified stereo pairs without LiDAR or ground truth (data/stereo_pair_folder.h), or
+  /// their calibration YAMLs: photometric and smoothness terms only (no sparse input, no L_depth target),
+  /// real_pair_share of the batch slots; never validated. With gt_topic they make a mix (mixedSupervision).
+  std::vector<std::string> real_pairs;
+  double real_pair_share = 0.25;  ///< of each batch's slots, in (0, 1); exact over steps (data/mixed_epoch_order.h)
   /// The node's projection and sync (config/pipeline.yaml, core/pipeline_options.h), so that the
   /// network trains on the sparse depth the node gives it. Its keys are train keys too (min_range,
   /// approximate_sync, ...): a value in the train YAML or on the command line overrides the file.
@@ -104,8 +109,10 @@ struct TrainConfig {
   double dist_timeout = 1800;    ///< [s] how long a rank waits for the others (rendezvous, each step)
 
   bool supervised() const { return !gt_topic.empty(); }
-  /// Supervised train_bags mixed with self_supervised_bags.
-  bool mixedSupervision() const { return supervised() && !self_supervised_bags.empty(); }
+  /// Supervised train_bags mixed with samples without ground truth: self_supervised_bags, real_pairs.
+  bool mixedSupervision() const { return supervised() && (!self_supervised_bags.empty() || !real_pairs.empty()); }
+  /// The decoded-sample cache's folder.
+  std::string cacheFolder() const { return cache_dir.empty() ? output_dir + "/cache" : cache_dir; }
   /// gamma of the current mode; a mix uses the self-supervised gamma: its samples without ground
   /// truth need the stronger smoothness prior between their returns.
   double smoothnessWeight() const { return supervised() && !mixedSupervision() ? gamma_supervised : gamma; }

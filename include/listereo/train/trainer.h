@@ -13,6 +13,7 @@
 #include <memory>
 #include <string>
 
+#include "listereo/data/mixed_epoch_order.h"
 #include "listereo/data/sample_set.h"
 #include "listereo/net/model_config.h"
 #include "listereo/train/train_config.h"
@@ -26,6 +27,9 @@ struct TrainingData {
   data::SampleSet train;
   data::SampleSet val;      ///< may be empty: no validation
   std::string description;  ///< stored in checkpoints ("2 bags: a.bag (120 frames), ...")
+  /// Real stereo pairs without LiDAR or ground truth (train/real_pair_samples.h): real_pair_share of
+  /// each batch, photometric and smoothness terms only; never validated. May be empty.
+  data::SampleSet real_pairs;
 };
 
 /// The settings and position stored in a checkpoint written by the trainer.
@@ -34,6 +38,7 @@ struct TrainingCheckpoint {
   net::ModelConfig model;
   std::int64_t steps = 0;      ///< optimiser steps taken
   std::size_t samples = 0;     ///< training samples the run was planned over
+  std::size_t real_pairs = 0;  ///< real stereo pairs mixed in (0 in checkpoints from before them)
   double elapsed_s = 0;        ///< training time so far
 };
 
@@ -76,10 +81,12 @@ class Trainer {
   TrainingStep& trainingStep() { return *step_; }
 
   /// The prepared samples (crop, LoS) of one step of one epoch on this rank, as a batch on the
-  /// model's device: a function of (seed, epoch, step, rank) only.
+  /// model's device: a function of (seed, epoch, step, rank) only. With real pairs, the batch's
+  /// last slots are theirs (data/mixed_epoch_order.h).
   Batch loadBatch(int epoch, std::int64_t step_in_epoch) const;
 
  private:
+  data::MixedEpochPlan epochPlan(int epoch) const;
   void save(const std::string& path, bool with_optimizer);
   void validateEpoch(int epoch);
   bool leader() const;
