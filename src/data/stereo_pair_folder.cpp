@@ -41,19 +41,19 @@ std::string swapSide(const std::string& stem, const std::string& from, const std
   return stem.substr(0, at) + to;
 }
 
-// left/NAME + right/NAME: every image on one side needs its partner.
-std::vector<StereoPairFiles> subfolderPairs(const fs::path& dir) {
+// LEFT/NAME + RIGHT/NAME: every image on one side needs its partner.
+std::vector<StereoPairFiles> subfolderPairs(const fs::path& dir, const std::string& left, const std::string& right) {
   std::vector<StereoPairFiles> pairs;
-  for (const fs::path& l : imagesIn(dir / "left")) {
-    const fs::path r = dir / "right" / l.filename();
+  for (const fs::path& l : imagesIn(dir / left)) {
+    const fs::path r = dir / right / l.filename();
     if (!fs::is_regular_file(r))
       throw std::invalid_argument("stereo pairs " + dir.string() + ": " + r.string() + " is missing (the right image of " +
                                   l.string() + ")");
     pairs.push_back({l.string(), r.string()});
   }
-  for (const fs::path& r : imagesIn(dir / "right"))
-    if (!fs::is_regular_file(dir / "left" / r.filename()))
-      throw std::invalid_argument("stereo pairs " + dir.string() + ": " + (dir / "left" / r.filename()).string() +
+  for (const fs::path& r : imagesIn(dir / right))
+    if (!fs::is_regular_file(dir / left / r.filename()))
+      throw std::invalid_argument("stereo pairs " + dir.string() + ": " + (dir / left / r.filename()).string() +
                                   " is missing (the left image of " + r.string() + ")");
   return pairs;
 }
@@ -80,7 +80,7 @@ std::vector<StereoPairFiles> suffixPairs(const fs::path& dir) {
   return pairs;
 }
 
-StereoPairCalibration readCalibration(const std::string& file, std::string& images) {
+StereoPairCalibration readCalibration(const std::string& file, StereoPairFolder& f, std::string& images) {
   std::ifstream in(file);
   if (!in) throw std::invalid_argument("stereo pairs: cannot read the calibration " + file + kHint);
   std::stringstream text;
@@ -89,6 +89,7 @@ StereoPairCalibration readCalibration(const std::string& file, std::string& imag
   options::Fields fields;
   fields.add("fx", c.fx).add("fy", c.fy).add("cx", c.cx).add("cy", c.cy).add("doffs", c.doffs);
   fields.add("baseline", c.baseline).add("rectified", c.rectified).add("pairs", images);
+  fields.add("left_folder", f.left_folder).add("right_folder", f.right_folder);
   options::readYaml(text.str(), fields, "stereo pair calibration " + file);
   const auto require = [&](bool ok, const std::string& what) {
     if (!ok) throw std::invalid_argument("stereo pair calibration " + file + ": " + what + kHint);
@@ -121,18 +122,18 @@ StereoPairFolder openStereoPairFolder(const std::string& entry) {
     throw std::invalid_argument("stereo pairs " + entry + " do not exist (a folder of pairs or its calibration YAML)");
   }
   std::string images;
-  f.calibration = readCalibration(f.calibration_file, images);
+  f.calibration = readCalibration(f.calibration_file, f, images);
   const fs::path base = fs::path(f.calibration_file).parent_path();
   f.images = images.empty() ? base.string() : fs::path(images).is_absolute() ? images : (base / images).lexically_normal().string();
   if (!fs::is_directory(f.images))
     throw std::invalid_argument("stereo pair calibration " + f.calibration_file + ": the folder of pairs " + f.images +
                                 " does not exist");
-  const bool subfolders = fs::is_directory(fs::path(f.images) / "left") || fs::is_directory(fs::path(f.images) / "right");
-  f.pairs = subfolders ? subfolderPairs(f.images) : suffixPairs(f.images);
+  const bool subfolders =
+      fs::is_directory(fs::path(f.images) / f.left_folder) || fs::is_directory(fs::path(f.images) / f.right_folder);
+  f.pairs = subfolders ? subfolderPairs(f.images, f.left_folder, f.right_folder) : suffixPairs(f.images);
   if (f.pairs.empty())
-    throw std::invalid_argument("stereo pairs " + f.images +
-                                ": no pairs (expected left/NAME + right/NAME, or [NAME_]left.EXT + [NAME_]right.EXT)" +
-                                kHint);
+    throw std::invalid_argument("stereo pairs " + f.images + ": no pairs (expected " + f.left_folder + "/NAME + " +
+                                f.right_folder + "/NAME, or [NAME_]left.EXT + [NAME_]right.EXT)" + kHint);
   return f;
 }
 

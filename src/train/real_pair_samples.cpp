@@ -21,8 +21,10 @@ std::string describe(const cv::Size& s) { return std::to_string(s.width) + "x" +
 
 }  // namespace
 
-std::string realPairCacheKey(const data::StereoPairFolder& folder) {
-  std::string key = std::string(kPairFormat) + "\ncalibration " + data::fileIdentity(folder.calibration_file) + "\n";
+std::string realPairCacheKey(const data::StereoPairFolder& folder, const cv::Size& crop) {
+  // The crop is in the key because the pairs are checked against it as they are decoded.
+  std::string key = std::string(kPairFormat) + "\ncalibration " + data::fileIdentity(folder.calibration_file) +
+                    "\nchecked against the crop " + describe(crop) + "\n";
   for (const auto& p : folder.pairs) key += data::fileIdentity(p.left) + "\n" + data::fileIdentity(p.right) + "\n";
   return key;
 }
@@ -47,7 +49,7 @@ RealPairSamples loadRealPairSamples(const TrainConfig& config, std::ostream& out
         sink(s);
       }
     };
-    data::SampleCache cache = data::SampleCache::openOrBuild(file, realPairCacheKey(folder), producer);
+    data::SampleCache cache = data::SampleCache::openOrBuild(file, realPairCacheKey(folder, crop), producer);
     out << "real stereo pairs " << entry << ": " << cache.size() << (cache.size() == 1 ? " pair" : " pairs")
         << " (f*B " << cache.read(0).focalBaseline() << " px*m), photometric and smoothness only\n";
     const std::string name = fs::path(entry).filename().string() + " (" + std::to_string(cache.size()) +

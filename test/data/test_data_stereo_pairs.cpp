@@ -69,6 +69,17 @@ TEST(StereoPairFolder, SuffixLayoutAndACalibrationOutsideTheReadOnlyFolder) {
   writeImageFile(dir / "one/right.png", r);
   writeFileAtomically(dir / "one/stereo_pairs.yaml", test::kPairCalibration);
   EXPECT_EQ(openStereoPairFolder(dir / "one").pairs.size(), 1u);
+
+  // A KITTI raw drive's layout, named by the YAML.
+  fs::create_directories(dir / "drive/image_02/data");
+  fs::create_directories(dir / "drive/image_03/data");
+  writeImageFile(dir / "drive/image_02/data/0000000000.png", l);
+  writeImageFile(dir / "drive/image_03/data/0000000000.png", r);
+  writeFileAtomically(dir / "drive.yaml", test::kPairCalibration + "pairs: drive\nleft_folder: image_02/data\n"
+                                          "right_folder: image_03/data\n");
+  const StereoPairFolder drive = openStereoPairFolder(dir / "drive.yaml");
+  ASSERT_EQ(drive.pairs.size(), 1u);
+  EXPECT_EQ(drive.pairs[0].right, dir / "drive/image_03/data/0000000000.png");
 }
 
 TEST(StereoPairFolder, BadInputIsRefusedNamingTheFile) {

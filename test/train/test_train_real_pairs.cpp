@@ -217,5 +217,7 @@ TEST(Trainer, AFewMixedStepsLowerThePhotometricLossOnThePairs) {
   const double before = trainer.trainingStep().computeGradients(pairs).photometric;
   ASSERT_EQ(trainer.run([] { return false; }).steps, 30);
   const double after = trainer.trainingStep().computeGradients(pairs).photometric;
+  RecordProperty("photometric_before", std::to_string(before));
+  RecordProperty("photometric_after", std::to_string(after));
   EXPECT_LT(after, 0.9 * before) << "photometric loss on the pairs: " << before << " -> " << after;
 }

@@ -11,6 +11,7 @@
 ///   rectified: true    # required: pairs must be rectified (rows aligned); checked on the pixels too
 ///   fy, cx, cy, doffs  # optional [px]: fy = fx, principal point at the image centre, doffs 0
 ///   pairs: DIR         # optional: the images' folder, relative to the YAML (default: its own folder)
+///   left_folder, right_folder  # optional: the subfolders' names (left, right; a KITTI raw drive: image_02/data)
 /// A folder holds its calibration as stereo_pairs.yaml; a YAML given instead of a folder describes
 /// pairs elsewhere (read-only data sets) without writing into them.
 
@@ -40,6 +41,7 @@ struct StereoPairFiles {
 struct StereoPairFolder {
   std::string calibration_file;  ///< the YAML the rig came from
   std::string images;            ///< the folder of the pairs
+  std::string left_folder = "left", right_folder = "right";  ///< its subfolders, in the subfolder layout
   StereoPairCalibration calibration;
   std::vector<StereoPairFiles> pairs;  ///< in file-name order
 };

@@ -20,8 +20,9 @@ struct RealPairSamples {
   std::string description;  ///< "real pairs: kitti2015 (1 pair), karlsruhe (4 pairs)"
 };
 
-/// The cache key of one folder: its calibration and the identity of every image.
-std::string realPairCacheKey(const data::StereoPairFolder& folder);
+/// The cache key of one folder: its calibration, the identity of every image and the crop the
+/// pairs were checked against (a new crop_width / crop_height checks them again).
+std::string realPairCacheKey(const data::StereoPairFolder& folder, const cv::Size& crop);
 
 /// Opens (or builds) the cache of each entry of config.real_pairs in config.cacheFolder(). The rows
 /// of the first, middle and last pair of each folder are checked (one rig per folder).
