@@ -103,7 +103,8 @@ Trainer::Trainer(TrainConfig config, net::ModelConfig model_config, TrainingData
   if (leader()) {
     out_ << "listereo_train: model " << model_config.name << " (" << model->parameterCount() << " parameters, "
          << (model_config.stereo ? "stereo" : "LiMono") << "), "
-         << (config_.mixedSupervision() ? "supervised on " + config_.gt_topic + " mixed with self-supervised bags"
+         << (config_.mixedSupervision() ? "supervised on " + config_.gt_topic + " mixed with " +
+                                            (config_.self_supervised_bags.empty() ? "real stereo pairs" : "self-supervised bags")
              : config_.supervised()     ? "supervised on " + config_.gt_topic
                                         : std::string("self-supervised"))
          << ", "
@@ -116,10 +117,10 @@ Trainer::Trainer(TrainConfig config, net::ModelConfig model_config, TrainingData
          << "), " << threads << " threads on " << device_ << "\n"
          << (config_.init_weights.empty() ? "" : "  weights from " + config_.init_weights + " (fine-tuning)\n")
          << (config_.augmentation.enabled() ? "  augmentation on (aug_* keys, train_config.yaml)\n" : "")
-         << (data_.real_pairs.size() > 0
-                 ? "  " + std::to_string(data_.real_pairs.size()) + " real stereo pairs, " +
-                       std::to_string(config_.real_pair_share) + " of the batch slots (photometric and smoothness only)\n"
-                 : "")
+         << (data_.real_pairs.size() > 0 ? "  " + std::to_string(data_.real_pairs.size()) + " real stereo pairs, " +
+                                               std::to_string(std::lround(100 * config_.real_pair_share)) +
+                                               " % of the batch slots (photometric and smoothness only)\n"
+                                         : "")
          << "  loss weights alpha " << config_.alpha << " beta " << config_.beta << " gamma "
          << config_.smoothnessWeight() << "; output " << config_.output_dir << "\n";
   }
