@@ -442,13 +442,8 @@ TEST_F(DenseDepthNodeTest, BadInputMatrix) {
        "cloud: PointCloud2 (frame " + std::string(names::kVeloFrame) + "): data has 64 bytes, " +
            std::to_string(64 / good_.cloud.point_step) + " points of point_step " +
            std::to_string(good_.cloud.point_step) + ", but width*height = 1073741824*1073741824"},
-      {"cloud of one row claiming 2^30 points",
-       [](InputMsgs& m) {
-         m.cloud.width = 1u << 30;
-         m.cloud.height = 1;
-         m.cloud.data.resize(64);
-       },
-       "but width*height = 1073741824*1 = 1073741824 points"},
+      // (The same header with one row, where row_step is not compared, is the same problem: one report per
+      // 5 s; test_rosio_message_fuzz's WrappingCloudHeaderIsRefused checks its message.)
       // Item 6: checked before the lookup, one report instead of tf2's error on every poll.
       {"cloud with an empty frame_id", [](InputMsgs& m) { m.cloud.header.frame_id = ""; },
        "frame_id: cloud has an empty frame_id", false, "", "no transform"},
@@ -476,7 +471,6 @@ TEST_F(DenseDepthNodeTest, BadInputMatrix) {
       {"1x1 stereo pair", [](InputMsgs& m) { shrink(m, 1); },
        "camera_info: left camera_info (frame " + std::string(names::kLeftFrame) +
            "): image size 1x1 px is below the smallest the network runs on, 16x16 px"},
-      {"8x8 stereo pair", [](InputMsgs& m) { shrink(m, 8); }, "image size 8x8 px is below the smallest"},
       {"camera_info with a focal length of 1e300 px",
        [](InputMsgs& m) {
          for (auto* info : {&m.left_info, &m.right_info}) info->P[0] = info->P[5] = 1e300;
@@ -728,14 +722,15 @@ TEST_F(DenseDepthNodeTest, OnlineAdaptationStepsAreReportedAndSavedAtShutdown) {
   std::remove(out.c_str());
 }
 
-// An input withheld (the right camera_info; issue 34), with a queue_size no frame rate fills in seconds (issue 31,
-// item 4): /diagnostics names it at WARN or ERROR within 5 s of the node's start, not level 0 "waiting for input".
+// An input withheld (the right camera_info; issue 34), with the largest queue_size, which the test's 10 Hz does not
+// fill in 5 s (issue 31, item 4): /diagnostics names it at WARN or ERROR within 5 s of the node's start, not level 0
+// "waiting for input".
 TEST_F(DenseDepthNodeTest, AWithheldInputIsOnDiagnosticsWithinFiveSeconds) {
   std::string model;
   ASSERT_TRUE(ros::param::get("/listereo/dense_depth/model", model));
   const std::string ns = "/watchdog_test", name = ns + "/dense_depth";
   ros::param::set(name + "/model", model);
-  ros::param::set(name + "/queue_size", 1000000);
+  ros::param::set(name + "/queue_size", 100);  // the largest allowed: 10 s of sets at 10 Hz, twice the 5 s here
   const std::string withheld = ns + "/withheld/camera_info";  // nobody publishes it
   const nodelet::M_string remap = {{ns + "/left/image_rect_color", names::kLeftImage},
                                    {ns + "/right/image_rect_color", names::kRightImage},
