@@ -40,6 +40,9 @@ los: 1.0                   # level of sparsity at training time: fraction of LiD
 depth_target: input        # L_depth on: input (the returns given to the network, the paper) or scan (all, also LoS-dropped)
 fusion_depth_loss: l1        # L_depth of a fill fusion's output: l1 (the paper's) or rmse (the KITTI ranking's)
 freeze_fill_fusion: false  # true: a fill fusion's weights stay as loaded, the network below it learns
+validity_weight: 1.0       # the validity head's loss (a model with validity_channels > 0); 0: not trained
+validity_sky_weight: 1.0   # one no-surface (sky) pixel counts as this many surface pixels (1: calibrated)
+train_only_validity: false # true: only the validity head learns, the rest stays as loaded (init_weights)
 held_out_fraction: 0       # returns withheld from input and loss (listereo_eval's split: 0.2); 0 = none
 held_out_seed: 20181001    # the split's pixel-hash seed (listereo_eval's)
 alpha: 1.0                 # L_depth

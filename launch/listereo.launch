@@ -47,6 +47,7 @@
   <arg name="mask_above_scan" default="" doc="true: NaN depth, disparity and points above the LiDAR's top ring" />
   <arg name="mask_above_scan_margin" default="" doc="[px] rows kept above the highest return" />
   <arg name="mask_saturated" default="" doc="true: NaN (not d_max) where the network's depth saturates" />
+  <arg name="min_confidence" default="" doc="NaN depth, disparity and points where the confidence is below this; 0 = off" />
   <arg name="points_decimation" default="" doc="every n-th pixel in each direction goes into points" />
   <arg name="points_max_range" default="" doc="[m] deeper pixels become NaN points" />
   <!-- Diagnostics (/diagnostics, over a window of wall time) -->
@@ -87,6 +88,7 @@
       <param if="$(eval mask_above_scan != '')" name="mask_above_scan" type="bool" value="$(arg mask_above_scan)" />
       <param if="$(eval mask_above_scan_margin != '')" name="mask_above_scan_margin" type="int" value="$(arg mask_above_scan_margin)" />
       <param if="$(eval mask_saturated != '')" name="mask_saturated" type="bool" value="$(arg mask_saturated)" />
+      <param if="$(eval min_confidence != '')" name="min_confidence" type="double" value="$(arg min_confidence)" />
       <param if="$(eval points_decimation != '')" name="points_decimation" type="int" value="$(arg points_decimation)" />
       <param if="$(eval points_max_range != '')" name="points_max_range" type="double" value="$(arg points_max_range)" />
       <param if="$(eval diagnostic_window != '')" name="diagnostic_window" type="double" value="$(arg diagnostic_window)" />

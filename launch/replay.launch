@@ -51,6 +51,7 @@
   <arg name="mask_above_scan" default="" />
   <arg name="mask_above_scan_margin" default="" />
   <arg name="mask_saturated" default="" />
+  <arg name="min_confidence" default="" />
   <arg name="points_decimation" default="" />
   <arg name="points_max_range" default="" />
   <arg name="diagnostic_window" default="" />

@@ -18,6 +18,7 @@ listereo_layer_library(listereo_core
   visualization.cpp
   sparsity.cpp
   lidar_anchoring.cpp
+  confidence_threshold.cpp
   nearest_fill.cpp
   ip_basic.cpp
   scan_coverage.cpp

@@ -1,5 +1,6 @@
 #include "listereo/data/training_sample.h"
 
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -64,6 +65,10 @@ TrainingSample makeTrainingSample(const StereoLidarFrame& frame, const StereoLid
   if (!frame.depth_gt.empty()) {
     requireDepth(frame.depth_gt, size, "depth_gt", frame.stamp_ns);
     s.gt = frame.depth_gt;
+    if (!frame.no_surface.empty()) {  // the validity head's negatives (net/validity_loss.h)
+      s.gt = frame.depth_gt.clone();
+      s.gt.setTo(std::numeric_limits<float>::infinity(), frame.no_surface);
+    }
   }
   return s;
 }

@@ -2,7 +2,7 @@
 # baselines/: SGBM (stereo only) and the classical stereo + LiDAR fusions LiStereo is scored against; the LiDAR-only
 # fills (nearest, IP-Basic) are in core, since the network's fill fusion uses them too.
 listereo_layer_library(listereo_eval evaluator.cpp report.cpp baseline_methods.cpp listereo_method.cpp
-  candidate_weights.cpp invented_geometry.cpp baselines/sgbm_stereo.cpp baselines/classical_fusion.cpp)
+  candidate_weights.cpp invented_geometry.cpp reliability.cpp baselines/sgbm_stereo.cpp baselines/classical_fusion.cpp)
 target_link_libraries(listereo_eval PUBLIC listereo_core listereo_net PRIVATE nlohmann_json::nlohmann_json)
 
 if(CATKIN_ENABLE_TESTING)
@@ -13,7 +13,7 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_eval_baselines_fusion listereo_eval gtest_main)
   # The report's figures of a fusion stage's weights and of invented geometry, on constructed cases.
   catkin_add_gtest(test_eval_figures ${PROJECT_SOURCE_DIR}/test/eval/test_candidate_weights.cpp
-    ${PROJECT_SOURCE_DIR}/test/eval/test_invented_geometry.cpp)
+    ${PROJECT_SOURCE_DIR}/test/eval/test_invented_geometry.cpp ${PROJECT_SOURCE_DIR}/test/eval/test_reliability.cpp)
   target_link_libraries(test_eval_figures listereo_eval gtest_main)
   # A checkpoint's three outputs (listereo, listereo_fused, listereo_net) and the fill fusion's weights.
   catkin_add_gtest(test_eval_listereo_outputs ${PROJECT_SOURCE_DIR}/test/eval/test_listereo_outputs.cpp)

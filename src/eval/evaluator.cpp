@@ -162,6 +162,10 @@ void Evaluator::addFrame(const StereoLidarFrame& frame, const StereoLidarRig& ri
       for (std::size_t b = 0; b < bin_pixels.size(); ++b) a.weight_bins[b].add(weights, bin_pixels[b]);
       for (std::size_t g = 0; g < gap_pixels.size(); ++g) a.weight_gap_bins[g].add(weights, gap_pixels[g]);
       a.times_ms.push_back(ms);
+      if (const cv::Mat confidence = m->confidence(); !confidence.empty()) {
+        if (!a.reliability) a.reliability.emplace();
+        a.reliability->add(pred, target, confidence);
+      }
       const NoSurfaceCounts sky = noSurfaceCounts(pred, no_surface);
       const std::size_t unsupported = unsupportedPointsAhead(pred, input, rig.camera, options_.points);
       a.no_surface += sky;
@@ -204,6 +208,10 @@ std::vector<MethodSummary> Evaluator::summary() const {
       s.no_surface = a.no_surface;
       s.no_surface_frames = a.no_surface_frames;
       s.unsupported_points = a.unsupported_points;
+      if (a.reliability) {
+        s.reliability = a.reliability->bins();
+        s.reliability_thresholds = a.reliability->thresholds();
+      }
       out.push_back(std::move(s));
     }
   return out;

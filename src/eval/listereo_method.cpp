@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <limits>
 
+#include "listereo/core/confidence_threshold.h"
 #include "listereo/net/engine.h"
 #include "listereo/net/fill_fusion.h"
 
@@ -12,7 +13,11 @@ namespace {
 class LiStereoMethod : public DepthMethod {
  public:
   LiStereoMethod(const std::string& checkpoint, const net::EngineOptions& engine, const LiStereoMethodOptions& options)
-      : engine_(checkpoint, engine), checkpoint_(checkpoint), output_(options.output), mask_(options.mask) {
+      : engine_(checkpoint, engine),
+        checkpoint_(checkpoint),
+        output_(options.output),
+        mask_(options.mask),
+        min_confidence_(options.output == LiStereoOutput::Published ? options.min_confidence : 0) {
     name_ = outputName(output_, engine_.config().stereo) + ":" + std::filesystem::path(checkpoint).stem().string();
   }
   std::string name() const override { return name_; }
@@ -23,7 +28,10 @@ class LiStereoMethod : public DepthMethod {
     const std::string data = meta.data.substr(0, meta.data.find('\n'));
     return std::string(cfg.stereo ? "LiStereo" : "LiMono") + " checkpoint " + checkpoint_ + " (config " + cfg.name +
            ", " + std::to_string(meta.steps) + " steps; trained on: " + (data.empty() ? "?" : data) + ") on " +
-           engine_.device().str() + ", " + what() + (mask_.enabled ? ", no depth above the scan (as the node)" : "");
+           engine_.device().str() + ", " + what() + (mask_.enabled ? ", no depth above the scan (as the node)" : "") +
+           (min_confidence_ > 0 ? ", no depth below confidence " + std::to_string(min_confidence_) + " (as the node)"
+                                : "") +
+           (cfg.validity_channels > 0 ? "; confidence: its validity head" : "; confidence: the depth spread");
   }
   cv::Mat complete(const MethodInput& in) override {
     engine_.infer(in.left, in.right, in.sparse, in.camera, out_);
@@ -36,9 +44,12 @@ class LiStereoMethod : public DepthMethod {
       for (const cv::Mat& w : out_.fill_weights) weights_.maps.push_back(w.clone());
     }
     depth.setTo(std::numeric_limits<float>::quiet_NaN(), aboveScanMask(in.sparse, mask_));
+    confidence_ = output_ == LiStereoOutput::Network ? cv::Mat() : out_.confidence.clone();
+    if (min_confidence_ > 0) blankBelowConfidence(out_.confidence, min_confidence_, depth);
     return depth;
   }
   CandidateWeights candidateWeights() const override { return weights_; }
+  cv::Mat confidence() const override { return confidence_; }
 
  private:
   // Which output this is, in words (fill_fusion_channels > 0: the model has the fill fusion stage).
@@ -64,7 +75,9 @@ class LiStereoMethod : public DepthMethod {
   std::string checkpoint_, name_;
   LiStereoOutput output_;
   AboveScanMaskOptions mask_;
+  double min_confidence_;
   CandidateWeights weights_;
+  cv::Mat confidence_;
 };
 
 }  // namespace

@@ -45,6 +45,24 @@ nlohmann::json inventedGeometryJson(const MethodSummary& s) {
           {"unsupported_points_ahead_per_frame", ratio(s.unsupported_points, s.frames)}};
 }
 
+// A number, or null where it is NaN (a bin or threshold without pixels).
+nlohmann::json numberOrNull(double v) { return std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v); }
+
+nlohmann::json reliabilityJson(const MethodSummary& s) {
+  nlohmann::json j;
+  j["tolerance"] = "|depth - target| < max(1 m, 5 % of the target)";
+  for (const auto& b : s.reliability)
+    j["bins"].push_back({{"confidence_min", b.lower}, {"confidence_max", b.upper}, {"pixels", b.pixels},
+                         {"mean_confidence", b.pixels ? nlohmann::json(b.confidence_sum / b.pixels) : nlohmann::json()},
+                         {"observed_within_tolerance", ratio(b.within, b.pixels)}});
+  for (const auto& t : s.reliability_thresholds)
+    j["thresholds"].push_back({{"min_confidence", t.threshold}, {"kept", t.kept},
+                               {"kept_share", numberOrNull(t.kept_share)},
+                               {"kept_within_tolerance", numberOrNull(t.within_share)},
+                               {"kept_rmse_mm", numberOrNull(t.rmse_mm)}});
+  return j;
+}
+
 // {candidate: mean weight} of one bin; null for a bin without scored pixels.
 nlohmann::json weightsJson(const std::vector<std::string>& names, const std::vector<double>& means) {
   if (means.empty()) return nullptr;
@@ -103,6 +121,7 @@ void writeJson(const std::string& dir, const Evaluator& ev, const std::vector<Me
       for (const auto& b : s.weight_gap_bins) w["gap_bins"].push_back(weightsJson(s.candidates, b));
     }
     m["invented_geometry"] = inventedGeometryJson(s);
+    if (!s.reliability.empty()) m["reliability"] = reliabilityJson(s);
     j["results"].push_back(m);
   }
   writeFileAtomically(dir + "/summary.json", j.dump(2) + "\n");
@@ -133,6 +152,28 @@ void writeInventedGeometry(std::ostream& md, const Evaluator& ev, const std::vec
          << " | " << s.unsupported_points << " |\n";
     }
   }
+}
+
+// A number with `digits` decimals, or "–" for NaN.
+std::string fixedOrDash(double v, int digits) { return std::isnan(v) ? "–" : fixed(v, digits); }
+
+void writeReliability(std::ostream& md, const Evaluator& ev, const std::vector<MethodSummary>& summary) {
+  for (double los : ev.options().los)
+    for (const auto& s : summary) {
+      if (s.los != los || s.reliability.empty()) continue;
+      md << "\n## Confidence reliability: " << s.method << " (LoS " << los
+         << ")\n\nThe scored pixels the method gave a depth, by its published confidence: the observed share whose "
+            "depth is right, |error| < max(1 m, 5 % of the target) (a calibrated confidence matches its mean), and "
+            "per threshold (the node's `min_confidence`) the share kept and their RMSE.\n\n"
+            "| confidence | pixels | mean confidence | observed right [%] |\n|---|---|---|---|\n";
+      for (const auto& b : s.reliability)
+        md << "| " << fixed(b.lower, 1) << "–" << fixed(b.upper, 1) << " | " << b.pixels << " | "
+           << (b.pixels ? fixed(b.confidence_sum / b.pixels, 3) : "–") << " | " << percent(b.within, b.pixels) << " |\n";
+      md << "\n| min_confidence | kept [%] | kept right [%] | kept RMSE [mm] |\n|---|---|---|---|\n";
+      for (const auto& t : s.reliability_thresholds)
+        md << "| " << fixed(t.threshold, 1) << " | " << fixedOrDash(100 * t.kept_share, 1) << " | "
+           << fixedOrDash(100 * t.within_share, 1) << " | " << fixedOrDash(t.rmse_mm, 1) << " |\n";
+    }
 }
 
 void writeMarkdown(const std::string& dir, const Evaluator& ev, const std::vector<MethodSummary>& summary,
@@ -226,6 +267,7 @@ void writeMarkdown(const std::string& dir, const Evaluator& ev, const std::vecto
                 &MethodSummary::weight_gap_bins);
   }
   writeInventedGeometry(md, ev, summary);
+  writeReliability(md, ev, summary);
   md << "\n## Methods\n\n";
   for (const auto& s : summary)
     if (s.los == ev.options().los.front()) md << "- `" << s.method << "`: " << s.description << "\n";

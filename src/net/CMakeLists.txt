@@ -15,6 +15,8 @@ set(net_sources
   convex_upsampling.cpp
   lidar_fill.cpp
   fill_fusion.cpp
+  validity_head.cpp
+  validity_loss.cpp
   listereo_net.cpp
   losses.cpp
   archive_code_check.cpp
@@ -29,7 +31,7 @@ listereo_layer_library(listereo_net ${net_sources})
 target_link_libraries(listereo_net PUBLIC listereo_core ${TORCH_LIBRARIES} PRIVATE yaml-cpp)
 
 if(CATKIN_ENABLE_TESTING)
-  foreach(t model_config layers net_shapes losses training checkpoint engine fill_fusion double_buffered_model
+  foreach(t model_config layers net_shapes losses training checkpoint engine fill_fusion validity_head double_buffered_model
       stage_clock archive_code_check)
     catkin_add_gtest(test_net_${t} ${PROJECT_SOURCE_DIR}/test/net/test_${t}.cpp)
     target_link_libraries(test_net_${t} listereo_net gtest_main)

@@ -108,8 +108,12 @@ void Engine::infer(const cv::Mat& left, const cv::Mat& right, const cv::Mat& spa
   t.preprocessing_ms = clock.lap();
   const NetOutput net = model->forward(left_in, right_in, sparse_in, focal_baseline_);
   t.network_ms = clock.lap();
-  const torch::Tensor confidence = model->toInputSize(
-      depthSpreadConfidence(net.probabilities, model->bins(), focal_baseline_, c.d_max), size.height, size.width);
+  // With the validity head its probability (calibrated: P(|error| < max(1 m, 5 %))), else the depth spread.
+  const torch::Tensor confidence =
+      net.validity.defined()
+          ? net.validity
+          : model->toInputSize(depthSpreadConfidence(net.probabilities, model->bins(), focal_baseline_, c.d_max),
+                               size.height, size.width);
   t.confidence_ms = clock.lap();
   tensorToMat(net.depth, out.depth);
   tensorToMat(net.disparity, out.disparity);

@@ -70,6 +70,10 @@ LiStereoNetImpl::LiStereoNetImpl(const ModelConfig& c) : config_(c) {
   if (upsampling) upsampling->startAsBilinear();
   if (c.fill_fusion_channels > 0)
     fill_fusion = register_module("fill_fusion", FillFusion(c.fill_fusion_channels, c.fill_levels, c.maxDisparity(), c.d_max, s));
+  // Last, after every other module drew its initialisation: a model without it is the same as before.
+  if (c.validity_channels > 0)
+    validity_head = register_module("validity_head", ValidityHead(c.decoder_channels.back(), c.validity_channels,
+                                                                  c.fill_fusion_channels > 0, s));
 }
 
 NetOutput LiStereoNetImpl::forward(const torch::Tensor& left, const torch::Tensor& right,
@@ -180,6 +184,28 @@ NetOutput LiStereoNetImpl::forward(const torch::Tensor& left, const torch::Tenso
     out.disparity = fused.disparity;
   }
   out.depth = disparityToDepth(out.disparity, focal_baseline, config_.d_max);
+  if (validity_head) {
+    StageScope scope("validity_head");
+    const int stride = config_.output_stride;
+    // Full-resolution maps at the distribution's scale: padded as the images, averaged over each cell.
+    const auto cells = [&](const torch::Tensor& full) {
+      const torch::Tensor padded = padTo(full.to(torch::kFloat32), Hp, Wp, true);
+      return stride == 1 ? padded : F::avg_pool2d(padded, F::AvgPool2dFuncOptions(stride).stride(stride));
+    };
+    const double unit = 1.0 / config_.maxDisparity(), reach = static_cast<double>(int64_t{1} << config_.fill_levels);
+    ValidityInputs in;
+    in.features = x;
+    in.spread_confidence = depthSpreadConfidence(out.probabilities, bins_, focal_baseline, config_.d_max);
+    in.image = cells(left);
+    in.disparity = cells(out.disparity) * unit;
+    in.return_distance = returnDistance(lidar, stride, reach) / reach;
+    if (fill_fusion) {
+      in.fill_weights = cells(out.fill_weights);
+      in.fill_shift = cells((out.disparity - out.disparity_network).abs()) * unit;
+    }
+    out.validity_logit = toInputSize(validity_head->forward(in).to(torch::kFloat32), H, W);
+    out.validity = torch::sigmoid(out.validity_logit);
+  }
   return out;
 }
 

@@ -38,6 +38,7 @@ options::Fields fields(ModelConfig& c) {
       .add("lidar_skip", c.lidar_skip)
       .add("fill_fusion_channels", c.fill_fusion_channels)
       .add("fill_levels", c.fill_levels)
+      .add("validity_channels", c.validity_channels)
       .add("stereo", c.stereo)
       .choice("lidar_conv", c.lidar_conv,
               {{LidarConv::regular, toString(LidarConv::regular)},
@@ -88,6 +89,7 @@ void ModelConfig::validate() const {
   require(refinement_channels >= 0, "refinement_channels must be >= 0 (0: no refinement)");
   require(upsampling_channels >= 0, "upsampling_channels must be >= 0 (0: bilinear)");
   require(fill_fusion_channels >= 0, "fill_fusion_channels must be >= 0 (0: no fill fusion)");
+  require(validity_channels >= 0, "validity_channels must be >= 0 (0: no validity head)");
   require(fill_levels >= 0 && fill_levels <= 10, "fill_levels must be in 0..10 (distances to a return up to 2^fill_levels px)");
   require(!lidar_skip || lidar_conv == LidarConv::regular, "lidar_skip needs lidar_conv: regular");
   require(d_max > 0.f, "d_max must be > 0 [m]");

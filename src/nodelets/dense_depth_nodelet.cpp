@@ -266,6 +266,7 @@ void DenseDepthNodelet::onInit() {
   diagnostics_->add("LiStereo pipeline", this, &DenseDepthNodelet::diagnose);
   health_ = std::make_unique<nodelets::PipelineHealth>(param.health);
   processor_->setMaskSaturated(param.mask_saturated);  // before the worker starts
+  processor_->setMinConfidence(param.min_confidence);
   depth_stamp_ = std::make_unique<diagnostic_updater::TimeStampStatus>(diagnostic_updater::TimeStampStatusParam(-1, 5));
   diagnostics_->add(*depth_stamp_);
   // Wall timer and force_update: under /clock, ROS timers and Updater::update() stop with the bag.
@@ -310,6 +311,7 @@ void DenseDepthNodelet::applyReconfiguration() {
   if (!p) return;
   processor_->setPipeline(p->pipeline);
   processor_->setMaskSaturated(p->mask_saturated);
+  processor_->setMinConfidence(p->min_confidence);
   decimation_ = p->points_decimation;
   points_max_range_ = p->points_max_range;
 }

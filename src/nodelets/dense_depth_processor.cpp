@@ -4,6 +4,8 @@
 #include "output_messages.h"
 
 #include <chrono>
+
+#include "listereo/core/confidence_threshold.h"
 #include <limits>
 #include <stdexcept>
 
@@ -80,6 +82,9 @@ void DenseDepthProcessor::infer(const cv::Mat& left, const cv::Mat& right, const
   result_.saturated_fraction =
       mask_saturated_ ? blankSaturatedDepth(result_.depth, result_.disparity, result_.confidence, d_max)
                       : cv::countNonZero(saturatedDepthMask(result_.depth, d_max)) / static_cast<double>(result_.depth.total());
+  result_.below_confidence_fraction =
+      static_cast<double>(blankBelowConfidence(result_.confidence, min_confidence_, result_.depth, &result_.disparity)) /
+      static_cast<double>(result_.depth.total());
   result_.timings.mask_ms = msSince(t_mask);
 }
 

@@ -28,11 +28,12 @@ struct ProcessorTimings {
 struct DenseDepthResult {
   cv::Mat sparse;      ///< CV_32FC1 [m], 0 = none: the projected scan (or the given sparse image)
   cv::Mat depth;       ///< CV_32FC1 [m] in (0, d_max], NaN above the scan (when masked) and at d_max (mask_saturated)
-  cv::Mat disparity;   ///< CV_32FC1 [px], NaN where depth is
+  cv::Mat disparity;   ///< CV_32FC1 [px], NaN where depth is (also below min_confidence)
   cv::Mat confidence;  ///< CV_32FC1 [0,1], 0 where depth is NaN
   double above_scan_fraction = 0;  ///< [0,1] share of the pixels blanked above the scan
   std::string sky_fallback;  ///< empty, or what bounded the mask of a frame without returns (sky_fallback.h)
   double saturated_fraction = 0;   ///< [0,1] share of the pixels at the network's d_max (blanked with mask_saturated)
+  double below_confidence_fraction = 0;  ///< [0,1] share of the pixels blanked for a confidence below min_confidence
   ProjectionCounts counts;
   ProcessorTimings timings;
 };
@@ -55,6 +56,9 @@ class DenseDepthProcessor {
   /// Publish NaN (not d_max) where the network saturates (blankSaturatedDepth); off by default: the
   /// evaluation counts a NaN as a miss, and d_max is close for most saturated pixels (README, "Depth range").
   void setMaskSaturated(bool mask) { mask_saturated_ = mask; }
+  /// NaN depth and disparity where the confidence is below `min_confidence` (core/confidence_threshold.h); the
+  /// confidence stays published as it is. 0 = off.
+  void setMinConfidence(double min_confidence) { min_confidence_ = min_confidence; }
   /// From the next frame on: the projection ranges, the LiDAR anchoring and the mask above the scan
   /// (the node's run-time parameters); the sync part is the synchronizer's, fixed at start-up.
   void setPipeline(const PipelineOptions& pipeline);
@@ -72,6 +76,7 @@ class DenseDepthProcessor {
   ProjectionOptions projection_;
   AboveScanMaskOptions above_scan_;
   bool mask_saturated_ = false;
+  double min_confidence_ = 0;
   SparseDepth sparse_buffer_;       // reused per frame
   net::EngineOutput engine_output_;  // reused per frame
   DenseDepthResult result_;

@@ -159,6 +159,7 @@ ParameterReport checkNodeParameters(const ParamValues& given, unsigned cores) {
   r.integer("points_decimation", p.points_decimation, 1, " (1 = every pixel)");
   r.real("points_max_range", p.points_max_range, true, " [m]");
   r.boolean("mask_saturated", p.mask_saturated);
+  r.real("min_confidence", p.min_confidence, false, " (0 = off)", 1.0);
   r.real("diagnostic_min_rate", p.health.min_rate, true, " [Hz]");
   r.real("diagnostic_max_rate", p.health.max_rate, true, " [Hz]");
   r.real("diagnostic_warn_drop_ratio", p.health.warn_drop_ratio, true, "");
@@ -212,7 +213,7 @@ ParameterReport checkNodeParameters(const ParamValues& given, unsigned cores) {
 
 const std::vector<std::string>& runtimeParameterKeys() {
   static const std::vector<std::string> keys = {
-      "lidar_anchoring",     "mask_above_scan",     "mask_above_scan_margin",     "mask_saturated",
+      "lidar_anchoring",     "mask_above_scan",     "mask_above_scan_margin",     "mask_saturated", "min_confidence",
       "points_decimation",   "points_max_range",    "min_range",                  "max_range",
       "min_depth",           "diagnostic_window",   "diagnostic_min_rate",        "diagnostic_max_rate",
       "diagnostic_warn_drop_ratio", "diagnostic_error_drop_ratio", "diagnostic_warn_latency",

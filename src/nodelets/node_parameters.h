@@ -52,6 +52,9 @@ struct NodeParameters {
   int points_decimation = 2;
   double points_max_range = 80.0;  ///< [m]
   bool mask_saturated = false;  ///< NaN (not d_max) where the network's depth saturates
+  /// NaN depth and disparity (no point) where the published confidence is below this; 0 = off, the default
+  /// until the shipped model has a trained validity head (README, "Confidence")
+  double min_confidence = 0;
   /// The pipeline diagnostic (pipeline_health.h): rate, drop ratio and latency over a window of wall time.
   HealthThresholds health;
   /// Online adaptation (train/online_adapter.h): self-supervised steps in a background thread.

@@ -42,6 +42,7 @@ struct Args {
   std::string device = "auto";
   std::string precision = "auto";
   int threads = 0;
+  double min_confidence = 0;  // the node's min_confidence, for listereo:CKPT
   std::string lidar = "auto";
   std::string pipeline;  // "": the package's config/pipeline.yaml, found at run time (package_paths.h)
   bool skip_bad_frames = false;
@@ -102,6 +103,9 @@ CommandLine commandLine(Args& a) {
             "the node's points_decimation, for the invented-geometry count of published points");
   cl.option("--points-max-range", "M", "[m] the node's points_max_range, for that count", "80",
             [&a](const std::string& v) { a.options.points.max_range = static_cast<float>(parseNumber(v)); });
+  cl.option("--min-confidence", a.min_confidence, "C",
+            "the node's min_confidence for listereo:CKPT: no depth where its confidence is below C\n"
+            "(0 = off, the node's default)");
   cl.option("--lidar", a.lidar, "auto|cloud|sparse_depth", "the bag's LiDAR input");
   cl.option("--device", a.device, "auto|cpu|cuda", "for LiStereo checkpoints");
   cl.option("--precision", a.precision, "auto|float32|bfloat16", "for LiStereo checkpoints, as the node's precision");
@@ -136,6 +140,7 @@ std::vector<std::unique_ptr<eval::DepthMethod>> makeMethods(const Args& a) {
       o.output = n.output;
       o.anchoring = a.options.pipeline.anchoring;
       o.mask = a.options.pipeline.mask_above_scan;
+      o.min_confidence = a.min_confidence;
       m.push_back(eval::makeLiStereoMethod(name.substr(n.prefix.size()), o));
       network = true;
     }

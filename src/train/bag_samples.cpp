@@ -17,7 +17,7 @@ namespace {
 namespace fs = std::filesystem;
 
 // Bump when the way a frame becomes a sample changes: old caches are then rebuilt.
-constexpr const char* kSampleFormat = "listereo-training-samples 2";  // 2: rings
+constexpr const char* kSampleFormat = "listereo-training-samples 3";  // 2: rings; 3: +Inf = no surface in gt
 
 rosio::BagReaderOptions readerOptions(const TrainConfig& c, BagRole role) {
   rosio::BagReaderOptions o;

@@ -34,7 +34,7 @@ void copyDepth(const cv::Mat& depth, torch::Tensor slot) {
 Batch Batch::to(const torch::Device& device) const {
   if (device.is_cpu()) return *this;
   return {left.to(device), right.to(device), sparse_inverted.to(device), depth_target.to(device),
-          focal_baseline.to(device)};
+          focal_baseline.to(device), no_surface.to(device)};
 }
 
 Batch makeBatch(const std::vector<data::TrainingSample>& samples, float d_max, Supervision supervision) {
@@ -68,6 +68,8 @@ Batch makeBatch(const std::vector<data::TrainingSample>& samples, float d_max, S
   }
   // Returns between D_max and the projection's max_range (100 and 120 m by default) are not in the
   // input (sparseDepthToTensor drops them) and beyond the network's depth range: no target either.
+  // +Inf in a ground truth is "no surface" (the depth_gt message's convention, TrainingSample::gt): a label, no target.
+  batch.no_surface = torch::isinf(batch.depth_target).to(torch::kFloat32);
   batch.depth_target.masked_fill_(batch.depth_target > d_max, 0.f);
   batch.focal_baseline = batch.focal_baseline.to(torch::kFloat32);
   return batch;

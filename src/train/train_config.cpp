@@ -70,6 +70,9 @@ options::Fields trainConfigFields(TrainConfig& c) {
   f("depth_target", c.depth_target);
   f("fusion_depth_loss", c.fusion_depth_loss);
   f("freeze_fill_fusion", c.freeze_fill_fusion);
+  f("validity_weight", c.validity_weight);
+  f("validity_sky_weight", c.validity_sky_weight);
+  f("train_only_validity", c.train_only_validity);
   f("held_out_fraction", c.held_out_fraction);
   f("held_out_seed", c.held_out_seed);
   f("alpha", c.alpha);
@@ -143,6 +146,8 @@ void TrainConfig::validate() const {
   require(fusion_depth_loss == "l1" || fusion_depth_loss == "rmse",
           "fusion_depth_loss must be l1 or rmse, got '" + fusion_depth_loss + "'");
   require(held_out_fraction >= 0 && held_out_fraction < 1, "held_out_fraction must be in [0, 1)");
+  require(validity_weight >= 0 && validity_sky_weight >= 0, "validity_weight and validity_sky_weight must be >= 0");
+  require(!train_only_validity || validity_weight > 0, "train_only_validity needs validity_weight > 0");
   try {
     augmentation.validate();
   } catch (const std::invalid_argument& e) {

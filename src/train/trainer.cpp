@@ -180,6 +180,8 @@ void Trainer::validateEpoch(int epoch) {
   out_ << "validation after epoch " << epoch + 1 << " (" << mine.frames << " frames, " << mine.protocol
        << "): RMSE " << std::lround(mine.metrics.rmse_mm) << " mm, MAE " << std::lround(mine.metrics.mae_mm)
        << " mm, iRMSE " << mine.metrics.irmse_km << " 1/km";
+  if (!std::isnan(mine.no_surface_below_30m))
+    out_ << ", sky given a depth < 30 m " << 100 * mine.no_surface_below_30m << " %";
   for (std::size_t i = 1; i < records.size(); ++i)
     out_ << "; " << records[i].method << " RMSE " << std::lround(records[i].metrics.rmse_mm) << " mm";
   out_ << "  [" << formatDuration(secondsSince(t0)) << "]\n" << std::flush;
@@ -224,7 +226,7 @@ TrainOutcome Trainer::run(const std::function<bool()>& stop_requested) {
 
     if (leader()) {
       StepRecord r{steps_, epoch + 1, lr, losses.total, losses.depth, losses.photometric, losses.smooth,
-                   static_cast<double>(config_.batch_size * config_.world_size) / dt, elapsed_s_};
+                   static_cast<double>(config_.batch_size * config_.world_size) / dt, elapsed_s_, losses.validity};
       log_->add(r);
       if (steps_ % config_.log_every == 0 || steps_ == 1 || steps_ == last) out_ << progress.line(r) << "\n" << std::flush;
     }

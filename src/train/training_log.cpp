@@ -23,15 +23,20 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr const char* kTrainHeader = "step,epoch,learning_rate,total,depth,photometric,smooth,samples_per_s,elapsed_s";
-constexpr const char* kValHeader =
+// The last column of each was added for #34 (validity head, sky share); logs written before lack it and still load.
+constexpr const char* kTrainHeaderBefore = "step,epoch,learning_rate,total,depth,photometric,smooth,samples_per_s,elapsed_s";
+constexpr const char* kTrainHeader =
+    "step,epoch,learning_rate,total,depth,photometric,smooth,samples_per_s,elapsed_s,validity";
+constexpr const char* kValHeaderBefore =
     "step,epoch,method,protocol,frames,rmse_mm,mae_mm,irmse_km,imae_km,abs_rel,delta1,coverage";
+constexpr const char* kValHeader =
+    "step,epoch,method,protocol,frames,rmse_mm,mae_mm,irmse_km,imae_km,abs_rel,delta1,coverage,no_surface_below_30m";
 
-std::vector<std::vector<std::string>> readCsv(const std::string& path, const char* header) {
+std::vector<std::vector<std::string>> readCsv(const std::string& path, const char* header, const char* before) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot read " + path);
   std::string line;
-  if (!std::getline(in, line) || line != header)
+  if (!std::getline(in, line) || (line != header && line != before))
     throw std::runtime_error(path + ": not a listereo training log (header '" + line + "')");
   std::vector<std::vector<std::string>> rows;
   while (std::getline(in, line)) {
@@ -64,15 +69,15 @@ std::FILE* openLog(int fd, const std::string& path, const char* mode) {
 }
 
 void writeTrainRow(std::FILE* f, const StepRecord& r) {
-  std::fprintf(f, "%lld,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.4g,%.2f\n", static_cast<long long>(r.step), r.epoch,
-               r.learning_rate, r.total, r.depth, r.photometric, r.smooth, r.samples_per_s, r.elapsed_s);
+  std::fprintf(f, "%lld,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.4g,%.2f,%.9g\n", static_cast<long long>(r.step), r.epoch,
+               r.learning_rate, r.total, r.depth, r.photometric, r.smooth, r.samples_per_s, r.elapsed_s, r.validity);
 }
 
 void writeValRow(std::FILE* f, const ValidationRecord& r) {
   const DepthMetrics& m = r.metrics;
-  std::fprintf(f, "%lld,%d,%s,%s,%zu,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", static_cast<long long>(r.step), r.epoch,
+  std::fprintf(f, "%lld,%d,%s,%s,%zu,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", static_cast<long long>(r.step), r.epoch,
                r.method.c_str(), r.protocol.c_str(), r.frames, m.rmse_mm, m.mae_mm, m.irmse_km, m.imae_km, m.abs_rel,
-               m.delta1, m.coverage);
+               m.delta1, m.coverage, r.no_surface_below_30m);
 }
 
 // Rewrites a log with the kept rows through an AtomicFile (a crash leaves the old or the new file, a
@@ -141,8 +146,9 @@ void TrainingLog::add(const ValidationRecord& r) {
 
 std::vector<StepRecord> TrainingLog::readSteps(const std::string& path) {
   std::vector<StepRecord> out;
-  for (const auto& row : readCsv(path, kTrainHeader)) {
-    if (row.size() != 9) throw std::runtime_error(path + ": a row has " + std::to_string(row.size()) + " columns, not 9");
+  for (const auto& row : readCsv(path, kTrainHeader, kTrainHeaderBefore)) {
+    if (row.size() != 9 && row.size() != 10)
+      throw std::runtime_error(path + ": a row has " + std::to_string(row.size()) + " columns, not 10 (or 9)");
     StepRecord r;
     r.step = static_cast<std::int64_t>(number(row, 0, path));
     r.epoch = static_cast<int>(number(row, 1, path));
@@ -153,6 +159,7 @@ std::vector<StepRecord> TrainingLog::readSteps(const std::string& path) {
     r.smooth = number(row, 6, path);
     r.samples_per_s = number(row, 7, path);
     r.elapsed_s = number(row, 8, path);
+    if (row.size() > 9) r.validity = number(row, 9, path);
     out.push_back(r);
   }
   return out;
@@ -160,8 +167,9 @@ std::vector<StepRecord> TrainingLog::readSteps(const std::string& path) {
 
 std::vector<ValidationRecord> TrainingLog::readValidations(const std::string& path) {
   std::vector<ValidationRecord> out;
-  for (const auto& row : readCsv(path, kValHeader)) {
-    if (row.size() != 12) throw std::runtime_error(path + ": a row has " + std::to_string(row.size()) + " columns, not 12");
+  for (const auto& row : readCsv(path, kValHeader, kValHeaderBefore)) {
+    if (row.size() != 12 && row.size() != 13)
+      throw std::runtime_error(path + ": a row has " + std::to_string(row.size()) + " columns, not 13 (or 12)");
     ValidationRecord r;
     r.step = static_cast<std::int64_t>(number(row, 0, path));
     r.epoch = static_cast<int>(number(row, 1, path));
@@ -175,6 +183,7 @@ std::vector<ValidationRecord> TrainingLog::readValidations(const std::string& pa
     r.metrics.abs_rel = number(row, 9, path);
     r.metrics.delta1 = number(row, 10, path);
     r.metrics.coverage = number(row, 11, path);
+    if (row.size() > 12) r.no_surface_below_30m = number(row, 12, path);
     out.push_back(r);
   }
   return out;

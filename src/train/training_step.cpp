@@ -1,10 +1,13 @@
 #include "listereo/train/training_step.h"
 
 #include <limits>
+#include <optional>
+#include <stdexcept>
 
 #include <ATen/autocast_mode.h>
 
 #include "listereo/net/inference_copy.h"
+#include "listereo/net/validity_loss.h"
 
 namespace listereo::train {
 
@@ -39,6 +42,16 @@ TrainingStep::TrainingStep(net::LiStereoNet model, const TrainConfig& config, Da
   // Adam and the gradient exchange skip a parameter without a gradient.
   if (config.freeze_fill_fusion && model_->fill_fusion)
     for (auto& p : model_->fill_fusion->parameters()) p.requires_grad_(false);
+  if (model_->validity_head) validity_weight_ = config.validity_weight;
+  validity_sky_weight_ = config.validity_sky_weight;
+  only_validity_ = config.train_only_validity;
+  if (only_validity_) {
+    if (!model_->validity_head)
+      throw std::invalid_argument("train_only_validity: the model has no validity head (validity_channels: 0; "
+                                  "graft one with listereo_init_model --from)");
+    for (auto& p : model_->parameters()) p.requires_grad_(false);
+    for (auto& p : model_->validity_head->parameters()) p.requires_grad_(true);
+  }
 }
 
 namespace {
@@ -73,6 +86,10 @@ torch::Tensor layout(const torch::Tensor& t, bool channels_last) {
 
 StepLosses TrainingStep::computeGradients(const Batch& batch, bool stop_requested) {
   optimizer_.zero_grad();
+  if (only_validity_) {  // the frozen network as it infers (BatchNorm's statistics stay as loaded)
+    model_->eval();
+    model_->validity_head->train();
+  }
   net::NetOutput out;
   {
     CpuAutocast autocast(mixed_precision_);
@@ -82,10 +99,13 @@ StepLosses TrainingStep::computeGradients(const Batch& batch, bool stop_requeste
   // Diverged weights (a non-finite disparity) get no backward pass: LibTorch's grid_sample backward
   // crashes on NaN coordinates. The step then reports NaN losses (every rank still joins the all-reduce).
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  double total = nan, depth = nan, photometric = nan, smooth = nan;
+  double total = nan, depth = nan, photometric = nan, smooth = nan, validity = 0;
   // (With the fill fusion the output is a softmax-weighted sum over the network's disparity: non-finite when it is.)
   if (torch::isfinite(out.disparity).all().item<bool>()) {
-    // The losses in float32 on the NCHW images (grid_sample, SSIM): only the network runs NHWC.
+    // The losses in float32 on the NCHW images (grid_sample, SSIM): only the network runs NHWC. With
+    // train_only_validity the depth terms are for the log only (the frozen network's: they must not move).
+    std::optional<torch::NoGradGuard> log_only;
+    if (only_validity_) log_only.emplace();
     const net::LossTerms terms =
         net::totalLoss(out.disparity, out.depth, batch.left, batch.right, batch.depth_target,
                        out.disparity_network.defined() ? fused_weights_ : weights_);
@@ -97,18 +117,27 @@ StepLosses TrainingStep::computeGradients(const Batch& batch, bool stop_requeste
                                              batch.depth_target, weights_)
                                   .total;
     }
+    log_only.reset();
+    if (validity_weight_ > 0) {
+      const torch::Tensor v = net::validityLoss(
+          out.validity_logit, net::validityTarget(out.depth, batch.depth_target, batch.no_surface, validity_sky_weight_));
+      objective = only_validity_ ? validity_weight_ * v : objective + validity_weight_ * v;
+      validity = v.item<double>();
+    }
     objective.backward();
-    total = terms.total.item<double>();
+    // The output's terms and the head's (what train_only_validity optimises alone).
+    total = (only_validity_ ? 0.0 : terms.total.item<double>()) + validity_weight_ * validity;
     depth = terms.depth.item<double>();
     photometric = terms.photometric.item<double>();
     smooth = terms.smooth.item<double>();
   }
   // The terms (for the log) and the stop flag travel in the gradients' all-reduce: no extra round trip.
-  torch::Tensor extra = torch::tensor({total, depth, photometric, smooth, stop_requested ? 1.0 : 0.0}, torch::kFloat64);
+  torch::Tensor extra =
+      torch::tensor({total, depth, photometric, smooth, validity, stop_requested ? 1.0 : 0.0}, torch::kFloat64);
   parallel_.averageGradients(*model_, &extra);
   const double inv = 1.0 / parallel_.worldSize();
   const auto e = extra.accessor<double, 1>();
-  return {e[0] * inv, e[1] * inv, e[2] * inv, e[3] * inv, e[4] > 0};
+  return {e[0] * inv, e[1] * inv, e[2] * inv, e[3] * inv, e[4] * inv, e[5] > 0};
 }
 
 void TrainingStep::apply(double lr) {

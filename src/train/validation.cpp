@@ -1,6 +1,7 @@
 #include "listereo/train/validation.h"
 
 #include <algorithm>
+#include <limits>
 
 #include "listereo/eval/evaluator.h"
 #include "listereo/net/engine.h"
@@ -52,13 +53,21 @@ std::vector<ValidationRecord> validate(net::LiStereoNet& model, const data::Samp
       frame.left = s.left;
       frame.right = s.right;
       frame.depth_sparse = s.sparse;
-      frame.depth_gt = s.gt;
+      if (!s.gt.empty()) {  // +Inf is "no surface" (TrainingSample::gt): the evaluator takes it as its mask
+        frame.no_surface = s.gt == std::numeric_limits<float>::infinity();
+        frame.depth_gt = s.gt.clone();
+        frame.depth_gt.setTo(0.f, frame.no_surface);
+      }
       StereoLidarRig rig;
       rig.camera = s.camera;
       evaluator.addFrame(frame, rig);
     }
-    for (const auto& m : evaluator.summary())
-      out.push_back({0, 0, m.method, protocolsOf(evaluator), m.frames, m.mean});
+    for (const auto& m : evaluator.summary()) {
+      ValidationRecord r{0, 0, m.method, protocolsOf(evaluator), m.frames, m.mean};
+      if (m.no_surface.pixels > 0)
+        r.no_surface_below_30m = static_cast<double>(m.no_surface.below_30m) / static_cast<double>(m.no_surface.pixels);
+      out.push_back(r);
+    }
   } catch (...) {
     model->train();
     throw;

@@ -16,7 +16,9 @@ struct TrainingSample {
   std::int64_t stamp_ns = 0;   ///< left image stamp [ns]
   cv::Mat left, right;         ///< rectified CV_8UC3 BGR
   cv::Mat sparse;              ///< CV_32FC1 [m], 0 = no LiDAR return: the projected scan
-  cv::Mat gt;                  ///< CV_32FC1 [m], 0 = none; empty when the frame has no ground truth
+  /// CV_32FC1 [m], 0 = none, +Inf = no surface (sky: StereoLidarFrame::no_surface, as the depth_gt message holds
+  /// it); empty when the frame has no ground truth
+  cv::Mat gt;
   cv::Mat sparse_target;       ///< CV_32FC1 [m]: L_depth's self-supervised target when it is not `sparse` (empty = sparse)
   cv::Mat rings;               ///< CV_16UC1: laser ring + 1 of each return of `sparse` (0 = none); empty = unknown
   StereoCamera camera;         ///< the rig, its size and principal point those of these images

@@ -36,6 +36,9 @@ class DepthMethod {
   virtual cv::Mat complete(const MethodInput& in) = 0;
   /// The weights of the last complete() call; empty for a method without a learned fusion stage.
   virtual CandidateWeights candidateWeights() const { return {}; }
+  /// CV_32FC1 of the last complete() call, the confidence the method publishes with its depth (the node's
+  /// confidence image); empty for a method without one.
+  virtual cv::Mat confidence() const { return {}; }
 };
 
 /// The built-in classical methods by name: "nearest" (nearest-neighbour fill), "ip_basic"

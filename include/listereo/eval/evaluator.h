@@ -23,6 +23,7 @@
 #include "listereo/eval/candidate_weights.h"
 #include "listereo/eval/depth_method.h"
 #include "listereo/eval/invented_geometry.h"
+#include "listereo/eval/reliability.h"
 
 namespace listereo::eval {
 
@@ -99,6 +100,10 @@ struct MethodSummary {
   NoSurfaceCounts no_surface;           ///< over every frame with a no-surface mask
   std::size_t no_surface_frames = 0;    ///< frames with a no-surface mask (StereoLidarFrame::no_surface)
   std::size_t unsupported_points = 0;   ///< over every frame (FrameRecord::unsupported_points)
+  /// The confidence's reliability diagram over every scored pixel with a depth (reliability.h); empty for a
+  /// method without a confidence (DepthMethod::confidence).
+  std::vector<ReliabilityBin> reliability;
+  std::vector<ThresholdRow> reliability_thresholds;
 };
 
 /// Side-by-side images of one frame: input, and per method colourized depth and error map.
@@ -144,6 +149,7 @@ class Evaluator {
     std::vector<double> times_ms;
     NoSurfaceCounts no_surface;
     std::size_t no_surface_frames = 0, unsupported_points = 0;
+    std::optional<ReliabilityAccumulator> reliability;  ///< once the method gives a confidence
   };
   std::vector<std::unique_ptr<DepthMethod>> methods_;
   EvalOptions options_;

@@ -35,10 +35,14 @@ struct LiStereoMethodOptions {
   LidarAnchoringOptions anchoring;  ///< of the Published output (the pipeline's); the others are never anchored
   /// Blanks (NaN) the depth above the LiDAR's top ring in every output, as the nodelet publishes it.
   AboveScanMaskOptions mask = disabledMask();
+  /// The node's min_confidence (core/confidence_threshold.h): the Published output's depth is NaN where the
+  /// confidence is below it; 0 = off (the node's default).
+  double min_confidence = 0;
 };
 
 /// Loads `checkpoint` with the inference Engine. The method's name is outputName() then ":" and the file's
-/// stem. The Network output reports the fill fusion's weights (DepthMethod::candidateWeights).
+/// stem. The Network output reports the fill fusion's weights (DepthMethod::candidateWeights); the Published and
+/// Fused outputs the Engine's confidence (DepthMethod::confidence, the node's confidence image).
 /// @throws std::runtime_error when the checkpoint cannot be loaded (missing, corrupt, ...).
 std::unique_ptr<DepthMethod> makeLiStereoMethod(const std::string& checkpoint, const LiStereoMethodOptions& options = {});
 

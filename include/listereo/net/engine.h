@@ -40,7 +40,7 @@ struct EngineOptions {
 struct EngineTimings {
   double preprocessing_ms = 0;  ///< images and sparse depth -> the network's input tensors (on the device)
   double network_ms = 0;        ///< LiStereoNet::forward
-  double confidence_ms = 0;     ///< depthSpreadConfidence, upsampled to the input
+  double confidence_ms = 0;     ///< depthSpreadConfidence, upsampled to the input (0 with a validity head: in network_ms)
   double output_ms = 0;         ///< depth, disparity and confidence tensors -> the output Mats (device -> host)
   double anchoring_ms = 0;      ///< the LiDAR anchoring (0 when off or without LiDAR)
 };
@@ -49,7 +49,9 @@ struct EngineTimings {
 struct EngineOutput {
   cv::Mat depth;       ///< [m], in (0, d_max]
   cv::Mat disparity;   ///< [px]
-  cv::Mat confidence;  ///< (0, 1]: depthSpreadConfidence, upsampled to the input like the disparity
+  /// With a validity head (validity_channels > 0): its probability that |depth error| < max(1 m, 5 % of the
+  /// depth), in (0, 1). Without: (0, 1] depthSpreadConfidence, upsampled to the input like the disparity.
+  cv::Mat confidence;
   /// A model with the fill fusion stage: the network's own depth [m] before it, not anchored, and the
   /// weight per pixel the stage gives each candidate (fillFusionCandidates() order). Empty without the stage.
   cv::Mat depth_network;

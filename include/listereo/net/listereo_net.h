@@ -13,6 +13,7 @@
 #include "listereo/net/model_config.h"
 #include "listereo/net/pyramid_pooling.h"
 #include "listereo/net/refinement.h"
+#include "listereo/net/validity_head.h"
 
 namespace listereo::net {
 
@@ -29,6 +30,9 @@ struct NetOutput {
   /// With the fill fusion only (else undefined): the network's own upsampled disparity [B, 1, H, W] [px] and its
   /// depth [m], and the fusion's weights [B, 3, H, W] of the network, the nearest fill and IP-Basic.
   torch::Tensor disparity_network, depth_network, fill_weights;
+  /// With the validity head only (else undefined): the logit [B, 1, H, W] of P(|depth error| < max(1 m, 5 %))
+  /// for `depth`, and that probability (the published confidence).
+  torch::Tensor validity_logit, validity;
 };
 
 /// The LiStereo network (see docs/network.md for the module list and shapes).
@@ -68,6 +72,7 @@ struct LiStereoNetImpl : torch::nn::Module {
   DisparityRefinement refinement{nullptr};  ///< refinement_channels > 0
   ConvexUpsampling upsampling{nullptr};     ///< upsampling_channels > 0 and output_stride > 1
   FillFusion fill_fusion{nullptr};          ///< fill_fusion_channels > 0
+  ValidityHead validity_head{nullptr};      ///< validity_channels > 0
 
  private:
   ModelConfig config_;

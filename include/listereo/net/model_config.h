@@ -65,6 +65,10 @@ struct ModelConfig {
   /// not in the paper; docs/network.md).
   int fill_fusion_channels = 0;
   int fill_levels = 6;                      ///< the fill fusion tells distances to a return apart up to 2^fill_levels px
+  /// 0: no validity head (the paper; the confidence is the depth spread). > 0: width of a small head at the
+  /// distribution's scale that predicts, per pixel, the probability that the published depth is right,
+  /// |error| < max(1 m, 5 %) (net/validity_head.h; not in the paper; docs/network.md, "Confidence").
+  int validity_channels = 0;
 
   // --- variants and constants
   bool stereo = true;                       ///< false: LiMono (no right branch, no correlation)

@@ -19,6 +19,8 @@ struct Batch {
   torch::Tensor sparse_inverted;   ///< [B, 1, H, W] D_max - d where the LiDAR input has a return, else 0
   torch::Tensor depth_target;      ///< [B, 1, H, W] [m] in (0, D_max], 0 = none: L_depth's target
   torch::Tensor focal_baseline;    ///< [B] f*B [px*m]
+  /// [B, 1, H, W] 1 where the target says there is no surface (sky: +Inf in a sample's ground truth), else 0
+  torch::Tensor no_surface;
   std::size_t size() const { return left.defined() ? static_cast<std::size_t>(left.size(0)) : 0; }
   /// The same batch on `device` (a no-op copy on the CPU).
   Batch to(const torch::Device& device) const;

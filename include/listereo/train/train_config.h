@@ -65,6 +65,14 @@ struct TrainConfig {
   std::string fusion_depth_loss = "l1";
   /// The fill fusion's weights stay as loaded (no gradient, no Adam step): the network below it still learns.
   bool freeze_fill_fusion = false;
+  /// The validity head (a model with validity_channels > 0; net/validity_loss.h): its loss's weight in the
+  /// objective, where a batch has targets (0: the head is not trained), and how many surface pixels one
+  /// no-surface (sky) pixel counts as (1: a plain mean, which keeps the probability calibrated).
+  double validity_weight = 1.0;
+  double validity_sky_weight = 1.0;
+  /// Only the validity head learns: every other weight and BatchNorm statistic stays as loaded (the network
+  /// runs in eval mode), so a head can be fitted to a trained model (init_weights) in minutes.
+  bool train_only_validity = false;
   /// Returns withheld from input and loss alike with core's holdOutSparse (the listereo_eval protocol),
   /// so a model can be fine-tuned on the frames it is later scored on without seeing the scored pixels.
   double held_out_fraction = 0;           ///< 0 = none; listereo_eval withholds 0.2

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,7 @@ struct StepRecord {
   double total = 0, depth = 0, photometric = 0, smooth = 0;  ///< mean over the ranks' batches
   double samples_per_s = 0;  ///< all ranks together
   double elapsed_s = 0;      ///< training time since the run began (over resumes)
+  double validity = 0;       ///< the validity head's loss (0 without a head)
 };
 
 struct ValidationRecord {
@@ -28,6 +30,9 @@ struct ValidationRecord {
   std::string protocol;  ///< ground_truth | held_out_lidar (| both, for mixed bags)
   std::size_t frames = 0;
   DepthMetrics metrics;  ///< per image, averaged over images
+  /// #34: of the no-surface (sky) pixels of the frames that mark them, the share given a finite depth below
+  /// 30 m (invented geometry a planner would brake for); NaN when no frame marks any.
+  double no_surface_below_30m = std::numeric_limits<double>::quiet_NaN();
 };
 
 class TrainingLog {

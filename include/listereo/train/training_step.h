@@ -15,6 +15,7 @@ namespace listereo::train {
 /// Loss terms of one step (means over all ranks' batches) and whether any rank asked to stop.
 struct StepLosses {
   double total = 0, depth = 0, photometric = 0, smooth = 0;
+  double validity = 0;  ///< the validity head's loss (0 without a head)
   bool stop = false;
 };
 
@@ -25,6 +26,7 @@ class TrainingStep {
  public:
   /// Adam over all parameters of `model` with the configuration's betas, eps and weight decay.
   /// `parallel` must outlive this object.
+  /// @throws std::invalid_argument for train_only_validity on a model without a validity head
   TrainingStep(net::LiStereoNet model, const TrainConfig& config, DataParallel& parallel);
 
   /// Zeroes the gradients, runs forward and backward on `batch` (already on the model's device)
@@ -50,6 +52,8 @@ class TrainingStep {
   torch::optim::Adam optimizer_;
   bool channels_last_ = true;
   bool mixed_precision_ = false;
+  double validity_weight_ = 0, validity_sky_weight_ = 1;  ///< TrainConfig's; weight 0 without a head
+  bool only_validity_ = false;                            ///< TrainConfig::train_only_validity
 };
 
 }  // namespace listereo::train

@@ -20,7 +20,9 @@ struct ValidationOptions {
   int threads = 0;
 };
 
-/// Scores `model` (and the baselines) on `samples`; the model is left in train mode.
+/// Scores `model` (and the baselines) on `samples`; the model is left in train mode. Where a sample's ground
+/// truth marks no surface (+Inf, sky), each record also holds the share of those pixels given a depth below
+/// 30 m (ValidationRecord::no_surface_below_30m, #34).
 /// @return one record per method ("listereo" first), step and epoch left 0 for the caller
 /// @throws std::invalid_argument for an unknown baseline, std::runtime_error from inference
 std::vector<ValidationRecord> validate(net::LiStereoNet& model, const data::SampleSet& samples,

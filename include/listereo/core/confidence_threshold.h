@@ -1,0 +1,22 @@
+#pragma once
+/// @file The node's `min_confidence` (#34): a pixel whose published confidence is below it gets no depth
+/// (NaN, REP 118's "unknown"), so no disparity and no point either. listereo_eval's `listereo` method applies
+/// the same function, so its figures are the node's.
+
+#include <cstddef>
+
+#include <opencv2/core.hpp>
+
+namespace listereo {
+
+/// CV_8UC1, 255 where `confidence` (CV_32FC1) is below `min_confidence` (NaN confidence counts as below);
+/// all 0 for min_confidence <= 0 (off).
+cv::Mat belowConfidence(const cv::Mat& confidence, double min_confidence);
+
+/// Sets `depth` (and `disparity`, when given) to NaN where belowConfidence(); the confidence stays as it is.
+/// @return the number of pixels blanked
+/// @throws std::invalid_argument when the maps are not CV_32FC1 of the confidence's size
+std::size_t blankBelowConfidence(const cv::Mat& confidence, double min_confidence, cv::Mat& depth,
+                                 cv::Mat* disparity = nullptr);
+
+}  // namespace listereo
