@@ -26,6 +26,8 @@ lidar_skip: false             # true: the LiDAR branch's 1/4 features join the d
 fill_fusion_channels: 16      # a full-resolution choice, per pixel, between the network's disparity, the nearest fill
                               # and IP-Basic (not in the paper; docs/network.md "Fill fusion"); 0: the paper's output
 fill_levels: 6                # the fill fusion tells distances to a return apart up to 64 px
+validity_channels: 0          # > 0: a head predicting P(|error| < max(1 m, 5 %)) as the confidence (not in the
+                              # paper; docs/network.md "Confidence"); 0: the depth spread, as the shipped model
 stereo: true
 lidar_conv: regular
 d_max: 100.0

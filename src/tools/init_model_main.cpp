@@ -4,6 +4,7 @@
 // tensors that the config shares with a trained checkpoint (same name and shape) are taken from it:
 // a trained network with an added stage (e.g. fill_fusion_channels) to fine-tune.
 //   listereo_init_model --config config/model_lite.yaml --out lite_init.pt [--seed 1] [--from trained.pt]
+//                       [--validity-channels 8]   (a validity head grafted onto the trained model)
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -19,12 +20,16 @@ int main(int argc, char** argv) {
   listereo::ignoreWriteSignals();  // a write past a file-size limit or to a closed pipe is an error, not a death
   std::string config_path, out, from;
   long long seed = 1;
+  int validity_channels = -1;  // -1: as the config says
   listereo::CommandLine cl("listereo_init_model", "--config MODEL.yaml --out CHECKPOINT.pt [--seed N] [--from TRAINED.pt]",
                            "Writes an untrained checkpoint (the network's own initialisation) for a model config.");
   cl.option("--config", config_path, "MODEL.yaml", "the model config (config/model_lite.yaml, config/model_paper.yaml)");
   cl.option("--out", out, "CHECKPOINT.pt", "the checkpoint to write");
   cl.option("--seed", seed, "N", "initialisation seed");
   cl.option("--from", from, "TRAINED.pt", "take the tensors this checkpoint shares with the config (same name and shape)");
+  cl.option("--validity-channels", validity_channels, "N",
+            "the config with a validity head of this width (docs/network.md, \"Confidence\"; 0: none);\n"
+            "with --from, a head grafted onto a trained model");
   const auto check = [&] {
     if (config_path.empty() || out.empty()) throw listereo::UsageError("give --config and --out");
   };
@@ -34,7 +39,11 @@ int main(int argc, char** argv) {
     if (!in) throw std::runtime_error("cannot read " + config_path);
     std::stringstream text;
     text << in.rdbuf();
-    const auto config = listereo::net::ModelConfig::fromYaml(text.str(), config_path);
+    auto config = listereo::net::ModelConfig::fromYaml(text.str(), config_path);
+    if (validity_channels >= 0) {
+      config.validity_channels = validity_channels;
+      config.validate();
+    }
     torch::manual_seed(seed);
     listereo::net::LiStereoNet model(config);
     listereo::net::CheckpointMetadata meta;

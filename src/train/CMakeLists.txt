@@ -27,7 +27,7 @@ listereo_layer_library(listereo_train_bags bag_samples.cpp)
 target_link_libraries(listereo_train_bags PUBLIC listereo_data PRIVATE listereo_rosio)
 
 if(CATKIN_ENABLE_TESTING)
-  foreach(t config log batch trainer distributed adaptation online_adapter)
+  foreach(t config log batch trainer distributed adaptation online_adapter validity)
     catkin_add_gtest(test_train_${t} ${PROJECT_SOURCE_DIR}/test/train/test_train_${t}.cpp)
     target_link_libraries(test_train_${t} listereo_train gtest_main)
     target_compile_definitions(test_train_${t} PRIVATE LISTEREO_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")

@@ -95,6 +95,8 @@ TrainConfig adaptationConfig(TrainConfig base) {
   base.gt_topic.clear();
   base.self_supervised_bags.clear();
   base.augmentation = data::Augmentation{};
+  // A validity head stays as fitted: its label needs dense ground truth, and at the returns alone it would learn "right".
+  base.validity_weight = 0;
   base.world_size = 1;
   base.rank = 0;
   return base;

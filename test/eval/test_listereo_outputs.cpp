@@ -3,6 +3,7 @@
 // network's own depth before the fill fusion, with the stage's weights).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -121,4 +122,44 @@ TEST(LiStereoOutputs, WithoutTheStageTheNetworksOutputIsTheFusedOne) {
   EXPECT_TRUE(method->candidateWeights().maps.empty());
   EXPECT_NE(method->description().find("the same as its fused output"), std::string::npos) << method->description();
   std::filesystem::remove(path);
+}
+
+TEST(LiStereoOutputs, MinConfidenceBlanksExactlyThePixelsBelowItAsTheNode) {
+  // The published output with the node's min_confidence at the crop's median confidence: NaN exactly where the
+  // confidence (reported as it is) is below it, the same depth bits everywhere else.
+  std::unique_ptr<DepthMethod> plain_method;
+  const cv::Mat plain = run(kModel, LiStereoOutput::Published, &plain_method);
+  const cv::Mat confidence = plain_method->confidence().clone();
+  ASSERT_EQ(confidence.size(), plain.size());
+  std::vector<float> values(confidence.begin<float>(), confidence.end<float>());
+  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+  const float t = values[values.size() / 2];
+  LiStereoMethodOptions o;
+  o.device = "cpu";
+  o.precision = "float32";
+  o.anchoring.enabled = true;
+  o.min_confidence = t;
+  auto m = makeLiStereoMethod(kModel, o);
+  const Crop& c = crop();
+  const cv::Mat depth = m->complete({c.left, c.right, c.sparse, c.camera});
+  EXPECT_EQ(cv::norm(m->confidence(), confidence, cv::NORM_INF), 0.0) << "the confidence is reported as it is";
+  int blanked = 0;
+  for (int r = 0; r < depth.rows; ++r)
+    for (int col = 0; col < depth.cols; ++col) {
+      const float d = depth.at<float>(r, col);
+      if (confidence.at<float>(r, col) < t) {
+        ++blanked;
+        ASSERT_TRUE(std::isnan(d)) << r << "," << col;
+      } else {
+        ASSERT_EQ(d, plain.at<float>(r, col)) << r << "," << col;
+      }
+    }
+  EXPECT_GT(blanked, 0);
+  EXPECT_LT(blanked, static_cast<int>(depth.total()));
+  EXPECT_NE(m->description().find("below confidence"), std::string::npos) << m->description();
+  // The other outputs are the network's, without the node's threshold.
+  o.output = LiStereoOutput::Fused;
+  auto fused = makeLiStereoMethod(kModel, o);
+  const cv::Mat fused_depth = fused->complete({c.left, c.right, c.sparse, c.camera});
+  EXPECT_EQ(cv::countNonZero(fused_depth != fused_depth), 0);
 }

@@ -2,6 +2,8 @@
 // fault-injection report is refused naming the parameter, its value and what is allowed.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -188,4 +190,14 @@ TEST(NodeParameters, NoModelIsTheShippedOne) {
   EXPECT_NE(about(missing.errors, "model").find("~model is not set and the shipped model was not found: "
                                                 "LISTEREO_SHARE_DIR=/nonexistent"), std::string::npos)
       << about(missing.errors, "model");
+}
+
+TEST(NodeParameters, MinConfidenceIsOffByDefaultAtMostOneAndReconfigurable) {
+  EXPECT_EQ(checkNodeParameters({}, 8).values.min_confidence, 0.0);
+  EXPECT_EQ(checkNodeParameters({{"min_confidence", ParamValue::of(0.6)}}, 8).values.min_confidence, 0.6);
+  const ParameterReport r = checkNodeParameters({{"min_confidence", ParamValue::of(1.5)}}, 8);
+  ASSERT_EQ(r.errors.size(), 1u);
+  EXPECT_NE(r.errors.front().find("min_confidence"), std::string::npos) << r.errors.front();
+  const auto& keys = runtimeParameterKeys();
+  EXPECT_NE(std::find(keys.begin(), keys.end(), "min_confidence"), keys.end());
 }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "dense_depth_processor.h"
 #include "output_messages.h"
 
 using namespace listereo;
@@ -106,4 +107,59 @@ TEST(OutputMessages, SaturatedDepthBecomesNaN) {
   EXPECT_FLOAT_EQ(depth.at<float>(1, 1), 20.f);
   cv::Mat wrong(2, 2, CV_32FC1);
   EXPECT_THROW(nodelets::blankSaturatedDepth(depth, wrong, confidence, d_max), std::invalid_argument);
+}
+
+// min_confidence (#34): depth and disparity NaN exactly where the confidence is below it, so no point there; the
+// confidence itself is published as it is.
+TEST(OutputMessages, MinConfidenceBlanksExactlyThePixelsBelowIt) {
+  torch::manual_seed(5);
+  net::ModelConfig c;  // small, random weights: a confidence that varies over the image
+  c.backbone = net::Backbone::resnet18;
+  c.stem_channels = 8;
+  c.stage_channels = {8, 16};
+  c.stage_blocks = {1, 1};
+  c.feature_channels = 16;
+  c.max_displacement = 8;
+  c.transform_channels = 8;
+  c.psp_bins = {1, 2};
+  c.context_channels = 8;
+  c.fusion_channels = 16;
+  c.residual_blocks = 1;
+  c.upsampling_blocks = 1;
+  c.decoder_channels = {8};
+  c.disparity_bins = 17;
+  c.output_stride = 4;
+  net::EngineOptions o;
+  o.device = "cpu";
+  o.threads = 1;
+  nodelets::DenseDepthProcessor processor(std::make_unique<net::Engine>(net::LiStereoNet(c), o), {});
+  StereoCamera cam = camera();
+  cam.size = cv::Size(64, 48);
+  cam.cx = 32;
+  cam.cy = 24;
+  cv::Mat left(48, 64, CV_8UC3), right(48, 64, CV_8UC3), sparse = cv::Mat::zeros(48, 64, CV_32FC1);
+  cv::randu(left, 0, 255);
+  cv::randu(right, 0, 255);
+  for (int r = 24; r < 48; r += 4) sparse.row(r).setTo(12.f);
+  const cv::Mat confidence = processor.processSparse(left, right, sparse, cam).confidence.clone();
+  std::vector<float> v(confidence.begin<float>(), confidence.end<float>());
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  const float t = v[v.size() / 2];
+  processor.setMinConfidence(t);
+  const nodelets::DenseDepthResult& r = processor.processSparse(left, right, sparse, cam);
+  EXPECT_EQ(cv::norm(r.confidence, confidence, cv::NORM_INF), 0.0) << "published as it is";
+  const auto msg = nodelets::pointsMsg(r.depth, left, cam, 1, 80.0, header());
+  int below = 0;
+  for (int y = 0; y < 48; ++y)
+    for (int x = 0; x < 64; ++x) {
+      float z;
+      std::memcpy(&z, &msg.data[(y * msg.width + x) * 16 + 8], 4);
+      const bool blank = confidence.at<float>(y, x) < t;
+      below += blank;
+      ASSERT_EQ(std::isnan(r.depth.at<float>(y, x)), blank) << y << "," << x;
+      ASSERT_EQ(std::isnan(r.disparity.at<float>(y, x)), blank) << y << "," << x;
+      ASSERT_EQ(std::isnan(z), blank) << y << "," << x;
+    }
+  EXPECT_GT(below, 0);
+  EXPECT_DOUBLE_EQ(r.below_confidence_fraction, below / 3072.0);
 }

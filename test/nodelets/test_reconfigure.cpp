@@ -47,6 +47,7 @@ TEST(Reconfigure, TheCfgDeclaresTheSchemasRuntimeKeysWithItsDefaults) {
     EXPECT_EQ(p.points_decimation, defaults.points_decimation) << name;
     EXPECT_EQ(p.points_max_range, defaults.points_max_range) << name;
     EXPECT_EQ(p.mask_saturated, defaults.mask_saturated) << name;
+    EXPECT_EQ(p.min_confidence, defaults.min_confidence) << name;
     EXPECT_EQ(p.health.window, defaults.health.window) << name;
     EXPECT_EQ(p.health.min_rate, defaults.health.min_rate) << name;
     EXPECT_EQ(p.health.max_rate, defaults.health.max_rate) << name;
