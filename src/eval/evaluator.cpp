@@ -164,7 +164,7 @@ void Evaluator::addFrame(const StereoLidarFrame& frame, const StereoLidarRig& ri
       a.times_ms.push_back(ms);
       if (const cv::Mat confidence = m->confidence(); !confidence.empty()) {
         if (!a.reliability) a.reliability.emplace();
-        a.reliability->add(pred, target, confidence);
+        a.reliability->add(pred, target, confidence, no_surface);
       }
       const NoSurfaceCounts sky = noSurfaceCounts(pred, no_surface);
       const std::size_t unsupported = unsupportedPointsAhead(pred, input, rig.camera, options_.points);

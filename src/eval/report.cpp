@@ -53,13 +53,15 @@ nlohmann::json reliabilityJson(const MethodSummary& s) {
   j["tolerance"] = "|depth - target| < max(1 m, 5 % of the target)";
   for (const auto& b : s.reliability)
     j["bins"].push_back({{"confidence_min", b.lower}, {"confidence_max", b.upper}, {"pixels", b.pixels},
+                         {"no_surface_pixels", b.no_surface},
                          {"mean_confidence", b.pixels ? nlohmann::json(b.confidence_sum / b.pixels) : nlohmann::json()},
                          {"observed_within_tolerance", ratio(b.within, b.pixels)}});
   for (const auto& t : s.reliability_thresholds)
     j["thresholds"].push_back({{"min_confidence", t.threshold}, {"kept", t.kept},
                                {"kept_share", numberOrNull(t.kept_share)},
                                {"kept_within_tolerance", numberOrNull(t.within_share)},
-                               {"kept_rmse_mm", numberOrNull(t.rmse_mm)}});
+                               {"kept_rmse_mm", numberOrNull(t.rmse_mm)},
+                               {"no_surface_kept_share", numberOrNull(t.no_surface_kept_share)}});
   return j;
 }
 
@@ -163,16 +165,19 @@ void writeReliability(std::ostream& md, const Evaluator& ev, const std::vector<M
       if (s.los != los || s.reliability.empty()) continue;
       md << "\n## Confidence reliability: " << s.method << " (LoS " << los
          << ")\n\nThe scored pixels the method gave a depth, by its published confidence: the observed share whose "
-            "depth is right, |error| < max(1 m, 5 % of the target) (a calibrated confidence matches its mean), and "
-            "per threshold (the node's `min_confidence`) the share kept and their RMSE.\n\n"
-            "| confidence | pixels | mean confidence | observed right [%] |\n|---|---|---|---|\n";
+            "depth is right, |error| < max(1 m, 5 % of the target) (a calibrated confidence matches its mean; "
+            "no-surface pixels given a depth count as wrong), and per threshold (the node's `min_confidence`) the "
+            "share kept, the RMSE of the kept surface pixels and the share of the no-surface pixels kept.\n\n"
+            "| confidence | pixels | of them no surface | mean confidence | observed right [%] |\n|---|---|---|---|---|\n";
       for (const auto& b : s.reliability)
-        md << "| " << fixed(b.lower, 1) << "–" << fixed(b.upper, 1) << " | " << b.pixels << " | "
+        md << "| " << fixed(b.lower, 1) << "–" << fixed(b.upper, 1) << " | " << b.pixels << " | " << b.no_surface << " | "
            << (b.pixels ? fixed(b.confidence_sum / b.pixels, 3) : "–") << " | " << percent(b.within, b.pixels) << " |\n";
-      md << "\n| min_confidence | kept [%] | kept right [%] | kept RMSE [mm] |\n|---|---|---|---|\n";
+      md << "\n| min_confidence | kept [%] | kept right [%] | kept RMSE [mm] | no surface kept [%] |\n"
+            "|---|---|---|---|---|\n";
       for (const auto& t : s.reliability_thresholds)
         md << "| " << fixed(t.threshold, 1) << " | " << fixedOrDash(100 * t.kept_share, 1) << " | "
-           << fixedOrDash(100 * t.within_share, 1) << " | " << fixedOrDash(t.rmse_mm, 1) << " |\n";
+           << fixedOrDash(100 * t.within_share, 1) << " | " << fixedOrDash(t.rmse_mm, 1) << " | "
+           << fixedOrDash(100 * t.no_surface_kept_share, 1) << " |\n";
     }
 }
 

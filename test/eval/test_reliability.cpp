@@ -56,3 +56,28 @@ TEST(Reliability, FivePercentBeyondTwentyMetres) {
   EXPECT_EQ(acc.bins()[1].pixels, 2u);  // 0.5 is the second bin's lower edge
   EXPECT_EQ(acc.bins()[1].within, 1u);
 }
+
+TEST(Reliability, NoSurfaceGivenADepthIsWrongAndHasNoErrorToSquare) {
+  // Two right surface pixels at 0.95, two sky pixels given 12 m at 0.95 and 0.05, a sky pixel without depth.
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  cv::Mat depth = (cv::Mat_<float>(1, 5) << 10.f, 20.f, 12.f, 12.f, nan);
+  cv::Mat target = (cv::Mat_<float>(1, 5) << 10.f, 20.f, 0.f, 0.f, 0.f);
+  cv::Mat confidence = (cv::Mat_<float>(1, 5) << 0.95f, 0.95f, 0.95f, 0.05f, 0.95f);
+  cv::Mat sky = (cv::Mat_<uchar>(1, 5) << 0, 0, 255, 255, 255);
+  ReliabilityAccumulator acc(10);
+  acc.add(depth, target, confidence, sky);
+  EXPECT_EQ(acc.pixels(), 4u);
+  EXPECT_EQ(acc.bins()[9].pixels, 3u);
+  EXPECT_EQ(acc.bins()[9].no_surface, 1u);
+  EXPECT_EQ(acc.bins()[9].within, 2u);
+  const auto rows = acc.thresholds();
+  EXPECT_DOUBLE_EQ(rows[9].rmse_mm, 0.0);  // the sky adds no error, only a wrong pixel
+  EXPECT_NEAR(rows[9].within_share, 2.0 / 3, 1e-12);
+  EXPECT_DOUBLE_EQ(rows[9].no_surface_kept_share, 0.5);
+  EXPECT_DOUBLE_EQ(rows[0].no_surface_kept_share, 1.0);
+  // Without the mask the sky pixels are not scored at all.
+  ReliabilityAccumulator plain(10);
+  plain.add(depth, target, confidence);
+  EXPECT_EQ(plain.pixels(), 2u);
+  EXPECT_TRUE(std::isnan(plain.thresholds()[0].no_surface_kept_share));
+}
