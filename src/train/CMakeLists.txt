@@ -27,7 +27,7 @@ listereo_layer_library(listereo_train_bags bag_samples.cpp)
 target_link_libraries(listereo_train_bags PUBLIC listereo_data PRIVATE listereo_rosio)
 
 if(CATKIN_ENABLE_TESTING)
-  foreach(t config log batch trainer distributed adaptation online_adapter validity)
+  foreach(t config log batch trainer distributed adaptation online_adapter)
     catkin_add_gtest(test_train_${t} ${PROJECT_SOURCE_DIR}/test/train/test_train_${t}.cpp)
     target_link_libraries(test_train_${t} listereo_train gtest_main)
     target_compile_definitions(test_train_${t} PRIVATE LISTEREO_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
@@ -44,4 +44,7 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_train_tool PRIVATE LISTEREO_TRAIN_TOOL="$<TARGET_FILE:listereo_train_tool>"
     LISTEREO_ADAPT_TOOL="$<TARGET_FILE:listereo_adapt>")
   add_dependencies(test_train_tool listereo_train_tool listereo_adapt)
+
+  catkin_add_gtest(test_train_validity ${PROJECT_SOURCE_DIR}/test/train/test_train_validity.cpp)  # the validity head
+  target_link_libraries(test_train_validity listereo_train gtest_main)
 endif()
