@@ -29,7 +29,7 @@ int main(int argc, char** argv) {
   cl.option("--from", from, "TRAINED.pt", "take the tensors this checkpoint shares with the config (same name and shape)");
   cl.option("--validity-channels", validity_channels, "N",
             "the config with a validity head of this width (docs/network.md, \"Confidence\"; 0: none);\n"
-            "with --from, a head grafted onto a trained model");
+            "with --from, a head grafted onto a trained model; -1: as the config says");
   const auto check = [&] {
     if (config_path.empty() || out.empty()) throw listereo::UsageError("give --config and --out");
   };
