@@ -46,4 +46,7 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_train_tool PRIVATE LISTEREO_TRAIN_TOOL="$<TARGET_FILE:listereo_train_tool>"
     LISTEREO_ADAPT_TOOL="$<TARGET_FILE:listereo_adapt>")
   add_dependencies(test_train_tool listereo_train_tool listereo_adapt)
+
+  catkin_add_gtest(test_train_validity ${PROJECT_SOURCE_DIR}/test/train/test_train_validity.cpp)  # the validity head
+  target_link_libraries(test_train_validity listereo_train gtest_main)
 endif()
