@@ -99,6 +99,7 @@ std::unique_ptr<DepthMethod> makeLiStereoMethod(const std::string& checkpoint, c
   o.device = options.device;
   o.threads = options.threads;
   o.precision = options.precision;
+  o.network_stages = options.output == LiStereoOutput::Network;
   return std::make_unique<LiStereoMethod>(checkpoint, o, options);
 }
 

@@ -40,6 +40,7 @@ Engine::Engine(LiStereoNet model, const EngineOptions& options) : model_(std::mo
 void Engine::setUp(const EngineOptions& options) {
   if (options.threads < 0) throw std::invalid_argument("Engine: threads must be >= 0 (0 = all cores)");
   anchoring_ = options.anchoring;
+  network_stages_ = options.network_stages;
   device_ = resolveDevice(options.device);
   threads_ = options.threads > 0 ? options.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   torch::set_num_threads(threads_);
@@ -118,8 +119,8 @@ void Engine::infer(const cv::Mat& left, const cv::Mat& right, const cv::Mat& spa
   tensorToMat(net.depth, out.depth);
   tensorToMat(net.disparity, out.disparity);
   tensorToMat(confidence, out.confidence);
-  out.fill_weights.resize(net.fill_weights.defined() ? net.fill_weights.size(1) : 0);
-  if (net.depth_network.defined()) tensorToMat(net.depth_network, out.depth_network);
+  out.fill_weights.resize(network_stages_ && net.fill_weights.defined() ? net.fill_weights.size(1) : 0);
+  if (network_stages_ && net.depth_network.defined()) tensorToMat(net.depth_network, out.depth_network);
   else out.depth_network.release();
   for (std::size_t k = 0; k < out.fill_weights.size(); ++k)
     tensorToMat(net.fill_weights.narrow(1, static_cast<int64_t>(k), 1), out.fill_weights[k]);

@@ -28,6 +28,7 @@ EngineOptions referenceOptions() {
   o.precision = "float32";
   o.channels_last = false;
   o.anchoring.enabled = false;
+  o.network_stages = true;  // depth_network too, compared below
   return o;
 }
 
@@ -104,6 +105,7 @@ TEST(ValidityHead, GraftedOntoTheShippedModelItKeepsEveryDepthBitAndStartsAtOneH
   const EngineOutput with = b.infer(f.left, f.right, f.sparse, f.camera);
   EXPECT_TRUE(sameBits(without.depth, with.depth));
   EXPECT_TRUE(sameBits(without.disparity, with.disparity));
+  ASSERT_FALSE(without.depth_network.empty());
   EXPECT_TRUE(sameBits(without.depth_network, with.depth_network));
   // The confidence is now the head's probability: 1/2 until it is fitted.
   double lo = 0, hi = 0;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "../common/tiny_model.h"
 #include "dense_depth_processor.h"
 #include "output_messages.h"
 
@@ -113,22 +114,7 @@ TEST(OutputMessages, SaturatedDepthBecomesNaN) {
 // confidence itself is published as it is.
 TEST(OutputMessages, MinConfidenceBlanksExactlyThePixelsBelowIt) {
   torch::manual_seed(5);
-  net::ModelConfig c;  // small, random weights: a confidence that varies over the image
-  c.backbone = net::Backbone::resnet18;
-  c.stem_channels = 8;
-  c.stage_channels = {8, 16};
-  c.stage_blocks = {1, 1};
-  c.feature_channels = 16;
-  c.max_displacement = 8;
-  c.transform_channels = 8;
-  c.psp_bins = {1, 2};
-  c.context_channels = 8;
-  c.fusion_channels = 16;
-  c.residual_blocks = 1;
-  c.upsampling_blocks = 1;
-  c.decoder_channels = {8};
-  c.disparity_bins = 17;
-  c.output_stride = 4;
+  const net::ModelConfig c = test::tinyModel();  // small, random weights: a confidence that varies over the image
   net::EngineOptions o;
   o.device = "cpu";
   o.threads = 1;

@@ -33,6 +33,9 @@ struct EngineOptions {
   /// Runs on a DoubleBufferedModel, so that publish() can replace the weights between frames while
   /// another thread infers (online adaptation). false = one copy, as before: the same output bits.
   bool double_buffered = false;
+  /// Also returns EngineOutput::depth_network and fill_weights (the evaluator's listereo_net); off in the
+  /// node, which publishes neither: four full-size copies per frame it does not need.
+  bool network_stages = false;
 };
 
 /// Wall time [ms] of each stage of Engine::infer, in the order they run; each is read after the
@@ -52,8 +55,9 @@ struct EngineOutput {
   /// With a validity head (validity_channels > 0): its probability that |depth error| < max(1 m, 5 % of the
   /// depth), in (0, 1). Without: (0, 1] depthSpreadConfidence, upsampled to the input like the disparity.
   cv::Mat confidence;
-  /// A model with the fill fusion stage: the network's own depth [m] before it, not anchored, and the
-  /// weight per pixel the stage gives each candidate (fillFusionCandidates() order). Empty without the stage.
+  /// With EngineOptions::network_stages and a model with the fill fusion stage: the network's own depth [m]
+  /// before it, not anchored, and the weight per pixel the stage gives each candidate (fillFusionCandidates()
+  /// order). Empty otherwise.
   cv::Mat depth_network;
   std::vector<cv::Mat> fill_weights;
   EngineTimings timings;
@@ -118,6 +122,7 @@ class Engine {
   torch::Device device_ = torch::kCPU;
   int threads_ = 1;
   LidarAnchoringOptions anchoring_;
+  bool network_stages_ = false;  // EngineOptions::network_stages
   InferenceLayout layout_;
   // Per-frame buffers, kept while the image size stays the same.
   cv::Mat left_scratch_, right_scratch_;
