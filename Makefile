@@ -29,7 +29,7 @@ demo: build
 	scripts/demo.sh $(OUT)
 
 # Benchmarks (docs/BENCHMARKS.md): every listereo_bench case, then the nodelet against
-# stereo_image_proc; `make screenshot` renders docs/rviz_replay.png headless.
+# stereo_image_proc; `make screenshot` renders docs/rviz_replay.png and docs/rviz_side.png headless.
 bench: build
 	scripts/install_deps.sh --bench
 	source .ws/devel/setup.bash && rosrun listereo listereo_bench
@@ -43,6 +43,7 @@ bench-node: build
 screenshot: build
 	scripts/install_deps.sh --bench
 	scripts/rviz_screenshot.sh
+	scripts/rviz_screenshot.sh "" docs/rviz_side.png side
 
 # The beta 0.5 vs beta 0 ablation (docs/experiments.md, "Training ablations"): two 60-minute
 # self-supervised runs of the lite network without its fill fusion, side by side, scored on held-out

@@ -13,6 +13,7 @@
   <arg name="params" default="$(find listereo)/config/listereo.yaml" />
   <arg name="device" default="" doc="cpu, cuda or auto; empty: the params file's (auto)" />
   <arg name="rviz" default="false" />
+  <arg name="rviz_view" default="chase" doc="rviz's camera: chase (behind and above) or side (from the left, level with the lens)" />
   <arg name="lidar_input" default="cloud" doc="cloud, or sparse_depth for bags with projected depth only" />
   <arg name="loop" default="false" doc="play forever (no monitor: the launch runs until Ctrl-C)" />
   <arg name="approximate_sync" default="false" doc="false: ExactTime, for bags whose topics share one stamp per
@@ -100,6 +101,7 @@
     <arg name="fixed_frame" value="$(arg fixed_frame)" />
     <arg name="left_image" value="$(arg left_image_topic)" />
     <arg name="velodyne_points" value="$(arg velodyne_topic)" />
+    <arg name="view" value="$(arg rviz_view)" />
     <arg name="required" value="$(eval str(monitor).lower() not in ('true', '1'))" />  <!-- closing rviz ends the replay -->
   </include>
 </launch>
