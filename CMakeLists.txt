@@ -36,7 +36,7 @@ catkin_package(
 # Where the bundled fixtures live (tests, bench, demo); tools take --data to override.
 set(LISTEREO_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/test/fixtures")
 
-# One folder per layer (README, "Layout"), each with its library and tests, in dependency order:
+# One folder per layer (docs/development.md, "Layout"), each with its library and tests, in dependency order:
 # a layer links only the layers before it. The executables (thin main()s and listereo_bench,
 # which holds every layer's benchmarks) come last, in src/tools, so each may link any layer.
 include(cmake/listereo_layer.cmake)  # listereo_layer_library

@@ -1,4 +1,4 @@
-# listereo: the README's two commands are `make demo` ("Quick start") and `make test` ("Development").
+# listereo: `make demo` (the README's "Quick start") and `make test` (docs/development.md, "Tests and CI").
 # Every target installs missing Debian packages first (scripts/install_deps.sh) and builds
 # in the catkin workspace .ws/ (scripts/build.sh).
 SHELL := /bin/bash

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The evaluation tables of README, docs/BENCHMARKS.md and models/MODEL.md, reproducible: the bundled
+# The evaluation tables of docs/BENCHMARKS.md and models/MODEL.md, reproducible: the bundled
 # real KITTI frames and held-out synthetic streets, every hold-out protocol of listereo_eval
 # (core/holdout.h), nearest fill, IP-Basic, SGBM (two configurations), the two classical fusions of SGBM-HH and
 # IP-Basic, and a LiStereo checkpoint (as the node publishes it, its fused output without anchoring, and the

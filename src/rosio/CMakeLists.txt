@@ -1,4 +1,4 @@
-# listereo_rosio: the only library that includes ROS headers (the layering of README "Layout"): message
+# listereo_rosio: the only library that includes ROS headers (the layering of docs/development.md, "Layout"): message
 # conversions (and the depth_gt message's no-surface mask), the kitti2bag-layout bag writer, the bag reader with its message_filters sync,
 # and the KITTI importer behind the kitti_to_bag tool.
 listereo_layer_library(listereo_rosio

@@ -215,7 +215,7 @@ TEST(CorrelationLayer, FeaturesContiguousInBothLayoutsDoNotRecurse) {
 }
 
 // The ops between the convolutions of the forward keep NHWC inputs NHWC (else each convolution after
-// them would reorder its input back): what README's "Performance: layout, precision, threads" states.
+// them would reorder its input back): what docs/development.md, "Performance: layout, precision, threads" states.
 TEST(ChannelsLast, EveryOpBetweenTheConvolutionsKeepsIt) {
   namespace F = torch::nn::functional;
   const auto cl = torch::MemoryFormat::ChannelsLast;
