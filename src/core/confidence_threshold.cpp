@@ -13,16 +13,22 @@ cv::Mat belowConfidence(const cv::Mat& confidence, double min_confidence) {
   return ~at_least;
 }
 
-std::size_t blankBelowConfidence(const cv::Mat& confidence, double min_confidence, cv::Mat& depth, cv::Mat* disparity) {
-  const auto check = [&](const cv::Mat& m, const char* what) {
-    if (m.type() != CV_32FC1 || m.size() != confidence.size())
-      throw std::invalid_argument(std::string("blankBelowConfidence: the ") + what +
-                                  " must be CV_32FC1 of the confidence's size");
+std::size_t blankBelowConfidence(const cv::Mat& confidence, double min_confidence, cv::Mat& depth, cv::Mat* disparity,
+                                 const RegionThreshold& stricter) {
+  const auto check = [&](const cv::Mat& m, const char* what, int type) {
+    if (m.type() != type || m.size() != confidence.size())
+      throw std::invalid_argument(std::string("blankBelowConfidence: the ") + what + " must be " +
+                                  (type == CV_8UC1 ? "CV_8UC1" : "CV_32FC1") + " of the confidence's size");
   };
-  check(depth, "depth");
-  if (disparity) check(*disparity, "disparity");
-  if (!(min_confidence > 0)) return 0;
-  const cv::Mat below = belowConfidence(confidence, min_confidence);
+  check(depth, "depth", CV_32FC1);
+  if (disparity) check(*disparity, "disparity", CV_32FC1);
+  if (!stricter.region.empty()) check(stricter.region, "region", CV_8UC1);
+  cv::Mat below = belowConfidence(confidence, min_confidence);
+  if (!stricter.region.empty() && stricter.min_confidence > min_confidence) {
+    cv::Mat inside = belowConfidence(confidence, stricter.min_confidence);
+    inside.setTo(0, stricter.region == 0);
+    below |= inside;
+  }
   const float nan = std::numeric_limits<float>::quiet_NaN();
   depth.setTo(nan, below);
   if (disparity) disparity->setTo(nan, below);

@@ -35,6 +35,9 @@ std::vector<std::string> PipelineOptions::problems() const {
     out.push_back("max_interval = " + number(sync.max_interval) + " [s]: must be >= 0 (0 = unbounded)");
   if (mask_above_scan.margin < 0)
     out.push_back("mask_above_scan_margin = " + std::to_string(mask_above_scan.margin) + " [px]: must be >= 0");
+  if (!(mask_above_scan.min_confidence >= 0 && mask_above_scan.min_confidence <= 1))
+    out.push_back("mask_above_scan_min_confidence = " + number(mask_above_scan.min_confidence) +
+                  ": must be 0 to 1 (a probability; 0 = off)");
   return out;
 }
 

@@ -17,7 +17,14 @@ class LiStereoMethod : public DepthMethod {
         checkpoint_(checkpoint),
         output_(options.output),
         mask_(options.mask),
-        min_confidence_(options.output == LiStereoOutput::Published ? options.min_confidence : 0) {
+        // As the node: only a validity head's confidence is thresholded, and only in the published output.
+        min_confidence_(options.output == LiStereoOutput::Published && engine_.config().validity_channels > 0
+                            ? options.min_confidence
+                            : 0),
+        above_min_confidence_(options.output == LiStereoOutput::Published && engine_.config().validity_channels > 0 &&
+                                      !options.mask.enabled
+                                  ? options.mask.min_confidence
+                                  : 0) {
     name_ = outputName(output_, engine_.config().stereo) + ":" + std::filesystem::path(checkpoint).stem().string();
   }
   std::string name() const override { return name_; }
@@ -31,6 +38,9 @@ class LiStereoMethod : public DepthMethod {
            engine_.device().str() + ", " + what() + (mask_.enabled ? ", no depth above the scan (as the node)" : "") +
            (min_confidence_ > 0 ? ", no depth below confidence " + std::to_string(min_confidence_) + " (as the node)"
                                 : "") +
+           (above_min_confidence_ > 0
+                ? ", above the scan none below " + std::to_string(above_min_confidence_) + " (as the node)"
+                : "") +
            (cfg.validity_channels > 0 ? "; confidence: its validity head" : "; confidence: the depth spread");
   }
   cv::Mat complete(const MethodInput& in) override {
@@ -45,7 +55,12 @@ class LiStereoMethod : public DepthMethod {
     }
     depth.setTo(std::numeric_limits<float>::quiet_NaN(), aboveScanMask(in.sparse, mask_));
     confidence_ = output_ == LiStereoOutput::Network ? cv::Mat() : out_.confidence.clone();
-    if (min_confidence_ > 0) blankBelowConfidence(out_.confidence, min_confidence_, depth);
+    RegionThreshold stricter;
+    if (above_min_confidence_ > 0) {
+      stricter.region = aboveScanMask(in.sparse, aboveScanRegion(mask_));
+      stricter.min_confidence = above_min_confidence_;
+    }
+    blankBelowConfidence(out_.confidence, min_confidence_, depth, nullptr, stricter);
     return depth;
   }
   CandidateWeights candidateWeights() const override { return weights_; }
@@ -75,7 +90,7 @@ class LiStereoMethod : public DepthMethod {
   std::string checkpoint_, name_;
   LiStereoOutput output_;
   AboveScanMaskOptions mask_;
-  double min_confidence_;
+  double min_confidence_, above_min_confidence_;
   CandidateWeights weights_;
   cv::Mat confidence_;
 };

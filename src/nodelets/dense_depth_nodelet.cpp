@@ -267,6 +267,9 @@ void DenseDepthNodelet::onInit() {
   health_ = std::make_unique<nodelets::PipelineHealth>(param.health);
   processor_->setMaskSaturated(param.mask_saturated);  // before the worker starts
   processor_->setMinConfidence(param.min_confidence);
+  if (!processor_->confidenceIsProbability() && (param.min_confidence > 0 || param.pipeline.mask_above_scan.min_confidence > 0))
+    NODELET_WARN("~min_confidence and ~mask_above_scan_min_confidence are off: %s has no validity head (its confidence "
+                 "is the depth spread, which ranks pixels but states no probability)", param.model.c_str());
   depth_stamp_ = std::make_unique<diagnostic_updater::TimeStampStatus>(diagnostic_updater::TimeStampStatusParam(-1, 5));
   diagnostics_->add(*depth_stamp_);
   // Wall timer and force_update: under /clock, ROS timers and Updater::update() stop with the bag.

@@ -82,9 +82,18 @@ void DenseDepthProcessor::infer(const cv::Mat& left, const cv::Mat& right, const
   result_.saturated_fraction =
       mask_saturated_ ? blankSaturatedDepth(result_.depth, result_.disparity, result_.confidence, d_max)
                       : cv::countNonZero(saturatedDepthMask(result_.depth, d_max)) / static_cast<double>(result_.depth.total());
-  result_.below_confidence_fraction =
-      static_cast<double>(blankBelowConfidence(result_.confidence, min_confidence_, result_.depth, &result_.disparity)) /
-      static_cast<double>(result_.depth.total());
+  // Only a validity head's confidence is a probability to threshold; the depth spread ranks pixels, no more.
+  std::size_t below_confidence = 0;
+  if (confidenceIsProbability()) {
+    RegionThreshold stricter;
+    if (!above_scan_.enabled && above_scan_.min_confidence > 0) {
+      stricter.region = aboveScanMask(result_.sparse, aboveScanRegion(above_scan_));
+      stricter.min_confidence = above_scan_.min_confidence;
+    }
+    below_confidence = blankBelowConfidence(result_.confidence, min_confidence_, result_.depth, &result_.disparity,
+                                            stricter);
+  }
+  result_.below_confidence_fraction = static_cast<double>(below_confidence) / static_cast<double>(result_.depth.total());
   result_.timings.mask_ms = msSince(t_mask);
 }
 

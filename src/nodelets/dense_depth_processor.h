@@ -57,8 +57,11 @@ class DenseDepthProcessor {
   /// evaluation counts a NaN as a miss, and d_max is close for most saturated pixels (README, "Depth range").
   void setMaskSaturated(bool mask) { mask_saturated_ = mask; }
   /// NaN depth and disparity where the confidence is below `min_confidence` (core/confidence_threshold.h); the
-  /// confidence stays published as it is. 0 = off.
+  /// confidence stays published as it is. 0 = off; off as well for a model without a validity head.
   void setMinConfidence(double min_confidence) { min_confidence_ = min_confidence; }
+  /// Whether the model's confidence is a probability (a validity head): only then do min_confidence and
+  /// mask_above_scan_min_confidence apply; the depth spread of a model without one is never thresholded.
+  bool confidenceIsProbability() const { return engine_->config().validity_channels > 0; }
   /// From the next frame on: the projection ranges, the LiDAR anchoring and the mask above the scan
   /// (the node's run-time parameters); the sync part is the synchronizer's, fixed at start-up.
   void setPipeline(const PipelineOptions& pipeline);

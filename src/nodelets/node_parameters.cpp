@@ -213,7 +213,7 @@ ParameterReport checkNodeParameters(const ParamValues& given, unsigned cores) {
 
 const std::vector<std::string>& runtimeParameterKeys() {
   static const std::vector<std::string> keys = {
-      "lidar_anchoring",     "mask_above_scan",     "mask_above_scan_margin",     "mask_saturated", "min_confidence",
+      "lidar_anchoring",     "mask_above_scan",     "mask_above_scan_margin",     "mask_above_scan_min_confidence", "mask_saturated", "min_confidence",
       "points_decimation",   "points_max_range",    "min_range",                  "max_range",
       "min_depth",           "diagnostic_window",   "diagnostic_min_rate",        "diagnostic_max_rate",
       "diagnostic_warn_drop_ratio", "diagnostic_error_drop_ratio", "diagnostic_warn_latency",

@@ -13,10 +13,18 @@ namespace listereo {
 /// all 0 for min_confidence <= 0 (off).
 cv::Mat belowConfidence(const cv::Mat& confidence, double min_confidence);
 
-/// Sets `depth` (and `disparity`, when given) to NaN where belowConfidence(); the confidence stays as it is.
+/// A stricter threshold within a region: above the LiDAR's top ring only the stereo constrains the network
+/// (AboveScanMaskOptions::min_confidence).
+struct RegionThreshold {
+  cv::Mat region;             ///< CV_8UC1 of the confidence's size, non-zero inside; empty = none
+  double min_confidence = 0;  ///< applies inside `region` where larger than the threshold everywhere
+};
+
+/// Sets `depth` (and `disparity`, when given) to NaN where belowConfidence(), and inside `stricter.region` where
+/// the confidence is below `stricter.min_confidence`; the confidence stays as it is.
 /// @return the number of pixels blanked
-/// @throws std::invalid_argument when the maps are not CV_32FC1 of the confidence's size
+/// @throws std::invalid_argument when the maps are not CV_32FC1 (the region CV_8UC1) of the confidence's size
 std::size_t blankBelowConfidence(const cv::Mat& confidence, double min_confidence, cv::Mat& depth,
-                                 cv::Mat* disparity = nullptr);
+                                 cv::Mat* disparity = nullptr, const RegionThreshold& stricter = {});
 
 }  // namespace listereo

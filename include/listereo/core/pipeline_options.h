@@ -64,6 +64,8 @@ void forEachPipelineKey(Options& o, Visitor&& v) {
   v("lidar_anchoring", o.anchoring.enabled, "correct the network's depth towards the LiDAR returns");
   v("mask_above_scan", o.mask_above_scan.enabled, "no depth above the LiDAR's top ring");
   v("mask_above_scan_margin", o.mask_above_scan.margin, "[px] rows kept above the highest return");
+  v("mask_above_scan_min_confidence", o.mask_above_scan.min_confidence,
+    "with a validity head: no depth above the top ring where the confidence is below this (0 = off)");
 }
 
 /// Reads a YAML file of pipeline keys (config/pipeline.yaml). Absent keys keep their defaults;

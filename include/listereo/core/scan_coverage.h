@@ -22,7 +22,17 @@ struct AboveScanMaskOptions {
   bool enabled = true;
   int margin = 2;    ///< [px] rows kept above the top of the scan beyond half a ring spacing
   int window = 64;   ///< [px] half-width of the column window whose highest return bounds a column
+  /// With `enabled` false and a model whose confidence is a probability (a validity head): above the scan, no
+  /// depth where the confidence is below this. Only the stereo constrains those pixels, so they need more
+  /// evidence than the node's min_confidence asks below the top ring (core/confidence_threshold.h). 0 = off.
+  double min_confidence = 0;
 };
+
+/// A copy of `o` that is enabled: the region above the scan whatever `o` publishes there.
+inline AboveScanMaskOptions aboveScanRegion(AboveScanMaskOptions o) {
+  o.enabled = true;
+  return o;
+}
 
 struct ScanTop {
   std::vector<int> rows;  ///< per column, the top of the scan (see above); empty when there is no return at all
