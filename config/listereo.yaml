@@ -19,7 +19,7 @@ static_extrinsic: true  # look the transform up once and reuse it (a rigid mount
 points_decimation: 2  # every n-th pixel in each direction goes into `points`
 points_max_range: 80.0  # [m] deeper pixels become NaN points
 mask_saturated: false      # true: NaN (not d_max) where the network's depth saturates (README, "Depth range")
-min_confidence: 0.0        # NaN depth, disparity and points where the confidence is below this; 0 = off (README, "Confidence")
+min_confidence: 0.10       # with a validity head: NaN depth, disparity and points where the confidence is below this; 0 = off (docs/network.md, "Confidence")
 # Diagnostics ("LiStereo pipeline" on /diagnostics), over a sliding window of wall time (not /clock)
 diagnostic_window: 10.0          # [s]
 diagnostic_min_rate: 1.0         # [Hz] output rate below: WARN (only while an output has subscribers)

@@ -19,5 +19,5 @@ lidar_anchoring: true # correct the network's depth towards the LiDAR returns (c
 mask_above_scan: false      # true: NaN depth/disparity/points above the LiDAR's top ring (off: the fill fusion extends the
                             # fills there and scores better than no depth, docs/experiments.md)
 mask_above_scan_margin: 2   # [px] rows kept above the highest return, besides half the ring spacing
-mask_above_scan_min_confidence: 0  # with a validity head: no depth above the top ring where the confidence is below
-                            # this (only the stereo constrains it there); 0 = off
+mask_above_scan_min_confidence: 0.70  # with a validity head: no depth above the top ring where the confidence is
+                            # below this (only the stereo constrains it there); 0 = off

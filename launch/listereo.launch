@@ -46,6 +46,7 @@
   <arg name="lidar_anchoring" default="" doc="correct the network's depth towards the LiDAR returns" />
   <arg name="mask_above_scan" default="" doc="true: NaN depth, disparity and points above the LiDAR's top ring" />
   <arg name="mask_above_scan_margin" default="" doc="[px] rows kept above the highest return" />
+  <arg name="mask_above_scan_min_confidence" default="" doc="with a validity head: NaN above the top ring where the confidence is below this; 0 = off" />
   <arg name="mask_saturated" default="" doc="true: NaN (not d_max) where the network's depth saturates" />
   <arg name="min_confidence" default="" doc="NaN depth, disparity and points where the confidence is below this; 0 = off" />
   <arg name="points_decimation" default="" doc="every n-th pixel in each direction goes into points" />
@@ -87,6 +88,7 @@
       <param if="$(eval lidar_anchoring != '')" name="lidar_anchoring" type="bool" value="$(arg lidar_anchoring)" />
       <param if="$(eval mask_above_scan != '')" name="mask_above_scan" type="bool" value="$(arg mask_above_scan)" />
       <param if="$(eval mask_above_scan_margin != '')" name="mask_above_scan_margin" type="int" value="$(arg mask_above_scan_margin)" />
+      <param if="$(eval mask_above_scan_min_confidence != '')" name="mask_above_scan_min_confidence" type="double" value="$(arg mask_above_scan_min_confidence)" />
       <param if="$(eval mask_saturated != '')" name="mask_saturated" type="bool" value="$(arg mask_saturated)" />
       <param if="$(eval min_confidence != '')" name="min_confidence" type="double" value="$(arg min_confidence)" />
       <param if="$(eval points_decimation != '')" name="points_decimation" type="int" value="$(arg points_decimation)" />

@@ -54,7 +54,7 @@ struct NodeParameters {
   bool mask_saturated = false;  ///< NaN (not d_max) where the network's depth saturates
   /// NaN depth and disparity (no point) where the published confidence is below this; 0 = off, the default
   /// until the shipped model has a trained validity head (README, "Confidence")
-  double min_confidence = 0;
+  double min_confidence = kDefaultMinConfidence;
   /// The pipeline diagnostic (pipeline_health.h): rate, drop ratio and latency over a window of wall time.
   HealthThresholds health;
   /// Online adaptation (train/online_adapter.h): self-supervised steps in a background thread.

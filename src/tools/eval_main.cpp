@@ -42,7 +42,7 @@ struct Args {
   std::string device = "auto";
   std::string precision = "auto";
   int threads = 0;
-  double min_confidence = 0;  // the node's min_confidence, for listereo:CKPT
+  double min_confidence = listereo::kDefaultMinConfidence;  // the node's min_confidence, for listereo:CKPT
   std::string lidar = "auto";
   std::string pipeline;  // "": the package's config/pipeline.yaml, found at run time (package_paths.h)
   bool skip_bad_frames = false;
@@ -105,7 +105,7 @@ CommandLine commandLine(Args& a) {
             [&a](const std::string& v) { a.options.points.max_range = static_cast<float>(parseNumber(v)); });
   cl.option("--min-confidence", a.min_confidence, "C",
             "the node's min_confidence for listereo:CKPT: no depth where its confidence is below C\n"
-            "(0 = off, the node's default)");
+            "(0 = off; as the node, only a validity head's confidence is thresholded)");
   cl.option("--lidar", a.lidar, "auto|cloud|sparse_depth", "the bag's LiDAR input");
   cl.option("--device", a.device, "auto|cpu|cuda", "for LiStereo checkpoints");
   cl.option("--precision", a.precision, "auto|float32|bfloat16", "for LiStereo checkpoints, as the node's precision");

@@ -9,6 +9,13 @@
 
 namespace listereo {
 
+/// The node's default min_confidence, with a validity head: the smallest threshold that left at most 1 % of the
+/// sky of validation street 999 with a depth below 30 m (docs/training.md, "The validity head").
+constexpr double kDefaultMinConfidence = 0.10;
+/// The node's default mask_above_scan_min_confidence: the smallest threshold above the top ring that left at most
+/// 100 unsupported points above the lens per frame of validation drive 0023 (docs/training.md).
+constexpr double kDefaultAboveScanMinConfidence = 0.70;
+
 /// CV_8UC1, 255 where `confidence` (CV_32FC1) is below `min_confidence` (NaN confidence counts as below);
 /// all 0 for min_confidence <= 0 (off).
 cv::Mat belowConfidence(const cv::Mat& confidence, double min_confidence);

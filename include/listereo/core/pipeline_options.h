@@ -11,6 +11,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "listereo/core/confidence_threshold.h"
 #include "listereo/core/lidar_anchoring.h"
 #include "listereo/core/projection.h"
 #include "listereo/core/scan_coverage.h"
@@ -35,7 +36,7 @@ struct PipelineOptions {
   LidarAnchoringOptions anchoring;  ///< only `enabled` is a key; the scales are the model's (docs/network.md)
   /// Off by default: the fill fusion extends the LiDAR fills above the top ring, which scores better than no depth
   /// there (docs/experiments.md, "Fill fusion with the exact fills").
-  AboveScanMaskOptions mask_above_scan{false};
+  AboveScanMaskOptions mask_above_scan{false, 2, 64, kDefaultAboveScanMinConfidence};
 
   /// The node's defaults: returns within 2.5 m (the ego vehicle, the mount) are dropped.
   static ProjectionOptions defaultProjection() {

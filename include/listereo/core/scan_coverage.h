@@ -25,7 +25,7 @@ struct AboveScanMaskOptions {
   /// With `enabled` false and a model whose confidence is a probability (a validity head): above the scan, no
   /// depth where the confidence is below this. Only the stereo constrains those pixels, so they need more
   /// evidence than the node's min_confidence asks below the top ring (core/confidence_threshold.h). 0 = off.
-  double min_confidence = 0;
+  double min_confidence = 0;  // the pipeline's default: kDefaultAboveScanMinConfidence (pipeline_options.h)
 };
 
 /// A copy of `o` that is enabled: the region above the scan whatever `o` publishes there.

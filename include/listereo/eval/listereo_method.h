@@ -37,7 +37,7 @@ struct LiStereoMethodOptions {
   AboveScanMaskOptions mask = disabledMask();
   /// The node's min_confidence (core/confidence_threshold.h): the Published output's depth is NaN where the
   /// confidence is below it; 0 = off (the node's default).
-  double min_confidence = 0;
+  double min_confidence = 0;  // the tool passes the node's default (kDefaultMinConfidence)
 };
 
 /// Loads `checkpoint` with the inference Engine. The method's name is outputName() then ":" and the file's
