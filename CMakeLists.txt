@@ -40,7 +40,7 @@ set(LISTEREO_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/test/fixtures")
 # a layer links only the layers before it. The executables (thin main()s and listereo_bench,
 # which holds every layer's benchmarks) come last, in src/tools, so each may link any layer.
 include(cmake/listereo_layer.cmake)  # listereo_layer_library
-foreach(layer core data net rosio sim eval train nodelets)
+foreach(layer core data net pipeline rosio sim eval train nodelets)
   add_subdirectory(src/${layer})
 endforeach()
 add_subdirectory(src/tools)

@@ -1,9 +1,10 @@
-# listereo_eval: ROS-free scoring of depth-completion methods (baselines, LiStereo checkpoints) and reports.
+# listereo_eval: ROS-free scoring of depth-completion methods (baselines, LiStereo checkpoints through the node's
+# frame processor, listereo_pipeline) and reports.
 # baselines/: SGBM (stereo only) and the classical stereo + LiDAR fusions LiStereo is scored against; the LiDAR-only
 # fills (nearest, IP-Basic) are in core, since the network's fill fusion uses them too.
 listereo_layer_library(listereo_eval evaluator.cpp report.cpp baseline_methods.cpp listereo_method.cpp
   candidate_weights.cpp invented_geometry.cpp reliability.cpp baselines/sgbm_stereo.cpp baselines/classical_fusion.cpp)
-target_link_libraries(listereo_eval PUBLIC listereo_core listereo_net PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(listereo_eval PUBLIC listereo_core listereo_net listereo_pipeline PRIVATE nlohmann_json::nlohmann_json)
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_eval_baselines ${PROJECT_SOURCE_DIR}/test/eval/test_baselines.cpp)

@@ -140,7 +140,7 @@ void Evaluator::addFrame(const StereoLidarFrame& frame, const StereoLidarRig& ri
     for (const auto& b : options_.bins) bin_pixels.push_back(scoredIn(target, b));
     for (auto& m : methods_) {
       const auto t0 = std::chrono::steady_clock::now();
-      const cv::Mat pred = m->complete({frame.left, frame.right, input, rig.camera});
+      const cv::Mat pred = m->complete({frame.left, frame.right, input, rig.camera, &rig.T_cam_lidar});
       const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       if (pred.type() != CV_32FC1 || pred.size() != size)
         throw std::runtime_error("method " + m->name() + " returned an image of the wrong type or size");

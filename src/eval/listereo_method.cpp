@@ -3,61 +3,79 @@
 #include <filesystem>
 #include <limits>
 
-#include "listereo/core/confidence_threshold.h"
 #include "listereo/net/engine.h"
 #include "listereo/net/fill_fusion.h"
 
 namespace listereo::eval {
 namespace {
 
+// What a frame of this output holds: the node's settings for the Published output; the others keep the mask above
+// the scan only (the network's depth, not the node's post-processing).
+pipeline::FrameOptions frameOptionsOf(const LiStereoMethodOptions& options) {
+  pipeline::FrameOptions o = options.frame;
+  if (options.output == LiStereoOutput::Published) return o;
+  o.pipeline.anchoring.enabled = false;
+  o.mask_saturated = false;
+  o.min_confidence = 0;
+  return o;
+}
+
 class LiStereoMethod : public DepthMethod {
  public:
-  LiStereoMethod(const std::string& checkpoint, const net::EngineOptions& engine, const LiStereoMethodOptions& options)
-      : engine_(checkpoint, engine),
+  LiStereoMethod(const std::string& checkpoint, const net::EngineOptions& engine_options,
+                 const LiStereoMethodOptions& options)
+      : processor_(std::make_unique<net::Engine>(checkpoint, engine_options), frameOptionsOf(options)),
         checkpoint_(checkpoint),
-        output_(options.output),
-        mask_(options.mask),
-        min_confidence_(options.output == LiStereoOutput::Published ? options.min_confidence : 0) {
-    name_ = outputName(output_, engine_.config().stereo) + ":" + std::filesystem::path(checkpoint).stem().string();
+        output_(options.output) {
+    name_ = outputName(output_, engine().config().stereo) + ":" + std::filesystem::path(checkpoint).stem().string();
   }
   std::string name() const override { return name_; }
   std::string description() const override {
-    const auto& cfg = engine_.config();
-    const auto& meta = engine_.checkpoint().metadata;
+    const auto& cfg = engine().config();
+    const auto& meta = engine().checkpoint().metadata;
+    const pipeline::FrameOptions& frame = processor_.options();
     // The metadata's first line says what it was trained on; the trainer appends its whole config after it.
     const std::string data = meta.data.substr(0, meta.data.find('\n'));
     return std::string(cfg.stereo ? "LiStereo" : "LiMono") + " checkpoint " + checkpoint_ + " (config " + cfg.name +
            ", " + std::to_string(meta.steps) + " steps; trained on: " + (data.empty() ? "?" : data) + ") on " +
-           engine_.device().str() + ", " + what() + (mask_.enabled ? ", no depth above the scan (as the node)" : "") +
-           (min_confidence_ > 0 ? ", no depth below confidence " + std::to_string(min_confidence_) + " (as the node)"
-                                : "") +
+           engine().device().str() + ", " + what() +
+           (frame.pipeline.mask_above_scan.enabled ? ", no depth above the scan (as the node)" : "") +
+           (frame.mask_saturated ? ", no depth at d_max (as the node with mask_saturated)" : "") +
+           (frame.min_confidence > 0 ? ", no depth below confidence " + std::to_string(frame.min_confidence) + " (as the node)"
+                                     : "") +
            (cfg.validity_channels > 0 ? "; confidence: its validity head" : "; confidence: the depth spread");
   }
   cv::Mat complete(const MethodInput& in) override {
-    engine_.infer(in.left, in.right, in.sparse, in.camera, out_);
-    // Clones: out_ is reused by the next frame.
-    const bool network = output_ == LiStereoOutput::Network && !out_.depth_network.empty();
-    cv::Mat depth = (network ? out_.depth_network : out_.depth).clone();
+    // The node's call for a sparse depth image, with the frame's horizon for the sky fallback where it has an extrinsic.
+    const double horizon = in.T_cam_lidar ? pipeline::horizonRow(in.camera, *in.T_cam_lidar) : in.camera.cy;
+    const pipeline::FrameResult& r = processor_.processSparse(in.left, in.right, in.sparse, in.camera, horizon);
+    const net::EngineOutput& out = processor_.engineOutput();
     weights_ = CandidateWeights{};
-    if (output_ == LiStereoOutput::Network && !out_.fill_weights.empty()) {
+    // Clones: the processor reuses its Mats on the next frame.
+    if (output_ == LiStereoOutput::Network) {
+      confidence_ = disparity_ = cv::Mat();
+      if (out.depth_network.empty()) return r.depth.clone();  // no fill fusion stage: the network's own is the fused
       weights_.names = net::fillFusionCandidates();
-      for (const cv::Mat& w : out_.fill_weights) weights_.maps.push_back(w.clone());
+      for (const cv::Mat& w : out.fill_weights) weights_.maps.push_back(w.clone());
+      cv::Mat depth = out.depth_network.clone();
+      depth.setTo(std::numeric_limits<float>::quiet_NaN(), r.above_scan);  // the processor's mask, sky fallback included
+      return depth;
     }
-    depth.setTo(std::numeric_limits<float>::quiet_NaN(), aboveScanMask(in.sparse, mask_));
-    confidence_ = output_ == LiStereoOutput::Network ? cv::Mat() : out_.confidence.clone();
-    if (min_confidence_ > 0) blankBelowConfidence(out_.confidence, min_confidence_, depth);
-    return depth;
+    confidence_ = r.confidence.clone();
+    disparity_ = r.disparity.clone();
+    return r.depth.clone();
   }
   CandidateWeights candidateWeights() const override { return weights_; }
   cv::Mat confidence() const override { return confidence_; }
+  cv::Mat disparity() const override { return disparity_; }
 
  private:
   // Which output this is, in words (fill_fusion_channels > 0: the model has the fill fusion stage).
   std::string what() const {
-    const bool stage = engine_.config().fill_fusion_channels > 0;
+    const bool stage = engine().config().fill_fusion_channels > 0;
     switch (output_) {
       case LiStereoOutput::Published:
-        return engine_.anchored() ? "as the node publishes it: anchored to its LiDAR input"
+        return engine().anchored() ? "as the node publishes it: anchored to its LiDAR input"
                                   : "as the node publishes it: the pipeline has anchoring off";
       case LiStereoOutput::Fused:
         return stage ? "its final output (the fill fusion of the network with nearest fill and IP-Basic), not anchored"
@@ -70,14 +88,13 @@ class LiStereoMethod : public DepthMethod {
     return "";
   }
 
-  net::Engine engine_;
-  net::EngineOutput out_;
+  const net::Engine& engine() const { return processor_.engine(); }
+
+  pipeline::FrameProcessor processor_;  // the node's, with the node's settings for this output
   std::string checkpoint_, name_;
   LiStereoOutput output_;
-  AboveScanMaskOptions mask_;
-  double min_confidence_;
   CandidateWeights weights_;
-  cv::Mat confidence_;
+  cv::Mat confidence_, disparity_;
 };
 
 }  // namespace
@@ -94,8 +111,7 @@ std::string outputName(LiStereoOutput output, bool stereo) {
 
 std::unique_ptr<DepthMethod> makeLiStereoMethod(const std::string& checkpoint, const LiStereoMethodOptions& options) {
   net::EngineOptions o;
-  o.anchoring = options.anchoring;
-  o.anchoring.enabled = options.output == LiStereoOutput::Published && options.anchoring.enabled;
+  o.anchoring = options.frame.pipeline.anchoring;  // the processor turns it off for the other outputs
   o.device = options.device;
   o.threads = options.threads;
   o.precision = options.precision;

@@ -1,10 +1,12 @@
 # listereo_nodelets: the dense-depth nodelet (the only ROS node code besides src/rosio).
-listereo_layer_library(listereo_nodelets dense_depth_nodelet.cpp dense_depth_processor.cpp output_messages.cpp
-  node_parameters.cpp parameter_server.cpp input_checks.cpp input_watchdog.cpp sky_fallback.cpp
-  pipeline_health.cpp transport_check.cpp online_adaptation.cpp)
+# The frame's work is listereo_pipeline's (ROS-free); these files adapt it to ROS.
+listereo_layer_library(listereo_nodelets dense_depth_nodelet.cpp synced_inputs.cpp set_conversion.cpp
+  extrinsic_lookup.cpp frame_settings.cpp output_messages.cpp output_publishers.cpp fusion_stats.cpp
+  pipeline_diagnostics.cpp node_parameters.cpp parameter_server.cpp reconfiguration.cpp transport_check.cpp
+  online_adaptation.cpp)
 target_include_directories(listereo_nodelets PRIVATE ${catkin_INCLUDE_DIRS}
   ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
-target_link_libraries(listereo_nodelets listereo_rosio listereo_net listereo_train ${catkin_LIBRARIES})
+target_link_libraries(listereo_nodelets listereo_pipeline listereo_rosio listereo_net listereo_train ${catkin_LIBRARIES})
 add_dependencies(listereo_nodelets ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 
 install(FILES ${PROJECT_SOURCE_DIR}/nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
@@ -13,19 +15,11 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_nodelets_output_messages ${PROJECT_SOURCE_DIR}/test/nodelets/test_output_messages.cpp)
   target_include_directories(test_nodelets_output_messages PRIVATE ${PROJECT_SOURCE_DIR}/src/nodelets ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_nodelets_output_messages listereo_nodelets gtest_main)
-  catkin_add_gtest(test_nodelets_node_parameters ${PROJECT_SOURCE_DIR}/test/nodelets/test_node_parameters.cpp
-    node_parameters.cpp)
-  target_include_directories(test_nodelets_node_parameters PRIVATE ${PROJECT_SOURCE_DIR}/src/nodelets)
-  target_link_libraries(test_nodelets_node_parameters listereo_core gtest_main)
+  catkin_add_gtest(test_nodelets_node_parameters ${PROJECT_SOURCE_DIR}/test/nodelets/test_node_parameters.cpp)
+  target_include_directories(test_nodelets_node_parameters PRIVATE ${PROJECT_SOURCE_DIR}/src/nodelets ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_nodelets_node_parameters listereo_nodelets gtest_main)
   target_compile_definitions(test_nodelets_node_parameters PRIVATE LISTEREO_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
-  catkin_add_gtest(test_nodelets_input_checks ${PROJECT_SOURCE_DIR}/test/nodelets/test_input_checks.cpp
-    input_checks.cpp input_watchdog.cpp sky_fallback.cpp)
-  target_include_directories(test_nodelets_input_checks PRIVATE ${PROJECT_SOURCE_DIR}/src/nodelets)
-  target_link_libraries(test_nodelets_input_checks listereo_core gtest_main)
-  catkin_add_gtest(test_nodelets_latest_slot ${PROJECT_SOURCE_DIR}/test/nodelets/test_latest_slot.cpp)
-  target_include_directories(test_nodelets_latest_slot PRIVATE ${PROJECT_SOURCE_DIR}/src/nodelets)
-  target_link_libraries(test_nodelets_latest_slot gtest_main pthread)
-  foreach(t pipeline_health transport_check reconfigure)
+  foreach(t transport_check reconfigure)
     catkin_add_gtest(test_nodelets_${t} ${PROJECT_SOURCE_DIR}/test/nodelets/test_${t}.cpp)
     target_include_directories(test_nodelets_${t} PRIVATE ${PROJECT_SOURCE_DIR}/src/nodelets ${catkin_INCLUDE_DIRS})
     target_link_libraries(test_nodelets_${t} listereo_nodelets gtest_main)
@@ -34,6 +28,15 @@ if(CATKIN_ENABLE_TESTING)
   endforeach()
   target_include_directories(test_nodelets_reconfigure PRIVATE ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION}
     ${PROJECT_SOURCE_DIR}/test)  # net/net_test_utils.h
+
+  # listereo_eval's `listereo` output is what the node publishes, bit for bit (the node's default parameters and
+  # the shipped model; the real object frame and a synthetic one).
+  catkin_add_gtest(test_nodelets_evaluator_equals_node ${PROJECT_SOURCE_DIR}/test/nodelets/test_evaluator_equals_node.cpp)
+  target_include_directories(test_nodelets_evaluator_equals_node PRIVATE ${PROJECT_SOURCE_DIR}/src/nodelets
+    ${PROJECT_SOURCE_DIR}/test ${catkin_INCLUDE_DIRS} ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
+  target_link_libraries(test_nodelets_evaluator_equals_node listereo_nodelets listereo_eval listereo_sim gtest_main)
+  target_compile_definitions(test_nodelets_evaluator_equals_node PRIVATE LISTEREO_TEST_DATA="${LISTEREO_DATA_DIR}"
+    LISTEREO_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 
   # The rostest needs a network of the lite shape; its weights are the initialisation (the
   # test checks plumbing and conventions, not accuracy). The tools are in src/tools.

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "listereo/core/pipeline_options.h"
-#include "pipeline_health.h"
+#include "listereo/pipeline/pipeline_health.h"
 
 namespace listereo::nodelets {
 
@@ -56,7 +56,7 @@ struct NodeParameters {
   /// until the shipped model has a trained validity head (README, "Confidence")
   double min_confidence = 0;
   /// The pipeline diagnostic (pipeline_health.h): rate, drop ratio and latency over a window of wall time.
-  HealthThresholds health;
+  pipeline::HealthThresholds health;
   /// Online adaptation (train/online_adapter.h): self-supervised steps in a background thread.
   bool online_adaptation = false;
   int adaptation_period = 10;           ///< every n-th synced frame is taken for a step

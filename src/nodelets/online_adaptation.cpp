@@ -2,6 +2,36 @@
 
 namespace listereo::nodelets {
 
+std::unique_ptr<train::OnlineAdapter> startOnlineAdaptation(const NodeParameters& p, net::Engine& engine,
+                                                            const std::function<void(const std::string&)>& info,
+                                                            const std::function<void(const std::string&)>& warn) {
+  train::OnlineAdaptationOptions adaptation;
+  adaptation.adaptation.train.threads = 0;  // the adapter thread's count is adaptation_threads
+  adaptation.period = p.adaptation_period;
+  adaptation.threads = p.adaptation_threads;
+  adaptation.save_period_s = p.adaptation_save_period;
+  adaptation.output = p.adaptation_output;
+  adaptation.model_path = p.model;
+  adaptation.metadata = engine.checkpoint().metadata;
+  auto adapter = std::make_unique<train::OnlineAdapter>(
+      engine.model(), adaptation, [&engine](const net::LiStereoNet& w) { engine.publish(w); }, warn);
+  info("online adaptation: a step on every " + std::to_string(p.adaptation_period) + "-th synced frame, " +
+       std::to_string(p.adaptation_threads) + " thread(s), saved to " +
+       (p.adaptation_output.empty() ? std::string("nowhere") : p.adaptation_output));
+  return adapter;
+}
+
+data::TrainingSample adaptationFrame(std::int64_t stamp_ns, const cv::Mat& left, const cv::Mat& right,
+                                     const cv::Mat& sparse, const StereoCamera& camera) {
+  data::TrainingSample frame;
+  frame.stamp_ns = stamp_ns;
+  frame.left = left;
+  frame.right = right;
+  frame.sparse = sparse;
+  frame.camera = camera;
+  return frame;
+}
+
 void setAdaptationStats(const train::OnlineAdapterState& a, FusionStats& stats) {
   stats.adaptation_on = true;
   stats.adaptation_steps = static_cast<std::uint64_t>(a.steps);

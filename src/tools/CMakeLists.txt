@@ -1,8 +1,8 @@
 # Every executable of the package, configured after all layers (so each may link any of them):
 # thin main()s, and listereo_bench with each layer's benchmarks (bench/, they register themselves).
 
-# listereo_bench: the benchmarks of core, eval (baselines), net, rosio, sim, train and the nodelet's
-# messages (docs/BENCHMARKS.md, "Components"); the PLY writer and the points message against PCL's
+# listereo_bench: the benchmarks of core, eval (baselines), net, pipeline (the node's frame), rosio, sim, train and
+# the nodelet's messages (docs/BENCHMARKS.md, "Components"); the PLY writer and the points message against PCL's
 # ("Cloud files and the points message").
 find_package(PCL REQUIRED COMPONENTS common io)
 add_executable(listereo_bench
@@ -11,6 +11,7 @@ add_executable(listereo_bench
   bench/bench_projection.cpp
   bench/bench_baselines.cpp
   bench/bench_net.cpp
+  bench/bench_pipeline.cpp
   bench/bench_conv_peak.cpp
   bench/bench_ros.cpp
   bench/bench_cloud_io.cpp
@@ -20,8 +21,8 @@ add_executable(listereo_bench
   bench/bench_points.cpp)
 target_include_directories(listereo_bench PRIVATE ${PROJECT_SOURCE_DIR}/src/nodelets ${catkin_INCLUDE_DIRS}
   ${PCL_INCLUDE_DIRS})
-target_link_libraries(listereo_bench listereo_core listereo_eval listereo_net listereo_rosio listereo_sim
-  listereo_train listereo_nodelets ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES})
+target_link_libraries(listereo_bench listereo_core listereo_eval listereo_net listereo_pipeline listereo_rosio
+  listereo_sim listereo_train listereo_nodelets ${PCL_COMMON_LIBRARIES} ${PCL_IO_LIBRARIES})
 
 # core
 add_executable(listereo_project project_main.cpp)

@@ -43,6 +43,7 @@ struct Args {
   std::string precision = "auto";
   int threads = 0;
   double min_confidence = 0;  // the node's min_confidence, for listereo:CKPT
+  bool mask_saturated = false;  // the node's mask_saturated, for listereo:CKPT
   std::string lidar = "auto";
   std::string pipeline;  // "": the package's config/pipeline.yaml, found at run time (package_paths.h)
   bool skip_bad_frames = false;
@@ -106,6 +107,8 @@ CommandLine commandLine(Args& a) {
   cl.option("--min-confidence", a.min_confidence, "C",
             "the node's min_confidence for listereo:CKPT: no depth where its confidence is below C\n"
             "(0 = off, the node's default)");
+  cl.flag("--mask-saturated", a.mask_saturated,
+          "the node's mask_saturated for listereo:CKPT: no depth where the network saturates at d_max");
   cl.option("--lidar", a.lidar, "auto|cloud|sparse_depth", "the bag's LiDAR input");
   cl.option("--device", a.device, "auto|cpu|cuda", "for LiStereo checkpoints");
   cl.option("--precision", a.precision, "auto|float32|bfloat16", "for LiStereo checkpoints, as the node's precision");
@@ -138,9 +141,9 @@ std::vector<std::unique_ptr<eval::DepthMethod>> makeMethods(const Args& a) {
       o.precision = a.precision;
       o.threads = a.threads;
       o.output = n.output;
-      o.anchoring = a.options.pipeline.anchoring;
-      o.mask = a.options.pipeline.mask_above_scan;
-      o.min_confidence = a.min_confidence;
+      o.frame.pipeline = a.options.pipeline;  // the node's frame settings
+      o.frame.mask_saturated = a.mask_saturated;
+      o.frame.min_confidence = a.min_confidence;
       m.push_back(eval::makeLiStereoMethod(name.substr(n.prefix.size()), o));
       network = true;
     }

@@ -46,8 +46,7 @@ TEST(EvalOnline, OfflineAndOnlineAgreeWithinOnePercent) {
   std::vector<std::unique_ptr<eval::DepthMethod>> methods;
   eval::LiStereoMethodOptions method;
   method.device = "cpu";
-  method.anchoring = options.pipeline.anchoring;
-  method.mask = options.pipeline.mask_above_scan;
+  method.frame.pipeline = options.pipeline;
   methods.push_back(eval::makeLiStereoMethod(model, method));
   eval::Evaluator offline(std::move(methods), options);
   const listereo::rosio::BagFrameReader reader;

@@ -137,8 +137,8 @@ TEST(LiStereoOutputs, MinConfidenceBlanksExactlyThePixelsBelowItAsTheNode) {
   LiStereoMethodOptions o;
   o.device = "cpu";
   o.precision = "float32";
-  o.anchoring.enabled = true;
-  o.min_confidence = t;
+  o.frame.pipeline.anchoring.enabled = true;
+  o.frame.min_confidence = t;
   auto m = makeLiStereoMethod(kModel, o);
   const Crop& c = crop();
   const cv::Mat depth = m->complete({c.left, c.right, c.sparse, c.camera});

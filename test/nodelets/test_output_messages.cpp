@@ -3,8 +3,6 @@
 #include <cmath>
 #include <cstring>
 
-#include "../common/tiny_model.h"
-#include "dense_depth_processor.h"
 #include "output_messages.h"
 
 using namespace listereo;
@@ -85,67 +83,4 @@ TEST(OutputMessages, ConfidenceImage) {
   EXPECT_EQ(msg.encoding, "32FC1");
   EXPECT_EQ(msg.data.size(), 24u);
   EXPECT_THROW(nodelets::floatImageMsg(cv::Mat(2, 2, CV_8UC1), header()), std::invalid_argument);
-}
-
-// The network's ceiling d_max means "that far or farther": published as NaN, not as d_max.
-TEST(OutputMessages, SaturatedDepthBecomesNaN) {
-  const float d_max = 100.f, fb = 350.f;  // fb = f*B [px*m]
-  cv::Mat depth(2, 3, CV_32FC1, cv::Scalar(20.f));
-  depth.at<float>(0, 0) = fb / (fb / d_max);  // the clamped disparity's depth, as the network computes it
-  depth.at<float>(0, 1) = d_max;
-  depth.at<float>(0, 2) = 99.9f;  // a deep but real depth stays
-  depth.at<float>(1, 0) = NAN;    // already "no depth" (above the scan)
-  cv::Mat disparity = fb / depth, confidence(2, 3, CV_32FC1, cv::Scalar(0.7f));
-  const double share = nodelets::blankSaturatedDepth(depth, disparity, confidence, d_max);
-  EXPECT_DOUBLE_EQ(share, 2.0 / 6);
-  EXPECT_TRUE(std::isnan(depth.at<float>(0, 0)));
-  EXPECT_TRUE(std::isnan(depth.at<float>(0, 1)));
-  EXPECT_TRUE(std::isnan(disparity.at<float>(0, 1)));
-  EXPECT_FLOAT_EQ(confidence.at<float>(0, 1), 0.f);
-  EXPECT_FLOAT_EQ(depth.at<float>(0, 2), 99.9f);
-  EXPECT_FLOAT_EQ(confidence.at<float>(0, 2), 0.7f);
-  EXPECT_TRUE(std::isnan(depth.at<float>(1, 0)));
-  EXPECT_FLOAT_EQ(depth.at<float>(1, 1), 20.f);
-  cv::Mat wrong(2, 2, CV_32FC1);
-  EXPECT_THROW(nodelets::blankSaturatedDepth(depth, wrong, confidence, d_max), std::invalid_argument);
-}
-
-// min_confidence (#34): depth and disparity NaN exactly where the confidence is below it, so no point there; the
-// confidence itself is published as it is.
-TEST(OutputMessages, MinConfidenceBlanksExactlyThePixelsBelowIt) {
-  torch::manual_seed(5);
-  const net::ModelConfig c = test::tinyModel();  // small, random weights: a confidence that varies over the image
-  net::EngineOptions o;
-  o.device = "cpu";
-  o.threads = 1;
-  nodelets::DenseDepthProcessor processor(std::make_unique<net::Engine>(net::LiStereoNet(c), o), {});
-  StereoCamera cam = camera();
-  cam.size = cv::Size(64, 48);
-  cam.cx = 32;
-  cam.cy = 24;
-  cv::Mat left(48, 64, CV_8UC3), right(48, 64, CV_8UC3), sparse = cv::Mat::zeros(48, 64, CV_32FC1);
-  cv::randu(left, 0, 255);
-  cv::randu(right, 0, 255);
-  for (int r = 24; r < 48; r += 4) sparse.row(r).setTo(12.f);
-  const cv::Mat confidence = processor.processSparse(left, right, sparse, cam).confidence.clone();
-  std::vector<float> v(confidence.begin<float>(), confidence.end<float>());
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  const float t = v[v.size() / 2];
-  processor.setMinConfidence(t);
-  const nodelets::DenseDepthResult& r = processor.processSparse(left, right, sparse, cam);
-  EXPECT_EQ(cv::norm(r.confidence, confidence, cv::NORM_INF), 0.0) << "published as it is";
-  const auto msg = nodelets::pointsMsg(r.depth, left, cam, 1, 80.0, header());
-  int below = 0;
-  for (int y = 0; y < 48; ++y)
-    for (int x = 0; x < 64; ++x) {
-      float z;
-      std::memcpy(&z, &msg.data[(y * msg.width + x) * 16 + 8], 4);
-      const bool blank = confidence.at<float>(y, x) < t;
-      below += blank;
-      ASSERT_EQ(std::isnan(r.depth.at<float>(y, x)), blank) << y << "," << x;
-      ASSERT_EQ(std::isnan(r.disparity.at<float>(y, x)), blank) << y << "," << x;
-      ASSERT_EQ(std::isnan(z), blank) << y << "," << x;
-    }
-  EXPECT_GT(below, 0);
-  EXPECT_DOUBLE_EQ(r.below_confidence_fraction, below / 3072.0);
 }

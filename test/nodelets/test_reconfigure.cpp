@@ -1,5 +1,5 @@
 // dynamic_reconfigure (cfg/ListereoNode.cfg) against the node's parameter schema (node_parameters.h), and
-// a reconfigured DenseDepthProcessor: the next frame follows the new values.
+// a reconfigured pipeline::FrameProcessor: the next frame follows the new values.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -7,10 +7,10 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "dense_depth_processor.h"
 #include "listereo/core/kitti/calib.h"
 #include "listereo/core/kitti/velodyne_bin.h"
 #include "listereo/core/projection.h"
+#include "listereo/pipeline/frame_processor.h"
 #include "net/net_test_utils.h"
 #include "node_parameters.h"
 #include "parameter_server.h"
@@ -92,18 +92,18 @@ TEST(Reconfigure, TheProcessorFollowsTheNewPipeline) {
   const LidarScan scan = readVelodyneBin(dir + "lidar.bin");
   const PointBuffer points = PointBuffer::fromFloats(scan.xyzi.data(), scan.size());
   torch::manual_seed(0);  // an untrained network: far from the returns, so anchoring moves it a lot
-  PipelineOptions pipeline;
-  DenseDepthProcessor processor(
+  pipeline::FrameOptions options;
+  pipeline::FrameProcessor processor(
       std::make_unique<net::Engine>(net::LiStereoNet(net::test::shippedConfig("lite")), net::EngineOptions{"cpu", 2}),
-      pipeline.projection, pipeline.mask_above_scan);
+      options);
 
-  const DenseDepthResult& first = processor.process(left, right, points, rig);
+  const pipeline::FrameResult& first = processor.process(left, right, points, rig);
   const cv::Mat returns = first.sparse > 0, anchored = first.depth.clone(), sparse = first.sparse.clone();
 
-  pipeline.anchoring.enabled = false;
-  pipeline.projection.max_range = 20.0;
-  processor.setPipeline(pipeline);
-  const DenseDepthResult& second = processor.process(left, right, points, rig);
+  options.pipeline.anchoring.enabled = false;
+  options.pipeline.projection.max_range = 20.0;
+  processor.setOptions(options);
+  const pipeline::FrameResult& second = processor.process(left, right, points, rig);
   // At the first frame's returns that the new mask above the (shorter) scan keeps.
   const cv::Mat kept = returns & (second.depth == second.depth);
   ASSERT_GT(cv::countNonZero(kept), cv::countNonZero(returns) / 2);

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
 #include "listereo/core/stereo_camera.h"
@@ -17,6 +18,9 @@ struct MethodInput {
   const cv::Mat& right;   ///< CV_8UC3 BGR, rectified
   const cv::Mat& sparse;  ///< CV_32FC1 [m], 0 = none (after LoS subsampling / hold-out)
   const StereoCamera& camera;
+  /// p_cam = T_cam_lidar * p_lidar where the frame has a LiDAR extrinsic (the horizon of a frame without returns,
+  /// pipeline/sky_fallback.h); null: none (a level camera is assumed).
+  const Eigen::Isometry3d* T_cam_lidar = nullptr;
 };
 
 /// Per-pixel weights a method's fusion stage gave each of its candidates.
@@ -39,6 +43,9 @@ class DepthMethod {
   /// CV_32FC1 of the last complete() call, the confidence the method publishes with its depth (the node's
   /// confidence image); empty for a method without one.
   virtual cv::Mat confidence() const { return {}; }
+  /// CV_32FC1 [px] of the last complete() call, the disparity the method publishes with its depth (the node's
+  /// disparity message, NaN where no depth); empty for a method without one.
+  virtual cv::Mat disparity() const { return {}; }
 };
 
 /// The built-in classical methods by name: "nearest" (nearest-neighbour fill), "ip_basic"

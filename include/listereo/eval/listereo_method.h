@@ -4,17 +4,10 @@
 #include <memory>
 #include <string>
 
-#include "listereo/core/lidar_anchoring.h"
-#include "listereo/core/scan_coverage.h"
 #include "listereo/eval/depth_method.h"
+#include "listereo/pipeline/frame_processor.h"
 
 namespace listereo::eval {
-
-inline AboveScanMaskOptions disabledMask() {
-  AboveScanMaskOptions o;
-  o.enabled = false;
-  return o;
-}
 
 /// Which output of a checkpoint is scored.
 enum class LiStereoOutput {
@@ -32,17 +25,17 @@ struct LiStereoMethodOptions {
   int threads = 0;              ///< as net::EngineOptions; 0 = all cores
   std::string precision = "auto";  ///< as net::EngineOptions (auto: bfloat16 where the CPU has it, as the node)
   LiStereoOutput output = LiStereoOutput::Published;
-  LidarAnchoringOptions anchoring;  ///< of the Published output (the pipeline's); the others are never anchored
-  /// Blanks (NaN) the depth above the LiDAR's top ring in every output, as the nodelet publishes it.
-  AboveScanMaskOptions mask = disabledMask();
-  /// The node's min_confidence (core/confidence_threshold.h): the Published output's depth is NaN where the
-  /// confidence is below it; 0 = off (the node's default).
-  double min_confidence = 0;
+  /// The node's frame settings (its pipeline keys, mask_saturated, min_confidence); each output runs them through
+  /// the node's pipeline::FrameProcessor. The Published output takes them all, as the node publishes; the Fused
+  /// and Network outputs only the mask above the scan (with its sky fallback): never anchored, nothing blanked
+  /// at d_max or below a confidence. The projection is the evaluator's (EvalOptions::pipeline), not read here.
+  pipeline::FrameOptions frame;
 };
 
-/// Loads `checkpoint` with the inference Engine. The method's name is outputName() then ":" and the file's
-/// stem. The Network output reports the fill fusion's weights (DepthMethod::candidateWeights); the Published and
-/// Fused outputs the Engine's confidence (DepthMethod::confidence, the node's confidence image).
+/// Loads `checkpoint` with the inference Engine into the node's frame processor. The method's name is outputName()
+/// then ":" and the file's stem. The Network output reports the fill fusion's weights (DepthMethod::candidateWeights);
+/// the Published and Fused outputs the processor's confidence and disparity (DepthMethod::confidence, ::disparity:
+/// the node's confidence image and disparity message).
 /// @throws std::runtime_error when the checkpoint cannot be loaded (missing, corrupt, ...).
 std::unique_ptr<DepthMethod> makeLiStereoMethod(const std::string& checkpoint, const LiStereoMethodOptions& options = {});
 

@@ -1,9 +1,9 @@
-#include "pipeline_health.h"
+#include "listereo/pipeline/pipeline_health.h"
 
 #include <algorithm>
 #include <cstdio>
 
-namespace listereo::nodelets {
+namespace listereo::pipeline {
 namespace {
 
 double seconds(PipelineHealth::Clock::duration d) { return std::chrono::duration<double>(d).count(); }
@@ -74,4 +74,4 @@ HealthStatus PipelineHealth::assess(std::uint64_t dropped_total, bool expecting_
   return s;
 }
 
-}  // namespace listereo::nodelets
+}  // namespace listereo::pipeline

@@ -9,7 +9,7 @@
 #include <optional>
 #include <utility>
 
-namespace listereo::nodelets {
+namespace listereo::pipeline {
 
 template <class T>
 class LatestSlot {
@@ -58,4 +58,4 @@ class LatestSlot {
   bool closed_ = false;
 };
 
-}  // namespace listereo::nodelets
+}  // namespace listereo::pipeline

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace listereo::nodelets {
+namespace listereo::pipeline {
 
 struct HealthThresholds {
   double min_rate = 1.0, max_rate = 20.0;            ///< [Hz] expected output rate (WARN outside)
@@ -67,4 +67,4 @@ class PipelineHealth {
   std::deque<std::pair<Clock::time_point, std::uint64_t>> dropped_;  // (when, dropped_total) samples
 };
 
-}  // namespace listereo::nodelets
+}  // namespace listereo::pipeline

@@ -5,9 +5,9 @@
 #include <thread>
 #include <vector>
 
-#include "latest_slot.h"
+#include "listereo/pipeline/latest_slot.h"
 
-using listereo::nodelets::LatestSlot;
+using listereo::pipeline::LatestSlot;
 
 TEST(LatestSlot, NewerValueReplacesTheWaitingOneAndCountsADrop) {
   LatestSlot<int> slot;

@@ -1,15 +1,16 @@
-// The nodelet's ROS-free input checks: frame ids before tf, sparse depth without returns, repeated
+// The node's ROS-free input checks (pipeline/): frame ids before tf, sparse depth without returns, repeated
 // sets, the watchdog that names a missing input, and the mask of a frame without LiDAR returns.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "input_checks.h"
-#include "input_watchdog.h"
-#include "sky_fallback.h"
+#include "listereo/pipeline/input_checks.h"
+#include "listereo/pipeline/input_watchdog.h"
+#include "listereo/pipeline/report_throttle.h"
+#include "listereo/pipeline/sky_fallback.h"
 
 using namespace listereo;
-using namespace listereo::nodelets;
+using namespace listereo::pipeline;
 
 TEST(InputChecks, FrameIdsThatTf2RefusesAreNamed) {
   EXPECT_EQ(frameIdProblem("cloud", "velodyne"), "");

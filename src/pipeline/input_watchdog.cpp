@@ -1,10 +1,10 @@
-#include "input_watchdog.h"
+#include "listereo/pipeline/input_watchdog.h"
 
 #include <algorithm>
 #include <sstream>
 #include <stdexcept>
 
-namespace listereo::nodelets {
+namespace listereo::pipeline {
 
 InputWatchdog::InputWatchdog(std::vector<std::string> names, double window)
     : names_(std::move(names)),
@@ -87,4 +87,4 @@ InputReport InputWatchdog::check(double now) const {
   return r;
 }
 
-}  // namespace listereo::nodelets
+}  // namespace listereo::pipeline

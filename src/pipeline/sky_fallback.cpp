@@ -1,9 +1,9 @@
-#include "sky_fallback.h"
+#include "listereo/pipeline/sky_fallback.h"
 
 #include <algorithm>
 #include <cmath>
 
-namespace listereo::nodelets {
+namespace listereo::pipeline {
 
 double horizonRow(const StereoCamera& camera, const Eigen::Isometry3d& T_cam_lidar) {
   const Eigen::Vector3d forward = T_cam_lidar.linear() * Eigen::Vector3d::UnitX();
@@ -28,4 +28,4 @@ cv::Mat SkyFallback::maskWithoutReturns(const cv::Size& size, double horizon_row
   return mask;
 }
 
-}  // namespace listereo::nodelets
+}  // namespace listereo::pipeline

@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
-#include "pipeline_health.h"
+#include "listereo/pipeline/pipeline_health.h"
 
-using namespace listereo::nodelets;
+using namespace listereo::pipeline;
 using Clock = PipelineHealth::Clock;
 
 namespace {

@@ -12,7 +12,7 @@
 
 #include "listereo/core/stereo_camera.h"
 
-namespace listereo::nodelets {
+namespace listereo::pipeline {
 
 /// Row [px] (may lie outside the image) where the LiDAR's forward horizontal direction (its x
 /// axis) projects into the camera; the principal point's row when that direction does not point
@@ -31,4 +31,4 @@ class SkyFallback {
   cv::Mat last_;
 };
 
-}  // namespace listereo::nodelets
+}  // namespace listereo::pipeline

@@ -1,6 +1,6 @@
-#include "input_checks.h"
+#include "listereo/pipeline/input_checks.h"
 
-namespace listereo::nodelets {
+namespace listereo::pipeline {
 
 std::string frameIdProblem(const std::string& what, const std::string& frame_id) {
   if (frame_id.empty()) return what + " has an empty frame_id: it cannot be looked up in tf";
@@ -10,6 +10,15 @@ std::string frameIdProblem(const std::string& what, const std::string& frame_id)
            (first == std::string::npos ? std::string() : frame_id.substr(first)) + "\")";
   }
   return "";
+}
+
+std::string cloudProblem(const ProjectionCounts& c) {
+  if (c.total == 0) return "empty cloud (0 points): this frame's depth comes from stereo alone";
+  if (c.in_image > 0) return "";
+  return "cloud of " + std::to_string(c.total) + " points (" + std::to_string(c.non_finite) + " NaN/Inf, " +
+         std::to_string(c.out_of_range) + " out of range, " + std::to_string(c.behind) + " behind the camera, " +
+         std::to_string(c.outside_image) +
+         " outside the image) put no LiDAR depth into the image: this frame's depth comes from stereo alone";
 }
 
 std::string sparseDepthProblem(const cv::Mat& sparse) {
@@ -25,23 +34,11 @@ std::string sparseSizeProblem(const cv::Size& sparse, const cv::Size& camera) {
          " (it must be the projection into the left rectified image)";
 }
 
-std::string problemKey(const std::string& message) {
-  std::string key;
-  for (const char c : message)
-    if (c < '0' || c > '9') key += c;
-  return key;
-}
-
-bool ReportThrottle::admit(const std::string& stage, const std::string& key, double now, double period) {
-  const auto last = last_.find(key);
-  if (last != last_.end() && now - last->second < period) return false;
-  Window& w = stages_[stage];  // stages are the node's own names: a handful
-  if (!w.open || now - w.start >= period) w = Window{now, 0, true};
-  if (w.count >= per_stage_) return false;
-  ++w.count;
-  if (last_.size() >= 256) last_.clear();  // keys come from messages: keep the map bounded
-  last_[key] = now;
-  return true;
+std::string imageSizeProblem(const cv::Size& left, const cv::Size& right, const cv::Size& camera) {
+  if (left == camera && right == camera) return "";
+  return "left " + std::to_string(left.width) + "x" + std::to_string(left.height) + " and right " +
+         std::to_string(right.width) + "x" + std::to_string(right.height) + " images do not both match camera_info's " +
+         std::to_string(camera.width) + "x" + std::to_string(camera.height);
 }
 
 bool RepeatFilter::repeated(std::int64_t image_stamp_ns, std::int64_t lidar_stamp_ns) {
@@ -51,4 +48,4 @@ bool RepeatFilter::repeated(std::int64_t image_stamp_ns, std::int64_t lidar_stam
   return false;
 }
 
-}  // namespace listereo::nodelets
+}  // namespace listereo::pipeline

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-namespace listereo::nodelets {
+namespace listereo::pipeline {
 
 /// What check() found: level as diagnostic_msgs (0 OK: nothing to report, 1 WARN, 2 ERROR).
 struct InputReport {
@@ -52,4 +52,4 @@ class InputWatchdog {
   double last_set_ = -1;                // [s], -1 = none since armed
 };
 
-}  // namespace listereo::nodelets
+}  // namespace listereo::pipeline
