@@ -77,3 +77,48 @@ TEST(FrameProcessor, MinConfidenceBlanksExactlyThePixelsBelowIt) {
   EXPECT_GT(below, 0);
   EXPECT_DOUBLE_EQ(r.below_confidence_fraction, below / 3072.0);
 }
+
+// mask_above_scan: NaN depth and disparity, 0 confidence above the top ring; a frame without returns is masked above
+// the last scan's top, or above the horizon before any scan.
+TEST(FrameProcessor, AFrameWithoutReturnsIsMaskedAboveTheLastScansTopOrTheHorizon) {
+  torch::manual_seed(5);
+  net::EngineOptions o;
+  o.device = "cpu";
+  o.threads = 1;
+  FrameOptions options;
+  options.pipeline.mask_above_scan.enabled = true;
+  FrameProcessor processor(std::make_unique<net::Engine>(net::LiStereoNet(test::tinyModel()), o), options);
+  StereoCamera cam;
+  cam.fx = cam.fy = 700;
+  cam.cx = 32;
+  cam.cy = 20;
+  cam.baseline = 0.5;
+  cam.size = cv::Size(64, 48);
+  cv::Mat left(48, 64, CV_8UC3), right(48, 64, CV_8UC3), sparse = cv::Mat::zeros(48, 64, CV_32FC1);
+  cv::randu(left, 0, 255);
+  cv::randu(right, 0, 255);
+  const cv::Mat none = sparse.clone();
+
+  const FrameResult& first = processor.processSparse(left, right, none, cam);  // before any scan
+  EXPECT_EQ(first.sky_fallback, "the horizon (row 20)");
+  EXPECT_EQ(cv::countNonZero(first.above_scan.rowRange(0, 20)), 20 * 64);
+  EXPECT_EQ(cv::countNonZero(first.above_scan.rowRange(20, 48)), 0);
+
+  for (int r = 28; r < 48; r += 4) sparse.row(r).setTo(12.f);
+  const FrameResult& scan = processor.processSparse(left, right, sparse, cam);
+  EXPECT_TRUE(scan.sky_fallback.empty());
+  const cv::Mat above = scan.above_scan.clone();
+  ASSERT_GT(cv::countNonZero(above), 0);
+  EXPECT_DOUBLE_EQ(scan.above_scan_fraction, cv::countNonZero(above) / 3072.0);
+  for (int y = 0; y < 48; ++y)
+    for (int x = 0; x < 64; ++x) {
+      const bool blank = above.at<std::uint8_t>(y, x) != 0;
+      ASSERT_EQ(std::isnan(scan.depth.at<float>(y, x)), blank) << y << "," << x;
+      ASSERT_EQ(std::isnan(scan.disparity.at<float>(y, x)), blank) << y << "," << x;
+      if (blank) ASSERT_EQ(scan.confidence.at<float>(y, x), 0.f) << y << "," << x;
+    }
+
+  const FrameResult& after = processor.processSparse(left, right, none, cam);
+  EXPECT_EQ(after.sky_fallback, "the last scan's top");
+  EXPECT_EQ(cv::norm(after.above_scan, above, cv::NORM_INF), 0.0);
+}
