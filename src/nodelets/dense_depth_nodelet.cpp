@@ -4,12 +4,13 @@
 //
 // Threads and locks. ROS callbacks (connect, synchronizer, timers, dynamic_reconfigure) hand sets to one
 // worker thread through a one-slot latest-frame queue (pipeline::LatestSlot); the worker alone touches the
-// processor, the adapter's frame offers, repeats_ and converter_. Two mutexes of the nodelet's own:
-// connect_mutex_ serializes the connect callbacks' subscribe/unsubscribe (and holds them off until the
-// publishers exist); state_mutex_ guards what the worker shares with the callbacks: the pending
-// reconfiguration, the health monitor and the last frame's figures. The slot, the inputs' watchdog and
-// "subscribed" (an atomic) and the report throttle need no lock of ours; dynamic_reconfigure serializes its
-// requests with its server's own mutex. The two are never held together; in state_mutex_ only the slot's is taken.
+// processor, the adapter's frame offers, repeats_ and converter_; an accepted reconfiguration reaches it
+// through a second slot, taken between frames. Two mutexes of the nodelet's own: connect_mutex_ serializes
+// the connect callbacks' subscribe/unsubscribe (and holds them off until the publishers exist); state_mutex_
+// guards what the worker shares with the diagnostics and reconfiguration: the health monitor and the last
+// frame's figures. The slots, the inputs' watchdog and "subscribed" (an atomic) and the report throttle lock
+// themselves; dynamic_reconfigure serializes its requests with its server's own mutex. The two are never held
+// together; inside state_mutex_ only the frame slot's is taken (its drop count).
 
 #include <mutex>
 #include <optional>
@@ -72,8 +73,8 @@ class DenseDepthNodelet : public nodelet::Nodelet {
   nodelets::PointsOptions points_;
   std::unique_ptr<nodelets::Reconfiguration> reconfiguration_;  // hands accepted requests to pending_settings_
 
+  pipeline::LatestSlot<nodelets::NodeParameters> pending_settings_;  // the last accepted reconfiguration
   std::mutex state_mutex_;
-  std::optional<nodelets::NodeParameters> pending_settings_;
   std::unique_ptr<pipeline::PipelineHealth> health_;  // rate, drops, latency in wall time
   nodelets::FrameFigures figures_;
 
@@ -143,8 +144,8 @@ void DenseDepthNodelet::onInit() {
   reconfiguration_ = std::make_unique<nodelets::Reconfiguration>(
       pnh, running_params,
       [this](const nodelets::NodeParameters& p) {
+        pending_settings_.put(p);
         std::lock_guard<std::mutex> lock(state_mutex_);
-        pending_settings_ = p;
         health_->setThresholds(p.health);
       },
       [this](const std::string& e) { NODELET_ERROR("reconfiguration refused, keeping the running values: %s", e.c_str()); });
@@ -152,14 +153,10 @@ void DenseDepthNodelet::onInit() {
 }
 
 void DenseDepthNodelet::applyReconfiguration() {
-  std::optional<nodelets::NodeParameters> p;
-  {
-    std::lock_guard<std::mutex> lock(state_mutex_);
-    p.swap(pending_settings_);
+  if (const std::optional<nodelets::NodeParameters> p = pending_settings_.tryTake()) {
+    processor_->setOptions(nodelets::frameOptionsOf(*p));
+    points_ = {p->points_decimation, p->points_max_range};
   }
-  if (!p) return;
-  processor_->setOptions(nodelets::frameOptionsOf(*p));
-  points_ = {p->points_decimation, p->points_max_range};
 }
 
 void DenseDepthNodelet::connectCb() {

@@ -56,3 +56,12 @@ TEST(LatestSlot, CloseWakesAWaitingConsumer) {
   slot.close();
   consumer.join();
 }
+
+TEST(LatestSlot, TryTakeDoesNotWait) {
+  LatestSlot<int> slot;
+  EXPECT_FALSE(slot.tryTake().has_value());
+  slot.put(1);
+  slot.put(2);
+  EXPECT_EQ(slot.tryTake().value(), 2);
+  EXPECT_FALSE(slot.tryTake().has_value());
+}

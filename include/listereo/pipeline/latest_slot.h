@@ -34,6 +34,14 @@ class LatestSlot {
     return out;
   }
 
+  /// The waiting value, if any, without waiting (e.g. the latest settings, taken between frames).
+  std::optional<T> tryTake() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::optional<T> out = std::move(value_);
+    value_.reset();
+    return out;
+  }
+
   /// Wakes the consumer for good (shutdown); a waiting value is discarded (and counted).
   void close() {
     {
