@@ -63,7 +63,7 @@ TEST(FrameProcessor, MinConfidenceBlanksExactlyThePixelsBelowIt) {
   processor.setOptions(options);
   const FrameResult& r = processor.processSparse(left, right, sparse, cam);
   EXPECT_EQ(cv::norm(r.confidence, confidence, cv::NORM_INF), 0.0) << "published as it is";
-  const OrganizedCloud cloud = backProject(r.depth, left, cam, 1, 80.f);  // what the node's points message holds
+  const OrganizedCloud cloud = backProject(r.depth, left, cam);  // the node's points message, without its range limit
   int below = 0;
   for (int y = 0; y < 48; ++y)
     for (int x = 0; x < 64; ++x) {
