@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/test_util.h"
 #include "common/tiny_model.h"
 #include "listereo/core/depth_conversions.h"
 #include "listereo/pipeline/frame_processor.h"
@@ -11,6 +12,26 @@
 
 using namespace listereo;
 using namespace listereo::pipeline;
+
+namespace {
+
+// The tiny network (small, random weights: a confidence that varies over the image) on one thread.
+FrameProcessor tinyProcessor(const FrameOptions& options = {}) {
+  torch::manual_seed(5);
+  net::EngineOptions o;
+  o.device = "cpu";
+  o.threads = 1;
+  return FrameProcessor(std::make_unique<net::Engine>(net::LiStereoNet(test::tinyModel()), o), options);
+}
+
+// The small rig's camera (64x32, cy 15.5) and images (test/common/test_util.h), and no LiDAR depth yet.
+struct Scene {
+  StereoCamera cam = test::smallRig().camera;
+  StereoLidarFrame frame = test::smallFrame(test::smallRig(), 0, 0);
+  cv::Mat sparse = cv::Mat::zeros(cam.size, CV_32FC1);
+};
+
+}  // namespace
 
 // The network's ceiling d_max means "that far or farther": published as NaN, not as d_max.
 TEST(SaturationMask, SaturatedDepthBecomesNaN) {
@@ -38,22 +59,12 @@ TEST(SaturationMask, SaturatedDepthBecomesNaN) {
 // min_confidence (#34): depth and disparity NaN exactly where the confidence is below it, so no point there; the
 // confidence itself is published as it is.
 TEST(FrameProcessor, MinConfidenceBlanksExactlyThePixelsBelowIt) {
-  torch::manual_seed(5);
-  const net::ModelConfig c = test::tinyModel();  // small, random weights: a confidence that varies over the image
-  net::EngineOptions o;
-  o.device = "cpu";
-  o.threads = 1;
-  FrameProcessor processor(std::make_unique<net::Engine>(net::LiStereoNet(c), o));
-  StereoCamera cam;
-  cam.fx = cam.fy = 700;
-  cam.cx = 32;
-  cam.cy = 24;
-  cam.baseline = 0.5;
-  cam.size = cv::Size(64, 48);
-  cv::Mat left(48, 64, CV_8UC3), right(48, 64, CV_8UC3), sparse = cv::Mat::zeros(48, 64, CV_32FC1);
-  cv::randu(left, 0, 255);
-  cv::randu(right, 0, 255);
-  for (int r = 24; r < 48; r += 4) sparse.row(r).setTo(12.f);
+  FrameProcessor processor = tinyProcessor();
+  Scene scene;
+  const StereoCamera& cam = scene.cam;
+  const cv::Mat &left = scene.frame.left, &right = scene.frame.right;
+  cv::Mat& sparse = scene.sparse;
+  for (int r = 16; r < 32; r += 4) sparse.row(r).setTo(12.f);
   const cv::Mat confidence = processor.processSparse(left, right, sparse, cam).confidence.clone();
   std::vector<float> v(confidence.begin<float>(), confidence.end<float>());
   std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
@@ -65,8 +76,8 @@ TEST(FrameProcessor, MinConfidenceBlanksExactlyThePixelsBelowIt) {
   EXPECT_EQ(cv::norm(r.confidence, confidence, cv::NORM_INF), 0.0) << "published as it is";
   const OrganizedCloud cloud = backProject(r.depth, left, cam);  // the node's points message, without its range limit
   int below = 0;
-  for (int y = 0; y < 48; ++y)
-    for (int x = 0; x < 64; ++x) {
+  for (int y = 0; y < cam.size.height; ++y)
+    for (int x = 0; x < cam.size.width; ++x) {
       const float z = cloud.points[y * cloud.width + x].z;
       const bool blank = confidence.at<float>(y, x) < t;
       below += blank;
@@ -75,43 +86,34 @@ TEST(FrameProcessor, MinConfidenceBlanksExactlyThePixelsBelowIt) {
       ASSERT_EQ(std::isnan(z), blank) << y << "," << x;
     }
   EXPECT_GT(below, 0);
-  EXPECT_DOUBLE_EQ(r.below_confidence_fraction, below / 3072.0);
+  EXPECT_DOUBLE_EQ(r.below_confidence_fraction, below / static_cast<double>(cam.size.area()));
 }
 
 // mask_above_scan: NaN depth and disparity, 0 confidence above the top ring; a frame without returns is masked above
 // the last scan's top, or above the horizon before any scan.
 TEST(FrameProcessor, AFrameWithoutReturnsIsMaskedAboveTheLastScansTopOrTheHorizon) {
-  torch::manual_seed(5);
-  net::EngineOptions o;
-  o.device = "cpu";
-  o.threads = 1;
   FrameOptions options;
   options.pipeline.mask_above_scan.enabled = true;
-  FrameProcessor processor(std::make_unique<net::Engine>(net::LiStereoNet(test::tinyModel()), o), options);
-  StereoCamera cam;
-  cam.fx = cam.fy = 700;
-  cam.cx = 32;
-  cam.cy = 20;
-  cam.baseline = 0.5;
-  cam.size = cv::Size(64, 48);
-  cv::Mat left(48, 64, CV_8UC3), right(48, 64, CV_8UC3), sparse = cv::Mat::zeros(48, 64, CV_32FC1);
-  cv::randu(left, 0, 255);
-  cv::randu(right, 0, 255);
+  FrameProcessor processor = tinyProcessor(options);
+  Scene scene;
+  const StereoCamera& cam = scene.cam;
+  const cv::Mat &left = scene.frame.left, &right = scene.frame.right;
+  cv::Mat& sparse = scene.sparse;
   const cv::Mat none = sparse.clone();
 
   const FrameResult& first = processor.processSparse(left, right, none, cam);  // before any scan
-  EXPECT_EQ(first.sky_fallback, "the horizon (row 20)");
-  EXPECT_EQ(cv::countNonZero(first.above_scan.rowRange(0, 20)), 20 * 64);
-  EXPECT_EQ(cv::countNonZero(first.above_scan.rowRange(20, 48)), 0);
+  EXPECT_EQ(first.sky_fallback, "the horizon (row 16)");
+  EXPECT_EQ(cv::countNonZero(first.above_scan.rowRange(0, 15)), 15 * 64) << "the rows above row 15.5";
+  EXPECT_EQ(cv::countNonZero(first.above_scan.rowRange(15, 32)), 0);
 
-  for (int r = 28; r < 48; r += 4) sparse.row(r).setTo(12.f);
+  for (int r = 20; r < 32; r += 4) sparse.row(r).setTo(12.f);
   const FrameResult& scan = processor.processSparse(left, right, sparse, cam);
   EXPECT_TRUE(scan.sky_fallback.empty());
   const cv::Mat above = scan.above_scan.clone();
   ASSERT_GT(cv::countNonZero(above), 0);
-  EXPECT_DOUBLE_EQ(scan.above_scan_fraction, cv::countNonZero(above) / 3072.0);
-  for (int y = 0; y < 48; ++y)
-    for (int x = 0; x < 64; ++x) {
+  EXPECT_DOUBLE_EQ(scan.above_scan_fraction, cv::countNonZero(above) / static_cast<double>(cam.size.area()));
+  for (int y = 0; y < cam.size.height; ++y)
+    for (int x = 0; x < cam.size.width; ++x) {
       const bool blank = above.at<std::uint8_t>(y, x) != 0;
       ASSERT_EQ(std::isnan(scan.depth.at<float>(y, x)), blank) << y << "," << x;
       ASSERT_EQ(std::isnan(scan.disparity.at<float>(y, x)), blank) << y << "," << x;
