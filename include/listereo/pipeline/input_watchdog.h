@@ -1,5 +1,5 @@
 #pragma once
-/// @file The nodelet's input watchdog, ROS-free: names the input that never arrived or stopped,
+/// @file The node's input watchdog, ROS-free: names the input that never arrived or stopped,
 /// and says when every input arrives but no synchronized set forms.
 ///
 /// It judges the time since each input's last message, not message counts against the

@@ -1,5 +1,5 @@
 #pragma once
-/// @file The nodelet's pipeline diagnostic: output rate, drop ratio and latency over a sliding
+/// @file The node's pipeline diagnostic, ROS-free: output rate, drop ratio and latency over a sliding
 /// window of wall (steady) time, graded against thresholds (parameters, README table).
 ///
 /// Why wall time: during a replay under /clock, ROS time starts at 0 and stops with the bag, so
