@@ -34,13 +34,16 @@ Result frameOnKitti(const Context& ctx, const std::string& name, bool mask) {
   Result r;
   r.name = name;
   r.threads = 2;
+  constexpr int kWarmup = 3;  // timeRuns' untimed calls: their stage times are not recorded either
+  int call = 0;
   r.times_ms = timeRuns(ctx.runs, [&] {
     const pipeline::StageTimes& t = processor.process(left, right, points, rig).times;
+    if (call++ < kWarmup) return;
     for (const auto& [stage, ms] : {std::pair<const char*, double>{"projection_ms", t.projection_ms},
                                     {"network_ms", t.engine.network_ms}, {"anchoring_ms", t.engine.anchoring_ms},
                                     {"mask_ms", t.mask_ms}})
       stages[stage].push_back(ms);
-  });
+  }, kWarmup);
   r.add("min_ms", percentile(r.times_ms, 0.0));
   for (const auto& [stage, ms] : stages) r.add("median_" + stage, percentile(ms, 0.5));
   r.add("precision", toString(processor.engine().precision()));
