@@ -9,7 +9,7 @@
 #include <optional>
 #include <utility>
 
-namespace listereo::nodelets {
+namespace listereo::pipeline {
 
 template <class T>
 class LatestSlot {
@@ -29,6 +29,14 @@ class LatestSlot {
     std::unique_lock<std::mutex> lock(mutex_);
     cv_.wait(lock, [&] { return value_.has_value() || closed_; });
     if (closed_) return std::nullopt;
+    std::optional<T> out = std::move(value_);
+    value_.reset();
+    return out;
+  }
+
+  /// The waiting value, if any, without waiting (e.g. the latest settings, taken between frames).
+  std::optional<T> tryTake() {
+    std::lock_guard<std::mutex> lock(mutex_);
     std::optional<T> out = std::move(value_);
     value_.reset();
     return out;
@@ -58,4 +66,4 @@ class LatestSlot {
   bool closed_ = false;
 };
 
-}  // namespace listereo::nodelets
+}  // namespace listereo::pipeline

@@ -1,5 +1,5 @@
 #pragma once
-/// @file The nodelet's input watchdog, ROS-free: names the input that never arrived or stopped,
+/// @file The node's input watchdog, ROS-free: names the input that never arrived or stopped,
 /// and says when every input arrives but no synchronized set forms.
 ///
 /// It judges the time since each input's last message, not message counts against the
@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-namespace listereo::nodelets {
+namespace listereo::pipeline {
 
 /// What check() found: level as diagnostic_msgs (0 OK: nothing to report, 1 WARN, 2 ERROR).
 struct InputReport {
@@ -52,4 +52,4 @@ class InputWatchdog {
   double last_set_ = -1;                // [s], -1 = none since armed
 };
 
-}  // namespace listereo::nodelets
+}  // namespace listereo::pipeline

@@ -1,5 +1,5 @@
 #pragma once
-/// @file The nodelet's pipeline diagnostic: output rate, drop ratio and latency over a sliding
+/// @file The node's pipeline diagnostic, ROS-free: output rate, drop ratio and latency over a sliding
 /// window of wall (steady) time, graded against thresholds (parameters, README table).
 ///
 /// Why wall time: during a replay under /clock, ROS time starts at 0 and stops with the bag, so
@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace listereo::nodelets {
+namespace listereo::pipeline {
 
 struct HealthThresholds {
   double min_rate = 1.0, max_rate = 20.0;            ///< [Hz] expected output rate (WARN outside)
@@ -67,4 +67,4 @@ class PipelineHealth {
   std::deque<std::pair<Clock::time_point, std::uint64_t>> dropped_;  // (when, dropped_total) samples
 };
 
-}  // namespace listereo::nodelets
+}  // namespace listereo::pipeline

@@ -5,9 +5,9 @@
 #include <thread>
 #include <vector>
 
-#include "latest_slot.h"
+#include "listereo/pipeline/latest_slot.h"
 
-using listereo::nodelets::LatestSlot;
+using listereo::pipeline::LatestSlot;
 
 TEST(LatestSlot, NewerValueReplacesTheWaitingOneAndCountsADrop) {
   LatestSlot<int> slot;
@@ -55,4 +55,13 @@ TEST(LatestSlot, CloseWakesAWaitingConsumer) {
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
   slot.close();
   consumer.join();
+}
+
+TEST(LatestSlot, TryTakeDoesNotWait) {
+  LatestSlot<int> slot;
+  EXPECT_FALSE(slot.tryTake().has_value());
+  slot.put(1);
+  slot.put(2);
+  EXPECT_EQ(slot.tryTake().value(), 2);
+  EXPECT_FALSE(slot.tryTake().has_value());
 }

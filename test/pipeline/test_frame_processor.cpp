@@ -1,0 +1,126 @@
+// The frame processor (pipeline/frame_processor.h) and its masks, on constructed frames.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "common/test_util.h"
+#include "common/tiny_model.h"
+#include "listereo/core/depth_conversions.h"
+#include "listereo/pipeline/frame_processor.h"
+#include "listereo/pipeline/saturation_mask.h"
+
+using namespace listereo;
+using namespace listereo::pipeline;
+
+namespace {
+
+// The tiny network (small, random weights: a confidence that varies over the image) on one thread.
+FrameProcessor tinyProcessor(const FrameOptions& options = {}) {
+  torch::manual_seed(5);
+  net::EngineOptions o;
+  o.device = "cpu";
+  o.threads = 1;
+  return FrameProcessor(std::make_unique<net::Engine>(net::LiStereoNet(test::tinyModel()), o), options);
+}
+
+// The small rig's camera (64x32, cy 15.5) and images (test/common/test_util.h), and no LiDAR depth yet.
+struct Scene {
+  StereoCamera cam = test::smallRig().camera;
+  StereoLidarFrame frame = test::smallFrame(test::smallRig(), 0, 0);
+  cv::Mat sparse = cv::Mat::zeros(cam.size, CV_32FC1);
+};
+
+}  // namespace
+
+// The network's ceiling d_max means "that far or farther": published as NaN, not as d_max.
+TEST(SaturationMask, SaturatedDepthBecomesNaN) {
+  const float d_max = 100.f, fb = 350.f;  // fb = f*B [px*m]
+  cv::Mat depth(2, 3, CV_32FC1, cv::Scalar(20.f));
+  depth.at<float>(0, 0) = fb / (fb / d_max);  // the clamped disparity's depth, as the network computes it
+  depth.at<float>(0, 1) = d_max;
+  depth.at<float>(0, 2) = 99.9f;  // a deep but real depth stays
+  depth.at<float>(1, 0) = NAN;    // already "no depth" (above the scan)
+  cv::Mat disparity = fb / depth, confidence(2, 3, CV_32FC1, cv::Scalar(0.7f));
+  const double share = blankSaturatedDepth(depth, disparity, confidence, d_max);
+  EXPECT_DOUBLE_EQ(share, 2.0 / 6);
+  EXPECT_TRUE(std::isnan(depth.at<float>(0, 0)));
+  EXPECT_TRUE(std::isnan(depth.at<float>(0, 1)));
+  EXPECT_TRUE(std::isnan(disparity.at<float>(0, 1)));
+  EXPECT_FLOAT_EQ(confidence.at<float>(0, 1), 0.f);
+  EXPECT_FLOAT_EQ(depth.at<float>(0, 2), 99.9f);
+  EXPECT_FLOAT_EQ(confidence.at<float>(0, 2), 0.7f);
+  EXPECT_TRUE(std::isnan(depth.at<float>(1, 0)));
+  EXPECT_FLOAT_EQ(depth.at<float>(1, 1), 20.f);
+  cv::Mat wrong(2, 2, CV_32FC1);
+  EXPECT_THROW(blankSaturatedDepth(depth, wrong, confidence, d_max), std::invalid_argument);
+}
+
+// min_confidence (#34): depth and disparity NaN exactly where the confidence is below it, so no point there; the
+// confidence itself is published as it is.
+TEST(FrameProcessor, MinConfidenceBlanksExactlyThePixelsBelowIt) {
+  FrameProcessor processor = tinyProcessor();
+  Scene scene;
+  const StereoCamera& cam = scene.cam;
+  const cv::Mat &left = scene.frame.left, &right = scene.frame.right;
+  cv::Mat& sparse = scene.sparse;
+  for (int r = 16; r < 32; r += 4) sparse.row(r).setTo(12.f);
+  const cv::Mat confidence = processor.processSparse(left, right, sparse, cam).confidence.clone();
+  std::vector<float> v(confidence.begin<float>(), confidence.end<float>());
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  const float t = v[v.size() / 2];
+  FrameOptions options;
+  options.min_confidence = t;
+  processor.setOptions(options);
+  const FrameResult& r = processor.processSparse(left, right, sparse, cam);
+  EXPECT_EQ(cv::norm(r.confidence, confidence, cv::NORM_INF), 0.0) << "published as it is";
+  const OrganizedCloud cloud = backProject(r.depth, left, cam);  // the node's points message, without its range limit
+  int below = 0;
+  for (int y = 0; y < cam.size.height; ++y)
+    for (int x = 0; x < cam.size.width; ++x) {
+      const float z = cloud.points[y * cloud.width + x].z;
+      const bool blank = confidence.at<float>(y, x) < t;
+      below += blank;
+      ASSERT_EQ(std::isnan(r.depth.at<float>(y, x)), blank) << y << "," << x;
+      ASSERT_EQ(std::isnan(r.disparity.at<float>(y, x)), blank) << y << "," << x;
+      ASSERT_EQ(std::isnan(z), blank) << y << "," << x;
+    }
+  EXPECT_GT(below, 0);
+  EXPECT_DOUBLE_EQ(r.below_confidence_fraction, below / static_cast<double>(cam.size.area()));
+}
+
+// mask_above_scan: NaN depth and disparity, 0 confidence above the top ring; a frame without returns is masked above
+// the last scan's top, or above the horizon before any scan.
+TEST(FrameProcessor, AFrameWithoutReturnsIsMaskedAboveTheLastScansTopOrTheHorizon) {
+  FrameOptions options;
+  options.pipeline.mask_above_scan.enabled = true;
+  FrameProcessor processor = tinyProcessor(options);
+  Scene scene;
+  const StereoCamera& cam = scene.cam;
+  const cv::Mat &left = scene.frame.left, &right = scene.frame.right;
+  cv::Mat& sparse = scene.sparse;
+  const cv::Mat none = sparse.clone();
+
+  const FrameResult& first = processor.processSparse(left, right, none, cam);  // before any scan
+  EXPECT_EQ(first.sky_fallback, "the horizon (row 16)");
+  EXPECT_EQ(cv::countNonZero(first.above_scan.rowRange(0, 15)), 15 * 64) << "the rows above row 15.5";
+  EXPECT_EQ(cv::countNonZero(first.above_scan.rowRange(15, 32)), 0);
+
+  for (int r = 20; r < 32; r += 4) sparse.row(r).setTo(12.f);
+  const FrameResult& scan = processor.processSparse(left, right, sparse, cam);
+  EXPECT_TRUE(scan.sky_fallback.empty());
+  const cv::Mat above = scan.above_scan.clone();
+  ASSERT_GT(cv::countNonZero(above), 0);
+  EXPECT_DOUBLE_EQ(scan.above_scan_fraction, cv::countNonZero(above) / static_cast<double>(cam.size.area()));
+  for (int y = 0; y < cam.size.height; ++y)
+    for (int x = 0; x < cam.size.width; ++x) {
+      const bool blank = above.at<std::uint8_t>(y, x) != 0;
+      ASSERT_EQ(std::isnan(scan.depth.at<float>(y, x)), blank) << y << "," << x;
+      ASSERT_EQ(std::isnan(scan.disparity.at<float>(y, x)), blank) << y << "," << x;
+      if (blank) ASSERT_EQ(scan.confidence.at<float>(y, x), 0.f) << y << "," << x;
+    }
+
+  const FrameResult& after = processor.processSparse(left, right, none, cam);
+  EXPECT_EQ(after.sky_fallback, "the last scan's top");
+  EXPECT_EQ(cv::norm(after.above_scan, above, cv::NORM_INF), 0.0);
+}
