@@ -1,6 +1,6 @@
 // The LiStereo network: forward latency, GFLOPs (counted from the layers' shapes), parameters,
-// peak RSS and time per module, for the paper and lite configs; the Engine on the real KITTI
-// frame; one training step. (What predicting at 1/s costs: bench_upsampling.cpp.)
+// peak RSS and time per module, for the paper, lite and fast configs; the Engine on the real KITTI
+// frame (lite and fast, untrained: the time does not depend on the weights); one training step. (What predicting at 1/s costs: bench_upsampling.cpp.)
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -121,7 +121,8 @@ Result forward(const Context& ctx, const std::string& config, int h, int w, int 
 }
 
 // options: the Engine's layout (channels-last + folded BatchNorm, precision) or the float32 NCHW reference.
-Result engineOnKitti(const Context& ctx, const std::string& name, const EngineOptions& options) {
+Result engineOnKitti(const Context& ctx, const std::string& config, const std::string& name,
+                     const EngineOptions& options) {
   const std::string dir = ctx.data_dir + "/kitti_object/";
   const cv::Mat left = cv::imread(dir + "left.png"), right = cv::imread(dir + "right.png");
   if (left.empty() || right.empty()) throw std::runtime_error("cannot read the images in " + dir);
@@ -131,7 +132,7 @@ Result engineOnKitti(const Context& ctx, const std::string& name, const EngineOp
       projectToSparseDepth(PointBuffer::fromFloats(scan.xyzi.data(), scan.size()), rig.T_cam_lidar, rig.camera).depth;
   resetPeakRss();
   torch::manual_seed(0);
-  Engine engine(LiStereoNet(benchConfig("lite")), options);
+  Engine engine(LiStereoNet(benchConfig(config)), options);
   EngineOutput out;
   Result r;
   r.name = name;
@@ -183,7 +184,7 @@ Result trainStep(const Context& ctx) {
 }
 
 const bool kRegistered = [] {
-  for (const std::string config : {"lite", "paper"})
+  for (const std::string config : {"lite", "fast", "paper"})
     for (auto [w, h] : {std::pair<int, int>{1242, 375}, {1024, 256}})
       for (int t : {1, 2}) {
         std::ostringstream name, what;
@@ -191,20 +192,22 @@ const bool kRegistered = [] {
         what << config << " model forward, batch 1, " << w << "x" << h << ", " << t << " thread(s), random inputs"
              << (config == "paper" ? " (at most 3 runs)" : "");
         Registrar(name.str(), what.str(), [=](const Context& ctx) { return forward(ctx, config, h, w, t); });
-        if (config == "lite")
+        if (config != "paper")
           Registrar(name.str() + "_nhwc", what.str() + "; BatchNorm folded, NHWC (as the Engine runs it)",
                     [=](const Context& ctx) { return forward(ctx, config, h, w, t, true); });
       }
-  const std::string what =
-      "Engine::infer (preprocessing, lite forward, confidence, cv::Mat out) on the real KITTI frame, 2 threads";
-  for (const auto& [suffix, precision, channels_last, how] :
-       {std::tuple<std::string, std::string, bool, std::string>{"", "auto", true, "as the node runs it (precision auto)"},
-        {"_float32_nchw", "float32", false, "the reference: float32, NCHW, BatchNorm as trained"},
-        {"_float32_nhwc", "float32", true, "float32, NHWC, BatchNorm folded"},
-        {"_bfloat16_nhwc", "bfloat16", true, "bfloat16 forced (emulated where the CPU lacks bf16)"}}) {
-    const std::string name = "net_engine_lite_kitti_object_1242x375_t2" + suffix;
-    const EngineOptions options = engineOptions(precision, channels_last);
-    Registrar(name, what + ", " + how, [=](const Context& ctx) { return engineOnKitti(ctx, name, options); });
+  for (const std::string config : {"lite", "fast"}) {
+    const std::string what = "Engine::infer (preprocessing, " + config +
+                             " forward, confidence, cv::Mat out) on the real KITTI frame, 2 threads";
+    for (const auto& [suffix, precision, channels_last, how] :
+         {std::tuple<std::string, std::string, bool, std::string>{"", "auto", true, "as the node runs it (precision auto)"},
+          {"_float32_nchw", "float32", false, "the reference: float32, NCHW, BatchNorm as trained"},
+          {"_float32_nhwc", "float32", true, "float32, NHWC, BatchNorm folded"},
+          {"_bfloat16_nhwc", "bfloat16", true, "bfloat16 forced (emulated where the CPU lacks bf16)"}}) {
+      const std::string name = "net_engine_" + config + "_kitti_object_1242x375_t2" + suffix;
+      const EngineOptions options = engineOptions(precision, channels_last);
+      Registrar(name, what + ", " + how, [=](const Context& ctx) { return engineOnKitti(ctx, config, name, options); });
+    }
   }
   Registrar("net_train_step_lite_256x1024_b2_t2",
             "lite forward + self-supervised loss + backward + Adam, batch 2 of 256x1024, 2 threads (at most 10 runs)",
