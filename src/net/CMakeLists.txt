@@ -32,7 +32,7 @@ target_link_libraries(listereo_net PUBLIC listereo_core ${TORCH_LIBRARIES} PRIVA
 
 if(CATKIN_ENABLE_TESTING)
   foreach(t model_config layers net_shapes losses training checkpoint engine fill_fusion validity_head double_buffered_model
-      stage_clock archive_code_check)
+      stage_clock archive_code_check profiles)
     catkin_add_gtest(test_net_${t} ${PROJECT_SOURCE_DIR}/test/net/test_${t}.cpp)
     target_link_libraries(test_net_${t} listereo_net gtest_main)
     target_compile_definitions(test_net_${t} PRIVATE LISTEREO_TEST_DATA="${LISTEREO_DATA_DIR}"
