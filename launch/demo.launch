@@ -4,7 +4,9 @@
        scripts/demo.sh makes the bags from the bundled KITTI frames and runs this per bag. -->
   <arg name="bag" />
   <arg name="out" />
-  <arg name="model" default="$(find listereo)/models/listereo_lite.pt" />
+  <arg name="profile" default="accurate" doc="accurate or fast: see listereo.launch" />
+  <arg name="model" default="$(eval find('listereo') + {'accurate': '/models/listereo_lite.pt', 'fast': '/models/listereo_fast.pt'}[profile])"
+      doc="see listereo.launch" />
   <arg name="lidar_input" default="cloud" doc="cloud, or sparse_depth for bags with projected depth only" />
   <arg name="rate" default="0.2" doc="slow enough that no frame is dropped on 2 cores (10 Hz bags: 2 frames/s)" />
   <arg name="rviz" default="false" />

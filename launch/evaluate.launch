@@ -7,7 +7,9 @@
   <arg name="rate" default="1.0" />
   <arg name="loop" default="false" doc="play the bag forever: the launch runs until Ctrl-C, and the evaluator reports then" />
   <arg name="out" default="$(env PWD)/out/eval_online" />
-  <arg name="model" default="$(find listereo)/models/listereo_lite.pt" />
+  <arg name="profile" default="accurate" doc="accurate or fast: see listereo.launch" />
+  <arg name="model" default="$(eval find('listereo') + {'accurate': '/models/listereo_lite.pt', 'fast': '/models/listereo_fast.pt'}[profile])"
+      doc="see listereo.launch" />
   <arg name="params" default="$(find listereo)/config/listereo.yaml" />
   <arg name="device" default="" doc="cpu, cuda or auto; empty: the params file's (auto)" />
   <arg name="depth_gt" default="/kitti/camera_color_left/depth_gt" />

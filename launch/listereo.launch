@@ -8,7 +8,10 @@
        scripts/check_launch.py (ctest launch_files) checks that every parameter the node reads is
        declared here and in every launch file that starts the node, and reaches the node. -->
   <arg name="ns" default="listereo" />
-  <arg name="model" default="$(find listereo)/models/listereo_lite.pt" doc="LiStereo checkpoint" />
+  <arg name="profile" default="accurate" doc="accurate: models/listereo_lite.pt (20 GFLOPs per KITTI frame); fast:
+       models/listereo_fast.pt (5.4 GFLOPs, for 10 Hz on 2 cores; README, node section); model:= overrides it" />
+  <arg name="model" default="$(eval find('listereo') + {'accurate': '/models/listereo_lite.pt', 'fast': '/models/listereo_fast.pt'}[profile])"
+      doc="LiStereo checkpoint; default: the profile's" />
   <arg name="params" default="$(find listereo)/config/listereo.yaml" doc="node parameters (README table)" />
   <arg name="pipeline" default="$(find listereo)/config/pipeline.yaml"
        doc="projection, sync, anchoring, mask: the settings listereo_train and listereo_eval read too" />

@@ -9,7 +9,9 @@
        *_topic arguments. -->
   <arg name="bag" doc="the bag to play" />
   <arg name="rate" default="1.0" doc="rosbag play rate" />
-  <arg name="model" default="$(find listereo)/models/listereo_lite.pt" />
+  <arg name="profile" default="accurate" doc="accurate or fast: see listereo.launch" />
+  <arg name="model" default="$(eval find('listereo') + {'accurate': '/models/listereo_lite.pt', 'fast': '/models/listereo_fast.pt'}[profile])"
+      doc="see listereo.launch" />
   <arg name="params" default="$(find listereo)/config/listereo.yaml" />
   <arg name="device" default="" doc="cpu, cuda or auto; empty: the params file's (auto)" />
   <arg name="rviz" default="false" />

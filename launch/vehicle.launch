@@ -11,7 +11,9 @@
        (README, "A whole vehicle"). On Debian the transforms need tf2-tools and the rectification
        libimage-proc-dev (its nodelets' plugin description); package.xml declares both. -->
   <arg name="manager" default="vehicle_manager" />
-  <arg name="model" default="$(find listereo)/models/listereo_lite.pt" />
+  <arg name="profile" default="accurate" doc="accurate or fast: see listereo.launch" />
+  <arg name="model" default="$(eval find('listereo') + {'accurate': '/models/listereo_lite.pt', 'fast': '/models/listereo_fast.pt'}[profile])"
+      doc="see listereo.launch" />
   <arg name="params" default="$(find listereo)/config/listereo.yaml" />
   <arg name="device" default="" doc="cpu, cuda or auto; empty: the params file's (auto)" />
   <arg name="rviz" default="false" />

@@ -185,6 +185,25 @@ for name, required in starters:
            "%s image_pipeline_names:=true does not reach the node" % name)
 os.remove(pipeline_file)
 
+# profile:=accurate|fast picks the node's model (README, node section) unless model:= names one; another value fails.
+MODELS = os.path.join(rospkg.RosPack().get_path("listereo"), "models")
+for name, required in starters:
+    for argv, want in (([], "listereo_lite.pt"), (["profile:=accurate"], "listereo_lite.pt"),
+                       (["profile:=fast"], "listereo_fast.pt"), (["profile:=fast", "model:=/x/given.pt"], "/x/given.pt")):
+        _, params = load(name, *(required + argv))
+        got = params.get("/listereo/dense_depth/model")
+        want_path = want if want.startswith("/") else os.path.join(MODELS, want)
+        expect(got is not None and os.path.normpath(got) == want_path,
+               "%s %s: /listereo/dense_depth/model is %r, expected %r" % (name, " ".join(argv), got, want_path))
+    before = len(failures)
+    load(name, *(required + ["profile:=bogus"]))
+    expect(len(failures) > before, "%s profile:=bogus loads (it must fail)" % name)
+    del failures[before:before + 1]  # the expected loader error
+# The online evaluator scores the model the node runs.
+_, params = load("evaluate.launch", "bag:=/x.bag", "profile:=fast")
+expect(params.get("/evaluator/method") == "listereo:" + os.path.join(MODELS, "listereo_fast.pt"),
+       "evaluate.launch profile:=fast: the evaluator's method is %r" % params.get("/evaluator/method"))
+
 # rviz follows the launch arguments (topics, the nodelet's namespace, the fixed frame).
 text = subprocess.run([os.path.join(ROOT, "nodes", "listereo_rviz"), "--print", "--config",
                        os.path.join(ROOT, "config", "listereo.rviz"), "--fixed-frame", "base_link", "--ns", "car/listereo",
