@@ -6,6 +6,10 @@
 #   scripts/bench_node.sh latency [OUT]      ~2 min: one 10 s replay per pipeline
 #   scripts/bench_node.sh soak [OUT] [SEC]   SEC (default 600) of looped replay, RSS start/end
 #
+# Environment: PROFILE=accurate (default) or fast, the launch files' profile (README, node section): the
+# nodelet's results are OUT/listereo.json (accurate) or OUT/listereo_fast.json; LISTEREO_MODEL=FILE runs that
+# model instead of the profile's (named by PROFILE all the same); PEERS=false (latency) skips stereo_image_proc.
+#
 # Needs ros-stereo-image-proc for the peer (scripts/install_deps.sh --bench installs it).
 # Results: OUT/*.json (one per pipeline) and OUT/*.cpu (samples: wall s, CPU ticks, RSS kB).
 set -euo pipefail
@@ -13,7 +17,14 @@ mode="${1:-latency}"
 out=$(mkdir -p "${2:-$(dirname "$0")/../out/bench_node}" && cd "${2:-$(dirname "$0")/../out/bench_node}" && pwd)
 soak_s="${3:-600}"
 source "$(dirname "$0")/ros_env.sh" "${LISTEREO_BENCH_PORT:-11572}"
-model="${LISTEREO_MODEL:-$root/models/listereo_lite.pt}"
+profile="${PROFILE:-accurate}"
+case "$profile" in
+  accurate) name=listereo model="$root/models/listereo_lite.pt" ;;
+  fast) name=listereo_fast model="$root/models/listereo_fast.pt" ;;
+  *) echo "bench_node: PROFILE must be accurate or fast, not '$profile'" >&2; exit 2 ;;
+esac
+model="${LISTEREO_MODEL:-$model}"
+[ -f "$model" ] || { echo "bench_node: no model at $model (PROFILE=$profile; LISTEREO_MODEL names another)" >&2; exit 1; }
 frames=100  # 10 s at 10 Hz
 bag="$out/sim_seed2000_${frames}.bag"
 [ -f "$bag" ] || rosrun listereo listereo_sim --out "$bag" --frames $frames --seed 2000 >"$out/sim.log"
@@ -53,7 +64,7 @@ export ROS_PACKAGE_PATH="$shim:$ROS_PACKAGE_PATH"
 kitti=(left/image_raw:=/kitti/camera_color_left/image_raw left/camera_info:=/kitti/camera_color_left/camera_info
        right/image_raw:=/kitti/camera_color_right/image_raw right/camera_info:=/kitti/camera_color_right/camera_info)
 # The nodelet under test, on the same topics (the bag's kitti2bag names).
-listereo=(roslaunch listereo listereo.launch model:="$model" left_image:=/kitti/camera_color_left/image_raw
+listereo=(roslaunch listereo listereo.launch profile:="$profile" model:="$model" left_image:=/kitti/camera_color_left/image_raw
           right_image:=/kitti/camera_color_right/image_raw left_info:=/kitti/camera_color_left/camera_info
           right_info:=/kitti/camera_color_right/camera_info velodyne_points:=/kitti/velo/pointcloud)
 
@@ -122,8 +133,9 @@ PY
 }
 
 if [ "$mode" = latency ]; then
-  replay listereo "$bag" 'DenseDepthNodelet' /listereo/depth/image image \
+  replay "$name" "$bag" 'DenseDepthNodelet' /listereo/depth/image image \
     "${listereo[@]}"
+  [ "${PEERS:-true}" = false ] && exit 0
   # The peer, as shipped (block matching, 64 disparities) and with SGBM over the 192 px the network covers.
   replay stereo_image_proc_default "$peer_bag" '/stereo_image_proc/stereo_image_proc' /stereo/points2 cloud \
     env ROS_NAMESPACE=stereo rosrun stereo_image_proc stereo_image_proc "${kitti[@]}" _approximate_sync:=true
