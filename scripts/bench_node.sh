@@ -8,7 +8,9 @@
 #
 # Environment: PROFILE=accurate (default) or fast, the launch files' profile (README, node section): the
 # nodelet's results are OUT/listereo.json (accurate) or OUT/listereo_fast.json; LISTEREO_MODEL=FILE runs that
-# model instead of the profile's (named by PROFILE all the same); PEERS=false (latency) skips stereo_image_proc.
+# model instead of the profile's (named by PROFILE all the same); PEERS=false (latency) skips stereo_image_proc;
+# NODE_ARGS="precision:=float32 ..." adds launch arguments for the nodelet (an AVX2 figure on a bfloat16 CPU:
+# ONEDNN_MAX_CPU_ISA=AVX2 NODE_ARGS=precision:=float32).
 #
 # Needs ros-stereo-image-proc for the peer (scripts/install_deps.sh --bench installs it).
 # Results: OUT/*.json (one per pipeline) and OUT/*.cpu (samples: wall s, CPU ticks, RSS kB).
@@ -66,7 +68,7 @@ kitti=(left/image_raw:=/kitti/camera_color_left/image_raw left/camera_info:=/kit
 # The nodelet under test, on the same topics (the bag's kitti2bag names).
 listereo=(roslaunch listereo listereo.launch profile:="$profile" model:="$model" left_image:=/kitti/camera_color_left/image_raw
           right_image:=/kitti/camera_color_right/image_raw left_info:=/kitti/camera_color_left/camera_info
-          right_info:=/kitti/camera_color_right/camera_info velodyne_points:=/kitti/velo/pointcloud)
+          right_info:=/kitti/camera_color_right/camera_info velodyne_points:=/kitti/velo/pointcloud ${NODE_ARGS:-})
 
 start_roscore "$out/roscore.log"
 pids=()

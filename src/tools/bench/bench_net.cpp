@@ -2,6 +2,7 @@
 // peak RSS and time per module, for the paper, lite and fast configs; the Engine on the real KITTI
 // frame (lite and fast, untrained: the time does not depend on the weights); one training step. (What predicting at 1/s costs: bench_upsampling.cpp.)
 #include <fstream>
+#include <functional>
 #include <map>
 #include <sstream>
 #include <string>
@@ -11,12 +12,17 @@
 #include <torch/torch.h>
 
 #include "bench_registry.h"
+#include "listereo/core/depth_conversions.h"
+#include "listereo/core/ip_basic.h"
 #include "listereo/core/kitti/calib.h"
 #include "listereo/core/kitti/velodyne_bin.h"
+#include "listereo/core/nearest_fill.h"
 #include "listereo/core/package_paths.h"
 #include "listereo/core/projection.h"
 #include "listereo/net/disparity_regression.h"
 #include "listereo/net/engine.h"
+#include "listereo/net/fill_fusion.h"
+#include "listereo/net/lidar_fill.h"
 #include "listereo/net/losses.h"
 #include "listereo/net/memory_tuning.h"
 #include "listereo/net/profiler.h"
@@ -139,12 +145,62 @@ Result engineOnKitti(const Context& ctx, const std::string& config, const std::s
   r.threads = 2;
   // Emulated bfloat16 (no avx512_bf16/amx_bf16) is seconds per frame: a few runs say so.
   const bool emulated = engine.precision() == Precision::bfloat16 && !cpuHasBfloat16();
-  r.times_ms = timeRuns(emulated ? std::min(ctx.runs, 3) : ctx.runs,
-                        [&] { engine.infer(left, right, sparse, rig.camera, out); }, emulated ? 1 : 3);
+  std::map<std::string, std::vector<double>> stage_ms;  // EngineTimings per timed run
+  int call = 0;
+  const int warmup = emulated ? 1 : 3;
+  r.times_ms = timeRuns(emulated ? std::min(ctx.runs, 3) : ctx.runs, [&] {
+    engine.infer(left, right, sparse, rig.camera, out);
+    if (call++ < warmup) return;
+    const EngineTimings& t = out.timings;
+    for (const auto& [key, ms] : {std::pair<const char*, double>{"ms_preprocessing", t.preprocessing_ms},
+                                  {"ms_network", t.network_ms}, {"ms_confidence", t.confidence_ms},
+                                  {"ms_output", t.output_ms}, {"ms_anchoring", t.anchoring_ms}})
+      stage_ms[key].push_back(ms);
+  }, warmup);
   r.add("min_ms", percentile(r.times_ms, 0.0));
+  for (const auto& [key, v] : stage_ms) r.add(key, percentile(v, 0.5));  // medians of Engine::infer's stages
   r.add("peak_rss_mb", peakRssMb());
   r.add("precision", toString(engine.precision()));
   r.add("layout", engine.channelsLast() ? "NHWC, BatchNorm folded" : "NCHW, as trained");
+  return r;
+}
+
+// The fill fusion stage alone on the real frame's LiDAR (random image and network disparity: its cost does not
+// depend on them), float32 NCHW, 2 threads: the whole stage, its two fills (lidarFill: nearest + IP-Basic and
+// the conversions) and each fill alone (core/nearest_fill.h, core/ip_basic.h); the rest is its tensor work.
+// OpenCV's own threads (opencv_threads; TBB in Debian's build) already run IP-Basic's filters on both cores.
+Result fillFusionOnKitti(const Context& ctx, const std::string& config) {
+  torch::set_num_threads(2);
+  keepFreedMemoryForReuse();
+  const std::string dir = ctx.data_dir + "/kitti_object/";
+  const cv::Mat left = cv::imread(dir + "left.png");
+  if (left.empty()) throw std::runtime_error("cannot read the images in " + dir);
+  const StereoLidarRig rig = loadKittiObjectCalib(dir + "calib.txt", left.size());
+  const LidarScan scan = readVelodyneBin(dir + "lidar.bin");
+  cv::Mat sparse =
+      projectToSparseDepth(PointBuffer::fromFloats(scan.xyzi.data(), scan.size()), rig.T_cam_lidar, rig.camera).depth;
+  const ModelConfig c = benchConfig(config);
+  torch::manual_seed(0);
+  FillFusion fusion(c.fill_fusion_channels, c.fill_levels, c.maxDisparity(), c.d_max, c.leaky_relu_slope);
+  fusion->eval();
+  const int64_t h = left.rows, w = left.cols;
+  const torch::Tensor depth = torch::from_blob(sparse.data, {1, 1, h, w}, torch::kFloat32).clone();
+  const torch::Tensor inverted = invertSparseDepth(depth, c.d_max);
+  const torch::Tensor image = torch::rand({1, 3, h, w}) * 2 - 1, network = torch::rand({1, 1, h, w}) * c.maxDisparity();
+  const torch::Tensor fb = torch::full({1}, rig.camera.focalBaseline());
+  IpBasicOptions ip;
+  ip.max_depth = static_cast<float>(c.d_max);
+  torch::NoGradGuard no_grad;
+  const int runs = std::min(ctx.runs, 20);
+  const auto median = [&](const std::function<void()>& f) { return percentile(timeRuns(runs, f, 2), 0.5); };
+  Result r;
+  r.name = "net_fill_fusion_" + config + "_kitti_object_1242x375_t2";
+  r.threads = 2;
+  r.times_ms = timeRuns(runs, [&] { fusion->forward(network, image, inverted, fb); }, 2);
+  r.add("ms_lidar_fill", median([&] { lidarFill(inverted, fb, c.d_max, c.maxDisparity()); }));
+  r.add("ms_nearest_fill", median([&] { nearestFill(sparse); }));
+  r.add("ms_ip_basic", median([&] { ipBasicComplete(sparse, ip); }));
+  r.add("opencv_threads", static_cast<double>(cv::getNumThreads()));
   return r;
 }
 
@@ -209,6 +265,11 @@ const bool kRegistered = [] {
       Registrar(name, what + ", " + how, [=](const Context& ctx) { return engineOnKitti(ctx, config, name, options); });
     }
   }
+  for (const std::string config : {"lite", "fast"})
+    Registrar("net_fill_fusion_" + config + "_kitti_object_1242x375_t2",
+              "the " + config + " model's fill fusion stage alone on the real frame's LiDAR, float32 NCHW, 2 threads; " +
+                  "its fills and each fill alone (ms_*)",
+              [=](const Context& ctx) { return fillFusionOnKitti(ctx, config); });
   Registrar("net_train_step_lite_256x1024_b2_t2",
             "lite forward + self-supervised loss + backward + Adam, batch 2 of 256x1024, 2 threads (at most 10 runs)",
             trainStep);
