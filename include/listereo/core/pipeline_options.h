@@ -11,6 +11,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "listereo/core/confidence_threshold.h"
 #include "listereo/core/lidar_anchoring.h"
 #include "listereo/core/projection.h"
 #include "listereo/core/scan_coverage.h"
@@ -35,7 +36,7 @@ struct PipelineOptions {
   LidarAnchoringOptions anchoring;  ///< only `enabled` is a key; the scales are the model's (docs/network.md)
   /// Off by default: the fill fusion extends the LiDAR fills above the top ring, which scores better than no depth
   /// there (docs/experiments.md, "Fill fusion with the exact fills").
-  AboveScanMaskOptions mask_above_scan{false};
+  AboveScanMaskOptions mask_above_scan{false, 2, 64, kDefaultAboveScanMinConfidence};
 
   /// The node's defaults: returns within 2.5 m (the ego vehicle, the mount) are dropped.
   static ProjectionOptions defaultProjection() {
@@ -64,6 +65,8 @@ void forEachPipelineKey(Options& o, Visitor&& v) {
   v("lidar_anchoring", o.anchoring.enabled, "correct the network's depth towards the LiDAR returns");
   v("mask_above_scan", o.mask_above_scan.enabled, "no depth above the LiDAR's top ring");
   v("mask_above_scan_margin", o.mask_above_scan.margin, "[px] rows kept above the highest return");
+  v("mask_above_scan_min_confidence", o.mask_above_scan.min_confidence,
+    "with a validity head: no depth above the top ring where the confidence is below this (0 = off)");
 }
 
 /// Reads a YAML file of pipeline keys (config/pipeline.yaml). Absent keys keep their defaults;
