@@ -55,6 +55,8 @@ cv::Mat run(const std::string& checkpoint, LiStereoOutput output, std::unique_pt
   o.device = "cpu";
   o.precision = "float32";
   o.output = output;
+  o.frame.min_confidence = 0;  // the confidence thresholds off: every pixel's depth
+  o.frame.pipeline.mask_above_scan.min_confidence = 0;
   auto m = makeLiStereoMethod(checkpoint, o);
   const Crop& c = crop();
   const cv::Mat depth = m->complete({c.left, c.right, c.sparse, c.camera});
@@ -139,6 +141,7 @@ TEST(LiStereoOutputs, MinConfidenceBlanksExactlyThePixelsBelowItAsTheNode) {
   o.precision = "float32";
   o.frame.pipeline.anchoring.enabled = true;
   o.frame.min_confidence = t;
+  o.frame.pipeline.mask_above_scan.min_confidence = 0;
   auto m = makeLiStereoMethod(kModel, o);
   const Crop& c = crop();
   const cv::Mat depth = m->complete({c.left, c.right, c.sparse, c.camera});

@@ -15,13 +15,31 @@ using namespace listereo::pipeline;
 
 namespace {
 
-// The tiny network (small, random weights: a confidence that varies over the image) on one thread.
-FrameProcessor tinyProcessor(const FrameOptions& options = {}) {
+// The tiny network (small, random weights: a confidence that varies over the image) on one thread; with
+// `validity_channels` > 0 its confidence is a validity head's probability, which the thresholds apply to.
+FrameProcessor tinyProcessor(const FrameOptions& options = {}, int validity_channels = 0) {
   torch::manual_seed(5);
   net::EngineOptions o;
   o.device = "cpu";
   o.threads = 1;
-  return FrameProcessor(std::make_unique<net::Engine>(net::LiStereoNet(test::tinyModel()), o), options);
+  net::ModelConfig config = test::tinyModel();
+  config.validity_channels = validity_channels;
+  return FrameProcessor(std::make_unique<net::Engine>(net::LiStereoNet(config), o), options);
+}
+
+// The thresholds off: the confidence as the network gives it, every pixel with its depth.
+FrameOptions withoutThresholds() {
+  FrameOptions o;
+  o.min_confidence = 0;
+  o.pipeline.mask_above_scan.min_confidence = 0;
+  return o;
+}
+
+// The median of a confidence map.
+float median(const cv::Mat& confidence) {
+  std::vector<float> v(confidence.begin<float>(), confidence.end<float>());
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
 }
 
 // The small rig's camera (64x32, cy 15.5) and images (test/common/test_util.h), and no LiDAR depth yet.
@@ -59,17 +77,16 @@ TEST(SaturationMask, SaturatedDepthBecomesNaN) {
 // min_confidence (#34): depth and disparity NaN exactly where the confidence is below it, so no point there; the
 // confidence itself is published as it is.
 TEST(FrameProcessor, MinConfidenceBlanksExactlyThePixelsBelowIt) {
-  FrameProcessor processor = tinyProcessor();
+  FrameProcessor processor = tinyProcessor(withoutThresholds(), 2);
+  ASSERT_TRUE(processor.confidenceIsProbability());
   Scene scene;
   const StereoCamera& cam = scene.cam;
   const cv::Mat &left = scene.frame.left, &right = scene.frame.right;
   cv::Mat& sparse = scene.sparse;
   for (int r = 16; r < 32; r += 4) sparse.row(r).setTo(12.f);
   const cv::Mat confidence = processor.processSparse(left, right, sparse, cam).confidence.clone();
-  std::vector<float> v(confidence.begin<float>(), confidence.end<float>());
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  const float t = v[v.size() / 2];
-  FrameOptions options;
+  const float t = median(confidence);
+  FrameOptions options = withoutThresholds();
   options.min_confidence = t;
   processor.setOptions(options);
   const FrameResult& r = processor.processSparse(left, right, sparse, cam);
@@ -87,6 +104,49 @@ TEST(FrameProcessor, MinConfidenceBlanksExactlyThePixelsBelowIt) {
     }
   EXPECT_GT(below, 0);
   EXPECT_DOUBLE_EQ(r.below_confidence_fraction, below / static_cast<double>(cam.size.area()));
+}
+
+// mask_above_scan_min_confidence: above the top ring (no return constrains it) the stricter threshold, below it
+// min_confidence alone.
+TEST(FrameProcessor, AboveTheScanTheStricterThresholdApplies) {
+  FrameProcessor processor = tinyProcessor(withoutThresholds(), 2);
+  Scene scene;
+  const StereoCamera& cam = scene.cam;
+  const cv::Mat &left = scene.frame.left, &right = scene.frame.right;
+  cv::Mat& sparse = scene.sparse;
+  for (int r = 16; r < 32; r += 4) sparse.row(r).setTo(12.f);
+  const cv::Mat confidence = processor.processSparse(left, right, sparse, cam).confidence.clone();
+  const cv::Mat above = aboveScanMask(sparse, aboveScanRegion(FrameOptions().pipeline.mask_above_scan));
+  ASSERT_GT(cv::countNonZero(above), 0);
+  ASSERT_LT(cv::countNonZero(above), cam.size.area());
+  const float t = median(confidence);
+  FrameOptions options = withoutThresholds();
+  options.pipeline.mask_above_scan.min_confidence = t;
+  processor.setOptions(options);
+  const FrameResult& r = processor.processSparse(left, right, sparse, cam);
+  int blanked_above = 0;
+  for (int y = 0; y < cam.size.height; ++y)
+    for (int x = 0; x < cam.size.width; ++x) {
+      const bool blank = above.at<uchar>(y, x) && confidence.at<float>(y, x) < t;
+      blanked_above += blank;
+      ASSERT_EQ(std::isnan(r.depth.at<float>(y, x)), blank) << y << "," << x;
+      ASSERT_EQ(std::isnan(r.disparity.at<float>(y, x)), blank) << y << "," << x;
+    }
+  EXPECT_GT(blanked_above, 0);
+}
+
+// A model without a validity head has a depth-spread confidence, which states no probability: never thresholded.
+TEST(FrameProcessor, ADepthSpreadConfidenceIsNeverThresholded) {
+  FrameOptions options;
+  options.min_confidence = 0.99;
+  options.pipeline.mask_above_scan.min_confidence = 0.99;
+  FrameProcessor processor = tinyProcessor(options);
+  ASSERT_FALSE(processor.confidenceIsProbability());
+  Scene scene;
+  for (int r = 16; r < 32; r += 4) scene.sparse.row(r).setTo(12.f);
+  const FrameResult& r = processor.processSparse(scene.frame.left, scene.frame.right, scene.sparse, scene.cam);
+  EXPECT_EQ(cv::countNonZero(r.depth != r.depth), 0) << "no pixel blanked";
+  EXPECT_EQ(r.below_confidence_fraction, 0.0);
 }
 
 // mask_above_scan: NaN depth and disparity, 0 confidence above the top ring; a frame without returns is masked above
