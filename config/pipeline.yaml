@@ -2,22 +2,20 @@
 # One file for every reader, so that offline figures are those of the pipeline the vehicle runs:
 # the nodelet (listereo.launch loads this file into its private namespace, beside listereo.yaml),
 # listereo_train (train.yaml's `pipeline`), listereo_eval (--pipeline, this file by default) and the demo.
-# Units in brackets; the README's parameter table documents each key.
+# Rendered from pipelineFields (src/core/pipeline_options.cpp) by `listereo_params --write`: edit the schema there,
+# not this file (ctest parameter_files checks the two agree). Units in brackets.
 
-# LiDAR -> sparse depth in the left camera
-min_range: 2.5        # [m] LiDAR returns closer than this are dropped (the ego vehicle, mount)
-max_range: 120.0      # [m] LiDAR returns farther than this are dropped (HDL-64E rated range)
-min_depth: 0.1        # [m] returns with a camera depth below this are behind the camera
+# projection
+min_range: 2.5             # [m] LiDAR returns closer than this are dropped (the ego vehicle, mount); >= 0
+max_range: 120.0           # [m] LiDAR returns farther than this are dropped (an HDL-64E's rated range)
+min_depth: 0.1             # [m] returns with a camera depth below this are behind the camera; > 0
 
-# Synchronization (message_filters, as image_pipeline)
-approximate_sync: true
-queue_size: 10
-max_interval: 0.05    # [s] largest stamp spread within one synced set (ApproximateTime)
+# sync
+approximate_sync: true     # message_filters ApproximateTime; false: ExactTime, for bags whose topics share one stamp per frame
+queue_size: 10             # messages kept per input while waiting for a match; 1 to 100 (messages kept per input: each holds an image or a scan of megabytes)
+max_interval: 0.05         # [s] largest stamp spread within one synced set (ApproximateTime); >= 0 (0 = unbounded)
 
-# Output
-lidar_anchoring: true # correct the network's depth towards the LiDAR returns (core/lidar_anchoring.h)
-mask_above_scan: false      # true: NaN depth/disparity/points above the LiDAR's top ring (off: the fill fusion extends the
-                            # fills there and scores better than no depth, docs/experiments.md)
-mask_above_scan_margin: 2   # [px] rows kept above the highest return, besides half the ring spacing
-mask_above_scan_min_confidence: 0.70  # with a validity head: no depth above the top ring where the confidence is
-                            # below this (only the stereo constrains it there); 0 = off
+# output
+lidar_anchoring: true      # multiply the network's depth by the locally smoothed LiDAR/prediction ratio (core/lidar_anchoring.h, not in the paper); false: the network's own output, after its fill fusion
+mask_above_scan: false     # NaN depth, disparity and points (confidence 0) above the LiDAR's top ring (core/scan_coverage.h); false: the fills extended upwards, blended with the network
+mask_above_scan_margin: 2  # [px] rows kept above the highest return, besides half the ring spacing measured in the scan; >= 0

@@ -20,24 +20,24 @@
   <arg name="pipeline" default="$(find listereo)/config/pipeline.yaml" doc="see listereo.launch" />
   <arg name="image_pipeline_names" default="false" doc="see listereo.launch (the evaluator reads depth/image)" />
 
+  <!-- parameter arguments: begin (rendered from src/nodelets/node_schema.cpp by listereo_params, docs/development.md) -->
   <arg name="precision" default="" />
   <arg name="threads" default="" />
   <arg name="image_transport" default="" />
-  <arg name="queue_size" default="" />
-  <arg name="max_interval" default="" />
+  <arg name="tf_timeout" default="" />
+  <arg name="static_extrinsic" default="" />
   <arg name="min_range" default="" />
   <arg name="max_range" default="" />
   <arg name="min_depth" default="" />
-  <arg name="tf_timeout" default="" />
-  <arg name="static_extrinsic" default="" />
+  <arg name="queue_size" default="" />
+  <arg name="max_interval" default="" />
   <arg name="lidar_anchoring" default="" />
   <arg name="mask_above_scan" default="" />
   <arg name="mask_above_scan_margin" default="" />
-  <arg name="mask_above_scan_min_confidence" default="" />
-  <arg name="mask_saturated" default="" />
-  <arg name="min_confidence" default="" />
   <arg name="points_decimation" default="" />
   <arg name="points_max_range" default="" />
+  <arg name="mask_saturated" default="" />
+  <arg name="min_confidence" default="" />
   <arg name="diagnostic_window" default="" />
   <arg name="diagnostic_min_rate" default="" />
   <arg name="diagnostic_max_rate" default="" />
@@ -50,6 +50,7 @@
   <arg name="adaptation_threads" default="" />
   <arg name="adaptation_save_period" default="" />
   <arg name="adaptation_output" default="" />
+  <!-- parameter arguments: end -->
 
   <include file="$(find listereo)/launch/replay.launch" pass_all_args="true">
     <arg name="bag" value="$(arg bag)" />

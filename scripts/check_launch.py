@@ -4,7 +4,6 @@ includes, node command lines, remaps and parameters are resolved as `roslaunch` 
 checks what the vehicle and replay launches start, the image_pipeline remaps and the rviz config
 built from launch arguments. Run by ctest (launch_files) with the package on ROS_PACKAGE_PATH."""
 import os
-import re
 import subprocess
 import sys
 
@@ -118,26 +117,22 @@ if nodes:
 
 # Every node parameter is a launch argument of every launch file that starts the nodelet, and reaches it:
 # roslaunch ignores an argument no file declares (`replay.launch mask_above_scan:=true` once left it false).
-# The parameters are read from the node's own schema (node_parameters.cpp, pipeline_options.h), so one added
-# there without its launch argument fails here. Without the arguments, the params files' values hold.
-def node_parameters():
-    """name -> Python type, from the Reader calls of checkNodeParameters and the keys of forEachPipelineKey."""
-    kinds = {"boolean": bool, "integer": int, "real": float, "text": str, "choice": str}
-    src = open(os.path.join(ROOT, "src", "nodelets", "node_parameters.cpp")).read()
-    found = {n: kinds[k] for k, n in re.findall(r'\br\.(boolean|integer|real|text|choice)\("(\w+)"', src)}
-    pipeline_keys = re.findall(r'\bv\("(\w+)", o\.', open(os.path.join(ROOT, "include", "listereo", "core",
-                                                                       "pipeline_options.h")).read())
-    for k in pipeline_keys:
-        found[k] = type(YAML_DEFAULTS[k]) if k in YAML_DEFAULTS else float
-    return found
-
-
+# The parameters are those of the node's schema (src/nodelets/node_schema.cpp) as rendered into the params
+# files (ctest parameter_files checks they are its rendering), so one added there without its launch
+# argument fails here. Without the arguments, the params files' values hold.
 YAML_DEFAULTS = {}
 for f in ("pipeline.yaml", "listereo.yaml"):
     YAML_DEFAULTS.update(yaml.safe_load(open(os.path.join(ROOT, "config", f))) or {})
+
+
+def node_parameters():
+    """name -> Python type, from the params files' values (the schema's defaults)."""
+    return {k: type(v) for k, v in YAML_DEFAULTS.items()}
+
+
 PARAMS = node_parameters()
 expect(len(PARAMS) >= 30 and "mask_above_scan" in PARAMS and "queue_size" in PARAMS and "model" in PARAMS,
-       "the node's parameters were not found in node_parameters.cpp / pipeline_options.h: %s" % sorted(PARAMS))
+       "the node's parameters were not found in config/listereo.yaml / pipeline.yaml: %s" % sorted(PARAMS))
 
 
 def test_value(name, kind):

@@ -1,11 +1,10 @@
 #include "listereo/core/pipeline_options.h"
 
 #include <cmath>
-#include <set>
+#include <fstream>
 #include <sstream>
 #include <stdexcept>
-
-#include <yaml-cpp/yaml.h>
+#include <type_traits>
 
 namespace listereo {
 namespace {
@@ -18,26 +17,47 @@ std::string number(double v) {
 
 }  // namespace
 
+options::Fields pipelineFields(PipelineOptions& o) {
+  options::Fields f;
+  f.group("projection");
+  f.add("min_range", o.projection.min_range, "LiDAR returns closer than this are dropped (the ego vehicle, mount)")
+      .unit("m").atLeast(0).runtime();
+  // Its lower bound is min_range: problems() checks the pair.
+  f.add("max_range", o.projection.max_range, "LiDAR returns farther than this are dropped (an HDL-64E's rated range)").unit("m").runtime();
+  f.add("min_depth", o.projection.min_depth, "returns with a camera depth below this are behind the camera")
+      .unit("m").above(0).runtime();
+  f.group("sync");
+  f.add("approximate_sync", o.sync.approximate, "message_filters ApproximateTime; false: ExactTime, for bags whose topics share one stamp per frame");
+  f.add("queue_size", o.sync.queue_size, "messages kept per input while waiting for a match")
+      .atLeast(1).atMost(kMaxQueueSize).note("messages kept per input: each holds an image or a scan of megabytes");
+  f.add("max_interval", o.sync.max_interval, "largest stamp spread within one synced set (ApproximateTime)")
+      .unit("s").atLeast(0).note("0 = unbounded");
+  f.group("output");
+  f.add("lidar_anchoring", o.anchoring.enabled,
+        "multiply the network's depth by the locally smoothed LiDAR/prediction ratio (core/lidar_anchoring.h, not in the "
+        "paper); false: the network's own output, after its fill fusion")
+      .runtime();
+  // Off by default: the fill fusion extends the fills above the top ring, which scores better than no depth there.
+  f.add("mask_above_scan", o.mask_above_scan.enabled,
+        "NaN depth, disparity and points (confidence 0) above the LiDAR's top ring (core/scan_coverage.h); false: "
+        "the fills extended upwards, blended with the network")
+      .runtime();
+  f.add("mask_above_scan_margin", o.mask_above_scan.margin, "rows kept above the highest return, besides half the ring spacing measured in the scan")
+      .unit("px").atLeast(0).runtime();
+  f.add("mask_above_scan_min_confidence", o.mask_above_scan.min_confidence,
+        "with a validity head: NaN depth above the top ring where the confidence is below this (only the stereo "
+        "constrains it there)")
+      .atLeast(0).atMost(1).note("a probability; 0 = off").runtime();
+  return f;
+}
+
 std::vector<std::string> PipelineOptions::problems() const {
-  std::vector<std::string> out;
+  PipelineOptions copy = *this;  // the fields refer to a struct they may write; this one is const
+  std::vector<std::string> out = options::rangeProblems(pipelineFields(copy));
   const auto& p = projection;
-  if (!std::isfinite(p.min_range) || !(p.min_range >= 0))
-    out.push_back("min_range = " + number(p.min_range) + " [m]: must be >= 0");
-  if (!std::isfinite(p.max_range) || !(p.max_range > p.min_range))
+  if (std::isfinite(p.min_range) && !(std::isfinite(p.max_range) && p.max_range > p.min_range))
     out.push_back("min_range = " + number(p.min_range) + " and max_range = " + number(p.max_range) +
                   " [m]: min_range must be less than max_range (every LiDAR return would be dropped)");
-  if (!std::isfinite(p.min_depth) || !(p.min_depth > 0))
-    out.push_back("min_depth = " + number(p.min_depth) + " [m]: must be > 0");
-  if (sync.queue_size < 1 || sync.queue_size > kMaxQueueSize)
-    out.push_back("queue_size = " + std::to_string(sync.queue_size) + ": must be 1 to " + std::to_string(kMaxQueueSize) +
-                  " (messages kept per input: each holds an image or a scan of megabytes)");
-  if (!std::isfinite(sync.max_interval) || !(sync.max_interval >= 0))
-    out.push_back("max_interval = " + number(sync.max_interval) + " [s]: must be >= 0 (0 = unbounded)");
-  if (mask_above_scan.margin < 0)
-    out.push_back("mask_above_scan_margin = " + std::to_string(mask_above_scan.margin) + " [px]: must be >= 0");
-  if (!(mask_above_scan.min_confidence >= 0 && mask_above_scan.min_confidence <= 1))
-    out.push_back("mask_above_scan_min_confidence = " + number(mask_above_scan.min_confidence) +
-                  ": must be 0 to 1 (a probability; 0 = off)");
   return out;
 }
 
@@ -48,50 +68,34 @@ void PipelineOptions::validate() const {
 }
 
 PipelineOptions loadPipelineOptions(const std::string& yaml_path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(yaml_path);
-  } catch (const std::exception& e) {
-    throw std::runtime_error("pipeline options " + yaml_path + ": " + e.what());
-  }
-  if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
-  if (!root.IsMap()) throw std::runtime_error("pipeline options " + yaml_path + ": not a map of keys");
+  const std::string source = "pipeline options " + yaml_path;
+  std::ifstream in(yaml_path);
+  if (!in) throw std::runtime_error(source + ": cannot read the file");
+  std::stringstream text;
+  text << in.rdbuf();
   PipelineOptions o;
-  std::set<std::string> known;
-  forEachPipelineKey(o, [&](const char* key, auto& field, const char*) {
-    known.insert(key);
-    const YAML::Node n = root[key];
-    if (!n) return;
-    using T = std::decay_t<decltype(field)>;
-    try {
-      field = n.as<T>();
-    } catch (const YAML::Exception&) {
-      const char* type = std::is_same_v<T, bool> ? "true or false" : std::is_same_v<T, int> ? "an integer" : "a number";
-      throw std::runtime_error("pipeline options " + yaml_path + ": " + key + " = '" + n.Scalar() + "' is not " + type);
-    }
-  });
-  for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>();
-    if (!known.count(key)) {
-      std::string list;
-      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-      throw std::runtime_error("pipeline options " + yaml_path + ": unknown key '" + key + "' (known: " + list + ")");
-    }
-  }
   try {
+    options::readYaml(text.str(), pipelineFields(o), source);
     o.validate();
   } catch (const std::invalid_argument& e) {
-    throw std::runtime_error("pipeline options " + yaml_path + ": " + e.what());
+    const std::string what = e.what();
+    throw std::runtime_error(what.rfind(source, 0) == 0 ? what : source + ": " + what);
   }
   return o;
 }
 
 std::string describe(const PipelineOptions& o) {
+  PipelineOptions copy = o;
   std::ostringstream s;
   s << std::boolalpha;
-  forEachPipelineKey(o, [&](const char* key, const auto& field, const char*) {
-    s << (s.tellp() > 0 ? " " : "") << key << "=" << field;
-  });
+  const options::Fields fields = pipelineFields(copy);
+  for (const auto& f : fields.all()) {
+    s << (s.tellp() > 0 ? " " : "") << f.key << "=";
+    std::visit([&](const auto& ref) {
+      using T = std::remove_pointer_t<std::decay_t<decltype(ref)>>;
+      if constexpr (std::is_arithmetic_v<T>) s << *ref;  // the pipeline's keys are bool, int and double
+    }, f.ref);
+  }
   return s.str();
 }
 

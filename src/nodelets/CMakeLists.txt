@@ -1,6 +1,6 @@
 # listereo_nodelets: the dense-depth nodelet (the only ROS node code besides src/rosio).
 listereo_layer_library(listereo_nodelets dense_depth_nodelet.cpp dense_depth_processor.cpp output_messages.cpp
-  node_parameters.cpp parameter_server.cpp input_checks.cpp input_watchdog.cpp sky_fallback.cpp
+  node_parameters.cpp node_schema.cpp parameter_server.cpp input_checks.cpp input_watchdog.cpp sky_fallback.cpp
   pipeline_health.cpp transport_check.cpp online_adaptation.cpp)
 target_include_directories(listereo_nodelets PRIVATE ${catkin_INCLUDE_DIRS}
   ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
@@ -14,10 +14,14 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(test_nodelets_output_messages PRIVATE ${PROJECT_SOURCE_DIR}/src/nodelets ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_nodelets_output_messages listereo_nodelets gtest_main)
   catkin_add_gtest(test_nodelets_node_parameters ${PROJECT_SOURCE_DIR}/test/nodelets/test_node_parameters.cpp
-    node_parameters.cpp)
+    node_parameters.cpp node_schema.cpp)
   target_include_directories(test_nodelets_node_parameters PRIVATE ${PROJECT_SOURCE_DIR}/src/nodelets)
   target_link_libraries(test_nodelets_node_parameters listereo_core gtest_main)
   target_compile_definitions(test_nodelets_node_parameters PRIVATE LISTEREO_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+  catkin_add_gtest(test_nodelets_parameter_files ${PROJECT_SOURCE_DIR}/test/nodelets/test_parameter_files.cpp
+    node_schema.cpp parameter_files.cpp)
+  target_include_directories(test_nodelets_parameter_files PRIVATE ${PROJECT_SOURCE_DIR}/src/nodelets ${PROJECT_SOURCE_DIR}/test)
+  target_link_libraries(test_nodelets_parameter_files listereo_core gtest_main)
   catkin_add_gtest(test_nodelets_input_checks ${PROJECT_SOURCE_DIR}/test/nodelets/test_input_checks.cpp
     input_checks.cpp input_watchdog.cpp sky_fallback.cpp)
   target_include_directories(test_nodelets_input_checks PRIVATE ${PROJECT_SOURCE_DIR}/src/nodelets)

@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <set>
 #include <sstream>
+#include <stdexcept>
+#include <type_traits>
 
 #include "listereo/core/package_paths.h"
+#include "node_schema.h"
 
 namespace listereo::nodelets {
 namespace {
@@ -23,65 +25,57 @@ std::string joined(const std::vector<std::string>& items) {
   return out;
 }
 
-// Reads one key at a time into the report; an invalid value leaves the default and adds an error.
+// The range as a message says it: "from 1 to 100", "> 0 and <= 86400".
+std::string rangeWords(const options::Range& r) {
+  return (r.min && r.max && !r.min_exclusive ? "from " : "") + r.text();
+}
+
+// Reads the given values into the report by the schema; an invalid value leaves the default and adds an error.
 class Reader {
  public:
   Reader(const ParamValues& given, ParameterReport& report) : given_(given), report_(report) {}
 
-  void boolean(const std::string& name, bool& out) {
-    if (const ParamValue* v = find(name)) {
-      if (v->type == ParamValue::Type::kBool) out = v->b;
-      else error(name, *v, "must be true or false");
-    }
+  /// `check_range`: also the field's range (the pipeline's keys have theirs checked by PipelineOptions::problems).
+  void read(const options::Field& f, bool check_range) {
+    const auto it = given_.find(f.key);
+    if (it == given_.end()) return;
+    const ParamValue& v = it->second;
+    const bool ranged = check_range && !f.range.empty();
+    const std::string bounds = ranged ? " " + rangeWords(f.range) : "";
+    const std::string note = ranged && !f.note.empty() ? " (" + f.note + ")" : "";
+    std::visit([&](const auto& out) {
+      using T = std::remove_pointer_t<std::decay_t<decltype(out)>>;
+      if constexpr (std::is_same_v<T, bool>) {
+        if (v.type == ParamValue::Type::kBool) *out = v.b;
+        else error(f, v, "must be true or false");
+      } else if constexpr (std::is_same_v<T, int>) {
+        if (v.type == ParamValue::Type::kInt && (!ranged || f.range.contains(v.i))) *out = v.i;
+        else error(f, v, "must be an integer" + bounds + note);
+      } else if constexpr (std::is_same_v<T, double>) {
+        const bool numeric = v.type == ParamValue::Type::kInt || v.type == ParamValue::Type::kDouble;
+        const double x = v.type == ParamValue::Type::kInt ? v.i : v.d;
+        const std::string unit = f.unit.empty() ? "" : " [" + f.unit + "]";
+        if (numeric && std::isfinite(x) && (!ranged || f.range.contains(x))) *out = x;
+        else error(f, v, (ranged ? "must be a number" + bounds : "must be a finite number") + unit + note);
+      } else if constexpr (std::is_same_v<T, std::string>) {
+        const bool text = v.type == ParamValue::Type::kString;
+        if (text && (f.allowed.empty() || std::count(f.allowed.begin(), f.allowed.end(), v.s))) *out = v.s;
+        else if (!f.allowed.empty()) error(f, v, "must be one of " + joined(f.allowed));
+        else error(f, v, "must be a string");
+      } else {
+        // The node's fields are the parameter server's scalars: bool, int, double and string.
+        throw std::logic_error("node parameter " + f.key + ": a type the parameter server does not hold");
+      }
+    }, f.ref);
   }
-  void integer(const std::string& name, int& out, int min, const std::string& note = "") {
-    if (const ParamValue* v = find(name)) {
-      if (v->type == ParamValue::Type::kInt && v->i >= min) out = v->i;
-      else if (min == std::numeric_limits<int>::min()) error(name, *v, "must be an integer");
-      else error(name, *v, "must be an integer >= " + std::to_string(min) + note);
-    }
-  }
-  /// `positive`: > 0, otherwise any finite value (range checks of the pipeline keys come later);
-  /// at most `max` (durations: ros::Duration throws beyond 2^31 s, outside any check).
-  void real(const std::string& name, double& out, bool positive, const std::string& unit,
-            double max = std::numeric_limits<double>::max()) {
-    if (const ParamValue* v = find(name)) {
-      const bool numeric = v->type == ParamValue::Type::kInt || v->type == ParamValue::Type::kDouble;
-      const double x = v->type == ParamValue::Type::kInt ? v->i : v->d;
-      const std::string bound = max < std::numeric_limits<double>::max() ? " and <= " + number(max) : "";
-      if (numeric && std::isfinite(x) && (!positive || x > 0) && x <= max) out = x;
-      else error(name, *v, std::string(positive ? "must be a number > 0" : "must be a finite number") + bound + unit);
-    }
-  }
-  void text(const std::string& name, std::string& out) {
-    if (const ParamValue* v = find(name)) {
-      if (v->type == ParamValue::Type::kString) out = v->s;
-      else error(name, *v, "must be a string");
-    }
-  }
-  void choice(const std::string& name, std::string& out, const std::vector<std::string>& allowed) {
-    if (const ParamValue* v = find(name)) {
-      bool ok = false;
-      for (const auto& a : allowed) ok = ok || (v->type == ParamValue::Type::kString && v->s == a);
-      if (ok) out = v->s;
-      else error(name, *v, "must be one of " + joined(allowed));
-    }
-  }
-  const std::set<std::string>& known() const { return known_; }
 
  private:
-  const ParamValue* find(const std::string& name) {
-    known_.insert(name);
-    const auto it = given_.find(name);
-    return it == given_.end() ? nullptr : &it->second;
-  }
-  void error(const std::string& name, const ParamValue& v, const std::string& allowed) {
-    report_.errors.push_back("~" + name + " = " + v.describe() + ": " + allowed);
+  void error(const options::Field& f, const ParamValue& v, const std::string& allowed) {
+    report_.errors.push_back("~" + f.key + " = " + v.describe() + ": " + allowed);
   }
 
   const ParamValues& given_;
   ParameterReport& report_;
-  std::set<std::string> known_;
 };
 
 }  // namespace
@@ -122,17 +116,15 @@ std::string ParamValue::describe() const {
   return s.empty() ? "a value of another type" : s;
 }
 
-// [s]: a lookup that waits longer than a minute for a transform has lost the frame long before.
-constexpr double kMaxTfTimeout = 60.0;
-// [s]: every other duration; a day is beyond any use and far inside ros::Duration's 2^31 s.
-constexpr double kMaxDuration = 86400.0;
-
 ParameterReport checkNodeParameters(const ParamValues& given, unsigned cores) {
   ParameterReport report;
   NodeParameters& p = report.values;
   Reader r(given, report);
-  constexpr int kAnyInt = std::numeric_limits<int>::min();
-  r.text("model", p.model);
+  const options::Fields fields = nodeFields(p);
+  {
+    const options::Fields pipeline = pipelineFields(p.pipeline);
+    for (const options::Field& f : fields.all()) r.read(f, /*check_range=*/!pipeline.find(f.key));
+  }
   // No ~model: the shipped model of the package found at run time (package_paths.h: LISTEREO_SHARE_DIR, the
   // install space, ROS_PACKAGE_PATH), so a plain rosrun works from any folder, installed or in a devel space.
   if (p.model.empty()) {
@@ -142,39 +134,8 @@ ParameterReport checkNodeParameters(const ParamValues& given, unsigned cores) {
       report.errors.push_back("~model is not set and the shipped model was not found: " + std::string(e.what()));
     }
   }
-  r.text("device", p.device);
-  r.choice("precision", p.precision, {"auto", "float32", "bfloat16"});
-  r.integer("threads", p.threads, 0, " (0 = all cores)");
-  // Types here; the ranges and their combinations are the pipeline's own checks, below.
-  forEachPipelineKey(p.pipeline, [&](const char* key, auto& field, const char*) {
-    using T = std::decay_t<decltype(field)>;
-    if constexpr (std::is_same_v<T, bool>) r.boolean(key, field);
-    else if constexpr (std::is_same_v<T, int>) r.integer(key, field, kAnyInt);
-    else r.real(key, field, false, "");
-  });
-  r.choice("lidar_input", p.lidar_input, {"cloud", "sparse_depth"});
-  r.text("image_transport", p.image_transport);
-  r.real("tf_timeout", p.tf_timeout, false, " [s]", kMaxTfTimeout);
-  r.boolean("static_extrinsic", p.static_extrinsic);
-  r.integer("points_decimation", p.points_decimation, 1, " (1 = every pixel)");
-  r.real("points_max_range", p.points_max_range, true, " [m]");
-  r.boolean("mask_saturated", p.mask_saturated);
-  r.real("min_confidence", p.min_confidence, false, " (0 = off)", 1.0);
-  r.real("diagnostic_min_rate", p.health.min_rate, true, " [Hz]");
-  r.real("diagnostic_max_rate", p.health.max_rate, true, " [Hz]");
-  r.real("diagnostic_warn_drop_ratio", p.health.warn_drop_ratio, true, "");
-  r.real("diagnostic_error_drop_ratio", p.health.error_drop_ratio, true, "");
-  r.real("diagnostic_warn_latency", p.health.warn_latency, true, " [s]", kMaxDuration);
-  r.real("diagnostic_error_latency", p.health.error_latency, true, " [s]", kMaxDuration);
-  r.real("diagnostic_window", p.health.window, true, " [s]", kMaxDuration);
-  r.boolean("online_adaptation", p.online_adaptation);
-  r.integer("adaptation_period", p.adaptation_period, 1, " (1 = every synced frame)");
-  r.integer("adaptation_threads", p.adaptation_threads, 1);
-  r.real("adaptation_save_period", p.adaptation_save_period, true, " [s]", kMaxDuration);
-  r.text("adaptation_output", p.adaptation_output);
 
   for (const std::string& e : p.pipeline.problems()) report.errors.push_back("~" + e);
-  if (p.tf_timeout < 0) report.errors.push_back("~tf_timeout = " + number(p.tf_timeout) + " [s]: must be >= 0");
   if (p.health.min_rate > p.health.max_rate)
     report.errors.push_back("~diagnostic_min_rate = " + number(p.health.min_rate) + " and ~diagnostic_max_rate = " +
                             number(p.health.max_rate) + " [Hz]: the minimum must not exceed the maximum");
@@ -202,22 +163,25 @@ ParameterReport checkNodeParameters(const ParamValues& given, unsigned cores) {
 
   // Keys of other components in the private namespace: diagnostic_updater's period, and nested
   // names (image_transport plugins' own parameters).
+  const std::vector<std::string> keys = fields.keys();
+  const std::set<std::string> known(keys.begin(), keys.end());
   for (const auto& [name, value] : given) {
-    if (r.known().count(name) || name == "diagnostic_period" || name.find('/') != std::string::npos) continue;
+    if (known.count(name) || name == "diagnostic_period" || name.find('/') != std::string::npos) continue;
     report.warnings.push_back("unknown parameter ~" + name + " = " + value.describe() +
                               " is ignored (a typo? known: " +
-                              joined(std::vector<std::string>(r.known().begin(), r.known().end())) + ")");
+                              joined(std::vector<std::string>(known.begin(), known.end())) + ")");
   }
   return report;
 }
 
 const std::vector<std::string>& runtimeParameterKeys() {
-  static const std::vector<std::string> keys = {
-      "lidar_anchoring",     "mask_above_scan",     "mask_above_scan_margin",     "mask_above_scan_min_confidence", "mask_saturated", "min_confidence",
-      "points_decimation",   "points_max_range",    "min_range",                  "max_range",
-      "min_depth",           "diagnostic_window",   "diagnostic_min_rate",        "diagnostic_max_rate",
-      "diagnostic_warn_drop_ratio", "diagnostic_error_drop_ratio", "diagnostic_warn_latency",
-      "diagnostic_error_latency"};
+  static const std::vector<std::string> keys = [] {
+    std::vector<std::string> out;
+    const NodeDefaults defaults;
+    for (const auto& f : defaults.fields.all())
+      if (f.runtime) out.push_back(f.key);
+    return out;
+  }();
   return keys;
 }
 

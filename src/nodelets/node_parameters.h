@@ -33,7 +33,7 @@ struct ParamValue {
 /// Private parameter name (without "~") -> value.
 using ParamValues = std::map<std::string, ParamValue>;
 
-/// The node's settings; the defaults are those of config/listereo.yaml.
+/// The node's settings. Their names, defaults, units and ranges: nodeFields (node_schema.h).
 /// The model the node runs without ~model, relative to the package folder (core/package_paths.h).
 inline constexpr const char* kShippedModel = "models/listereo_lite.pt";
 
@@ -72,11 +72,12 @@ struct ParameterReport {
   bool ok() const { return errors.empty(); }
 };
 
-/// Checks `given` against the node's schema: types, enum values, ranges, the pipeline's checks
+/// Checks `given` against the node's schema (nodeFields): types, allowed values, ranges, the pipeline's checks
 /// (PipelineOptions::problems), threads bounded by `cores`, and a warning per unknown top-level key.
 ParameterReport checkNodeParameters(const ParamValues& given, unsigned cores);
 
-/// The keys that may change while the node runs (dynamic_reconfigure, cfg/ListereoNode.cfg): those
+/// The keys that may change while the node runs (the schema's runtime() fields; dynamic_reconfigure,
+/// cfg/ListereoNode.cfg): those
 /// read per frame (anchoring, masks, projection ranges, the cloud's decimation and range) or per
 /// diagnostic (its thresholds). The others (model, device, threads, sync, inputs, transport, tf)
 /// build the node at start-up and stay fixed.

@@ -80,6 +80,17 @@ add_executable(listereo_latency_probe latency_probe_main.cpp)
 target_include_directories(listereo_latency_probe PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(listereo_latency_probe listereo_core nlohmann_json::nlohmann_json ${catkin_LIBRARIES})
 
+# nodelets: the files rendered from the node's parameter schema (docs/development.md, "Adding a parameter").
+# Built from the schema's sources, not listereo_nodelets: the schema is ROS-free, and its check needs no Torch.
+add_executable(listereo_params params_main.cpp ${PROJECT_SOURCE_DIR}/src/nodelets/node_schema.cpp
+  ${PROJECT_SOURCE_DIR}/src/nodelets/parameter_files.cpp)
+target_include_directories(listereo_params PRIVATE ${PROJECT_SOURCE_DIR}/src/nodelets)
+target_link_libraries(listereo_params listereo_core)
+target_compile_definitions(listereo_params PRIVATE LISTEREO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(CATKIN_ENABLE_TESTING)
+  add_test(NAME parameter_files COMMAND listereo_params --check)
+endif()
+
 install(TARGETS listereo_bench listereo_project kitti_to_bag listereo_sim_tool listereo_eval_tool listereo_eval_node
   listereo_train_tool listereo_adapt listereo_init_model listereo_node listereo_demo_recorder listereo_replay_monitor
   listereo_latency_probe

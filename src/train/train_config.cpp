@@ -51,7 +51,7 @@ options::Fields trainConfigFields(TrainConfig& c) {
   f("real_pairs", c.real_pairs);
   f("real_pair_share", c.real_pair_share);
   f("pipeline", c.pipeline);
-  forEachPipelineKey(c.pipeline_options, [&](const char* key, auto& field, const char* doc) { fields.add(key, field, doc); });
+  fields.add(pipelineFields(c.pipeline_options));
   f("max_frames", c.max_frames);
   f("cache_dir", c.cache_dir);
   f("model_config", c.model_config);
@@ -226,9 +226,8 @@ TrainConfig loadTrainConfig(const std::string& path) {
     }
     // Start from the file, then take the train YAML's own pipeline keys again (fromYaml read and checked them).
     c.pipeline_options = file;
-    options::Fields own;
-    forEachPipelineKey(c.pipeline_options, [&](const char* key, auto& field, const char*) { own.add(key, field); });
-    options::readYaml(text.str(), own, "train config " + path, /*unknown_keys_allowed=*/true);
+    options::readYaml(text.str(), pipelineFields(c.pipeline_options), "train config " + path,
+                      /*unknown_keys_allowed=*/true);
   }
   c.model_config = resolve(dir, c.model_config);
   if (!c.init_weights.empty()) c.init_weights = resolve(dir, c.init_weights);

@@ -109,3 +109,59 @@ TEST(Options, DifferencesListTheChangedKeysInOrder) {
   EXPECT_EQ(fields(a).keyList(), "name, count, rate, slope, on, seed, sizes, bags, shape");
   EXPECT_EQ(fields(a).find("name")->doc, "free text");
 }
+
+// What a value may be, beside its type: the ranges the readers check and the docs render, stated once.
+TEST(Options, RangesAndAllowedValuesAreCheckedAndSaid) {
+  std::string mode = "fast";
+  int queue = 10;
+  double window = 10, timeout = 0.1;
+  options::Fields f;
+  f.group("sync")
+      .add("mode", mode, "how")
+      .oneOf({"fast", "exact"})
+      .add("queue", queue)
+      .atLeast(1)
+      .atMost(100)
+      .note("messages kept")
+      .group("timing")
+      .add("window", window)
+      .unit("s")
+      .above(0)
+      .atMost(86400)
+      .runtime()
+      .add("timeout", timeout)
+      .unit("s");
+  const auto& all = f.all();
+  EXPECT_EQ(all[0].group, "sync");
+  EXPECT_EQ(all[2].group, "timing");
+  EXPECT_TRUE(all[2].runtime);
+  EXPECT_FALSE(all[3].runtime);
+  EXPECT_EQ(all[1].range.text(), "1 to 100");
+  EXPECT_EQ(all[2].range.text(), "> 0 and <= 86400");
+  EXPECT_TRUE(all[3].range.empty());
+  EXPECT_TRUE(options::rangeProblems(f).empty());
+
+  queue = 0;
+  window = 0;
+  timeout = -5;  // no range: any finite value
+  EXPECT_EQ(options::rangeProblems(f),
+            (std::vector<std::string>{"queue = 0: must be 1 to 100 (messages kept)", "window = 0 [s]: must be > 0 and <= 86400"}));
+  EXPECT_EQ(options::numberOf(all[1]), 0.0);
+  EXPECT_FALSE(options::numberOf(all[0]));
+
+  EXPECT_NE(errorOf([&] { options::readYaml("mode: slow", f, "f.yaml"); }).find("f.yaml: key 'mode': cannot read 'slow' ('slow' is not one of fast | exact)"),
+            std::string::npos);
+  options::readYaml("mode: exact", f, "f.yaml");
+  EXPECT_EQ(mode, "exact");
+  EXPECT_THROW(f.oneOf({"a"}), std::logic_error) << "timeout is not a string";
+  EXPECT_THROW(options::Fields().unit("m"), std::logic_error) << "no field to describe";
+}
+
+TEST(Options, ARefusedValueLeavesTheFieldAsItWas) {
+  std::string mode = "fast";
+  options::Fields f;
+  f.add("mode", mode).oneOf({"fast", "exact"});
+  EXPECT_THROW(options::readYaml("mode: slow", f, "f.yaml"), std::invalid_argument);
+  EXPECT_THROW(options::setFromText(f, "mode", "slow"), std::invalid_argument);
+  EXPECT_EQ(mode, "fast");
+}

@@ -58,12 +58,12 @@ TEST(PipelineOptions, ReadsEveryKeyAndNamesWhatIsWrong) {
   // Bounded: a huge queue grew the node's memory by gigabytes while one input was missing.
   EXPECT_NE(errorOf("queue_size: 2000000000\n").find("queue_size = 2000000000: must be 1 to 100"), std::string::npos);
   EXPECT_EQ(errorOf("queue_size: 100\n"), "");
-  EXPECT_NE(errorOf("queue_size: ten\n").find("queue_size = 'ten' is not an integer"), std::string::npos);
-  EXPECT_NE(errorOf("approximate_sync: maybe\n").find("approximate_sync = 'maybe' is not true or false"),
+  EXPECT_NE(errorOf("queue_size: ten\n").find("key 'queue_size': cannot read 'ten' (not an integer)"), std::string::npos);
+  EXPECT_NE(errorOf("approximate_sync: maybe\n").find("key 'approximate_sync': cannot read 'maybe' (not true or false)"),
             std::string::npos);
   EXPECT_NE(errorOf("min_rnage: 2\n").find("unknown key 'min_rnage'"), std::string::npos);
   EXPECT_NE(errorOf("mask_above_scan_margin: -1\n").find("mask_above_scan_margin = -1"), std::string::npos);
-  EXPECT_NE(errorOf("[1, 2]\n").find("not a map"), std::string::npos);
+  EXPECT_NE(errorOf("[1, 2]\n").find("expected a map"), std::string::npos);
   EXPECT_EQ(errorOf(""), "");  // an empty file is the defaults
   // Every problem at once, not only the first.
   PipelineOptions bad;

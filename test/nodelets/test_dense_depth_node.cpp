@@ -642,7 +642,7 @@ TEST_F(DenseDepthNodeTest, StartUpParametersAreCheckedAndThreadsBounded) {
   ros::param::set(huge + "/tf_timeout", 1e10);
   EXPECT_FALSE(loader.load(huge, "listereo/DenseDepthNodelet", {}, {})) << "started with a huge queue_size";
   for (const char* text : {"invalid parameter ~queue_size = 2000000000: must be 1 to 100",
-                           "invalid parameter ~tf_timeout = 1e+10: must be a finite number and <= 60 [s]"})
+                           "invalid parameter ~tf_timeout = 1e+10: must be a number from 0 to 60 [s]"})
     EXPECT_TRUE(capture.has(text)) << text;
   const std::string unwritable = "/params_test/unwritable";
   ros::param::set(unwritable + "/model", model);

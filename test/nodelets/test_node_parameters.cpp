@@ -99,7 +99,7 @@ TEST(NodeParameters, UnknownEnumValuesAndBadRangesAreRefused) {
                                                     {"diagnostic_window", ParamValue::of(1e10)},
                                                     {"adaptation_save_period", ParamValue::of(1e300)}},
                                                    8);
-  EXPECT_EQ(about(huge.errors, "tf_timeout"), "~tf_timeout = 1e+10: must be a finite number and <= 60 [s]");
+  EXPECT_EQ(about(huge.errors, "tf_timeout"), "~tf_timeout = 1e+10: must be a number from 0 to 60 [s]");
   EXPECT_EQ(about(huge.errors, "diagnostic_window"), "~diagnostic_window = 1e+10: must be a number > 0 and <= 86400 [s]");
   EXPECT_EQ(huge.errors.size(), 3u);
   EXPECT_TRUE(checkNodeParameters({{"tf_timeout", ParamValue::of(60.0)}}, 8).ok());

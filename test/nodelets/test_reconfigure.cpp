@@ -13,6 +13,7 @@
 #include "listereo/core/projection.h"
 #include "net/net_test_utils.h"
 #include "node_parameters.h"
+#include "node_schema.h"
 #include "parameter_server.h"
 
 using namespace listereo;
@@ -42,20 +43,28 @@ TEST(Reconfigure, TheCfgDeclaresTheSchemasRuntimeKeysWithItsDefaults) {
   for (const auto& [name, value] : cfg) {
     const ParameterReport r = checkNodeParameters({{name, value}}, 8);
     ASSERT_TRUE(r.ok()) << name << ": " << joinedErrors(r);
-    const NodeParameters& p = r.values;
-    EXPECT_EQ(describe(p.pipeline), describe(defaults.pipeline)) << name;
-    EXPECT_EQ(p.points_decimation, defaults.points_decimation) << name;
-    EXPECT_EQ(p.points_max_range, defaults.points_max_range) << name;
-    EXPECT_EQ(p.mask_saturated, defaults.mask_saturated) << name;
-    EXPECT_EQ(p.min_confidence, defaults.min_confidence) << name;
-    EXPECT_EQ(p.health.window, defaults.health.window) << name;
-    EXPECT_EQ(p.health.min_rate, defaults.health.min_rate) << name;
-    EXPECT_EQ(p.health.max_rate, defaults.health.max_rate) << name;
-    EXPECT_EQ(p.health.warn_drop_ratio, defaults.health.warn_drop_ratio) << name;
-    EXPECT_EQ(p.health.error_drop_ratio, defaults.health.error_drop_ratio) << name;
-    EXPECT_EQ(p.health.warn_latency, defaults.health.warn_latency) << name;
-    EXPECT_EQ(p.health.error_latency, defaults.health.error_latency) << name;
+    NodeParameters given = r.values, start_up = defaults;  // nodeFields refers to a struct it may write
+    EXPECT_EQ(options::writeYaml(nodeFields(given)), options::writeYaml(nodeFields(start_up))) << name;
   }
+}
+
+// The cfg's bounds (rqt_reconfigure's sliders) are the schema's ranges, no more: dynamic_reconfigure clamps a
+// request to them before the node's checks see it, so a bound of the cfg's own would hide the node's message.
+TEST(Reconfigure, TheCfgsBoundsAreTheSchemasRanges) {
+  const ParamValues min = paramValuesOf(ListereoNodeConfig::__getMin__());
+  const ParamValues max = paramValuesOf(ListereoNodeConfig::__getMax__());
+  const auto number = [](const ParamValue& v) { return v.type == ParamValue::Type::kInt ? double(v.i) : v.d; };
+  const NodeDefaults defaults;
+  int bounded = 0;
+  for (const auto& f : defaults.fields.all()) {
+    if (!f.runtime || std::holds_alternative<bool*>(f.ref)) continue;
+    bounded += bool(f.range.min) + bool(f.range.max);
+    if (f.range.min) EXPECT_EQ(number(min.at(f.key)), *f.range.min) << f.key;
+    else EXPECT_LT(number(min.at(f.key)), -1e9) << f.key << ": a lower bound the schema does not have";
+    if (f.range.max) EXPECT_EQ(number(max.at(f.key)), *f.range.max) << f.key;
+    else EXPECT_GT(number(max.at(f.key)), 1e9) << f.key << ": an upper bound the schema does not have";
+  }
+  EXPECT_GE(bounded, 10);
 }
 
 // The same checks as at start-up, over the running values; a start-up-only key cannot be changed.
@@ -80,7 +89,7 @@ TEST(Reconfigure, NewValuesMeetTheStartUpChecks) {
 
   const ParameterReport fixed = checkReconfiguration(running, {{"queue_size", ParamValue::of(3)}}, 8);
   ASSERT_EQ(fixed.errors.size(), 1u);
-  EXPECT_EQ(fixed.errors[0].rfind("~queue_size = 3: cannot change while the node runs (run-time keys: lidar_anchoring, ", 0), 0u)
+  EXPECT_EQ(fixed.errors[0].rfind("~queue_size = 3: cannot change while the node runs (run-time keys: min_range, max_range, ", 0), 0u)
       << fixed.errors[0];
 }
 

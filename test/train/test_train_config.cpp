@@ -35,9 +35,9 @@ TEST(TrainConfig, ShippedFileHoldsThePapersSettings) {
                                               c.model_config + "\"");
   std::ifstream in(std::string(LISTEREO_CONFIG_DIR) + "/train.yaml");
   std::string text((std::istreambuf_iterator<char>(in)), {});
-  std::set<std::string> pipeline_keys;
   PipelineOptions p;
-  forEachPipelineKey(p, [&](const char* key, auto&, const char*) { pipeline_keys.insert(key); });
+  const std::vector<std::string> keys = pipelineFields(p).keys();
+  const std::set<std::string> pipeline_keys(keys.begin(), keys.end());
   for (const auto& key : TrainConfig::keys())
     EXPECT_EQ(text.find("\n" + key + ":") != std::string::npos, pipeline_keys.count(key) == 0) << key;
   c.validate();

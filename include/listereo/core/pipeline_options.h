@@ -4,15 +4,15 @@
 /// The nodelet (from its private parameters), listereo_train, listereo_eval and the demo (from
 /// config/pipeline.yaml) all fill one PipelineOptions, so that a figure measured offline is the
 /// figure of the pipeline the vehicle runs: same projection ranges, same sync, same anchoring,
-/// same mask above the scan. Every key is visited by forEachPipelineKey: one list of names for
-/// every reader, one validate() for every source.
+/// same mask above the scan. Every key is listed once, by pipelineFields: one schema for every
+/// reader, one validate() for every source.
 
 #include <string>
-#include <type_traits>
 #include <vector>
 
 #include "listereo/core/confidence_threshold.h"
 #include "listereo/core/lidar_anchoring.h"
+#include "listereo/core/options.h"
 #include "listereo/core/projection.h"
 #include "listereo/core/scan_coverage.h"
 
@@ -50,27 +50,14 @@ struct PipelineOptions {
   void validate() const;
 };
 
-/// Visits every key of config/pipeline.yaml with its name, a reference to its field and a
-/// one-line description: `v(const char* key, T& field, const char* doc)` for T in bool, int, double
-/// (const T& when `o` is const).
-template <class Options, class Visitor>
-void forEachPipelineKey(Options& o, Visitor&& v) {
-  static_assert(std::is_same_v<std::remove_const_t<Options>, PipelineOptions>);
-  v("min_range", o.projection.min_range, "[m] LiDAR returns closer than this are dropped (the ego vehicle, mount)");
-  v("max_range", o.projection.max_range, "[m] LiDAR returns farther than this are dropped");
-  v("min_depth", o.projection.min_depth, "[m] returns with a camera depth below this are behind the camera");
-  v("approximate_sync", o.sync.approximate, "ApproximateTime (true) or ExactTime (false)");
-  v("queue_size", o.sync.queue_size, "messages kept per input while waiting for a match");
-  v("max_interval", o.sync.max_interval, "[s] largest stamp spread within one synced set (ApproximateTime)");
-  v("lidar_anchoring", o.anchoring.enabled, "correct the network's depth towards the LiDAR returns");
-  v("mask_above_scan", o.mask_above_scan.enabled, "no depth above the LiDAR's top ring");
-  v("mask_above_scan_margin", o.mask_above_scan.margin, "[px] rows kept above the highest return");
-  v("mask_above_scan_min_confidence", o.mask_above_scan.min_confidence,
-    "with a validity head: no depth above the top ring where the confidence is below this (0 = off)");
-}
+/// The keys of config/pipeline.yaml, referring to `o`'s fields: name, type, default (`o`'s value),
+/// unit, range and doc. The node's parameters (src/nodelets/node_schema.h), listereo_train's
+/// config and this file's loader all list these; config/pipeline.yaml is rendered from them.
+options::Fields pipelineFields(PipelineOptions& o);
 
-/// Reads a YAML file of pipeline keys (config/pipeline.yaml). Absent keys keep their defaults;
-/// a key of the wrong type or an unknown key is an error, as is an invalid combination.
+/// Reads a YAML file of pipeline keys (config/pipeline.yaml) with options::readYaml. Absent keys keep
+/// their defaults; a key of the wrong type or an unknown key is an error, as is a value outside its
+/// range or an invalid combination.
 /// @throws std::runtime_error naming the file, the key and the problem
 PipelineOptions loadPipelineOptions(const std::string& yaml_path);
 
