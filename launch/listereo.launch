@@ -50,6 +50,7 @@
   <arg name="lidar_anchoring" default="" doc="multiply the network's depth by the locally smoothed LiDAR/prediction ratio (core/lidar_anchoring.h, not in the paper); false: the network's own output, after its fill fusion" />
   <arg name="mask_above_scan" default="" doc="NaN depth, disparity and points (confidence 0) above the LiDAR's top ring (core/scan_coverage.h); false: the fills extended upwards, blended with the network" />
   <arg name="mask_above_scan_margin" default="" doc="[px] rows kept above the highest return, besides half the ring spacing measured in the scan" />
+  <arg name="mask_above_scan_min_confidence" default="" doc="with a validity head: NaN depth above the top ring where the confidence is below this (only the stereo constrains it there)" />
   <arg name="points_decimation" default="" doc="[px] every n-th pixel in each direction goes into `points`" />
   <arg name="points_max_range" default="" doc="[m] deeper pixels become NaN points" />
   <arg name="mask_saturated" default="" doc="NaN (not d_max) where the network's depth saturates (README, &quot;Depth range&quot;)" />
@@ -93,6 +94,7 @@
       <param if="$(eval lidar_anchoring != '')" name="lidar_anchoring" type="bool" value="$(arg lidar_anchoring)" />
       <param if="$(eval mask_above_scan != '')" name="mask_above_scan" type="bool" value="$(arg mask_above_scan)" />
       <param if="$(eval mask_above_scan_margin != '')" name="mask_above_scan_margin" type="int" value="$(arg mask_above_scan_margin)" />
+      <param if="$(eval mask_above_scan_min_confidence != '')" name="mask_above_scan_min_confidence" type="double" value="$(arg mask_above_scan_min_confidence)" />
       <param if="$(eval points_decimation != '')" name="points_decimation" type="int" value="$(arg points_decimation)" />
       <param if="$(eval points_max_range != '')" name="points_max_range" type="double" value="$(arg points_max_range)" />
       <param if="$(eval mask_saturated != '')" name="mask_saturated" type="bool" value="$(arg mask_saturated)" />

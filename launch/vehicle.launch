@@ -36,6 +36,7 @@
   <arg name="lidar_anchoring" default="" />
   <arg name="mask_above_scan" default="" />
   <arg name="mask_above_scan_margin" default="" />
+  <arg name="mask_above_scan_min_confidence" default="" />
   <arg name="points_decimation" default="" />
   <arg name="points_max_range" default="" />
   <arg name="mask_saturated" default="" />
