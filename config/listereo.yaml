@@ -21,7 +21,7 @@ static_extrinsic: true            # look the transform up once and reuse it (a r
 points_decimation: 2              # [px] every n-th pixel in each direction goes into `points`; >= 1 (1 = every pixel)
 points_max_range: 80.0            # [m] deeper pixels become NaN points; > 0
 mask_saturated: false             # NaN (not d_max) where the network's depth saturates (README, "Depth range")
-min_confidence: 0.0               # NaN depth and disparity, and no point, where `confidence/image` is below this (core/confidence_threshold.h); off until the shipped model has a trained validity head (README, "Confidence"); 0 to 1 (0 = off)
+min_confidence: 0.1               # with a validity head (the shipped model has one): NaN depth and disparity, and no point, where `confidence/image`, the probability that the depth is within max(1 m, 5 %), is below this; a model without one is never thresholded (README, "Confidence"); 0 to 1 (0 = off)
 
 # diagnostics
 diagnostic_window: 10.0           # [s] sliding window of wall time of the values below (not /clock: under a replay it starts at 0 and stops with the bag); > 0 and <= 86400

@@ -50,11 +50,11 @@
   <arg name="lidar_anchoring" default="" doc="multiply the network's depth by the locally smoothed LiDAR/prediction ratio (core/lidar_anchoring.h, not in the paper); false: the network's own output, after its fill fusion" />
   <arg name="mask_above_scan" default="" doc="NaN depth, disparity and points (confidence 0) above the LiDAR's top ring (core/scan_coverage.h); false: the fills extended upwards, blended with the network" />
   <arg name="mask_above_scan_margin" default="" doc="[px] rows kept above the highest return, besides half the ring spacing measured in the scan" />
-  <arg name="mask_above_scan_min_confidence" default="" doc="with a validity head: NaN depth above the top ring where the confidence is below this (only the stereo constrains it there)" />
+  <arg name="mask_above_scan_min_confidence" default="" doc="with mask_above_scan false and a validity head: above the top ring, where only the stereo constrains the network, NaN depth and disparity where `confidence/image` is below this" />
   <arg name="points_decimation" default="" doc="[px] every n-th pixel in each direction goes into `points`" />
   <arg name="points_max_range" default="" doc="[m] deeper pixels become NaN points" />
   <arg name="mask_saturated" default="" doc="NaN (not d_max) where the network's depth saturates (README, &quot;Depth range&quot;)" />
-  <arg name="min_confidence" default="" doc="NaN depth and disparity, and no point, where `confidence/image` is below this (core/confidence_threshold.h); off until the shipped model has a trained validity head (README, &quot;Confidence&quot;)" />
+  <arg name="min_confidence" default="" doc="with a validity head (the shipped model has one): NaN depth and disparity, and no point, where `confidence/image`, the probability that the depth is within max(1 m, 5 %), is below this; a model without one is never thresholded (README, &quot;Confidence&quot;)" />
   <!-- diagnostics -->
   <arg name="diagnostic_window" default="" doc="[s] sliding window of wall time of the values below (not /clock: under a replay it starts at 0 and stops with the bag)" />
   <arg name="diagnostic_min_rate" default="" doc="[Hz] output rate below: WARN (once a full window has passed and an output has subscribers)" />

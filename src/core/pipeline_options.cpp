@@ -45,8 +45,8 @@ options::Fields pipelineFields(PipelineOptions& o) {
   f.add("mask_above_scan_margin", o.mask_above_scan.margin, "rows kept above the highest return, besides half the ring spacing measured in the scan")
       .unit("px").atLeast(0).runtime();
   f.add("mask_above_scan_min_confidence", o.mask_above_scan.min_confidence,
-        "with a validity head: NaN depth above the top ring where the confidence is below this (only the stereo "
-        "constrains it there)")
+        "with mask_above_scan false and a validity head: above the top ring, where only the stereo constrains the "
+        "network, NaN depth and disparity where `confidence/image` is below this")
       .atLeast(0).atMost(1).note("a probability; 0 = off").runtime();
   return f;
 }

@@ -39,8 +39,9 @@ options::Fields nodeFields(NodeParameters& p) {
   f.add("mask_saturated", p.mask_saturated, "NaN (not d_max) where the network's depth saturates (README, \"Depth range\")")
       .runtime();
   f.add("min_confidence", p.min_confidence,
-        "NaN depth and disparity, and no point, where `confidence/image` is below this (core/confidence_threshold.h); "
-        "off until the shipped model has a trained validity head (README, \"Confidence\")")
+        "with a validity head (the shipped model has one): NaN depth and disparity, and no point, where "
+        "`confidence/image`, the probability that the depth is within max(1 m, 5 %), is below this; a model without "
+        "one is never thresholded (README, \"Confidence\")")
       .atLeast(0).atMost(1).note("0 = off").runtime();
   f.group("diagnostics");
   f.add("diagnostic_window", p.health.window, "sliding window of wall time of the values below (not /clock: under a replay it starts at 0 and stops with the bag)")
