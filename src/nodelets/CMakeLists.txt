@@ -1,9 +1,10 @@
 # listereo_nodelets: the dense-depth nodelet (the only ROS node code besides src/rosio).
-# The frame's work is listereo_pipeline's (ROS-free); these files adapt it to ROS.
+# The frame's work is listereo_pipeline's (ROS-free); these files adapt it to ROS. node_schema and parameter_files:
+# the one parameter schema and the files rendered from it (listereo_params).
 listereo_layer_library(listereo_nodelets dense_depth_nodelet.cpp synced_inputs.cpp set_conversion.cpp
   extrinsic_lookup.cpp frame_settings.cpp output_messages.cpp output_publishers.cpp fusion_stats.cpp
-  pipeline_diagnostics.cpp node_parameters.cpp parameter_server.cpp reconfiguration.cpp transport_check.cpp
-  online_adaptation.cpp)
+  pipeline_diagnostics.cpp node_parameters.cpp node_schema.cpp parameter_files.cpp parameter_server.cpp
+  reconfiguration.cpp transport_check.cpp online_adaptation.cpp)
 target_include_directories(listereo_nodelets PRIVATE ${catkin_INCLUDE_DIRS}
   ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 target_link_libraries(listereo_nodelets listereo_pipeline listereo_rosio listereo_net listereo_train ${catkin_LIBRARIES})
@@ -19,6 +20,10 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(test_nodelets_node_parameters PRIVATE ${PROJECT_SOURCE_DIR}/src/nodelets ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_nodelets_node_parameters listereo_nodelets gtest_main)
   target_compile_definitions(test_nodelets_node_parameters PRIVATE LISTEREO_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
+  catkin_add_gtest(test_nodelets_parameter_files ${PROJECT_SOURCE_DIR}/test/nodelets/test_parameter_files.cpp)
+  target_include_directories(test_nodelets_parameter_files PRIVATE ${PROJECT_SOURCE_DIR}/src/nodelets ${PROJECT_SOURCE_DIR}/test
+    ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_nodelets_parameter_files listereo_nodelets gtest_main)
   foreach(t transport_check reconfigure)
     catkin_add_gtest(test_nodelets_${t} ${PROJECT_SOURCE_DIR}/test/nodelets/test_${t}.cpp)
     target_include_directories(test_nodelets_${t} PRIVATE ${PROJECT_SOURCE_DIR}/src/nodelets ${catkin_INCLUDE_DIRS})
