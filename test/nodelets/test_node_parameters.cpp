@@ -193,7 +193,7 @@ TEST(NodeParameters, NoModelIsTheShippedOne) {
 }
 
 TEST(NodeParameters, MinConfidenceIsOffByDefaultAtMostOneAndReconfigurable) {
-  EXPECT_EQ(checkNodeParameters({}, 8).values.min_confidence, kDefaultMinConfidence);
+  EXPECT_EQ(checkNodeParameters({}, 8).values.min_confidence, listereo::kDefaultMinConfidence);
   EXPECT_EQ(checkNodeParameters({{"min_confidence", ParamValue::of(0.6)}}, 8).values.min_confidence, 0.6);
   const ParameterReport r = checkNodeParameters({{"min_confidence", ParamValue::of(1.5)}}, 8);
   ASSERT_EQ(r.errors.size(), 1u);
