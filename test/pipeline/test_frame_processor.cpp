@@ -24,7 +24,12 @@ FrameProcessor tinyProcessor(const FrameOptions& options = {}, int validity_chan
   o.threads = 1;
   net::ModelConfig config = test::tinyModel();
   config.validity_channels = validity_channels;
-  return FrameProcessor(std::make_unique<net::Engine>(net::LiStereoNet(config), o), options);
+  net::LiStereoNet network(config);
+  if (validity_channels > 0) {  // a fresh head says 1/2 everywhere: random weights give a confidence that varies
+    torch::NoGradGuard no_grad;
+    for (auto& p : network->validity_head->parameters()) p.normal_(0.0, 0.5);
+  }
+  return FrameProcessor(std::make_unique<net::Engine>(network, o), options);
 }
 
 // The thresholds off: the confidence as the network gives it, every pixel with its depth.
