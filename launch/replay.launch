@@ -15,7 +15,7 @@
   <arg name="params" default="$(find listereo)/config/listereo.yaml" />
   <arg name="device" default="" doc="cpu, cuda or auto; empty: the params file's (auto)" />
   <arg name="rviz" default="false" />
-  <arg name="rviz_view" default="chase" doc="rviz's camera: chase (behind and above) or side (from the left, level with the lens)" />
+  <arg name="rviz_view" default="chase" doc="rviz's camera: chase (behind and above) or side (from the right, level with the lens)" />
   <arg name="lidar_input" default="cloud" doc="cloud, or sparse_depth for bags with projected depth only" />
   <arg name="loop" default="false" doc="play forever (no monitor: the launch runs until Ctrl-C)" />
   <arg name="approximate_sync" default="false" doc="false: ExactTime, for bags whose topics share one stamp per

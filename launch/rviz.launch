@@ -6,7 +6,7 @@
   <arg name="left_image" default="/stereo/left/image_rect_color" />
   <arg name="velodyne_points" default="/velodyne_points" />
   <arg name="required" default="false" doc="true: closing rviz ends the launch" />
-  <arg name="view" default="chase" doc="the camera: chase (behind and above) or side (from the left, level with the lens)" />
+  <arg name="view" default="chase" doc="the camera: chase (behind and above) or side (from the right, level with the lens)" />
   <node pkg="listereo" type="listereo_rviz" name="rviz" required="$(arg required)"
         args="--fixed-frame $(arg fixed_frame) --ns $(arg ns) --left-image $(arg left_image) --velodyne-points $(arg velodyne_points) --view $(arg view)" />
 </launch>

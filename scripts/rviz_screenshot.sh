@@ -4,7 +4,7 @@
 # images), and one capture of the screen (rviz's default window, 1280x800) once the dense cloud is drawn.
 #
 #   scripts/rviz_screenshot.sh [BAG] [PNG] [VIEW]   default: the bundled real KITTI object frame, chase view
-#   (VIEW side: from the left of the vehicle, level with the lens: docs/rviz_side.png)
+#   (VIEW side: from the right of the vehicle, level with the lens: docs/rviz_side.png)
 #
 # Needs xvfb, x11-apps (xwd) and imagemagick (convert): scripts/install_deps.sh --bench.
 set -euo pipefail
