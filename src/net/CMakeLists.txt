@@ -35,6 +35,7 @@ if(CATKIN_ENABLE_TESTING)
       stage_clock archive_code_check profiles)
     catkin_add_gtest(test_net_${t} ${PROJECT_SOURCE_DIR}/test/net/test_${t}.cpp)
     target_link_libraries(test_net_${t} listereo_net gtest_main)
+    target_include_directories(test_net_${t} PRIVATE ${PROJECT_SOURCE_DIR}/test)  # common/
     target_compile_definitions(test_net_${t} PRIVATE LISTEREO_TEST_DATA="${LISTEREO_DATA_DIR}"
       LISTEREO_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config" LISTEREO_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
   endforeach()

@@ -13,9 +13,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "listereo/core/kitti/calib.h"
-#include "listereo/core/kitti/velodyne_bin.h"
-#include "listereo/core/projection.h"
+#include "common/kitti_object_frame.h"
 #include "listereo/net/engine.h"
 #include "net_test_utils.h"
 
@@ -24,31 +22,12 @@ using namespace listereo::net;
 
 namespace {
 
-struct KittiFrame {
-  cv::Mat left, right, sparse;
-  StereoCamera camera;
-};
-
-const KittiFrame& kittiFrame() {
-  static const KittiFrame frame = [] {
-    const std::string dir = std::string(LISTEREO_TEST_DATA) + "/kitti_object/";
-    KittiFrame f;
-    f.left = cv::imread(dir + "left.png", cv::IMREAD_COLOR);
-    f.right = cv::imread(dir + "right.png", cv::IMREAD_COLOR);
-    const StereoLidarRig rig = loadKittiObjectCalib(dir + "calib.txt", f.left.size());
-    const LidarScan scan = readVelodyneBin(dir + "lidar.bin");
-    f.sparse = projectToSparseDepth(PointBuffer::fromFloats(scan.xyzi.data(), scan.size()), rig.T_cam_lidar,
-                                    rig.camera)
-                   .depth;
-    f.camera = rig.camera;
-    return f;
-  }();
-  return frame;
-}
+using listereo::test::KittiFrame;
+const KittiFrame& kittiFrame() { return listereo::test::kittiObjectFrame(); }
 
 LiStereoNet liteModel() {
   torch::manual_seed(0);
-  return LiStereoNet(test::shippedConfig("lite"));
+  return LiStereoNet(net::test::shippedConfig("lite"));
 }
 
 }  // namespace
@@ -186,7 +165,7 @@ TEST(Engine, LoadsACheckpointAndGivesTheSameMaps) {
 
 TEST(Engine, OddSizesLiMonoAndNoLidar) {
   torch::manual_seed(0);
-  ModelConfig c = test::shippedConfig("lite");
+  ModelConfig c = net::test::shippedConfig("lite");
   c.stereo = false;
   Engine engine(LiStereoNet(c), EngineOptions{"cpu", 1});
   const cv::Mat left = kittiFrame().left(cv::Rect(3, 5, 301, 99)).clone();
@@ -355,7 +334,7 @@ namespace {
 
 LiStereoNet tinySeeded(int seed) {
   torch::manual_seed(seed);
-  return LiStereoNet(test::tinyConfig());
+  return LiStereoNet(net::test::tinyConfig());
 }
 
 struct TinyFrame {

@@ -17,9 +17,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "listereo/core/kitti/calib.h"
-#include "listereo/core/kitti/velodyne_bin.h"
-#include "listereo/core/projection.h"
+#include "common/kitti_object_frame.h"
 #include "listereo/net/checkpoint.h"
 #include "listereo/net/engine.h"
 #include "listereo/net/profiler.h"
@@ -38,27 +36,8 @@ constexpr double kFastGflopsBudget = 6.0;
 const std::string kAccurateModel = std::string(LISTEREO_MODEL_DIR) + "/listereo_lite.pt";
 const std::string kFastModel = std::string(LISTEREO_MODEL_DIR) + "/listereo_fast.pt";
 
-struct KittiFrame {
-  cv::Mat left, right, sparse;
-  StereoCamera camera;
-};
-
-const KittiFrame& kittiFrame() {
-  static const KittiFrame frame = [] {
-    const std::string dir = std::string(LISTEREO_TEST_DATA) + "/kitti_object/";
-    KittiFrame f;
-    f.left = cv::imread(dir + "left.png", cv::IMREAD_COLOR);
-    f.right = cv::imread(dir + "right.png", cv::IMREAD_COLOR);
-    const StereoLidarRig rig = loadKittiObjectCalib(dir + "calib.txt", f.left.size());
-    const LidarScan scan = readVelodyneBin(dir + "lidar.bin");
-    f.sparse = projectToSparseDepth(PointBuffer::fromFloats(scan.xyzi.data(), scan.size()), rig.T_cam_lidar,
-                                    rig.camera)
-                   .depth;
-    f.camera = rig.camera;
-    return f;
-  }();
-  return frame;
-}
+using listereo::test::KittiFrame;
+const KittiFrame& kittiFrame() { return listereo::test::kittiObjectFrame(); }
 
 // The fast profile's model file: the trained one where it exists, else config/model_fast.yaml initialised
 // (seed 0) and written as a weights-only file, once per test program.
@@ -68,7 +47,7 @@ const std::string& fastModelPath() {
     const std::string tmp =
         (std::filesystem::path(testing::TempDir()) / ("listereo_fast_init_" + std::to_string(::getpid()) + ".pt")).string();
     torch::manual_seed(0);
-    LiStereoNet net(test::shippedConfig("fast"));
+    LiStereoNet net(net::test::shippedConfig("fast"));
     CheckpointMetadata metadata;
     metadata.data = "untrained: config/model_fast.yaml initialised by test_net_profiles";
     saveWeights(tmp, net, metadata);
@@ -110,7 +89,7 @@ TEST(Profiles, TheFastModelIsInModelsOrNotYetRequired) {
 TEST(Profiles, TheFastModelIsModelFastYaml) {
   CheckpointInfo info;
   LiStereoNet fast = loadModel(fastModelPath(), &info);
-  ModelConfig expected = test::shippedConfig("fast");
+  ModelConfig expected = net::test::shippedConfig("fast");
   EXPECT_EQ(info.config.toYaml(), expected.toYaml()) << fastModelPath() << " is not config/model_fast.yaml's network";
   EXPECT_FALSE(info.has_optimizer) << fastModelPath() << " must hold weights only";
   if (fastModelPath() == kFastModel) EXPECT_GT(info.metadata.steps, 0) << "models/listereo_fast.pt is untrained";

@@ -54,6 +54,13 @@ struct Scene {
   cv::Mat sparse = cv::Mat::zeros(cam.size, CV_32FC1);
 };
 
+// Four scan rows in the lower half: a top of the scan with sky above it.
+Scene sceneWithRings() {
+  Scene scene;
+  for (int r = 16; r < 32; r += 4) scene.sparse.row(r).setTo(12.f);
+  return scene;
+}
+
 }  // namespace
 
 // The network's ceiling d_max means "that far or farther": published as NaN, not as d_max.
@@ -84,11 +91,10 @@ TEST(SaturationMask, SaturatedDepthBecomesNaN) {
 TEST(FrameProcessor, MinConfidenceBlanksExactlyThePixelsBelowIt) {
   FrameProcessor processor = tinyProcessor(withoutThresholds(), 2);
   ASSERT_TRUE(processor.confidenceIsProbability());
-  Scene scene;
+  Scene scene = sceneWithRings();
   const StereoCamera& cam = scene.cam;
   const cv::Mat &left = scene.frame.left, &right = scene.frame.right;
-  cv::Mat& sparse = scene.sparse;
-  for (int r = 16; r < 32; r += 4) sparse.row(r).setTo(12.f);
+  const cv::Mat& sparse = scene.sparse;
   const cv::Mat confidence = processor.processSparse(left, right, sparse, cam).confidence.clone();
   const float t = median(confidence);
   FrameOptions options = withoutThresholds();
@@ -115,11 +121,10 @@ TEST(FrameProcessor, MinConfidenceBlanksExactlyThePixelsBelowIt) {
 // min_confidence alone.
 TEST(FrameProcessor, AboveTheScanTheStricterThresholdApplies) {
   FrameProcessor processor = tinyProcessor(withoutThresholds(), 2);
-  Scene scene;
+  Scene scene = sceneWithRings();
   const StereoCamera& cam = scene.cam;
   const cv::Mat &left = scene.frame.left, &right = scene.frame.right;
-  cv::Mat& sparse = scene.sparse;
-  for (int r = 16; r < 32; r += 4) sparse.row(r).setTo(12.f);
+  const cv::Mat& sparse = scene.sparse;
   const cv::Mat confidence = processor.processSparse(left, right, sparse, cam).confidence.clone();
   const cv::Mat above = aboveScanMask(sparse, aboveScanRegion(FrameOptions().pipeline.mask_above_scan));
   ASSERT_GT(cv::countNonZero(above), 0);
@@ -147,8 +152,7 @@ TEST(FrameProcessor, ADepthSpreadConfidenceIsNeverThresholded) {
   options.pipeline.mask_above_scan.min_confidence = 0.99;
   FrameProcessor processor = tinyProcessor(options);
   ASSERT_FALSE(processor.confidenceIsProbability());
-  Scene scene;
-  for (int r = 16; r < 32; r += 4) scene.sparse.row(r).setTo(12.f);
+  Scene scene = sceneWithRings();
   const FrameResult& r = processor.processSparse(scene.frame.left, scene.frame.right, scene.sparse, scene.cam);
   EXPECT_EQ(cv::countNonZero(r.depth != r.depth), 0) << "no pixel blanked";
   EXPECT_EQ(r.below_confidence_fraction, 0.0);
