@@ -16,7 +16,8 @@ pipeline::FrameOptions frameOptionsOf(const LiStereoMethodOptions& options) {
   if (options.output == LiStereoOutput::Published) return o;
   o.pipeline.anchoring.enabled = false;
   o.mask_saturated = false;
-  o.min_confidence = 0;
+  o.min_confidence = 0;  // no confidence threshold either: the network's output, as it comes
+  o.pipeline.mask_above_scan.min_confidence = 0;
   return o;
 }
 
