@@ -1,5 +1,6 @@
-// The validity head (#34): off, the shipped model and its published confidence are as before, bit for bit;
-// grafted, the depth stays bit for bit and the head starts at 1/2; its label and loss on constructed pixels.
+// The validity head (#34): the shipped model carries one fitted onto the 17 Dec network, whose depth it leaves bit
+// for bit; without a head, the published confidence is the depth spread as before; grafted, the depth stays bit for
+// bit and the head starts at 1/2; its label and loss on constructed pixels.
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -60,13 +61,37 @@ bool sameBits(const cv::Mat& a, const cv::Mat& b) {
 
 torch::Tensor row(std::vector<float> v) { return torch::tensor(v).view({1, 1, 1, -1}); }
 
+// The shipped model's network without its head (the 17 Dec file's weights).
+LiStereoNet shippedWithoutHead() {
+  LiStereoNet shipped = loadModel(kShipped);
+  ModelConfig c = shipped->config();
+  c.validity_channels = 0;
+  LiStereoNet plain(c);
+  copyMatchingWeights(shipped, plain);
+  return plain;
+}
+
 }  // namespace
 
-TEST(ValidityHead, TheShippedModelHasNoneAndPublishesTheDepthSpreadAsBefore) {
-  LiStereoNet model = loadModel(kShipped);
+TEST(ValidityHead, TheShippedHeadLeavesEveryDepthBitOfItsNetwork) {
+  LiStereoNet shipped = loadModel(kShipped);
+  EXPECT_EQ(shipped->config().validity_channels, 8);
+  EXPECT_EQ(shipped->parameterCount(), 911885);
+  const Frame f = planeFrame();
+  Engine with(shipped, referenceOptions()), without(shippedWithoutHead(), referenceOptions());
+  const EngineOutput a = with.infer(f.left, f.right, f.sparse, f.camera);
+  const EngineOutput b = without.infer(f.left, f.right, f.sparse, f.camera);
+  EXPECT_TRUE(sameBits(a.depth, b.depth));
+  EXPECT_TRUE(sameBits(a.disparity, b.disparity));
+  EXPECT_TRUE(sameBits(a.depth_network, b.depth_network));
+  EXPECT_FALSE(sameBits(a.confidence, b.confidence)) << "the head's probability, not the depth spread";
+}
+
+TEST(ValidityHead, WithoutAHeadTheModelPublishesTheDepthSpreadAsBefore) {
+  LiStereoNet model = shippedWithoutHead();
   EXPECT_EQ(model->config().validity_channels, 0);
   EXPECT_FALSE(model->validity_head);
-  EXPECT_EQ(model->parameterCount(), 910884);  // docs/network.md: unchanged
+  EXPECT_EQ(model->parameterCount(), 910884);  // docs/network.md: the 17 Dec network
   const Frame f = planeFrame();
   Engine engine(model, referenceOptions());
   const EngineOutput out = engine.infer(f.left, f.right, f.sparse, f.camera);
@@ -90,8 +115,8 @@ TEST(ValidityHead, TheShippedModelHasNoneAndPublishesTheDepthSpreadAsBefore) {
   EXPECT_TRUE(sameBits(out.confidence, confidence));
 }
 
-TEST(ValidityHead, GraftedOntoTheShippedModelItKeepsEveryDepthBitAndStartsAtOneHalf) {
-  LiStereoNet shipped = loadModel(kShipped);
+TEST(ValidityHead, GraftedOntoTheShippedNetworkItKeepsEveryDepthBitAndStartsAtOneHalf) {
+  LiStereoNet shipped = shippedWithoutHead();
   ModelConfig c = shipped->config();
   c.validity_channels = 8;
   LiStereoNet grafted(c);
