@@ -23,8 +23,10 @@ std::size_t blankBelowConfidence(const cv::Mat& confidence, double min_confidenc
   check(depth, "depth", CV_32FC1);
   if (disparity) check(*disparity, "disparity", CV_32FC1);
   if (!stricter.region.empty()) check(stricter.region, "region", CV_8UC1);
+  const bool inside_stricter = !stricter.region.empty() && stricter.min_confidence > min_confidence;
+  if (!(min_confidence > 0) && !inside_stricter) return 0;  // off: nothing to build per frame
   cv::Mat below = belowConfidence(confidence, min_confidence);
-  if (!stricter.region.empty() && stricter.min_confidence > min_confidence) {
+  if (inside_stricter) {
     cv::Mat inside = belowConfidence(confidence, stricter.min_confidence);
     inside.setTo(0, stricter.region == 0);
     below |= inside;

@@ -42,12 +42,11 @@ class LiStereoMethod : public DepthMethod {
            engine().device().str() + ", " + what() +
            (frame.pipeline.mask_above_scan.enabled ? ", no depth above the scan (as the node)" : "") +
            (frame.mask_saturated ? ", no depth at d_max (as the node with mask_saturated)" : "") +
-           (processor_.confidenceIsProbability() && frame.min_confidence > 0
-                ? ", no depth below confidence " + std::to_string(frame.min_confidence) + " (as the node)"
+           (processor_.minConfidence() > 0
+                ? ", no depth below confidence " + std::to_string(processor_.minConfidence()) + " (as the node)"
                 : "") +
-           (processor_.confidenceIsProbability() && !frame.pipeline.mask_above_scan.enabled &&
-                    frame.pipeline.mask_above_scan.min_confidence > 0
-                ? ", above the scan none below " + std::to_string(frame.pipeline.mask_above_scan.min_confidence) + " (as the node)"
+           (processor_.aboveScanMinConfidence() > 0
+                ? ", above the scan none below " + std::to_string(processor_.aboveScanMinConfidence()) + " (as the node)"
                 : "") +
            (cfg.validity_channels > 0 ? "; confidence: its validity head" : "; confidence: the depth spread");
   }

@@ -88,17 +88,15 @@ void FrameProcessor::infer(const cv::Mat& left, const cv::Mat& right, const Ster
       options_.mask_saturated ? blankSaturatedDepth(result_.depth, result_.disparity, result_.confidence, d_max)
                               : cv::countNonZero(saturatedDepthMask(result_.depth, d_max)) / pixels;
   // Only a validity head's confidence is a probability to threshold; the depth spread ranks pixels, no more.
-  std::size_t below_confidence = 0;
-  if (confidenceIsProbability()) {
-    RegionThreshold stricter;  // above the top ring only the stereo constrains the network: more evidence needed
-    if (!above_scan.enabled && above_scan.min_confidence > 0) {
-      stricter.region = aboveScanMask(result_.sparse, aboveScanRegion(above_scan));
-      stricter.min_confidence = above_scan.min_confidence;
-    }
-    below_confidence =
-        blankBelowConfidence(result_.confidence, options_.min_confidence, result_.depth, &result_.disparity, stricter);
+  RegionThreshold stricter;  // above the top ring only the stereo constrains the network: more evidence needed
+  if (aboveScanMinConfidence() > 0) {
+    stricter.region = aboveScanMask(result_.sparse, aboveScanRegion(above_scan));
+    stricter.min_confidence = aboveScanMinConfidence();
   }
-  result_.below_confidence_fraction = static_cast<double>(below_confidence) / pixels;
+  result_.below_confidence_fraction =
+      static_cast<double>(blankBelowConfidence(result_.confidence, minConfidence(), result_.depth,
+                                               &result_.disparity, stricter)) /
+      pixels;
   result_.times.mask_ms = msSince(t_mask);
 }
 

@@ -80,6 +80,13 @@ class FrameProcessor {
   /// Whether the model's confidence is a probability (a validity head): only then do min_confidence and
   /// mask_above_scan_min_confidence apply; the depth spread of a model without one is never thresholded.
   bool confidenceIsProbability() const { return engine_->config().validity_channels > 0; }
+  /// The confidence thresholds in force, 0 where off: FrameOptions::min_confidence everywhere, and the pipeline's
+  /// mask_above_scan_min_confidence above the top ring while the mask itself is off; both only with a validity head.
+  double minConfidence() const { return confidenceIsProbability() ? options_.min_confidence : 0; }
+  double aboveScanMinConfidence() const {
+    const AboveScanMaskOptions& above_scan = options_.pipeline.mask_above_scan;
+    return confidenceIsProbability() && !above_scan.enabled ? above_scan.min_confidence : 0;
+  }
   /// The Engine itself, e.g. for the online adapter to publish weights into (Engine::publish).
   net::Engine& engine() { return *engine_; }
   /// The Engine's output of the last frame: its depth, disparity and confidence are the result's (masked in
