@@ -19,4 +19,4 @@ max_interval: 0.05                   # [s] largest stamp spread within one synce
 lidar_anchoring: true                # multiply the network's depth by the locally smoothed LiDAR/prediction ratio (core/lidar_anchoring.h, not in the paper); false: the network's own output, after its fill fusion
 mask_above_scan: false               # NaN depth, disparity and points (confidence 0) above the LiDAR's top ring (core/scan_coverage.h); false: the fills extended upwards, blended with the network
 mask_above_scan_margin: 2            # [px] rows kept above the highest return, besides half the ring spacing measured in the scan; >= 0
-mask_above_scan_min_confidence: 0.7  # with mask_above_scan false and a validity head: above the top ring, where only the stereo constrains the network, NaN depth and disparity where `confidence/image` is below this; 0 to 1 (a probability; 0 = off)
+mask_above_scan_min_confidence: 0.8  # with mask_above_scan false and a validity head: above the top ring, where only the stereo constrains the network, NaN depth and disparity where `confidence/image` is below this; 0 to 1 (a probability; 0 = off)

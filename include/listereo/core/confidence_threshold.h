@@ -13,8 +13,9 @@ namespace listereo {
 /// sky of validation street 999 with a depth below 30 m (docs/training.md, "The validity head").
 constexpr double kDefaultMinConfidence = 0.10;
 /// The node's default mask_above_scan_min_confidence: the smallest threshold above the top ring that left at most
-/// 100 unsupported points above the lens per frame of validation drive 0023 (docs/training.md).
-constexpr double kDefaultAboveScanMinConfidence = 0.70;
+/// 100 unsupported points above the lens on every frame of validation drive 0023 (the acceptance bounds a frame,
+/// not a mean; docs/training.md).
+constexpr double kDefaultAboveScanMinConfidence = 0.80;
 
 /// CV_8UC1, 255 where `confidence` (CV_32FC1) is below `min_confidence` (NaN confidence counts as below);
 /// all 0 for min_confidence <= 0 (off).
