@@ -2,15 +2,14 @@
 // sparse depth image) -> LiStereo dense depth, disparity, confidence, an XYZRGB cloud and stats.
 // The ROS adapter of pipeline::FrameProcessor (the frame's work, ROS-free, as listereo_eval runs it).
 //
-// Threads and locks. ROS callbacks (connect, synchronizer, timers, dynamic_reconfigure) hand sets to one
-// worker thread through a one-slot latest-frame queue (pipeline::LatestSlot); the worker alone touches the
-// processor, the adapter's frame offers, repeats_ and converter_; an accepted reconfiguration reaches it
-// through a second slot, taken between frames. Two mutexes of the nodelet's own: connect_mutex_ serializes
-// the connect callbacks' subscribe/unsubscribe (and holds them off until the publishers exist); state_mutex_
-// guards what the worker shares with the diagnostics and reconfiguration: the health monitor and the last
-// frame's figures. The slots, the inputs' watchdog and "subscribed" (an atomic) and the report throttle lock
-// themselves; dynamic_reconfigure serializes its requests with its server's own mutex. The two are never held
-// together; inside state_mutex_ only the frame slot's is taken (its drop count).
+// Threads and locks. ROS callbacks (connect, synchronizer, timers, dynamic_reconfigure) hand sets to one worker
+// thread through a one-slot latest-frame queue (pipeline::LatestSlot); the worker alone touches the processor,
+// the adapter's frame offers, repeats_ and converter_; an accepted reconfiguration reaches it through a second
+// slot, taken between frames. The nodelet's own mutexes: connect_mutex_ serializes subscribe/unsubscribe (and
+// holds the connect callbacks off until the publishers exist); state_mutex_ guards what the worker shares with
+// the diagnostics and reconfiguration (the health monitor, the last frame's figures). The slots, the inputs'
+// watchdog and the report throttle lock themselves; dynamic_reconfigure serializes its requests with its
+// server's mutex. The two are never held together; inside state_mutex_ only the frame slot's (its drop count).
 
 #include <mutex>
 #include <optional>
@@ -27,6 +26,7 @@
 #include "listereo/pipeline/latest_slot.h"
 #include "listereo/pipeline/pipeline_health.h"
 #include "listereo/pipeline/report_throttle.h"
+#include "listereo/pipeline/stage_time.h"
 #include "listereo/rosio/conversions.h"
 #include "online_adaptation.h"
 #include "output_publishers.h"
@@ -37,13 +37,6 @@
 namespace listereo {
 
 using Clock = std::chrono::steady_clock;
-using nodelets::InputSet;
-using nodelets::StageError;
-
-namespace {
-// [ms] since `t`: a stage's time for FusionStats.
-float msSince(Clock::time_point t) { return std::chrono::duration<float, std::milli>(Clock::now() - t).count(); }
-}  // namespace
 
 class DenseDepthNodelet : public nodelet::Nodelet {
  public:
@@ -58,7 +51,7 @@ class DenseDepthNodelet : public nodelet::Nodelet {
   void onInit() override;
   void connectCb();
   void workerLoop();
-  void processSet(const InputSet& in);
+  void processSet(const nodelets::InputSet& in);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
   void watchInputs(const ros::WallTimerEvent&);
   void applyReconfiguration();  // worker thread, between frames
@@ -78,7 +71,7 @@ class DenseDepthNodelet : public nodelet::Nodelet {
   std::unique_ptr<pipeline::PipelineHealth> health_;  // rate, drops, latency in wall time
   nodelets::FrameFigures figures_;
 
-  pipeline::LatestSlot<InputSet> slot_;
+  pipeline::LatestSlot<nodelets::InputSet> slot_;
   std::thread worker_;
   pipeline::ReportThrottle throttle_;
   pipeline::RepeatFilter repeats_;
@@ -100,12 +93,8 @@ void DenseDepthNodelet::onInit() {
   const nodelets::ParameterReport checked =
       nodelets::checkNodeParameters(running_params, std::thread::hardware_concurrency());
   for (const std::string& w : checked.warnings) NODELET_WARN("%s", w.c_str());
-  std::string all;
-  for (const std::string& e : checked.errors) {
-    NODELET_FATAL("invalid parameter %s", e.c_str());
-    all += (all.empty() ? "" : "; ") + e;
-  }
-  if (!checked.ok()) throw std::invalid_argument("invalid parameters: " + all);
+  for (const std::string& e : checked.errors) NODELET_FATAL("invalid parameter %s", e.c_str());
+  if (!checked.ok()) throw std::invalid_argument("invalid parameters: " + checked.errorText());
   const nodelets::NodeParameters& param = checked.values;
   try {  // a node without its model is useless: fail loudly at start-up, not per frame
     processor_ = nodelets::makeFrameProcessor(param);
@@ -132,7 +121,7 @@ void DenseDepthNodelet::onInit() {
 
   inputs_ = std::make_unique<nodelets::SyncedInputs>(
       nh, pnh, param.lidar_input == "cloud", rosio::SyncPolicy::from(param.pipeline.sync), param.image_transport,
-      [this](InputSet s) { slot_.put(std::move(s)); });
+      [this](nodelets::InputSet s) { slot_.put(std::move(s)); });
   if (!inputs_->transportError().empty()) NODELET_ERROR("%s", inputs_->transportError().c_str());
   extrinsic_ = std::make_unique<nodelets::ExtrinsicLookup>(nh, param.static_extrinsic, ros::Duration(param.tf_timeout));
 
@@ -165,20 +154,16 @@ void DenseDepthNodelet::applyReconfiguration() {
 void DenseDepthNodelet::connectCb() {
   std::lock_guard<std::mutex> lock(connect_mutex_);
   const bool wanted = outputs_ && outputs_->wanted();
-  if (wanted && !inputs_->subscribed()) {
-    inputs_->subscribe();
-    NODELET_DEBUG("an output has subscribers: subscribing to the inputs");
-  } else if (!wanted && inputs_->subscribed()) {
-    inputs_->unsubscribe();
-    NODELET_DEBUG("no output has subscribers: unsubscribed from the inputs");
-  }
+  if (wanted == inputs_->subscribed()) return;
+  wanted ? inputs_->subscribe() : inputs_->unsubscribe();
+  NODELET_DEBUG("%s", wanted ? "an output has subscribers: subscribed to the inputs" : "no output has subscribers: unsubscribed");
 }
 
 void DenseDepthNodelet::workerLoop() {
   while (auto set = slot_.take()) {
     try {
       processSet(*set);
-    } catch (const StageError& e) {
+    } catch (const nodelets::StageError& e) {
       // Throttled per kind of problem, so that a second problem of the same stage is not hidden by the first.
       if (throttle(pipeline::problemKey(e.what()), 5.0, e.stage))
         NODELET_ERROR("dropping frame at %.3f: %s", set->left->header.stamp.toSec(), e.what());
@@ -195,7 +180,7 @@ void DenseDepthNodelet::watchInputs(const ros::WallTimerEvent&) {
   else NODELET_WARN("%s", r.message.c_str());
 }
 
-void DenseDepthNodelet::processSet(const InputSet& in) {
+void DenseDepthNodelet::processSet(const nodelets::InputSet& in) {
   const auto t_frame = Clock::now();
   applyReconfiguration();
   FusionStats stats;
@@ -209,7 +194,7 @@ void DenseDepthNodelet::processSet(const InputSet& in) {
   const auto t_conversion = Clock::now();
   const nodelets::ConvertedSet set = converter_.convert(in);
   const cv::Mat &left = set.left->image, &right = set.right->image;
-  stats.conversion_ms = msSince(t_conversion);
+  stats.conversion_ms = pipeline::msSince(t_conversion);
   const pipeline::FrameResult* result = nullptr;
   if (in.cloud) {
     const auto t_tf = Clock::now();
@@ -219,7 +204,7 @@ void DenseDepthNodelet::processSet(const InputSet& in) {
       if (throttle("tf")) NODELET_WARN("%s", error.c_str());
       return;
     }
-    stats.tf_ms = msSince(t_tf);
+    stats.tf_ms = pipeline::msSince(t_tf);
     result = &processor_->process(left, right, set.points, StereoLidarRig{set.camera, T_cam_lidar});
     if (const std::string problem = pipeline::cloudProblem(result->counts); !problem.empty() && throttle(pipeline::problemKey(problem)))
       NODELET_WARN("%s", problem.c_str());
@@ -228,23 +213,19 @@ void DenseDepthNodelet::processSet(const InputSet& in) {
     if (const std::string problem = pipeline::sparseDepthProblem(set.sparse); !problem.empty() && throttle("empty sparse"))
       NODELET_WARN("%s", problem.c_str());
   }
-  if (!result->sky_fallback.empty() && throttle("sky fallback"))
-    NODELET_WARN("no LiDAR return in this frame: depth is blanked above %s instead of the scan's top ring",
-                 result->sky_fallback.c_str());
   const pipeline::FrameResult& r = *result;
+  if (!r.sky_fallback.empty() && throttle("sky fallback"))
+    NODELET_WARN("no LiDAR return in this frame: depth is blanked above %s, not the top ring", r.sky_fallback.c_str());
   const std_msgs::Header& header = in.left->header;  // every output carries the left image's stamp and frame
   if (outputs_->publish(header, *in.left_info, r, left, set.camera, processor_->engine().config().maxDisparity(), points_, stats))
     diagnostics_->depthPublished(header.stamp);
-  nodelets::setFrameStats(r, stats);
-  stats.frames_dropped = slot_.dropped();
-  stats.device = processor_->engine().device().str();
+  nodelets::setFrameStats(r, slot_.dropped(), processor_->engine().device().str(), stats);
   if (adapter_) nodelets::setAdaptationStats(adapter_->state(), stats);
-  stats.total_ms = msSince(t_frame);
+  stats.total_ms = pipeline::msSince(t_frame);
   outputs_->publishStats(stats);
   {
     std::lock_guard<std::mutex> lock(state_mutex_);
-    // Left stamp -> all outputs out, in double: a stamp far from now (sec 4294967295) is beyond the
-    // range of ros::Duration, whose subtraction throws and lost the frame's stats.
+    // Left stamp -> all outputs out, in double: ros::Duration throws for a stamp far from now (sec 4294967295).
     figures_.last_latency_ms = (ros::Time::now().toSec() - header.stamp.toSec()) * 1e3;
     figures_.saturated_fraction = r.saturated_fraction;
     health_->published(figures_.last_latency_ms * 1e-3);

@@ -2,7 +2,8 @@
 
 namespace listereo::nodelets {
 
-void setFrameStats(const pipeline::FrameResult& r, FusionStats& stats) {
+void setFrameStats(const pipeline::FrameResult& r, std::uint64_t frames_dropped, const std::string& device,
+                   FusionStats& stats) {
   const pipeline::StageTimes& t = r.times;
   stats.projection_ms = static_cast<float>(t.projection_ms);
   stats.preprocessing_ms = static_cast<float>(t.engine.preprocessing_ms);
@@ -14,6 +15,8 @@ void setFrameStats(const pipeline::FrameResult& r, FusionStats& stats) {
   stats.lidar_points_in_image = static_cast<std::uint32_t>(r.counts.in_image);
   stats.sparse_density = static_cast<float>(cv::countNonZero(r.sparse) / static_cast<double>(r.sparse.total()));
   stats.above_scan_fraction = static_cast<float>(r.above_scan_fraction);
+  stats.frames_dropped = frames_dropped;
+  stats.device = device;
 }
 
 }  // namespace listereo::nodelets

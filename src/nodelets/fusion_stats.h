@@ -6,8 +6,10 @@
 
 namespace listereo::nodelets {
 
-/// The stage times (projection_ms ... mask_ms), the LiDAR points in the image, the sparse density and the
-/// share blanked above the scan; the node's own fields (sync, conversion, tf, messages, totals) are its own.
-void setFrameStats(const pipeline::FrameResult& r, FusionStats& stats);
+/// The stage times (projection_ms ... mask_ms), the LiDAR points in the image, the sparse density, the share
+/// blanked above the scan, the frames dropped and the device; the node's own fields (sync, conversion, tf,
+/// messages, totals) are its own.
+void setFrameStats(const pipeline::FrameResult& r, std::uint64_t frames_dropped, const std::string& device,
+                   FusionStats& stats);
 
 }  // namespace listereo::nodelets

@@ -116,6 +116,12 @@ std::string ParamValue::describe() const {
   return s.empty() ? "a value of another type" : s;
 }
 
+std::string ParameterReport::errorText() const {
+  std::string all;
+  for (const std::string& e : errors) all += (all.empty() ? "" : "; ") + e;
+  return all;
+}
+
 ParameterReport checkNodeParameters(const ParamValues& given, unsigned cores) {
   ParameterReport report;
   NodeParameters& p = report.values;

@@ -70,6 +70,7 @@ struct ParameterReport {
   std::vector<std::string> errors;    ///< each names a parameter, its value and what is allowed
   std::vector<std::string> warnings;  ///< adjusted values (threads) and unknown keys
   bool ok() const { return errors.empty(); }
+  std::string errorText() const;  ///< the errors joined by "; "
 };
 
 /// Checks `given` against the node's schema (nodeFields): types, allowed values, ranges, the pipeline's checks

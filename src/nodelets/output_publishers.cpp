@@ -1,19 +1,14 @@
 #include "output_publishers.h"
 
-#include <chrono>
-
 #include <stereo_msgs/DisparityImage.h>
 
+#include "listereo/pipeline/stage_time.h"
 #include "listereo/rosio/conversions.h"
 #include "output_messages.h"
 
 namespace listereo::nodelets {
-namespace {
-
 using Clock = std::chrono::steady_clock;
-float msSince(Clock::time_point t) { return std::chrono::duration<float, std::milli>(Clock::now() - t).count(); }
-
-}  // namespace
+using pipeline::msSince;
 
 OutputPublishers::OutputPublishers(ros::NodeHandle& nh, const std::function<void()>& connect) : it_(nh) {
   const ros::SubscriberStatusCallback cb = [connect](const ros::SingleSubscriberPublisher&) { connect(); };

@@ -8,14 +8,9 @@
 #include "listereo/core/scan_coverage.h"
 #include "listereo/pipeline/input_checks.h"
 #include "listereo/pipeline/saturation_mask.h"
+#include "listereo/pipeline/stage_time.h"
 
 namespace listereo::pipeline {
-namespace {
-
-using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
-
-}  // namespace
 
 FrameProcessor::FrameProcessor(std::unique_ptr<net::Engine> engine, const FrameOptions& options)
     : engine_(std::move(engine)) {
@@ -30,7 +25,7 @@ void FrameProcessor::setOptions(const FrameOptions& options) {
 
 const FrameResult& FrameProcessor::process(const cv::Mat& left, const cv::Mat& right, const PointBuffer& points,
                                            const StereoLidarRig& rig) {
-  const auto t0 = Clock::now();
+  const auto t0 = std::chrono::steady_clock::now();
   projectToSparseDepth(points, rig.T_cam_lidar, rig.camera, options_.pipeline.projection, sparse_buffer_);
   result_.times.projection_ms = msSince(t0);
   result_.counts = sparse_buffer_.counts;
@@ -64,7 +59,7 @@ void FrameProcessor::infer(const cv::Mat& left, const cv::Mat& right, const Ster
   result_.depth = out.depth;  // the Engine's Mats, masked in place: no copy per frame
   result_.disparity = out.disparity;
   result_.confidence = out.confidence;
-  const auto t_mask = Clock::now();  // from here on CPU work on the Mats
+  const auto t_mask = std::chrono::steady_clock::now();  // from here on CPU work on the Mats
   // Nothing constrains the network above the top ring: publish "no depth" (REP 118's NaN) there.
   const AboveScanMaskOptions& above_scan = options_.pipeline.mask_above_scan;
   result_.sky_fallback.clear();
