@@ -80,10 +80,8 @@ for status in "$out"/*.status; do
     failed=1
   fi
 done
-echo "== done: $out/*/summary.md"
-for d in "$out"/*/; do
-  [ -f "$d/summary.md" ] || continue
-  echo "### $(basename "$d")"
-  sed -n '/^## LoS 1$/,/^## RMSE/p' "$d/summary.md" | grep '^|'
-done
+# The tables of docs/BENCHMARKS.md, "Accuracy", from every table's summary.json.
+python3 "$root/scripts/eval_tables.py" "$out" > "$out/tables.md"
+cat "$out/tables.md"
+echo "== done: $out/tables.md, $out/*/summary.md"
 exit "$failed"
