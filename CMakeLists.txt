@@ -54,11 +54,12 @@ install(DIRECTORY test/fixtures DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/
 catkin_install_python(PROGRAMS nodes/listereo_rviz DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # Package-level checks (scripts/): package.xml's keys resolve with rosdep on Debian; catkin_lint
-# finds no error; every tool answers --help; the install space alone starts listereo.launch and publishes depth.
+# finds no error; a layer includes only the layers before it; every tool answers --help; the install space alone starts listereo.launch and publishes depth.
 if(CATKIN_ENABLE_TESTING)
   add_test(NAME rosdep_keys COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_rosdep_keys.sh)
   add_test(NAME catkin_lint COMMAND catkin_lint -W0 --skip-path .ws ${PROJECT_SOURCE_DIR})
   add_test(NAME launch_files COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_launch.py)
+  add_test(NAME layers COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_layers.py)
   add_test(NAME tools_help COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_tools_help.sh
     ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
   add_test(NAME install_space COMMAND ${PROJECT_SOURCE_DIR}/scripts/check_install.sh ${CMAKE_BINARY_DIR})
