@@ -27,7 +27,7 @@ generate_dynamic_reconfigure_options(cfg/ListereoNode.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES listereo_core
+  LIBRARIES listereo_util listereo_core
   CATKIN_DEPENDS roscpp nodelet pluginlib message_runtime std_msgs sensor_msgs stereo_msgs image_transport
     cv_bridge tf2_ros tf2_eigen tf2_msgs message_filters rosbag diagnostic_updater rosgraph_msgs
     dynamic_reconfigure
@@ -40,13 +40,13 @@ set(LISTEREO_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/test/fixtures")
 # a layer links only the layers before it. The executables (thin main()s and listereo_bench,
 # which holds every layer's benchmarks) come last, in src/tools, so each may link any layer.
 include(cmake/listereo_layer.cmake)  # listereo_layer_library
-foreach(layer core data net pipeline rosio sim eval train nodelets)
+foreach(layer util core data net pipeline rosio sim eval train nodelets)
   add_subdirectory(src/${layer})
 endforeach()
 add_subdirectory(src/tools)
 
 install(DIRECTORY include/listereo/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-# The share folder is what the tools and launch files find at run time (core/package_paths.h):
+# The share folder is what the tools and launch files find at run time (util/package_paths.h):
 # launch files, configs (with the rviz config), the shipped model and the bundled KITTI frames
 # (listereo_project's and listereo_bench's default input, the demo's bags), in the source layout.
 install(DIRECTORY launch config models DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

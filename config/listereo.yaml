@@ -4,7 +4,7 @@
 # not this file (ctest parameter_files checks the two agree). Units in brackets.
 
 # network
-model: ""                         # LiStereo checkpoint; empty: the package's `models/listereo_lite.pt`, found at run time (core/package_paths.h)
+model: ""                         # LiStereo checkpoint; empty: the package's `models/listereo_lite.pt`, found at run time (util/package_paths.h)
 device: "auto"                    # `cpu`, `cuda`, `cuda:N` or `auto` (CUDA when LibTorch has it and a GPU is present)
 precision: "auto"                 # `auto`: bfloat16 layers where the CPU has avx512_bf16 or amx_bf16, float32 elsewhere and on CUDA; the disparity distribution and soft argmax are float32 either way; auto | float32 | bfloat16
 threads: 0                        # LibTorch intra-op threads; more than the cores present are lowered to them; >= 0 (0 = all cores)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Every tool follows the one command-line convention (core/command_line.h): `--help` prints a usage
+# Every tool follows the one command-line convention (util/command_line.h): `--help` prints a usage
 # line and exits 0, an unknown option exits 2 with a message naming it. Runs every executable in
 # DIR (test executables aside), so a new tool without --help fails it. Run by ctest (tools_help)
 # on the devel space, and by scripts/check_install.sh on the install space.

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The evaluation tables of docs/BENCHMARKS.md and models/MODEL.md, reproducible: the bundled
 # real KITTI frames and held-out synthetic streets, every hold-out protocol of listereo_eval
-# (core/holdout.h), nearest fill, IP-Basic, SGBM (two configurations), the two classical fusions of SGBM-HH and
+# (eval/holdout.h), nearest fill, IP-Basic, SGBM (two configurations), the two classical fusions of SGBM-HH and
 # IP-Basic, and a LiStereo checkpoint (as the node publishes it, its fused output without anchoring, and the
 # network's own depth before its fill fusion) in one listereo_eval run per table, scored as the KITTI devkit does.
 #   scripts/eval_protocols.sh [OUT] [CHECKPOINT]     (default out/eval_protocols, models/listereo_lite.pt)

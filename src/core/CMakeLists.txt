@@ -1,4 +1,4 @@
-# listereo_core: ROS-free and LibTorch-free (Eigen + OpenCV; yaml-cpp privately, for config/pipeline.yaml).
+# listereo_core: ROS-free and LibTorch-free (Eigen + OpenCV, listereo_util).
 listereo_layer_library(listereo_core
   stereo_camera.cpp
   projection.cpp
@@ -13,29 +13,19 @@ listereo_layer_library(listereo_core
   metrics.cpp
   interpolate_background.cpp
   pipeline_options.cpp
-  scan_rings.cpp
-  holdout.cpp
   visualization.cpp
-  sparsity.cpp
   lidar_anchoring.cpp
   confidence_threshold.cpp
   nearest_fill.cpp
   ip_basic.cpp
   scan_coverage.cpp
   statistics.cpp
-  plot.cpp
-  ply_io.cpp
-  atomic_file.cpp
-  write_signals.cpp
-  image_file.cpp
-  package_paths.cpp
-  options.cpp
-  command_line.cpp)
+  ply_io.cpp)
 target_include_directories(listereo_core PUBLIC ${EIGEN3_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(listereo_core PUBLIC ${OpenCV_LIBS} PRIVATE yaml-cpp)
+target_link_libraries(listereo_core PUBLIC listereo_util ${OpenCV_LIBS})
 
 if(CATKIN_ENABLE_TESTING)
-  set(core_tests stereo_camera projection depth_conversions kitti_calib kitti_io metrics interpolate_background pipeline_options holdout real_geometry sparsity plot ply_io kitti_folder lidar_anchoring scan_coverage statistics visualization package_paths options command_line atomic_file)
+  set(core_tests stereo_camera projection depth_conversions kitti_calib kitti_io metrics interpolate_background pipeline_options real_geometry ply_io kitti_folder lidar_anchoring scan_coverage statistics visualization)
   foreach(t ${core_tests})
     catkin_add_gtest(test_core_${t} ${PROJECT_SOURCE_DIR}/test/core/test_${t}.cpp)
     target_link_libraries(test_core_${t} listereo_core gtest_main pthread)

@@ -17,8 +17,8 @@ std::string number(double v) {
 
 }  // namespace
 
-options::Fields pipelineFields(PipelineOptions& o) {
-  options::Fields f;
+util::options::Fields pipelineFields(PipelineOptions& o) {
+  util::options::Fields f;
   f.group("projection");
   f.add("min_range", o.projection.min_range, "LiDAR returns closer than this are dropped (the ego vehicle, mount)")
       .unit("m").atLeast(0).runtime();
@@ -53,7 +53,7 @@ options::Fields pipelineFields(PipelineOptions& o) {
 
 std::vector<std::string> PipelineOptions::problems() const {
   PipelineOptions copy = *this;  // the fields refer to a struct they may write; this one is const
-  std::vector<std::string> out = options::rangeProblems(pipelineFields(copy));
+  std::vector<std::string> out = util::options::rangeProblems(pipelineFields(copy));
   const auto& p = projection;
   if (std::isfinite(p.min_range) && !(std::isfinite(p.max_range) && p.max_range > p.min_range))
     out.push_back("min_range = " + number(p.min_range) + " and max_range = " + number(p.max_range) +
@@ -75,7 +75,7 @@ PipelineOptions loadPipelineOptions(const std::string& yaml_path) {
   text << in.rdbuf();
   PipelineOptions o;
   try {
-    options::readYaml(text.str(), pipelineFields(o), source);
+    util::options::readYaml(text.str(), pipelineFields(o), source);
     o.validate();
   } catch (const std::invalid_argument& e) {
     const std::string what = e.what();
@@ -88,7 +88,7 @@ std::string describe(const PipelineOptions& o) {
   PipelineOptions copy = o;
   std::ostringstream s;
   s << std::boolalpha;
-  const options::Fields fields = pipelineFields(copy);
+  const util::options::Fields fields = pipelineFields(copy);
   for (const auto& f : fields.all()) {
     s << (s.tellp() > 0 ? " " : "") << f.key << "=";
     std::visit([&](const auto& ref) {

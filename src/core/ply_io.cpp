@@ -4,7 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "listereo/core/atomic_file.h"
+#include "listereo/util/atomic_file.h"
 
 namespace listereo {
 
@@ -22,7 +22,7 @@ std::size_t writePly(const std::string& path, const OrganizedCloud& cloud) {
     out.write(reinterpret_cast<const char*>(xyz), sizeof xyz);
     out.write(reinterpret_cast<const char*>(rgb), sizeof rgb);
   }
-  writeFileAtomically(path, out.str());
+  util::writeFileAtomically(path, out.str());
   return n;
 }
 

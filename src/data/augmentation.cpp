@@ -2,8 +2,8 @@
 
 #include <stdexcept>
 
-#include "listereo/core/sparsity.h"
 #include "listereo/data/epoch_order.h"
+#include "listereo/data/sparsity.h"
 
 namespace listereo::data {
 

@@ -5,7 +5,7 @@
 #include <string>
 #include <utility>
 
-#include "listereo/core/splitmix.h"
+#include "listereo/data/splitmix.h"
 
 namespace listereo::data {
 

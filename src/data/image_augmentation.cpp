@@ -7,8 +7,8 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "listereo/core/sparsity.h"
 #include "listereo/data/epoch_order.h"
+#include "listereo/data/sparsity.h"
 
 namespace listereo::data {
 namespace {

@@ -13,7 +13,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "listereo/core/atomic_file.h"
+#include "listereo/util/atomic_file.h"
 
 namespace listereo::data {
 namespace {
@@ -35,7 +35,7 @@ std::uint64_t fnv1a64(const std::string& s) {
   return h;
 }
 
-// Through an AtomicFile (core/atomic_file.h), buffered: the cache appears whole or not at all, and a
+// Through an AtomicFile (util/atomic_file.h), buffered: the cache appears whole or not at all, and a
 // file planted at the temporary's name is not followed.
 class Writer {
  public:
@@ -85,7 +85,7 @@ class Writer {
     file_.write(buffer_.data(), buffer_.size());
     buffer_.clear();
   }
-  AtomicFile file_;
+  util::AtomicFile file_;
   std::vector<char> buffer_;
   std::uint64_t offset_ = 0;
 };

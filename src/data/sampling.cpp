@@ -3,8 +3,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "listereo/core/sparsity.h"
 #include "listereo/data/epoch_order.h"
+#include "listereo/data/sparsity.h"
 
 namespace listereo::data {
 

@@ -8,8 +8,8 @@
 #include <stdexcept>
 
 #include "listereo/core/kitti/png.h"
-#include "listereo/core/options.h"
 #include "listereo/data/row_alignment.h"
+#include "listereo/util/options.h"
 
 namespace listereo::data {
 namespace {
@@ -86,11 +86,11 @@ StereoPairCalibration readCalibration(const std::string& file, StereoPairFolder&
   std::stringstream text;
   text << in.rdbuf();
   StereoPairCalibration c;
-  options::Fields fields;
+  util::options::Fields fields;
   fields.add("fx", c.fx).add("fy", c.fy).add("cx", c.cx).add("cy", c.cy).add("doffs", c.doffs);
   fields.add("baseline", c.baseline).add("rectified", c.rectified).add("pairs", images);
   fields.add("left_folder", f.left_folder).add("right_folder", f.right_folder);
-  options::readYaml(text.str(), fields, "stereo pair calibration " + file);
+  util::options::readYaml(text.str(), fields, "stereo pair calibration " + file);
   const auto require = [&](bool ok, const std::string& what) {
     if (!ok) throw std::invalid_argument("stereo pair calibration " + file + ": " + what + kHint);
   };

@@ -2,9 +2,9 @@
 # frame processor, listereo_pipeline) and reports.
 # baselines/: SGBM (stereo only) and the classical stereo + LiDAR fusions LiStereo is scored against; the LiDAR-only
 # fills (nearest, IP-Basic) are in core, since the network's fill fusion uses them too.
-listereo_layer_library(listereo_eval evaluator.cpp report.cpp baseline_methods.cpp listereo_method.cpp
+listereo_layer_library(listereo_eval evaluator.cpp holdout.cpp report.cpp baseline_methods.cpp listereo_method.cpp
   candidate_weights.cpp invented_geometry.cpp reliability.cpp baselines/sgbm_stereo.cpp baselines/classical_fusion.cpp)
-target_link_libraries(listereo_eval PUBLIC listereo_core listereo_net listereo_pipeline PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(listereo_eval PUBLIC listereo_core listereo_data listereo_net listereo_pipeline PRIVATE nlohmann_json::nlohmann_json)
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_eval_baselines ${PROJECT_SOURCE_DIR}/test/eval/test_baselines.cpp)
@@ -21,6 +21,9 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_eval_listereo_outputs listereo_eval gtest_main)
   target_compile_definitions(test_eval_listereo_outputs PRIVATE LISTEREO_TEST_DATA="${LISTEREO_DATA_DIR}"
     LISTEREO_MODEL_DIR="${PROJECT_SOURCE_DIR}/models")
+  catkin_add_gtest(test_eval_holdout ${PROJECT_SOURCE_DIR}/test/eval/test_holdout.cpp)
+  target_link_libraries(test_eval_holdout listereo_eval gtest_main)
+  target_compile_definitions(test_eval_holdout PRIVATE LISTEREO_TEST_DATA="${LISTEREO_DATA_DIR}")
   catkin_add_gtest(test_eval_evaluator ${PROJECT_SOURCE_DIR}/test/eval/test_evaluator.cpp)
   target_link_libraries(test_eval_evaluator listereo_eval gtest_main nlohmann_json::nlohmann_json)
   target_compile_definitions(test_eval_evaluator PRIVATE LISTEREO_TEST_DATA="${LISTEREO_DATA_DIR}")

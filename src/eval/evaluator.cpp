@@ -24,8 +24,8 @@ cv::Mat sparseOf(const StereoLidarFrame& f, const StereoLidarRig& rig, const Pro
 }
 
 // The input a method gets and the withheld returns, by the frame's hold-out.
-HeldOutSplit splitOf(const StereoLidarFrame& f, const StereoLidarRig& rig, const HoldoutSpec& spec,
-                     const ProjectionOptions& projection, RingSplitInfo& rings) {
+data::HeldOutSplit splitOf(const StereoLidarFrame& f, const StereoLidarRig& rig, const HoldoutSpec& spec,
+                           const ProjectionOptions& projection, RingSplitInfo& rings) {
   if (!spec.needsScan()) return holdOut(sparseOf(f, rig, projection), spec);
   if (f.scan.xyzi.empty())
     throw std::invalid_argument("hold-out " + spec.str() + " withholds laser rings, but the frame has no scan, only a " +
@@ -115,7 +115,7 @@ void Evaluator::addFrame(const StereoLidarFrame& frame, const StereoLidarRig& ri
   info.holdout = holdoutOf(frame, options_);
   info.seen_in_training = std::find(options_.seen_in_training.begin(), options_.seen_in_training.end(), source.name) !=
                           options_.seen_in_training.end();
-  const HeldOutSplit split = splitOf(frame, rig, info.holdout, options_.pipeline.projection, info.rings);
+  const data::HeldOutSplit split = splitOf(frame, rig, info.holdout, options_.pipeline.projection, info.rings);
   const cv::Mat available = split.input, target = has_gt ? frame.depth_gt : split.target;
   info.target_pixels = static_cast<std::size_t>(cv::countNonZero(target > 0));
   if (info.target_pixels == 0)
@@ -128,7 +128,7 @@ void Evaluator::addFrame(const StereoLidarFrame& frame, const StereoLidarRig& ri
 
   for (std::size_t l = 0; l < options_.los.size(); ++l) {
     const double los = options_.los[l];
-    const cv::Mat input = los < 1 ? subsampleSparse(available, los, options_.los_seed) : available;
+    const cv::Mat input = los < 1 ? data::subsampleSparse(available, los, options_.los_seed) : available;
     if (keep_panel && l == 0) panel.input = overlaySparseDepth(frame.left, input);
     cv::Mat gap_px;  // [px] to the nearest input return (Euclidean, OpenCV's 5x5 mask)
     cv::distanceTransform(input == 0, gap_px, cv::DIST_L2, cv::DIST_MASK_5);

@@ -12,10 +12,10 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "listereo/core/atomic_file.h"
-#include "listereo/core/image_file.h"
-#include "listereo/core/plot.h"
 #include "listereo/core/visualization.h"
+#include "listereo/util/atomic_file.h"
+#include "listereo/util/image_file.h"
+#include "listereo/util/plot.h"
 
 namespace fs = std::filesystem;
 
@@ -126,7 +126,7 @@ void writeJson(const std::string& dir, const Evaluator& ev, const std::vector<Me
     if (!s.reliability.empty()) m["reliability"] = reliabilityJson(s);
     j["results"].push_back(m);
   }
-  writeFileAtomically(dir + "/summary.json", j.dump(2) + "\n");
+  util::writeFileAtomically(dir + "/summary.json", j.dump(2) + "\n");
 }
 
 // Percent of `whole` with one decimal, or "–" when there is nothing to share.
@@ -190,14 +190,14 @@ void writeMarkdown(const std::string& dir, const Evaluator& ev, const std::vecto
         "pixels the method predicted itself; `RMSE, miss = error` scores each missing prediction as 0 m instead.\n"
      << "Pipeline: `" << describe(ev.options().pipeline) << "` (projection of scans; the networks' anchoring and mask).\n";
   md << "\n## Frames\n\nTarget: `ground_truth` = the frame's ground truth; `held_out_lidar` = the withheld returns. "
-        "Hold-out: what was withheld from every method's input (core/holdout.h).\n\n"
+        "Hold-out: what was withheld from every method's input (eval/holdout.h).\n\n"
         "| # | source | frame | stamp [ns] | target | hold-out | target pixels | rings | seen in training |\n"
         "|---|---|---|---|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < ev.frameInfos().size(); ++i) {
     const FrameInfo& f = ev.frameInfos()[i];
     md << "| " << i << " | " << f.source.name << " | " << f.source.index << " | " << f.stamp_ns << " | "
        << protocolName(f.protocol) << " | " << f.holdout.str() << " | " << f.target_pixels << " | "
-       << (f.holdout.needsScan() ? std::to_string(f.rings.rings) + " (" + ringSourceName(f.rings.source) + ")" : "–")
+       << (f.holdout.needsScan() ? std::to_string(f.rings.rings) + " (" + data::ringSourceName(f.rings.source) + ")" : "–")
        << " | " << (ev.options().seen_in_training.empty() ? "not stated" : f.seen_in_training ? "**yes**" : "no") << " |\n";
   }
   for (double los : ev.options().los) {
@@ -276,7 +276,7 @@ void writeMarkdown(const std::string& dir, const Evaluator& ev, const std::vecto
   md << "\n## Methods\n\n";
   for (const auto& s : summary)
     if (s.los == ev.options().los.front()) md << "- `" << s.method << "`: " << s.description << "\n";
-  writeFileAtomically(dir + "/summary.md", md.str());
+  util::writeFileAtomically(dir + "/summary.md", md.str());
 }
 
 void writeCsv(const std::string& dir, const Evaluator& ev) {
@@ -294,42 +294,42 @@ void writeCsv(const std::string& dir, const Evaluator& ev) {
         << "," << r.input_pixels << "," << r.time_ms << "," << r.no_surface.pixels << "," << r.no_surface.finite << ","
         << r.no_surface.below_15m << "," << r.no_surface.below_30m << "," << r.unsupported_points << "\n";
   }
-  writeFileAtomically(dir + "/frames.csv", csv.str());
+  util::writeFileAtomically(dir + "/frames.csv", csv.str());
 }
 
 void writePlots(const std::string& dir, const Evaluator& ev, const std::vector<MethodSummary>& summary) {
-  std::map<std::string, PlotSeries> by_los, by_range;
+  std::map<std::string, util::PlotSeries> by_los, by_range;
   const double los0 = ev.options().los.front();
   for (const auto& s : summary) {
     by_los[s.method].label = s.method;
     by_los[s.method].x.push_back(s.los);
     by_los[s.method].y.push_back(s.mean.rmse_mm);
     if (s.los != los0) continue;
-    PlotSeries& r = by_range[s.method];
+    util::PlotSeries& r = by_range[s.method];
     r.label = s.method;
     for (std::size_t b = 0; b < s.bins.size(); ++b) {
       r.x.push_back(0.5 * (ev.options().bins[b].min + ev.options().bins[b].max));
       r.y.push_back(s.bins[b].pixels ? s.bins[b].rmse_mm : NAN);
     }
   }
-  auto values = [](const std::map<std::string, PlotSeries>& m) {
-    std::vector<PlotSeries> v;
+  auto values = [](const std::map<std::string, util::PlotSeries>& m) {
+    std::vector<util::PlotSeries> v;
     for (const auto& [k, s] : m) v.push_back(s);
     return v;
   };
   if (ev.options().los.size() > 1) {
-    PlotOptions o;
+    util::PlotOptions o;
     o.title = "RMSE vs level of sparsity (input fraction of LiDAR pixels)";
     o.x_label = "LoS";
     o.y_label = "RMSE [mm]";
     o.log_x = true;
-    writeLinePlot(dir + "/rmse_vs_los.png", values(by_los), o);
+    util::writeLinePlot(dir + "/rmse_vs_los.png", values(by_los), o);
   }
-  PlotOptions o;
+  util::PlotOptions o;
   o.title = "RMSE per ground-truth distance bin (bin centre)";
   o.x_label = "distance [m]";
   o.y_label = "RMSE [mm]";
-  writeLinePlot(dir + "/rmse_vs_distance.png", values(by_range), o);
+  util::writeLinePlot(dir + "/rmse_vs_distance.png", values(by_range), o);
 }
 
 void writePanels(const std::string& dir, const Evaluator& ev) {
@@ -347,7 +347,7 @@ void writePanels(const std::string& dir, const Evaluator& ev) {
     cv::vconcat(rows, panel);
     std::ostringstream name;
     name << dir << "/frame_" << std::setw(4) << std::setfill('0') << p.frame << ".png";
-    writeImageFile(name.str(), panel);
+    util::writeImageFile(name.str(), panel);
   }
 }
 

@@ -6,8 +6,8 @@
 #include <fstream>
 #include <system_error>
 
-#include "listereo/core/atomic_file.h"
 #include "listereo/net/archive_code_check.h"
+#include "listereo/util/atomic_file.h"
 
 namespace listereo::net {
 namespace fs = std::filesystem;
@@ -267,8 +267,8 @@ void saveCheckpoint(const std::string& path, LiStereoNet& model, const Checkpoin
     throw CheckpointError("cannot write checkpoint " + path + ": serialising failed: " + firstLine(e.what()));
   }
   try {
-    writeFileAtomically(path, bytes.data(), bytes.size());
-  } catch (const FileWriteError& e) {
+    util::writeFileAtomically(path, bytes.data(), bytes.size());
+  } catch (const util::FileWriteError& e) {
     throw CheckpointError(std::string("checkpoint not saved: ") + e.what());
   }
 }

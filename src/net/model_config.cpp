@@ -6,15 +6,15 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "listereo/core/atomic_file.h"
-#include "listereo/core/options.h"
+#include "listereo/util/atomic_file.h"
+#include "listereo/util/options.h"
 
 namespace listereo::net {
 namespace {
 
-// One list of fields drives parsing, writing and comparison (core/options.h), so they cannot drift apart.
-options::Fields fields(ModelConfig& c) {
-  options::Fields f;
+// One list of fields drives parsing, writing and comparison (util/options.h), so they cannot drift apart.
+util::options::Fields fields(ModelConfig& c) {
+  util::options::Fields f;
   f.add("name", c.name)
       .choice("backbone", c.backbone,
               {{Backbone::resnet50, toString(Backbone::resnet50)}, {Backbone::resnet18, toString(Backbone::resnet18)}})
@@ -48,9 +48,9 @@ options::Fields fields(ModelConfig& c) {
   return f;
 }
 // Read only: the fields of a const config are never written through.
-options::Fields fields(const ModelConfig& c) { return fields(const_cast<ModelConfig&>(c)); }
+util::options::Fields fields(const ModelConfig& c) { return fields(const_cast<ModelConfig&>(c)); }
 
-void require(bool ok, const std::string& what) { options::require(ok, "model config", what); }
+void require(bool ok, const std::string& what) { util::options::require(ok, "model config", what); }
 
 bool allPositive(const std::vector<int>& v) {
   for (int x : v)
@@ -98,12 +98,12 @@ void ModelConfig::validate() const {
 
 std::string ModelConfig::differences(const ModelConfig& other) const {
   std::string out;
-  for (const auto& d : options::differences(fields(*this), fields(other)))
+  for (const auto& d : util::options::differences(fields(*this), fields(other)))
     out += (out.empty() ? "" : ", ") + d.key + "=" + d.mine + " vs " + d.theirs;
   return out;
 }
 
-std::string ModelConfig::toYaml() const { return options::writeYaml(fields(*this)); }
+std::string ModelConfig::toYaml() const { return util::options::writeYaml(fields(*this)); }
 
 ModelConfig ModelConfig::fromNode(const YAML::Node& node, const std::string& source) {
   if (!node.IsMap()) throw std::invalid_argument(source + ": expected a map of model fields");
@@ -112,7 +112,7 @@ ModelConfig ModelConfig::fromNode(const YAML::Node& node, const std::string& sou
 
 ModelConfig ModelConfig::fromYaml(const std::string& text, const std::string& source) {
   ModelConfig c;
-  options::readYaml(text, fields(c), source);
+  util::options::readYaml(text, fields(c), source);
   try {
     c.validate();
   } catch (const std::invalid_argument& e) {
@@ -132,8 +132,8 @@ ModelConfig loadModelConfig(const std::string& path) {
 void saveModelConfig(const ModelConfig& config, const std::string& path) {
   const std::string yaml = config.toYaml();
   try {
-    writeFileAtomically(path, yaml);  // never through a planted link, whole or not at all
-  } catch (const FileWriteError& e) {
+    util::writeFileAtomically(path, yaml);  // never through a planted link, whole or not at all
+  } catch (const util::FileWriteError& e) {
     throw std::runtime_error(std::string("cannot write model config: ") + e.what());
   }
 }

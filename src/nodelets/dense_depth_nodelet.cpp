@@ -22,12 +22,12 @@
 #include "extrinsic_lookup.h"
 #include "frame_settings.h"
 #include "fusion_stats.h"
-#include "listereo/core/write_signals.h"
 #include "listereo/pipeline/input_checks.h"  // sparseDepthProblem, RepeatFilter
 #include "listereo/pipeline/latest_slot.h"
 #include "listereo/pipeline/pipeline_health.h"
 #include "listereo/pipeline/report_throttle.h"
 #include "listereo/rosio/conversions.h"
+#include "listereo/util/write_signals.h"
 #include "online_adaptation.h"
 #include "output_publishers.h"
 #include "pipeline_diagnostics.h"
@@ -92,7 +92,7 @@ class DenseDepthNodelet : public nodelet::Nodelet {
 };
 
 void DenseDepthNodelet::onInit() {
-  ignoreWriteSignals();  // the adapted weights' write past a file-size limit fails instead of killing the manager
+  util::ignoreWriteSignals();  // the adapted weights' write past a file-size limit fails instead of killing the manager
   ros::NodeHandle& nh = getNodeHandle();
   ros::NodeHandle& pnh = getPrivateNodeHandle();
   // Parameters: every value checked before anything starts (node_parameters.h); refused, not run with defaults.

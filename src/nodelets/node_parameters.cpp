@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <type_traits>
 
-#include "listereo/core/package_paths.h"
+#include "listereo/util/package_paths.h"
 #include "node_schema.h"
 
 namespace listereo::nodelets {
@@ -26,7 +26,7 @@ std::string joined(const std::vector<std::string>& items) {
 }
 
 // The range as a message says it: "from 1 to 100", "> 0 and <= 86400".
-std::string rangeWords(const options::Range& r) {
+std::string rangeWords(const util::options::Range& r) {
   return (r.min && r.max && !r.min_exclusive ? "from " : "") + r.text();
 }
 
@@ -36,7 +36,7 @@ class Reader {
   Reader(const ParamValues& given, ParameterReport& report) : given_(given), report_(report) {}
 
   /// `check_range`: also the field's range (the pipeline's keys have theirs checked by PipelineOptions::problems).
-  void read(const options::Field& f, bool check_range) {
+  void read(const util::options::Field& f, bool check_range) {
     const auto it = given_.find(f.key);
     if (it == given_.end()) return;
     const ParamValue& v = it->second;
@@ -70,7 +70,7 @@ class Reader {
   }
 
  private:
-  void error(const options::Field& f, const ParamValue& v, const std::string& allowed) {
+  void error(const util::options::Field& f, const ParamValue& v, const std::string& allowed) {
     report_.errors.push_back("~" + f.key + " = " + v.describe() + ": " + allowed);
   }
 
@@ -120,16 +120,16 @@ ParameterReport checkNodeParameters(const ParamValues& given, unsigned cores) {
   ParameterReport report;
   NodeParameters& p = report.values;
   Reader r(given, report);
-  const options::Fields fields = nodeFields(p);
+  const util::options::Fields fields = nodeFields(p);
   {
-    const options::Fields pipeline = pipelineFields(p.pipeline);
-    for (const options::Field& f : fields.all()) r.read(f, /*check_range=*/!pipeline.find(f.key));
+    const util::options::Fields pipeline = pipelineFields(p.pipeline);
+    for (const util::options::Field& f : fields.all()) r.read(f, /*check_range=*/!pipeline.find(f.key));
   }
   // No ~model: the shipped model of the package found at run time (package_paths.h: LISTEREO_SHARE_DIR, the
   // install space, ROS_PACKAGE_PATH), so a plain rosrun works from any folder, installed or in a devel space.
   if (p.model.empty()) {
     try {
-      p.model = packageFile(kShippedModel);
+      p.model = util::packageFile(kShippedModel);
     } catch (const std::exception& e) {
       report.errors.push_back("~model is not set and the shipped model was not found: " + std::string(e.what()));
     }

@@ -34,7 +34,7 @@ struct ParamValue {
 using ParamValues = std::map<std::string, ParamValue>;
 
 /// The node's settings. Their names, defaults, units and ranges: nodeFields (node_schema.h).
-/// The model the node runs without ~model, relative to the package folder (core/package_paths.h).
+/// The model the node runs without ~model, relative to the package folder (util/package_paths.h).
 inline constexpr const char* kShippedModel = "models/listereo_lite.pt";
 
 struct NodeParameters {

@@ -11,10 +11,10 @@ constexpr double kMaxDuration = 86400.0;
 
 }  // namespace
 
-options::Fields nodeFields(NodeParameters& p) {
-  options::Fields f;
+util::options::Fields nodeFields(NodeParameters& p) {
+  util::options::Fields f;
   f.group("network");
-  f.add("model", p.model, "LiStereo checkpoint; empty: the package's `models/listereo_lite.pt`, found at run time (core/package_paths.h)");
+  f.add("model", p.model, "LiStereo checkpoint; empty: the package's `models/listereo_lite.pt`, found at run time (util/package_paths.h)");
   f.add("device", p.device, "`cpu`, `cuda`, `cuda:N` or `auto` (CUDA when LibTorch has it and a GPU is present)");
   f.add("precision", p.precision, "`auto`: bfloat16 layers where the CPU has avx512_bf16 or amx_bf16, float32 elsewhere and on CUDA; "
         "the disparity distribution and soft argmax are float32 either way")

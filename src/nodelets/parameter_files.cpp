@@ -9,7 +9,7 @@
 namespace listereo::nodelets {
 namespace {
 
-using options::Field;
+using util::options::Field;
 
 const char* const kSource = "src/nodelets/node_schema.cpp";
 
@@ -26,7 +26,7 @@ bool isReal(const Field& f) { return std::holds_alternative<double*>(f.ref) || s
 
 std::string defaultText(const Field& f) {
   if (const auto d = std::get_if<double*>(&f.ref)) return real(**d);
-  return options::valueText(f);
+  return util::options::valueText(f);
 }
 
 std::string unitPrefix(const Field& f) { return f.unit.empty() ? "" : "[" + f.unit + "] "; }
@@ -68,7 +68,7 @@ std::string plainQuotes(std::string text) {
 }
 
 // dynamic_reconfigure's generator script: the runtime() fields by group, with the schema's bounds.
-std::string reconfigureCfg(const options::Fields& fields) {
+std::string reconfigureCfg(const util::options::Fields& fields) {
   std::string out = std::string("#!/usr/bin/python3\n") +
                     "# Rendered from " + kSource + " by `listereo_params --write`: edit the schema, not this file\n"
                     "# (ctest parameter_files checks the two agree). Run at build time by dynamic_reconfigure with the\n"
@@ -105,7 +105,7 @@ std::string cell(const std::string& text) {
 }
 
 // The README's table: name (P: a pipeline.yaml key, R: reconfigurable), default, unit, range, meaning.
-std::string readmeTable(const options::Fields& fields, const options::Fields& pipeline) {
+std::string readmeTable(const util::options::Fields& fields, const util::options::Fields& pipeline) {
   std::string out = "| name | default | unit | range | meaning |\n|---|---|---|---|---|\n";
   for (const Field& f : fields.all()) {
     std::string marks = pipeline.find(f.key) ? "P" : "";
@@ -141,7 +141,7 @@ bool declares(const std::string& text, const std::string& tag, const std::string
 
 // A launch file's arguments, one per key (empty: the params files' value); `with_docs`: listereo.launch's,
 // the others refer to it.
-std::string launchArguments(const options::Fields& fields, const std::string& outside, bool with_docs) {
+std::string launchArguments(const util::options::Fields& fields, const std::string& outside, bool with_docs) {
   std::string out, group;
   for (const Field& f : fields.all()) {
     if (declares(outside, "arg", f.key)) continue;
@@ -153,7 +153,7 @@ std::string launchArguments(const options::Fields& fields, const std::string& ou
 }
 
 // listereo.launch's node: each argument given, as a parameter of the schema's type (rosparam would type "7" an int).
-std::string launchParameters(const options::Fields& fields, const std::string& outside) {
+std::string launchParameters(const util::options::Fields& fields, const std::string& outside) {
   std::string out;
   for (const Field& f : fields.all()) {
     if (declares(outside, "param", f.key)) continue;
@@ -175,7 +175,7 @@ std::vector<ParameterFile> parameterFiles() {
     return [pipeline_keys, header](const std::string&) {
       const NodeDefaults defaults;
       PipelineOptions pipeline_defaults;
-      const options::Fields pipeline = pipelineFields(pipeline_defaults);
+      const util::options::Fields pipeline = pipelineFields(pipeline_defaults);
       std::vector<const Field*> listed;
       for (const Field& f : defaults.fields.all())
         if (bool(pipeline.find(f.key)) == pipeline_keys) listed.push_back(&f);

@@ -7,10 +7,10 @@
 #include <rosbag/exceptions.h>
 #include <tf2_msgs/TFMessage.h>
 
-#include "listereo/core/atomic_file.h"
 #include "listereo/rosio/conversions.h"
 #include "listereo/rosio/ground_truth_msg.h"
 #include "listereo/rosio/kitti_bag.h"
+#include "listereo/util/atomic_file.h"
 
 namespace listereo::rosio {
 namespace {
@@ -62,7 +62,7 @@ std_msgs::Header header(const std::string& frame_id, const ros::Time& stamp, std
 
 struct KittiBagWriter::Impl {
   std::string path, partial_path;
-  std::unique_ptr<AtomicFileByName> file;  ///< rosbag opens by name: it writes in a private folder
+  std::unique_ptr<util::AtomicFileByName> file;  ///< rosbag opens by name: it writes in a private folder
   StereoLidarRig rig;
   rosbag::Bag bag;
   bool open = false;
@@ -99,8 +99,8 @@ KittiBagWriter::KittiBagWriter(const std::string& path, const StereoLidarRig& ri
   if (rig.camera.fx <= 0 || rig.camera.size.empty() || rig.camera.baseline <= 0)
     throw std::invalid_argument("KittiBagWriter: calibration has no camera (fx, size and baseline must be positive)");
   try {
-    impl_->file = std::make_unique<AtomicFileByName>(path);
-  } catch (const FileWriteError& e) {
+    impl_->file = std::make_unique<util::AtomicFileByName>(path);
+  } catch (const util::FileWriteError& e) {
     throw std::runtime_error("cannot create bag " + path + ": " + e.what());
   }
   impl_->partial_path = impl_->file->path();

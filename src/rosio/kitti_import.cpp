@@ -6,7 +6,7 @@
 #include <map>
 #include <stdexcept>
 
-#include "listereo/core/atomic_file.h"
+#include "listereo/util/atomic_file.h"
 
 namespace listereo::rosio {
 namespace {
@@ -103,7 +103,7 @@ std::vector<ImportReport> importKittiSplits(const std::string& raw_root, const s
   std::vector<Job> jobs;
   std::map<std::string, KittiRawDrive> drives;
   for (const std::string& list : list_files) {
-    const std::string part = fileInFolder(out_dir, fs::path(list).stem().string(), "frame list " + list + ": its name");
+    const std::string part = util::fileInFolder(out_dir, fs::path(list).stem().string(), "frame list " + list + ": its name");
     std::map<std::string, std::vector<int>> by_drive;
     for (const KittiFrameRef& f : readKittiFrameList(list)) by_drive[f.drive].push_back(f.frame);
     for (auto& [drive, frame_ids] : by_drive) {

@@ -10,7 +10,7 @@
 #include <regex>
 #include <stdexcept>
 
-#include "listereo/core/atomic_file.h"
+#include "listereo/util/atomic_file.h"
 
 namespace listereo::rosio {
 namespace {
@@ -82,7 +82,7 @@ void writeKittiFrameList(const std::string& path, const std::vector<KittiFrameRe
     std::snprintf(buf, sizeof(buf), "%010d", f.frame);
     out += f.drive + " " + buf + "\n";
   }
-  writeFileAtomically(path, out);
+  util::writeFileAtomically(path, out);
 }
 
 std::vector<KittiFrameRef> listAnnotatedFrames(const std::string& root) {

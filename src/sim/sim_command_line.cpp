@@ -4,8 +4,8 @@
 #include <optional>
 #include <stdexcept>
 
-#include "listereo/core/command_line.h"
 #include "listereo/core/kitti/timestamps.h"
+#include "listereo/util/command_line.h"
 
 namespace listereo::sim {
 namespace {
@@ -16,7 +16,7 @@ namespace {
 
 long long integer(const std::string& option, const std::string& value, long long lo, long long hi) {
   try {
-    return parseInteger(value, lo, hi);
+    return util::parseInteger(value, lo, hi);
   } catch (const std::invalid_argument& e) {
     bad(option, value, e.what());
   }
@@ -29,9 +29,9 @@ struct Camera {
   std::optional<double> fx, baseline, height;
 };
 
-CommandLine commandLine(SimCommandLine& cl, Camera& cam) {
-  CommandLine line("listereo_sim", "--out PATH.bag [--kitti-dir DIR] [options]",
-                   "Synthetic KITTI-like street drives: rectified stereo pair, Velodyne scan, ground-truth depth.");
+util::CommandLine commandLine(SimCommandLine& cl, Camera& cam) {
+  util::CommandLine line("listereo_sim", "--out PATH.bag [--kitti-dir DIR] [options]",
+                         "Synthetic KITTI-like street drives: rectified stereo pair, Velodyne scan, ground-truth depth.");
   line.option("--out", cl.bag_path, "PATH.bag", "rosbag in the kitti2bag layout (/kitti/camera_color_left/image_raw, ...)");
   line.option("--kitti-dir", cl.kitti_dir, "DIR",
               "also (or only) a KITTI raw drive: DIR/calib_*.txt and\n"
@@ -45,10 +45,10 @@ CommandLine commandLine(SimCommandLine& cl, Camera& cam) {
               "hdl32 (32 beams +10.67..-30.67 deg, 100 m) or vlp16 (16 beams +-15 deg, 100 m)");
   line.option("--size", "WxH", "image size; KITTI intrinsics scaled with the width", "1242x375",
               [&](const std::string& v) { cam.size = parseImageSize(v); });
-  line.option("--fx", "PX", "focal length [px]", "721.5377 at 1242 px", [&](const std::string& v) { cam.fx = parseNumber(v); });
-  line.option("--baseline", "M", "stereo baseline [m]", "0.54", [&](const std::string& v) { cam.baseline = parseNumber(v); });
+  line.option("--fx", "PX", "focal length [px]", "721.5377 at 1242 px", [&](const std::string& v) { cam.fx = util::parseNumber(v); });
+  line.option("--baseline", "M", "stereo baseline [m]", "0.54", [&](const std::string& v) { cam.baseline = util::parseNumber(v); });
   line.option("--camera-height", "M", "left camera above the road [m]", "1.65",
-              [&](const std::string& v) { cam.height = parseNumber(v); });
+              [&](const std::string& v) { cam.height = util::parseNumber(v); });
   line.option("--noise", cl.config.camera.noise_sigma, "SIGMA", "image noise [8-bit levels]");
   line.option("--gt", "semi|dense",
               "ground truth on depth_gt: semi = limited to the LiDAR's field of view\n"

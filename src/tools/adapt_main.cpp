@@ -7,13 +7,13 @@
 #include <utility>
 #include <vector>
 
-#include "listereo/core/command_line.h"
-#include "listereo/core/options.h"
-#include "listereo/core/package_paths.h"
-#include "listereo/core/write_signals.h"
 #include "listereo/train/adaptation.h"
 #include "listereo/train/bag_samples.h"
 #include "listereo/train/stop_signal.h"
+#include "listereo/util/command_line.h"
+#include "listereo/util/options.h"
+#include "listereo/util/package_paths.h"
+#include "listereo/util/write_signals.h"
 
 namespace fs = std::filesystem;
 using namespace listereo;
@@ -30,16 +30,16 @@ struct Arguments {
   AdaptationOptions options;
 };
 
-CommandLine commandLine(Arguments& a) {
-  CommandLine cl("listereo_adapt", "BAG... --init MODEL.pt --out ADAPTED.pt [--steps N | --minutes M] [options]",
-                 "Fine-tunes MODEL.pt on the bags' own frames, self-supervised (L_depth on their LiDAR, photometric,\n"
-                 "smoothness), and writes the weights (no optimizer state) to ADAPTED.pt atomically; MODEL.pt is never\n"
-                 "written. A divergence guard tracks the L1 of the network's depth on the frames' own LiDAR returns and\n"
-                 "puts the best weights back if it grows past --divergence-ratio times the starting value.");
+util::CommandLine commandLine(Arguments& a) {
+  util::CommandLine cl("listereo_adapt", "BAG... --init MODEL.pt --out ADAPTED.pt [--steps N | --minutes M] [options]",
+                       "Fine-tunes MODEL.pt on the bags' own frames, self-supervised (L_depth on their LiDAR, photometric,\n"
+                       "smoothness), and writes the weights (no optimizer state) to ADAPTED.pt atomically; MODEL.pt is never\n"
+                       "written. A divergence guard tracks the L1 of the network's depth on the frames' own LiDAR returns and\n"
+                       "puts the best weights back if it grows past --divergence-ratio times the starting value.");
   cl.positional("BAG...", a.bags, "the vehicle's bags");
   cl.option("--init", a.init, "FILE", "starting weights (a training checkpoint or a weights-only file)");
   cl.option("--out", a.out, "FILE", "the adapted model file (must differ from --init)");
-  cl.option("--steps", "N", "optimiser steps", "100", [&a](const std::string& v) { a.steps = parseInteger(v, 0); });
+  cl.option("--steps", "N", "optimiser steps", "100", [&a](const std::string& v) { a.steps = util::parseInteger(v, 0); });
   cl.option("--minutes", a.minutes, "M", "wall-clock budget instead (with --steps too: whichever ends first); 0 = none");
   cl.option("--config", a.config, "FILE",
             "training YAML for topics, projection and sync (default: the package's config/train.yaml);\n"
@@ -47,7 +47,7 @@ CommandLine commandLine(Arguments& a) {
   cl.option("--set", "KEY=VALUE",
             "any training key after that, e.g. --set learning_rate=2e-5, --set threads=2,\n"
             "--set crop_height=368, --set max_frames=50 (listereo_train --list-keys)",
-            "", [&a](const std::string& v) { a.overrides.push_back(options::splitSetting(v)); });
+            "", [&a](const std::string& v) { a.overrides.push_back(util::options::splitSetting(v)); });
   cl.option("--check-every", a.options.check_every, "N", "steps between divergence checks");
   cl.option("--divergence-ratio", a.options.divergence_ratio, "R", "");
   cl.option("--device", a.device, "cpu|cuda|auto", "");
@@ -60,11 +60,11 @@ CommandLine commandLine(Arguments& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  listereo::ignoreWriteSignals();  // a write past a file-size limit or to a closed pipe is an error, not a death
+  listereo::util::ignoreWriteSignals();  // a write past a file-size limit or to a closed pipe is an error, not a death
   Arguments args;
-  CommandLine cl = commandLine(args);
+  util::CommandLine cl = commandLine(args);
   const auto check = [&] {
-    if (args.bags.empty() || args.init.empty() || args.out.empty()) throw UsageError("give the bags, --init and --out");
+    if (args.bags.empty() || args.init.empty() || args.out.empty()) throw util::UsageError("give the bags, --init and --out");
   };
   if (const auto exit_code = cl.parseOrExit(argc, argv, check)) return *exit_code;
   // --minutes alone: the budget alone; both: whichever ends first.
@@ -73,7 +73,7 @@ int main(int argc, char** argv) {
   try {
     StopSignal::install();
 
-    TrainConfig config = adaptationConfig(loadTrainConfig(args.config.empty() ? packageFile("config/train.yaml") : args.config));
+    TrainConfig config = adaptationConfig(loadTrainConfig(args.config.empty() ? util::packageFile("config/train.yaml") : args.config));
     // The decoded frames are cached beside the output (a second adaptation of the same bags reads them back).
     config.output_dir = (fs::path(args.out).parent_path().empty() ? fs::path(".") : fs::path(args.out).parent_path()).string();
     config.cache_dir = config.output_dir + "/" + fs::path(args.out).stem().string() + "_cache";

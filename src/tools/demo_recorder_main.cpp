@@ -15,14 +15,14 @@
 #include <opencv2/imgproc.hpp>
 #include <ros/ros.h>
 
-#include "listereo/core/command_line.h"
 #include "listereo/core/depth_conversions.h"
-#include "listereo/core/image_file.h"
 #include "listereo/core/kitti/png.h"
 #include "listereo/core/ply_io.h"
 #include "listereo/core/visualization.h"
-#include "listereo/core/write_signals.h"
 #include "listereo/rosio/conversions.h"
+#include "listereo/util/command_line.h"
+#include "listereo/util/image_file.h"
+#include "listereo/util/write_signals.h"
 
 namespace {
 
@@ -68,7 +68,7 @@ class Recorder {
       std::ostringstream base;
       base << out_ << "/frame_" << std::setw(4) << std::setfill('0') << frames_;
       const cv::Mat colour = listereo::colorizeDepth(depth);
-      listereo::writeImageFile(base.str() + "_depth.png", colour);
+      listereo::util::writeImageFile(base.str() + "_depth.png", colour);
       listereo::writeDepthPng(base.str() + "_depth16.png", depth);
       if (max_frames_ == 0 || frames_ < max_frames_) {
         const listereo::OrganizedCloud cloud = listereo::backProject(depth, left, cam, 1, 80.f);
@@ -83,7 +83,7 @@ class Recorder {
                                        "dense cloud (from behind, above)", 0.9),
                     bottom);
         cv::vconcat(top, bottom, panel);
-        listereo::writeImageFile(base.str() + "_panel.png", panel);
+        listereo::util::writeImageFile(base.str() + "_panel.png", panel);
       }
       ++frames_;
       ROS_INFO("recorded frame %d at %.3f", frames_, depth_msg->header.stamp.toSec());
@@ -104,8 +104,8 @@ class Recorder {
 }  // namespace
 
 int main(int argc, char** argv) {
-  listereo::ignoreWriteSignals();  // a write past a file-size limit or to a closed pipe is an error, not a death
-  listereo::CommandLine cl("listereo_demo_recorder", "[_out:=DIR] [_max_frames:=N] [_idle_timeout:=S]", R"(
+  listereo::util::ignoreWriteSignals();  // a write past a file-size limit or to a closed pipe is an error, not a death
+  listereo::util::CommandLine cl("listereo_demo_recorder", "[_out:=DIR] [_max_frames:=N] [_idle_timeout:=S]", R"(
 Writes what the nodelet publishes to a folder, frame by frame: colourized and KITTI 16-bit depth PNGs,
 the dense cloud as PLY and a 2x2 panel. Topics: left/image, left/camera_info, depth, sparse (exact stamps).
 parameters (private; rosrun: _name:=value):

@@ -16,16 +16,16 @@
 #include <utility>
 #include <vector>
 
-#include "listereo/core/command_line.h"
-#include "listereo/core/options.h"
-#include "listereo/core/package_paths.h"
-#include "listereo/core/write_signals.h"
 #include "listereo/eval/evaluator.h"
 #include "listereo/eval/listereo_method.h"
 #include "listereo/eval/report.h"
 #include "listereo/rosio/bag_frame_reader.h"
 #include "listereo/sim/generator.h"
 #include "listereo/train/adaptation.h"
+#include "listereo/util/command_line.h"
+#include "listereo/util/options.h"
+#include "listereo/util/package_paths.h"
+#include "listereo/util/write_signals.h"
 
 using namespace listereo;
 
@@ -51,13 +51,13 @@ struct Args {
   std::vector<std::pair<std::string, std::string>> adapt_overrides;  // --adapt-set KEY=VALUE
 };
 
-CommandLine commandLine(Args& a) {
-  CommandLine cl("listereo_eval", "(--bag FILE... | --sim-seed S [--sim-frames N]) [options]",
-                 "Scores LiStereo checkpoints and the classical baselines on every synced frame of bags, or of a\n"
-                 "generated synthetic street, and writes a report folder (summary.md, summary.json, panels).");
+util::CommandLine commandLine(Args& a) {
+  util::CommandLine cl("listereo_eval", "(--bag FILE... | --sim-seed S [--sim-frames N]) [options]",
+                       "Scores LiStereo checkpoints and the classical baselines on every synced frame of bags, or of a\n"
+                       "generated synthetic street, and writes a report folder (summary.md, summary.json, panels).");
   cl.repeated("--bag", a.bags, "FILE", "a bag to score");
   cl.option("--sim-seed", "S", "score a synthetic street of this seed (ground truth)", "",
-            [&a](const std::string& v) { a.sim_seed = static_cast<long>(parseInteger(v, 0)); });
+            [&a](const std::string& v) { a.sim_seed = static_cast<long>(util::parseInteger(v, 0)); });
   cl.option("--sim-frames", a.sim_frames, "N", "frames of the synthetic street");
   cl.option("--methods", "LIST",
             "comma-separated: nearest, ip_basic, ip_basic_noextrap, sgbm, sgbm_hh, fusion_range,\n"
@@ -65,45 +65,45 @@ CommandLine commandLine(Args& a) {
             "it: anchored to the LiDAR input), listereo_fused:CHECKPOINT (its final output, after\n"
             "its fill fusion, not anchored; listereo_raw: is the old name), listereo_net:CHECKPOINT\n"
             "(the network's own depth before the fill fusion; with its weights per band)",
-            "nearest,ip_basic,sgbm", [&a](const std::string& v) { a.methods = splitList(v); });
+            "nearest,ip_basic,sgbm", [&a](const std::string& v) { a.methods = util::splitList(v); });
   cl.option("--los", "LIST", "levels of sparsity, fractions of the LiDAR pixels kept", "1", [&a](const std::string& v) {
     a.options.los.clear();
-    for (const auto& x : splitList(v)) a.options.los.push_back(parseNumber(x));
+    for (const auto& x : util::splitList(v)) a.options.los.push_back(util::parseNumber(x));
   });
   cl.option("--out", a.out, "DIR", "report folder");
   cl.option("--max-frames", "N", "per bag; 0 = all", "0",
-            [&a](const std::string& v) { a.max_frames = static_cast<std::size_t>(parseInteger(v, 0)); });
+            [&a](const std::string& v) { a.max_frames = static_cast<std::size_t>(util::parseInteger(v, 0)); });
   cl.option("--visualize", a.options.visualize_frames, "N", "frames with image panels");
   cl.option("--holdout", "SPEC",
-            "what is withheld from every method's input, on every frame (core/holdout.h):\n"
+            "what is withheld from every method's input, on every frame (eval/holdout.h):\n"
             "rings:K (every K-th laser ring), input-rings:K (only every K-th ring kept: a\n"
             "sparser sensor), rows:K (every K-th occupied row of a sparse depth image),\n"
             "pixels:F (a fraction of the pixels), none. The target is the frame's ground\n"
             "truth where it has one, else the withheld returns. Default: none on frames\n"
             "with ground truth, pixels:0.2 (--held-out) on the others",
-            "", [&a](const std::string& v) { a.options.holdout = HoldoutSpec::parse(v); });
+            "", [&a](const std::string& v) { a.options.holdout = eval::HoldoutSpec::parse(v); });
   cl.option("--held-out", "F", "the default pixel fraction withheld where there is no ground truth", "0.2",
-            [&a](const std::string& v) { a.options.held_out = HoldoutSpec::parse("pixels:" + v); });
+            [&a](const std::string& v) { a.options.held_out = eval::HoldoutSpec::parse("pixels:" + v); });
   cl.option("--pipeline", a.pipeline, "FILE", "projection / anchoring / mask settings (default: the package's config/pipeline.yaml)");
   cl.option("--seen-in-training", "LIST",
             "bag file names whose frames the networks saw in training: the report\n"
             "marks every frame seen or unseen (models/MODEL.md says what the shipped model saw)",
-            "", [&a](const std::string& v) { a.options.seen_in_training = splitList(v); });
+            "", [&a](const std::string& v) { a.options.seen_in_training = util::splitList(v); });
   cl.flag("--skip-bad-frames", a.skip_bad_frames, "report a frame that cannot be scored and go on (default: stop with the error)");
   cl.option("--adapt", "N",
             "each listereo method is also scored after N self-supervised adaptation steps\n"
             "(train/adaptation.h) on the evaluated frames' inputs only: their images and the\n"
             "LiDAR returns the methods get, never a held-out return or the ground truth; the\n"
             "adapted weights go to OUT/<checkpoint>_adaptN.pt, both rows in one table",
-            "0", [&a](const std::string& v) { a.adapt_steps = parseInteger(v, 0); });
+            "0", [&a](const std::string& v) { a.adapt_steps = util::parseInteger(v, 0); });
   cl.option("--adapt-set", "KEY=VALUE",
             "a training key of that adaptation, as listereo_adapt --set (e.g. learning_rate=2e-5);\n"
             "repeatable",
-            "", [&a](const std::string& v) { a.adapt_overrides.push_back(options::splitSetting(v)); });
+            "", [&a](const std::string& v) { a.adapt_overrides.push_back(util::options::splitSetting(v)); });
   cl.option("--points-decimation", a.options.points.decimation, "N",
             "the node's points_decimation, for the invented-geometry count of published points");
   cl.option("--points-max-range", "M", "[m] the node's points_max_range, for that count", "80",
-            [&a](const std::string& v) { a.options.points.max_range = static_cast<float>(parseNumber(v)); });
+            [&a](const std::string& v) { a.options.points.max_range = static_cast<float>(util::parseNumber(v)); });
   cl.option("--min-confidence", a.min_confidence, "C",
             "the node's min_confidence for listereo:CKPT: no depth where its confidence is below C\n"
             "(0 = off; as the node, only a validity head's confidence is thresholded)");
@@ -253,15 +253,15 @@ void addAdaptedMethods(Args& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  listereo::ignoreWriteSignals();  // a write past a file-size limit or to a closed pipe is an error, not a death
+  listereo::util::ignoreWriteSignals();  // a write past a file-size limit or to a closed pipe is an error, not a death
   Args args;
-  CommandLine cl = commandLine(args);
+  util::CommandLine cl = commandLine(args);
   const auto check = [&] {
-    if (args.bags.empty() && args.sim_seed < 0) throw UsageError("give --bag or --sim-seed");
+    if (args.bags.empty() && args.sim_seed < 0) throw util::UsageError("give --bag or --sim-seed");
   };
   if (const auto exit_code = cl.parseOrExit(argc, argv, check)) return *exit_code;
   try {
-    args.options.pipeline = loadPipelineOptions(args.pipeline.empty() ? packageFile("config/pipeline.yaml") : args.pipeline);
+    args.options.pipeline = loadPipelineOptions(args.pipeline.empty() ? util::packageFile("config/pipeline.yaml") : args.pipeline);
     if (args.adapt_steps > 0) addAdaptedMethods(args);
     eval::Evaluator evaluator(makeMethods(args), args.options);
     std::size_t skipped = 0;

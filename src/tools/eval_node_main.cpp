@@ -18,12 +18,12 @@
 #include <sensor_msgs/Image.h>
 
 #include "listereo/FusionStats.h"
-#include "listereo/core/atomic_file.h"
-#include "listereo/core/command_line.h"
 #include "listereo/core/metrics.h"
 #include "listereo/core/statistics.h"
-#include "listereo/core/write_signals.h"
 #include "listereo/rosio/conversions.h"
+#include "listereo/util/atomic_file.h"
+#include "listereo/util/command_line.h"
+#include "listereo/util/write_signals.h"
 
 namespace {
 
@@ -50,7 +50,7 @@ class OnlineEvaluator {
       std::ostringstream csv;
       csv << "stamp_s,wall_s,rmse_mm,mae_mm\n" << std::fixed;
       for (const FrameScore& f : frames_) csv << f.stamp_s << "," << f.wall_s << "," << f.rmse_mm << "," << f.mae_mm << "\n";
-      listereo::writeFileAtomically(out_ + "/frames.csv", csv.str());
+      listereo::util::writeFileAtomically(out_ + "/frames.csv", csv.str());
     }
     const listereo::DepthMetrics m = acc_.mean();
     auto pct = [&](double q) { return listereo::percentile(latencies_ms_, q); };  // NaN (JSON null) without frames
@@ -66,13 +66,13 @@ class OnlineEvaluator {
                           {"imae_1_per_km", m.imae_km},
                           {"coverage", m.coverage},
                           {"pixels", m.pixels}}}};
-    listereo::writeFileAtomically(out_ + "/summary.json", j.dump(2) + "\n");
+    listereo::util::writeFileAtomically(out_ + "/summary.json", j.dump(2) + "\n");
     std::ostringstream md;
     md << "# Online evaluation (through the nodelet)\n\n| method | frames | RMSE mm | MAE mm | iRMSE 1/km | iMAE 1/km "
           "| latency median ms | p95 ms | dropped |\n|---|---|---|---|---|---|---|---|---|\n| "
        << method_ << " | " << acc_.images() << " | " << m.rmse_mm << " | " << m.mae_mm << " | " << m.irmse_km << " | "
        << m.imae_km << " | " << pct(0.5) << " | " << pct(0.95) << " | " << dropped_ << " |\n";
-    listereo::writeFileAtomically(out_ + "/summary.md", md.str());
+    listereo::util::writeFileAtomically(out_ + "/summary.md", md.str());
     ROS_INFO("online evaluation: %zu frames scored, RMSE %.1f mm; report in %s", acc_.images(), m.rmse_mm, out_.c_str());
   }
 
@@ -135,8 +135,8 @@ class OnlineEvaluator {
 }  // namespace
 
 int main(int argc, char** argv) {
-  listereo::ignoreWriteSignals();  // a write past a file-size limit or to a closed pipe is an error, not a death
-  listereo::CommandLine cl("listereo_eval_node", "[_out:=DIR] [_method:=NAME] [_idle_timeout:=S]", R"(
+  listereo::util::ignoreWriteSignals();  // a write past a file-size limit or to a closed pipe is an error, not a death
+  listereo::util::CommandLine cl("listereo_eval_node", "[_out:=DIR] [_method:=NAME] [_idle_timeout:=S]", R"(
 Scores the nodelet's depth against a ground-truth topic frame by frame (matched by stamp), records the
 end-to-end latency and the frames the nodelet dropped, and writes summary.json + summary.md at shutdown,
 and frames.csv (each scored frame's RMSE and MAE with its wall time).

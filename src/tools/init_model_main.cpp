@@ -11,18 +11,18 @@
 
 #include <torch/torch.h>
 
-#include "listereo/core/command_line.h"
-#include "listereo/core/write_signals.h"
 #include "listereo/net/checkpoint.h"
 #include "listereo/net/weight_transfer.h"
+#include "listereo/util/command_line.h"
+#include "listereo/util/write_signals.h"
 
 int main(int argc, char** argv) {
-  listereo::ignoreWriteSignals();  // a write past a file-size limit or to a closed pipe is an error, not a death
+  listereo::util::ignoreWriteSignals();  // a write past a file-size limit or to a closed pipe is an error, not a death
   std::string config_path, out, from;
   long long seed = 1;
   int validity_channels = -1;  // -1: as the config says
-  listereo::CommandLine cl("listereo_init_model", "--config MODEL.yaml --out CHECKPOINT.pt [--seed N] [--from TRAINED.pt]",
-                           "Writes an untrained checkpoint (the network's own initialisation) for a model config.");
+  listereo::util::CommandLine cl("listereo_init_model", "--config MODEL.yaml --out CHECKPOINT.pt [--seed N] [--from TRAINED.pt]",
+                                 "Writes an untrained checkpoint (the network's own initialisation) for a model config.");
   cl.option("--config", config_path, "MODEL.yaml", "the model config (config/model_lite.yaml, config/model_paper.yaml)");
   cl.option("--out", out, "CHECKPOINT.pt", "the checkpoint to write");
   cl.option("--seed", seed, "N", "initialisation seed");
@@ -31,7 +31,7 @@ int main(int argc, char** argv) {
             "the config with a validity head of this width (docs/network.md, \"Confidence\"; 0: none);\n"
             "with --from, a head grafted onto a trained model; -1: as the config says");
   const auto check = [&] {
-    if (config_path.empty() || out.empty()) throw listereo::UsageError("give --config and --out");
+    if (config_path.empty() || out.empty()) throw listereo::util::UsageError("give --config and --out");
   };
   if (const auto exit_code = cl.parseOrExit(argc, argv, check)) return *exit_code;
   try {

@@ -10,10 +10,10 @@
 #include <string>
 #include <vector>
 
-#include "listereo/core/atomic_file.h"
-#include "listereo/core/command_line.h"
-#include "listereo/core/write_signals.h"
 #include "listereo/rosio/kitti_import.h"
+#include "listereo/util/atomic_file.h"
+#include "listereo/util/command_line.h"
+#include "listereo/util/write_signals.h"
 
 namespace fs = std::filesystem;
 using namespace listereo;
@@ -32,9 +32,9 @@ struct Args {
   std::vector<std::string> positional;  // COMMAND [DIR]
 };
 
-CommandLine commandLine(Args& a) {
-  CommandLine cl("kitti_to_bag", "raw|object|split|make-split [DIR] [options]",
-                 "KITTI raw drives, depth-completion annotations and object frames to bags with the kitti2bag layout.");
+util::CommandLine commandLine(Args& a) {
+  util::CommandLine cl("kitti_to_bag", "raw|object|split|make-split [DIR] [options]",
+                       "KITTI raw drives, depth-completion annotations and object frames to bags with the kitti2bag layout.");
   cl.positional("COMMAND [DIR]", a.positional, "raw DRIVE_DIR, object DIR, split or make-split (below)");
   cl.option("--out", a.out, "OUT.bag", "the bag to write (raw, object)").alias("-o", false);
   cl.option("--calib-dir", a.calib_dir, "DIR", "raw: calibration folder (default: the drive's parent folder)");
@@ -68,17 +68,17 @@ CommandLine commandLine(Args& a) {
 
 // What each command needs, checked before anything is read.
 void checkUsage(Args& a) {
-  if (a.positional.empty() || a.positional.size() > 2) throw UsageError("give a command: raw, object, split or make-split");
+  if (a.positional.empty() || a.positional.size() > 2) throw util::UsageError("give a command: raw, object, split or make-split");
   a.command = a.positional[0];
   if (a.positional.size() == 2) a.input = a.positional[1];
   if (a.command == "raw" || a.command == "object") {
-    if (a.input.empty() || a.out.empty()) throw UsageError(a.command + " needs DIR and -o OUT.bag");
+    if (a.input.empty() || a.out.empty()) throw util::UsageError(a.command + " needs DIR and -o OUT.bag");
   } else if (a.command == "split") {
-    if (a.raw_root.empty() || a.lists.empty() || a.out_dir.empty()) throw UsageError("split needs --raw-root, --list and --out-dir");
+    if (a.raw_root.empty() || a.lists.empty() || a.out_dir.empty()) throw util::UsageError("split needs --raw-root, --list and --out-dir");
   } else if (a.command == "make-split") {
-    if (a.depth_roots.size() != 1 || a.out_dir.empty()) throw UsageError("make-split needs one --depth-root and --out-dir");
+    if (a.depth_roots.size() != 1 || a.out_dir.empty()) throw util::UsageError("make-split needs one --depth-root and --out-dir");
   } else {
-    throw UsageError("unknown command '" + a.command + "' (raw, object, split or make-split)");
+    throw util::UsageError("unknown command '" + a.command + "' (raw, object, split or make-split)");
   }
 }
 
@@ -109,7 +109,7 @@ std::vector<int> parseFrames(const std::string& s, const KittiRawDrive& drive) {
     return static_cast<int>(v);
   };
   std::vector<int> out;
-  for (const std::string& tok : splitList(s)) {
+  for (const std::string& tok : util::splitList(s)) {
     const auto dash = tok.find('-');
     if (dash == std::string::npos) {
       out.push_back(frame(tok));
@@ -172,16 +172,16 @@ int run(const Args& a) {
     const KittiRawDrive drive = openKittiRawDrive(a.input, raw);
     printReport(importKittiRawDrive(drive, a.out, a.frames.empty() ? std::vector<int>{} : parseFrames(a.frames, drive), options));
   } else if (a.command == "object") {
-    printReport(importKittiObjectFrames(listKittiObjectFrames(a.input, splitList(a.ids)), a.out, options));
+    printReport(importKittiObjectFrames(listKittiObjectFrames(a.input, util::splitList(a.ids)), a.out, options));
   } else if (a.command == "split") {
     for (const ImportReport& r : importKittiSplits(a.raw_root, a.lists, a.out_dir, raw, options)) printReport(r);
   } else if (a.command == "make-split") {
     std::vector<std::size_t> sizes;
-    for (const std::string& s : splitList(a.sizes)) sizes.push_back(toNumber(s, "--sizes"));
-    const std::vector<std::string> names = splitList(a.names);
+    for (const std::string& s : util::splitList(a.sizes)) sizes.push_back(toNumber(s, "--sizes"));
+    const std::vector<std::string> names = util::splitList(a.names);
     if (names.size() != sizes.size()) throw std::invalid_argument("--names and --sizes differ in length");
     std::vector<std::string> paths;  // checked before anything is read or written
-    for (const std::string& name : names) paths.push_back(fileInFolder(a.out_dir, name, "--names: list name") + ".txt");
+    for (const std::string& name : names) paths.push_back(util::fileInFolder(a.out_dir, name, "--names: list name") + ".txt");
     const std::vector<KittiFrameRef> all = listAnnotatedFrames(a.depth_roots.front());
     const auto parts = randomSplit(all, sizes, toNumber(a.seed, "--seed"));
     fs::create_directories(a.out_dir);
@@ -198,9 +198,9 @@ int run(const Args& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  listereo::ignoreWriteSignals();  // a write past a file-size limit or to a closed pipe is an error, not a death
+  listereo::util::ignoreWriteSignals();  // a write past a file-size limit or to a closed pipe is an error, not a death
   Args a;
-  CommandLine cl = commandLine(a);
+  util::CommandLine cl = commandLine(a);
   if (const auto exit_code = cl.parseOrExit(argc, argv, [&] { checkUsage(a); })) return *exit_code;
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);

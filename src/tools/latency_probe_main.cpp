@@ -18,10 +18,10 @@
 #include <sensor_msgs/PointCloud2.h>
 #include <stereo_msgs/DisparityImage.h>
 
-#include "listereo/core/atomic_file.h"
-#include "listereo/core/command_line.h"
 #include "listereo/core/statistics.h"
-#include "listereo/core/write_signals.h"
+#include "listereo/util/atomic_file.h"
+#include "listereo/util/command_line.h"
+#include "listereo/util/write_signals.h"
 
 namespace {
 
@@ -52,7 +52,7 @@ class LatencyProbe {
                               {"inputs", inputs_},
                               {"rate_hz", wall > 0 ? (received_ - 1) / wall : 0.0},
                               {"latency_ms", {{"median", pct(0.5)}, {"p95", pct(0.95)}, {"max", pct(1.0)}}}};
-    listereo::writeFileAtomically(out_, j.dump(2) + "\n");
+    listereo::util::writeFileAtomically(out_, j.dump(2) + "\n");
     ROS_INFO("%s: %zu messages, latency median %.1f ms, p95 %.1f ms -> %s", topic_.c_str(), received_, pct(0.5),
              pct(0.95), out_.c_str());
   }
@@ -100,8 +100,8 @@ class LatencyProbe {
 }  // namespace
 
 int main(int argc, char** argv) {
-  listereo::ignoreWriteSignals();  // a write past a file-size limit or to a closed pipe is an error, not a death
-  listereo::CommandLine cl("listereo_latency_probe", "topic:=OUTPUT [input:=IMAGE] [_type:=image|disparity|cloud] [_out:=FILE] ...", R"(
+  listereo::util::ignoreWriteSignals();  // a write past a file-size limit or to a closed pipe is an error, not a death
+  listereo::util::CommandLine cl("listereo_latency_probe", "topic:=OUTPUT [input:=IMAGE] [_type:=image|disparity|cloud] [_out:=FILE] ...", R"(
 End-to-end latency of a perception node as its consumer sees it: per message on `topic`, the wall time
 from the arrival of the input image with the same stamp (`input`) to the arrival of the output.
 parameters (private; rosrun: _name:=value):

@@ -6,7 +6,7 @@
 #include <iostream>
 #include <sstream>
 
-#include "listereo/core/command_line.h"
+#include "listereo/util/command_line.h"
 #include "parameter_files.h"
 
 using namespace listereo;
@@ -14,14 +14,14 @@ using namespace listereo;
 int main(int argc, char** argv) {
   std::string root = LISTEREO_SOURCE_DIR;
   bool write = false, check = false;
-  CommandLine cl("listereo_params", "(--check | --write) [--root DIR]",
-                 "Renders config/listereo.yaml, config/pipeline.yaml, cfg/ListereoNode.cfg and the README's parameter\n"
-                 "table from the node's parameter schema (src/nodelets/node_schema.cpp).");
+  util::CommandLine cl("listereo_params", "(--check | --write) [--root DIR]",
+                       "Renders config/listereo.yaml, config/pipeline.yaml, cfg/ListereoNode.cfg and the README's parameter\n"
+                       "table from the node's parameter schema (src/nodelets/node_schema.cpp).");
   cl.flag("--check", check, "exit 1 naming each file that is not the schema's rendering");
   cl.flag("--write", write, "rewrite the files that are not");
   cl.option("--root", root, "DIR", "the package folder");
   if (const auto exit_code = cl.parseOrExit(argc, argv, [&] {
-        if (check == write) throw UsageError("give one of --check and --write");
+        if (check == write) throw util::UsageError("give one of --check and --write");
       }))
     return *exit_code;
   int stale = 0;

@@ -16,8 +16,8 @@
 #include <sensor_msgs/Image.h>
 
 #include "listereo/FusionStats.h"
-#include "listereo/core/command_line.h"
-#include "listereo/core/write_signals.h"
+#include "listereo/util/command_line.h"
+#include "listereo/util/write_signals.h"
 
 namespace {
 
@@ -32,8 +32,8 @@ std::set<ros::Time> leftStamps(const std::string& bag_path, const std::string& t
 }  // namespace
 
 int main(int argc, char** argv) {
-  listereo::ignoreWriteSignals();  // a write past a file-size limit or to a closed pipe is an error, not a death
-  listereo::CommandLine cl("listereo_replay_monitor", "_bag:=FILE [_left_topic:=TOPIC] [_idle_timeout:=S] [_startup_timeout:=S]", R"(
+  listereo::util::ignoreWriteSignals();  // a write past a file-size limit or to a closed pipe is an error, not a death
+  listereo::util::CommandLine cl("listereo_replay_monitor", "_bag:=FILE [_left_topic:=TOPIC] [_idle_timeout:=S] [_startup_timeout:=S]", R"(
 Ends a replay once the nodelet's outputs (`stats`) for the bag's last frame are out (exit 0); exits 1
 when no frame came out for too long, naming how far it got.
 parameters (private; rosrun: _name:=value):

@@ -9,10 +9,10 @@
 #include <unistd.h>
 
 #include "listereo/core/kitti/raw_drive_writer.h"
-#include "listereo/core/write_signals.h"
 #include "listereo/rosio/kitti_bag.h"
 #include "listereo/sim/generator.h"
 #include "listereo/sim/sim_command_line.h"
+#include "listereo/util/write_signals.h"
 
 using namespace listereo;
 
@@ -30,7 +30,7 @@ rosio::BagCompression compression(const std::string& name) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  listereo::ignoreWriteSignals();  // a write past a file-size limit or to a closed pipe is an error, not a death
+  listereo::util::ignoreWriteSignals();  // a write past a file-size limit or to a closed pipe is an error, not a death
   sim::SimCommandLine cl;
   try {
     cl = sim::parseSimCommandLine(std::vector<std::string>(argv + 1, argv + argc));

@@ -6,16 +6,16 @@
 #include <string>
 #include <vector>
 
-#include "listereo/core/atomic_file.h"
-#include "listereo/core/command_line.h"
-#include "listereo/core/package_paths.h"
-#include "listereo/core/write_signals.h"
 #include "listereo/net/checkpoint.h"
 #include "listereo/train/bag_samples.h"
 #include "listereo/train/real_pair_samples.h"
 #include "listereo/train/stop_signal.h"
 #include "listereo/train/train_config_fields.h"
 #include "listereo/train/trainer.h"
+#include "listereo/util/atomic_file.h"
+#include "listereo/util/command_line.h"
+#include "listereo/util/package_paths.h"
+#include "listereo/util/write_signals.h"
 
 namespace fs = std::filesystem;
 using namespace listereo;
@@ -40,12 +40,12 @@ bool isSetting(const std::string& arg) {
 
 // Every key of the YAML is an option too: --KEY VALUE, KEY in dash-case (--val-bags); the YAML's
 // own spelling (--val_bags) is the deprecated alias.
-void addKeyOptions(CommandLine& cl, Arguments& a) {
+void addKeyOptions(util::CommandLine& cl, Arguments& a) {
   TrainConfig defaults;
-  const options::Fields fields = trainConfigFields(defaults);  // refers to `defaults`: only read here
+  const util::options::Fields fields = trainConfigFields(defaults);  // refers to `defaults`: only read here
   for (const auto& f : fields.all()) {
     const std::string key = f.key;
-    cl.option("--" + dashCase(key), "VALUE", f.doc, options::valueText(f),
+    cl.option("--" + util::dashCase(key), "VALUE", f.doc, util::options::valueText(f),
               [&a, key](const std::string& v) { a.overrides.emplace_back(key, v); });
     if (key.find('_') != std::string::npos) cl.alias("--" + key);
   }
@@ -55,14 +55,14 @@ void addKeyOptions(CommandLine& cl, Arguments& a) {
 std::string findModelConfig(const std::string& path) {
   if (fs::exists(path) || fs::path(path).is_absolute()) return path;
   try {
-    const fs::path packaged = fs::path(packageDir()) / "config" / fs::path(path).filename();
+    const fs::path packaged = fs::path(util::packageDir()) / "config" / fs::path(path).filename();
     return fs::exists(packaged) ? packaged.string() : path;
   } catch (const std::runtime_error&) {
     return path;  // no package found: loading `path` names the missing file
   }
 }
 
-std::string configFile(const Arguments& a) { return a.config.empty() ? packageFile("config/train.yaml") : a.config; }
+std::string configFile(const Arguments& a) { return a.config.empty() ? util::packageFile("config/train.yaml") : a.config; }
 
 void applyOverrides(TrainConfig& c, const Arguments& a) {
   for (const auto& [k, v] : a.overrides) c.set(k, v);
@@ -72,17 +72,17 @@ void applyOverrides(TrainConfig& c, const Arguments& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  listereo::ignoreWriteSignals();  // a write past a file-size limit or to a closed pipe is an error, not a death
+  listereo::util::ignoreWriteSignals();  // a write past a file-size limit or to a closed pipe is an error, not a death
   Arguments args;
-  CommandLine cl("listereo_train", "[--config FILE] [--resume [CHECKPOINT]] [--KEY VALUE | --set KEY=VALUE]... [BAG...]",
-                 "Trains LiStereo from rosbags: self-supervised, or supervised with --gt-topic; resumable; data-parallel\n"
-                 "with --world-size/--rank over c10d. Writes to output_dir: checkpoint.pt, model.pt, train_log.csv,\n"
-                 "val_log.csv, curves.png, train_config.yaml. SIGINT/SIGTERM write a checkpoint and exit (a second one kills).\n"
-                 "Every key of the training YAML is an option too, in dash-case (--val-bags for val_bags); what each\n"
-                 "key does: config/train.yaml and train/train_config.h.");
+  util::CommandLine cl("listereo_train", "[--config FILE] [--resume [CHECKPOINT]] [--KEY VALUE | --set KEY=VALUE]... [BAG...]",
+                       "Trains LiStereo from rosbags: self-supervised, or supervised with --gt-topic; resumable; data-parallel\n"
+                       "with --world-size/--rank over c10d. Writes to output_dir: checkpoint.pt, model.pt, train_log.csv,\n"
+                       "val_log.csv, curves.png, train_config.yaml. SIGINT/SIGTERM write a checkpoint and exit (a second one kills).\n"
+                       "Every key of the training YAML is an option too, in dash-case (--val-bags for val_bags); what each\n"
+                       "key does: config/train.yaml and train/train_config.h.");
   cl.positional("BAG... | KEY=VALUE", "training bags (replace train_bags); KEY=VALUE sets a key, as a launch file's args do",
                 [&](const std::string& arg) {
-                  if (isSetting(arg)) args.overrides.push_back(options::splitSetting(arg));
+                  if (isSetting(arg)) args.overrides.push_back(util::options::splitSetting(arg));
                   else args.bags.push_back(arg);
                 });
   cl.option("--config", args.config, "FILE", "training YAML (default: the package's config/train.yaml)");
@@ -95,7 +95,7 @@ int main(int argc, char** argv) {
             })
       .optionalValue([](const std::string& next) { return fs::path(next).extension() != ".bag" && !isSetting(next); });
   cl.option("--set", "KEY=VALUE", "set any key (lists as [a, b] or a,b); KEY as the YAML spells it", "",
-            [&](const std::string& v) { args.overrides.push_back(options::splitSetting(v)); });
+            [&](const std::string& v) { args.overrides.push_back(util::options::splitSetting(v)); });
   cl.flag("--print-config", args.print_config, "print the effective configuration and exit");
   cl.flag("--list-keys", args.list_keys, "print every configuration key with its default and exit");
   addKeyOptions(cl, args);
@@ -141,7 +141,7 @@ int main(int argc, char** argv) {
     if (config.train_bags.empty()) throw std::invalid_argument("no training bags: give them as arguments or train_bags");
 
     fs::create_directories(config.output_dir);
-    if (config.rank == 0) writeFileAtomically(config.output_dir + "/train_config.yaml", config.toYaml());
+    if (config.rank == 0) util::writeFileAtomically(config.output_dir + "/train_config.yaml", config.toYaml());
     std::ostream quiet(nullptr);  // ranks > 0 print nothing (a stream without a buffer drops its input)
     std::ostream& out = config.rank == 0 ? std::cout : quiet;
     const auto stop = [] { return StopSignal::requested(); };

@@ -7,8 +7,8 @@
 
 #include <opencv2/core.hpp>
 
-#include "listereo/core/atomic_file.h"
 #include "listereo/net/inference_copy.h"
+#include "listereo/util/atomic_file.h"
 
 namespace listereo::train {
 namespace {
@@ -51,8 +51,8 @@ OnlineAdapter::OnlineAdapter(const net::LiStereoNet& start, OnlineAdaptationOpti
   // Found now, not at the first save (by default 300 s on): a missing or read-only folder.
   if (!options_.output.empty()) {
     try {
-      requireWritable(options_.output, "online adaptation: the output");
-    } catch (const FileWriteError& e) {
+      util::requireWritable(options_.output, "online adaptation: the output");
+    } catch (const util::FileWriteError& e) {
       throw std::invalid_argument(e.what());
     }
   }

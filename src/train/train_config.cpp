@@ -6,8 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "listereo/core/options.h"
 #include "listereo/train/train_config_fields.h"
+#include "listereo/util/options.h"
 
 namespace listereo::train {
 namespace {
@@ -21,10 +21,10 @@ const std::set<std::string> kChangeableOnResume = {
     "val_max_frames", "val_baselines", "output_dir", "cache_dir", "rank", "master_addr", "master_port", "dist_timeout", "train_bags", "device",
     "precision", "channels_last"};  // the speed, not the model (the loss curves: scripts/check_mixed_precision.sh)
 
-void require(bool ok, const std::string& what) { options::require(ok, "train config", what); }
+void require(bool ok, const std::string& what) { util::options::require(ok, "train config", what); }
 
 // Read only: the fields of a const config are never written through.
-options::Fields fieldsOf(const TrainConfig& c) { return trainConfigFields(const_cast<TrainConfig&>(c)); }
+util::options::Fields fieldsOf(const TrainConfig& c) { return trainConfigFields(const_cast<TrainConfig&>(c)); }
 
 std::string resolve(const fs::path& dir, const std::string& p) {
   return p.empty() || fs::path(p).is_absolute() ? p : (dir / p).lexically_normal().string();
@@ -32,9 +32,9 @@ std::string resolve(const fs::path& dir, const std::string& p) {
 
 }  // namespace
 
-// One list of keys drives parsing, writing, overriding and comparison (core/options.h).
-options::Fields trainConfigFields(TrainConfig& c) {
-  options::Fields fields;
+// One list of keys drives parsing, writing, overriding and comparison (util/options.h).
+util::options::Fields trainConfigFields(TrainConfig& c) {
+  util::options::Fields fields;
   const auto f = [&fields](const char* key, auto& value) { fields.add(key, value); };
   f("train_bags", c.train_bags);
   f("val_bags", c.val_bags);
@@ -177,7 +177,7 @@ void TrainConfig::validate() const {
 }
 
 void TrainConfig::set(const std::string& key, const std::string& value) {
-  options::setFromText(trainConfigFields(*this), key, value, "train config");
+  util::options::setFromText(trainConfigFields(*this), key, value, "train config");
 }
 
 bool TrainConfig::hasKey(const std::string& key) {
@@ -190,11 +190,11 @@ std::vector<std::string> TrainConfig::keys() {
   return trainConfigFields(c).keys();
 }
 
-std::string TrainConfig::toYaml() const { return options::writeYaml(fieldsOf(*this)); }
+std::string TrainConfig::toYaml() const { return util::options::writeYaml(fieldsOf(*this)); }
 
 TrainConfig TrainConfig::fromYaml(const std::string& text, const std::string& source) {
   TrainConfig c;
-  options::readYaml(text, trainConfigFields(c), source);
+  util::options::readYaml(text, trainConfigFields(c), source);
   return c;
 }
 
@@ -202,7 +202,7 @@ bool TrainConfig::changeableOnResume(const std::string& key) { return kChangeabl
 
 std::string TrainConfig::differences(const TrainConfig& other, bool only_fixed_on_resume) const {
   std::string out;
-  for (const auto& d : options::differences(fieldsOf(*this), fieldsOf(other)))
+  for (const auto& d : util::options::differences(fieldsOf(*this), fieldsOf(other)))
     if (!only_fixed_on_resume || !changeableOnResume(d.key))
       out += (out.empty() ? "" : ", ") + d.key + ": " + d.theirs + " -> " + d.mine;
   return out;
@@ -226,8 +226,8 @@ TrainConfig loadTrainConfig(const std::string& path) {
     }
     // Start from the file, then take the train YAML's own pipeline keys again (fromYaml read and checked them).
     c.pipeline_options = file;
-    options::readYaml(text.str(), pipelineFields(c.pipeline_options), "train config " + path,
-                      /*unknown_keys_allowed=*/true);
+    util::options::readYaml(text.str(), pipelineFields(c.pipeline_options), "train config " + path,
+                            /*unknown_keys_allowed=*/true);
   }
   c.model_config = resolve(dir, c.model_config);
   if (!c.init_weights.empty()) c.init_weights = resolve(dir, c.init_weights);

@@ -8,7 +8,6 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "listereo/core/atomic_file.h"
 #include "listereo/data/epoch_order.h"
 #include "listereo/eval/depth_method.h"
 #include "listereo/net/checkpoint.h"
@@ -16,6 +15,7 @@
 #include "listereo/net/memory_tuning.h"
 #include "listereo/train/progress.h"
 #include "listereo/train/validation.h"
+#include "listereo/util/atomic_file.h"
 
 namespace listereo::train {
 namespace {
@@ -210,7 +210,7 @@ TrainOutcome Trainer::run(const std::function<bool()>& stop_requested) {
   if (leader()) {
     log_ = std::make_unique<TrainingLog>(config_.output_dir, resumed_ ? steps_ : -1);
     // What a killed run left (kill -9, a second SIGINT) goes now, not at the first save.
-    for (const std::string& target : {checkpointPath(), modelPath()}) removeStaleTemporaries(target);
+    for (const std::string& target : {checkpointPath(), modelPath()}) util::removeStaleTemporaries(target);
   }
   const std::int64_t last =
       config_.max_steps > 0 ? std::min<std::int64_t>(total_steps_, config_.max_steps) : total_steps_;

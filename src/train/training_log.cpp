@@ -14,9 +14,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "listereo/core/atomic_file.h"
-#include "listereo/core/image_file.h"
-#include "listereo/core/plot.h"
+#include "listereo/util/atomic_file.h"
+#include "listereo/util/image_file.h"
+#include "listereo/util/plot.h"
 
 namespace listereo::train {
 namespace {
@@ -84,14 +84,14 @@ void writeValRow(std::FILE* f, const ValidationRecord& r) {
 // planted link is not followed) and returns the new file open for appending.
 template <class Record, class Write>
 std::FILE* rewrite(const std::string& path, const char* header, const std::vector<Record>& rows, Write write) {
-  AtomicFile file(path);
+  util::AtomicFile file(path);
   std::FILE* f = openLog(::dup(file.descriptor()), file.temporaryPath(), "w");
   std::fprintf(f, "%s\n", header);
   for (const auto& r : rows) write(f, r);
   const bool failed = std::ferror(f) != 0;
   if (std::fclose(f) != 0 || failed)
-    throw FileWriteError("cannot write " + path + ": writing " + file.temporaryPath() + " failed: " +
-                         std::strerror(errno) + "; " + path + " is unchanged");
+    throw util::FileWriteError("cannot write " + path + ": writing " + file.temporaryPath() + " failed: " +
+                               std::strerror(errno) + "; " + path + " is unchanged");
   return openLog(file.commitKeepingOpen(), path, "a");
 }
 
@@ -201,21 +201,21 @@ void TrainingLog::writePlot(const std::string& path) const {
   const std::size_t window = std::max<std::size_t>(1, steps_.size() / 25);
   const cv::Size panel(640, 400);
   const auto termPanel = [&](const std::string& name, const std::vector<double>& y) {
-    PlotOptions o;
+    util::PlotOptions o;
     o.title = name;
     o.x_label = "step";
     o.y_label = "loss";
     o.size = panel;
-    std::vector<PlotSeries> series{{"per step", step, y}};
+    std::vector<util::PlotSeries> series{{"per step", step, y}};
     if (window > 1) series.push_back({"mean of " + std::to_string(window), step, movingAverage(y, window)});
-    return renderLinePlot(series, o);
+    return util::renderLinePlot(series, o);
   };
   const auto valPanel = [&](const std::string& title, const std::string& y_label, double DepthMetrics::*metric) {
-    std::map<std::string, PlotSeries> by_method;
+    std::map<std::string, util::PlotSeries> by_method;
     std::string protocol;
     for (const auto& v : validations_) {
       protocol = v.protocol;
-      PlotSeries& s = by_method[v.method];
+      util::PlotSeries& s = by_method[v.method];
       s.label = v.method;
       s.x.push_back(v.epoch);
       s.y.push_back(v.metrics.*metric);
@@ -226,14 +226,14 @@ void TrainingLog::writePlot(const std::string& path) const {
                   {90, 90, 90}, 1, cv::LINE_AA);
       return blank;
     }
-    std::vector<PlotSeries> series;
+    std::vector<util::PlotSeries> series;
     for (auto& kv : by_method) series.push_back(kv.second);
-    PlotOptions o;
+    util::PlotOptions o;
     o.title = title + " (" + protocol + ")";
     o.x_label = "epoch";
     o.y_label = y_label;
     o.size = panel;
-    return renderLinePlot(series, o);
+    return util::renderLinePlot(series, o);
   };
 
   cv::Mat top, bottom, all;
@@ -245,7 +245,7 @@ void TrainingLog::writePlot(const std::string& path) const {
                                    valPanel("validation MAE", "MAE [mm]", &DepthMetrics::mae_mm)},
               bottom);
   cv::vconcat(top, bottom, all);
-  writeImageFile(path, all);
+  util::writeImageFile(path, all);
 }
 
 }  // namespace listereo::train

@@ -12,8 +12,8 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "listereo/core/atomic_file.h"
-#include "listereo/core/image_file.h"
+#include "listereo/util/atomic_file.h"
+#include "listereo/util/image_file.h"
 
 namespace listereo::test {
 
@@ -41,10 +41,10 @@ inline void writePairFolder(const std::string& dir, int n, int first_seed = 0, c
   for (int k = 0; k < n; ++k) {
     const auto [left, right] = planePair(first_seed + k, 8.0 + (k * 5) % 13, size);
     const std::string name = "pair_" + std::to_string(k) + ".png";
-    writeImageFile(dir + "/left/" + name, left);
-    writeImageFile(dir + "/right/" + name, right);
+    util::writeImageFile(dir + "/left/" + name, left);
+    util::writeImageFile(dir + "/right/" + name, right);
   }
-  writeFileAtomically(dir + "/stereo_pairs.yaml", kPairCalibration);
+  util::writeFileAtomically(dir + "/stereo_pairs.yaml", kPairCalibration);
 }
 
 }  // namespace listereo::test

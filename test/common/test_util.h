@@ -1,38 +1,16 @@
 #pragma once
-// Helpers shared by the core and rosio tests: a self-deleting temporary folder, the message of an
-// exception, and a small synthetic rig.
+// Helpers shared by the core and rosio tests: a self-deleting temporary folder (temp_dir.h), the message
+// of an exception (error_of.h), and a small synthetic rig.
 
-#include <atomic>
-#include <filesystem>
-#include <string>
-#include <unistd.h>
+#include <cstdint>
 
 #include <opencv2/core.hpp>
 
 #include "listereo/core/frame.h"
 #include "common/error_of.h"
+#include "common/temp_dir.h"
 
 namespace listereo::test {
-
-class TempDir {
- public:
-  TempDir() {
-    static std::atomic<int> counter{0};
-    path_ = std::filesystem::temp_directory_path() /
-            ("listereo_ros_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-    std::filesystem::remove_all(path_);
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  std::string operator/(const std::string& name) const { return (path_ / name).string(); }
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
 
 /// A small KITTI-like rig: 64x32 images, fx = 50 px, baseline 0.5 m, LiDAR 0.3 m above and
 /// 0.2 m behind the left camera, axes as in KITTI (x forward, y left, z up).

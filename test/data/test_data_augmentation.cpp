@@ -1,15 +1,13 @@
-// Training-time augmentation: rings of a scan, ring dropout, random LoS, extrinsic jitter, the
+// Training-time augmentation: rings of a projected depth, ring dropout, random LoS, extrinsic jitter, the
 // stereo flip and the photometric changes.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
-#include <iostream>
 #include <set>
 
 #include <opencv2/imgproc.hpp>
 
-#include "listereo/core/kitti/velodyne_bin.h"
 #include "listereo/data/augmentation.h"
 #include "listereo/data/scan_rings.h"
 
@@ -17,8 +15,6 @@ using namespace listereo;
 using namespace listereo::data;
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 // A rectified pair of a textured fronto-parallel plane: right(x - d) = left(x), d = f*B / depth.
 // LiDAR returns on every 2nd row of the lower half, every column; ring + 1 = (rows - row) / 2.
@@ -54,55 +50,6 @@ std::set<int> ringsOf(const cv::Mat& sparse, const cv::Mat& rings) {
 }
 
 }  // namespace
-
-TEST(ScanRings, RingFieldThenPointOrderThenElevation) {
-  // 8 rings, top one first (as a KITTI .bin), each sweeping the azimuth once.
-  LidarScan scan;
-  for (int ring = 7; ring >= 0; --ring)
-    for (int k = 0; k < 90; ++k) {
-      const double az = -kPi + 2 * kPi * (k + 0.5) / 90, el = (ring - 4) * 0.01;
-      scan.xyzi.insert(scan.xyzi.end(), {static_cast<float>(10 * std::cos(az)), static_cast<float>(10 * std::sin(az)),
-                                         static_cast<float>(10 * std::tan(el)), 0.f});
-    }
-  const std::vector<std::uint16_t> from_order = scanRings(scan);
-  ASSERT_EQ(from_order.size(), 720u);
-  EXPECT_EQ(from_order.front(), 7);
-  EXPECT_EQ(from_order[89], 7);
-  EXPECT_EQ(from_order[90], 6);
-  EXPECT_EQ(from_order.back(), 0);
-  scan.ring.assign(720, 42);
-  EXPECT_EQ(scanRings(scan), scan.ring) << "the driver's ring field wins";
-  // One sweep only (a cropped scan): the elevation decides, the higher beam in the higher ring.
-  LidarScan one;
-  one.xyzi = {10.f, 0.f, 0.f, 0.f, 10.f, 1.f, 1.f, 0.f};
-  const std::vector<std::uint16_t> from_elevation = scanRings(one);
-  EXPECT_EQ(from_elevation[0], 0);  // elevation 0
-  EXPECT_EQ(from_elevation[1], 1);  // atan(1 / hypot(10, 1)) = 5.7 deg
-}
-
-TEST(ScanRings, TheBundledKittiScanSweepsOncePerRing) {
-  // KITTI's HDL-64E .bin has no ring field: the point order gives the rings (64, plus the bottom
-  // ring's sweep split where it wraps), each at one elevation.
-  LidarScan scan;
-  scan.xyzi = readVelodyneBin(std::string(LISTEREO_TEST_DATA) + "/kitti_object/lidar.bin").xyzi;
-  const std::vector<std::uint16_t> rings = scanRings(scan);
-  const int count = *std::max_element(rings.begin(), rings.end()) + 1;
-  std::cout << "kitti_object scan: " << scan.size() << " points, " << count << " sweeps\n";
-  EXPECT_GE(count, 64);
-  EXPECT_LE(count, 66);
-  // Higher rings look higher: the median elevation falls with the ring number from the top.
-  std::vector<std::vector<double>> elevation(static_cast<std::size_t>(count));
-  for (std::size_t i = 0; i < scan.size(); ++i) {
-    const float* p = &scan.xyzi[4 * i];
-    elevation[rings[i]].push_back(std::atan2(p[2], std::hypot(p[0], p[1])));
-  }
-  const auto median = [](std::vector<double> v) {
-    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-    return v[v.size() / 2];
-  };
-  EXPECT_GT(median(elevation[count - 2]), median(elevation[count / 2]));
-  EXPECT_GT(median(elevation[count / 2]), median(elevation[2]));
-}
 
 TEST(ScanRings, FromElevationOfAProjectedDepth) {
   const TrainingSample s = planePair();

@@ -2,8 +2,8 @@
 
 #include <set>
 
-#include "listereo/core/sparsity.h"
 #include "listereo/data/sampling.h"
+#include "listereo/data/sparsity.h"
 #include "listereo/data/training_sample.h"
 
 using namespace listereo;

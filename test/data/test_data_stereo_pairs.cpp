@@ -48,10 +48,10 @@ TEST(StereoPairFolder, SuffixLayoutAndACalibrationOutsideTheReadOnlyFolder) {
     cv::Mat grey_left, grey_right;  // greyscale .pgm, as the Karlsruhe pairs
     cv::cvtColor(left, grey_left, cv::COLOR_BGR2GRAY);
     cv::cvtColor(right, grey_right, cv::COLOR_BGR2GRAY);
-    writeImageFile(dir / ("karlsruhe/urban" + std::to_string(k) + "_left.pgm"), grey_left);
-    writeImageFile(dir / ("karlsruhe/urban" + std::to_string(k) + "_right.pgm"), grey_right);
+    util::writeImageFile(dir / ("karlsruhe/urban" + std::to_string(k) + "_left.pgm"), grey_left);
+    util::writeImageFile(dir / ("karlsruhe/urban" + std::to_string(k) + "_right.pgm"), grey_right);
   }
-  writeFileAtomically(dir / "karlsruhe.yaml", "fx: 640\nbaseline: 0.57\ncx: 100\ncy: 30\nrectified: true\npairs: karlsruhe\n");
+  util::writeFileAtomically(dir / "karlsruhe.yaml", "fx: 640\nbaseline: 0.57\ncx: 100\ncy: 30\nrectified: true\npairs: karlsruhe\n");
   const StereoPairFolder folder = openStereoPairFolder(dir / "karlsruhe.yaml");
   ASSERT_EQ(folder.pairs.size(), 2u);
   EXPECT_EQ(fs::path(folder.pairs[0].left).filename(), "urban1_left.pgm");
@@ -65,17 +65,17 @@ TEST(StereoPairFolder, SuffixLayoutAndACalibrationOutsideTheReadOnlyFolder) {
   // One pair named left.png + right.png (the KITTI pair's layout).
   fs::create_directories(dir / "one");
   const auto [l, r] = test::planePair(5, 12);
-  writeImageFile(dir / "one/left.png", l);
-  writeImageFile(dir / "one/right.png", r);
-  writeFileAtomically(dir / "one/stereo_pairs.yaml", test::kPairCalibration);
+  util::writeImageFile(dir / "one/left.png", l);
+  util::writeImageFile(dir / "one/right.png", r);
+  util::writeFileAtomically(dir / "one/stereo_pairs.yaml", test::kPairCalibration);
   EXPECT_EQ(openStereoPairFolder(dir / "one").pairs.size(), 1u);
 
   // A KITTI raw drive's layout, named by the YAML.
   fs::create_directories(dir / "drive/image_02/data");
   fs::create_directories(dir / "drive/image_03/data");
-  writeImageFile(dir / "drive/image_02/data/0000000000.png", l);
-  writeImageFile(dir / "drive/image_03/data/0000000000.png", r);
-  writeFileAtomically(dir / "drive.yaml", test::kPairCalibration + "pairs: drive\nleft_folder: image_02/data\n"
+  util::writeImageFile(dir / "drive/image_02/data/0000000000.png", l);
+  util::writeImageFile(dir / "drive/image_03/data/0000000000.png", r);
+  util::writeFileAtomically(dir / "drive.yaml", test::kPairCalibration + "pairs: drive\nleft_folder: image_02/data\n"
                                           "right_folder: image_03/data\n");
   const StereoPairFolder drive = openStereoPairFolder(dir / "drive.yaml");
   ASSERT_EQ(drive.pairs.size(), 1u);
@@ -91,7 +91,7 @@ TEST(StereoPairFolder, BadInputIsRefusedNamingTheFile) {
   EXPECT_NE(e.find("right/pair_1.png is missing"), std::string::npos) << e;
 
   test::writePairFolder(dir / "sizes", 1);
-  writeImageFile(dir / "sizes/right/pair_0.png", cv::Mat(70, 288, CV_8UC3, cv::Scalar(9, 9, 9)));
+  util::writeImageFile(dir / "sizes/right/pair_0.png", cv::Mat(70, 288, CV_8UC3, cv::Scalar(9, 9, 9)));
   e = errorOf([&] { readStereoPair(openStereoPairFolder(dir / "sizes"), 0, false); });
   EXPECT_NE(e.find("differ in size (288x72 and 288x70)"), std::string::npos) << e;
   EXPECT_NE(e.find("sizes/left/pair_0.png"), std::string::npos) << e;
@@ -105,7 +105,7 @@ TEST(StereoPairFolder, BadInputIsRefusedNamingTheFile) {
   for (const std::string& bad : {"fx: 200\nrectified: true\n", "fx: 200\nbaseline: 0.5\n",
                                  "fx: 200\nbaseline: 0.5\nrectified: false\n", "fx: 200\nbaseline: 0.5\nrectified: true\nf: 3\n",
                                  "fx: 200\nbaseline: -0.5\nrectified: true\n"}) {
-    writeFileAtomically(dir / "nocal/stereo_pairs.yaml", bad);
+    util::writeFileAtomically(dir / "nocal/stereo_pairs.yaml", bad);
     e = errorOf([&] { openStereoPairFolder(dir / "nocal"); });
     EXPECT_NE(e.find("nocal/stereo_pairs.yaml"), std::string::npos) << bad << " -> " << e;
   }
@@ -114,7 +114,7 @@ TEST(StereoPairFolder, BadInputIsRefusedNamingTheFile) {
   e = errorOf([&] { openStereoPairFolder(dir / "nowhere"); });
   EXPECT_NE(e.find("nowhere do not exist"), std::string::npos) << e;
   fs::create_directories(dir / "empty");
-  writeFileAtomically(dir / "empty/stereo_pairs.yaml", test::kPairCalibration);
+  util::writeFileAtomically(dir / "empty/stereo_pairs.yaml", test::kPairCalibration);
   e = errorOf([&] { openStereoPairFolder(dir / "empty"); });
   EXPECT_NE(e.find("no pairs"), std::string::npos) << e;
 }
@@ -131,8 +131,8 @@ TEST(StereoPairFolder, RowsThatDoNotAlignAreRefusedAsNotRectified) {
 
   test::TempDir dir;
   test::writePairFolder(dir / "raw", 1);
-  writeImageFile(dir / "raw/left/pair_0.png", l4);
-  writeImageFile(dir / "raw/right/pair_0.png", r4);
+  util::writeImageFile(dir / "raw/left/pair_0.png", l4);
+  util::writeImageFile(dir / "raw/right/pair_0.png", r4);
   const StereoPairFolder folder = openStereoPairFolder(dir / "raw");
   const std::string e = errorOf([&] { readStereoPair(folder, 0, true); });
   EXPECT_NE(e.find("is not rectified"), std::string::npos) << e;

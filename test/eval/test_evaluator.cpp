@@ -167,7 +167,7 @@ TEST(Evaluator, RingHoldOutOnTheRealScanScoresTheWithheldRings) {
     EXPECT_EQ(f.protocol, Protocol::HeldOutLidar);
     if (f.holdout.needsScan()) {
       EXPECT_GE(f.rings.rings, 60);
-      EXPECT_EQ(f.rings.source, RingSource::kScanOrder);
+      EXPECT_EQ(f.rings.source, data::RingSource::kScanOrder);
     }
     const auto s = ev.summary();
     nearest_rmse[i] = find(s, "nearest", 1.0).mean.rmse_mm;

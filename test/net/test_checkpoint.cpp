@@ -8,8 +8,8 @@
 
 #include <gtest/gtest.h>
 
-#include "listereo/core/write_signals.h"
 #include "listereo/net/checkpoint.h"
+#include "listereo/util/write_signals.h"
 #include "net_test_utils.h"
 
 using namespace listereo::net;
@@ -256,7 +256,7 @@ int temporariesOf(const std::string& path) {
 // no temporary (its message on stderr), 2 when one is left, 1 when the save succeeded.
 [[noreturn]] void saveUnderFileSizeLimit(const std::string& path, LiStereoNet& net, const CheckpointMetadata& meta,
                                          const torch::optim::Adam& adam, rlim_t limit) {
-  listereo::ignoreWriteSignals();  // as every tool and the nodelet: a write past the limit fails with EFBIG
+  listereo::util::ignoreWriteSignals();  // as every tool and the nodelet: a write past the limit fails with EFBIG
   const rlimit lim{limit, limit};
   ::setrlimit(RLIMIT_FSIZE, &lim);
   try {

@@ -31,12 +31,12 @@
 #include <xmlrpcpp/XmlRpcClient.h>
 
 #include "listereo/FusionStats.h"
-#include "listereo/core/holdout.h"
 #include "listereo/core/kitti/calib.h"
 #include "listereo/core/kitti/velodyne_bin.h"
 #include "listereo/core/pipeline_options.h"
 #include "listereo/core/scan_coverage.h"
 #include "listereo/eval/evaluator.h"
+#include "listereo/eval/holdout.h"
 #include "listereo/rosio/bag_frame_reader.h"
 #include "listereo/rosio/conversions.h"
 #include "listereo/rosio/kitti_bag.h"
@@ -391,7 +391,7 @@ TEST_F(DenseDepthNodeTest, OfflineEvaluatorSeesTheNodesSparseDepth) {
       .read(::testing::TempDir() + "nodelet_replay.bag",
             [&](const StereoLidarFrame& f, const StereoLidarRig& rig) { evaluator.addFrame(f, rig); });
   ASSERT_EQ(evaluator.frames(), 1u);
-  const cv::Mat expected = holdOut(node, options.held_out).input;
+  const cv::Mat expected = eval::holdOut(node, options.held_out).input;
   ASSERT_EQ(seen->input.size(), expected.size());
   EXPECT_GT(cv::countNonZero(expected), 10000);
   EXPECT_EQ(cv::countNonZero(cv::abs(seen->input - expected) > 1e-4f), 0)

@@ -75,7 +75,7 @@ Sides sides(const nodelets::ParamValues& given) {
   o.frame.min_confidence = p.min_confidence;
   s.evaluator = eval::makeLiStereoMethod(p.model, o);
   s.eval_options.pipeline = p.pipeline;
-  s.eval_options.holdout = HoldoutSpec::parse("none");  // every return, as the node gets them
+  s.eval_options.holdout = eval::HoldoutSpec::parse("none");  // every return, as the node gets them
   return s;
 }
 

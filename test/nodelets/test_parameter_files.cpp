@@ -24,14 +24,14 @@ const ParameterFile& fileOf(const std::vector<ParameterFile>& files, const std::
 TEST(ParameterFiles, TheParamsFilesReadBackAsTheSchemasDefaults) {
   const auto files = parameterFiles();
   NodeParameters read;
-  const options::Fields fields = nodeFields(read);
+  const util::options::Fields fields = nodeFields(read);
   read.pipeline.sync.queue_size = 77;
   read.points_max_range = 1;
   read.device = "changed";
   for (const char* path : {"config/listereo.yaml", "config/pipeline.yaml"})
-    options::readYaml(fileOf(files, path).render(""), fields, path);
+    util::options::readYaml(fileOf(files, path).render(""), fields, path);
   const NodeDefaults defaults;
-  EXPECT_EQ(options::writeYaml(fields), options::writeYaml(defaults.fields));
+  EXPECT_EQ(util::options::writeYaml(fields), util::options::writeYaml(defaults.fields));
 }
 
 TEST(ParameterFiles, AMarkedPartReplacesOnlyItsLines) {

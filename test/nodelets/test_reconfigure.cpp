@@ -44,7 +44,7 @@ TEST(Reconfigure, TheCfgDeclaresTheSchemasRuntimeKeysWithItsDefaults) {
     const ParameterReport r = checkNodeParameters({{name, value}}, 8);
     ASSERT_TRUE(r.ok()) << name << ": " << joinedErrors(r);
     NodeParameters given = r.values, start_up = defaults;  // nodeFields refers to a struct it may write
-    EXPECT_EQ(options::writeYaml(nodeFields(given)), options::writeYaml(nodeFields(start_up))) << name;
+    EXPECT_EQ(util::options::writeYaml(nodeFields(given)), util::options::writeYaml(nodeFields(start_up))) << name;
   }
 }
 

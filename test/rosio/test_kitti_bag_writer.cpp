@@ -16,9 +16,9 @@
 #include <tf2_eigen/tf2_eigen.h>
 #include <tf2_msgs/TFMessage.h>
 
-#include "listereo/core/atomic_file.h"
 #include "listereo/rosio/conversions.h"
 #include "listereo/rosio/kitti_bag.h"
+#include "listereo/util/atomic_file.h"
 #include "common/test_util.h"
 
 using namespace listereo;
@@ -44,11 +44,11 @@ TEST(KittiBagWriter, TwoFramesReadBackWithRosbag) {
     writer.write(f0);
     writer.write(f1);
     EXPECT_EQ(writer.framesWritten(), 2u);
-    EXPECT_TRUE(fs::exists(temporaryPathOf(dir / "out.bag") + "/out.bag"));
+    EXPECT_TRUE(fs::exists(util::temporaryPathOf(dir / "out.bag") + "/out.bag"));
     EXPECT_FALSE(fs::exists(dir / "out.bag"));
     writer.close();
   }
-  EXPECT_FALSE(fs::exists(temporaryPathOf(dir / "out.bag")));
+  EXPECT_FALSE(fs::exists(util::temporaryPathOf(dir / "out.bag")));
 
   rosbag::Bag bag(dir / "out.bag", rosbag::bagmode::Read);
   rosbag::View view(bag);
@@ -208,7 +208,7 @@ TEST(KittiBagWriter, APlantedSymlinkIsNotWrittenThrough) {
   rosbag::Bag bag(dir / "out.bag", rosbag::bagmode::Read);
   EXPECT_EQ(rosbag::View(bag, rosbag::TopicQuery(names::kLeftImage)).size(), 1u);
 
-  fs::create_symlink(dir.path(), temporaryPathOf(dir / "second.bag"));
+  fs::create_symlink(dir.path(), util::temporaryPathOf(dir / "second.bag"));
   const std::string msg = test::errorOf([&] { KittiBagWriter w(dir / "second.bag", test::smallRig()); });
   EXPECT_NE(msg.find("File exists"), std::string::npos) << msg;
   EXPECT_FALSE(fs::exists(dir / "second.bag"));

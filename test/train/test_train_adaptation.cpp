@@ -141,7 +141,7 @@ TEST(Adaptation, AStepOnDivergedWeightsReportsANanLoss) {
 // are bit-identical. Handing the adapter B's whole scan instead changes the weights, so the check can fail.
 TEST(Adaptation, NeverReadsHeldOutReturnsOrGroundTruth) {
   eval::EvalOptions options;
-  options.holdout = HoldoutSpec::parse("pixels:0.3");
+  options.holdout = eval::HoldoutSpec::parse("pixels:0.3");
   const data::TrainingSample plane = test::planeSample(0, 10.0, false);
   StereoLidarRig rig;
   rig.camera = plane.camera;
@@ -151,7 +151,7 @@ TEST(Adaptation, NeverReadsHeldOutReturnsOrGroundTruth) {
   a.depth_sparse = plane.sparse.clone();
   StereoLidarFrame b = a;
   b.depth_sparse = plane.sparse.clone();
-  const cv::Mat withheld = holdOut(plane.sparse, *options.holdout).target > 0;
+  const cv::Mat withheld = eval::holdOut(plane.sparse, *options.holdout).target > 0;
   ASSERT_GT(cv::countNonZero(withheld), 20);
   b.depth_sparse.setTo(3.0f, withheld);  // still returns (the split is by pixel), at another depth
   b.depth_gt = cv::Mat(plane.sparse.size(), CV_32FC1, cv::Scalar(5.0f));

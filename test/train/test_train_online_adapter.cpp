@@ -14,11 +14,11 @@
 #include <thread>
 #include <unistd.h>
 
-#include "listereo/core/atomic_file.h"
-#include "listereo/core/write_signals.h"
 #include "listereo/net/checkpoint.h"
 #include "listereo/net/inference_copy.h"
 #include "listereo/train/online_adapter.h"
+#include "listereo/util/atomic_file.h"
+#include "listereo/util/write_signals.h"
 #include "train_test_util.h"
 #include "weights_test_util.h"
 
@@ -158,7 +158,7 @@ TEST(OnlineAdapter, SavesAtStopNeverOverTheModelAndAFailedSaveKeepsThePreviousFi
   OnlineAdapter adapter(start, o, {}, {});
   adapter.offer(plane(2));
   waitFor(adapter, [](const OnlineAdapterState& s) { return s.steps == 1; });
-  ignoreWriteSignals();  // as the nodelet does when it is loaded: a write past the limit is EFBIG, not SIGXFSZ
+  util::ignoreWriteSignals();  // as the nodelet does when it is loaded: a write past the limit is EFBIG, not SIGXFSZ
   rlimit old{};
   ::getrlimit(RLIMIT_FSIZE, &old);
   const rlimit limited{before.size() / 2, old.rlim_max};
@@ -205,7 +205,7 @@ TEST(OnlineAdapter, AnUnwritableOutputIsRefusedAtStartUp) {
   o.output = dir / "adapted.pt";
   { OnlineAdapter adapter(tinyNet(), o, {}, {}); }
   EXPECT_FALSE(std::filesystem::exists(dir / "adapted.pt")) << "the probe leaves nothing behind";
-  EXPECT_FALSE(std::filesystem::exists(temporaryPathOf(dir / "adapted.pt")));
+  EXPECT_FALSE(std::filesystem::exists(util::temporaryPathOf(dir / "adapted.pt")));
 }
 
 // The adapter thread's intra-op count is its own: the process-wide count (the Engine's) is put back.

@@ -75,7 +75,7 @@ TEST(RealPairsConfig, KeysValidateAndMakeAMix) {
   EXPECT_FALSE(TrainConfig::changeableOnResume("real_pair_share"));
 
   test::TempDir dir("real_pairs_yaml");
-  writeFileAtomically(dir / "train.yaml", "real_pairs: [pairs/rec]\n");
+  util::writeFileAtomically(dir / "train.yaml", "real_pairs: [pairs/rec]\n");
   EXPECT_EQ(loadTrainConfig(dir / "train.yaml").real_pairs, std::vector<std::string>{dir / "pairs/rec"});
 }
 

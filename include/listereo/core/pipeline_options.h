@@ -12,9 +12,9 @@
 
 #include "listereo/core/confidence_threshold.h"
 #include "listereo/core/lidar_anchoring.h"
-#include "listereo/core/options.h"
 #include "listereo/core/projection.h"
 #include "listereo/core/scan_coverage.h"
+#include "listereo/util/options.h"
 
 namespace listereo {
 
@@ -53,7 +53,7 @@ struct PipelineOptions {
 /// The keys of config/pipeline.yaml, referring to `o`'s fields: name, type, default (`o`'s value),
 /// unit, range and doc. The node's parameters (src/nodelets/node_schema.h), listereo_train's
 /// config and this file's loader all list these; config/pipeline.yaml is rendered from them.
-options::Fields pipelineFields(PipelineOptions& o);
+util::options::Fields pipelineFields(PipelineOptions& o);
 
 /// Reads a YAML file of pipeline keys (config/pipeline.yaml) with options::readYaml. Absent keys keep
 /// their defaults; a key of the wrong type or an unknown key is an error, as is a value outside its

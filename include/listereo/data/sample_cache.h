@@ -31,7 +31,7 @@ class SampleCache {
   using Producer = std::function<void(const Sink& sink)>;
 
   /// Opens `file` when it is a complete cache built for `key`; otherwise runs `producer` into a
-  /// new file (written as file + ".tmp.<pid>" through core/atomic_file.h, renamed when complete, so an
+  /// new file (written as file + ".tmp.<pid>" through util/atomic_file.h, renamed when complete, so an
   /// interrupted build leaves the previous cache or nothing, and two processes building it do not
   /// collide). `rebuilt`, when given, says which happened.
   /// @throws whatever the producer throws (the partial file is removed), std::runtime_error on I/O errors.

@@ -16,7 +16,7 @@ struct SamplingOptions {
   cv::Size crop{1024, 256};  ///< width x height [px]; 0x0 = the whole image (all samples one size)
   double los = 1.0;          ///< fraction of the valid sparse pixels kept, in [0, 1] (1 = all)
   bool target_full_scan = false;  ///< the sample's sparse_target keeps the returns LoS dropped from its input
-  double held_out_fraction = 0;   ///< withheld from input and target (core's holdOutSparse); 0 = none
+  double held_out_fraction = 0;   ///< withheld from input and target (holdOutSparse, sparsity.h); 0 = none
   std::uint64_t held_out_seed = 20181001;
 };
 
@@ -29,7 +29,7 @@ cv::Rect randomBottomCrop(const cv::Size& image, const cv::Size& crop, std::uint
 TrainingSample cropSample(const TrainingSample& sample, const cv::Rect& window);
 
 /// Held-out pixels removed (on the whole image: the split hashes full-image coordinates), crop,
-/// then LoS subsampling with core's subsampleSparse (pixel hash from `seed`); the images stay
+/// then LoS subsampling with subsampleSparse (sparsity.h; pixel hash from `seed`); the images stay
 /// views of `stored`, the sparse map is a new image when los < 1 or pixels are held out.
 TrainingSample prepareTrainingInput(const TrainingSample& stored, const SamplingOptions& options,
                                     std::uint64_t seed);

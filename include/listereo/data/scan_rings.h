@@ -1,7 +1,7 @@
 #pragma once
-/// @file Which laser ring (beam) each LiDAR return belongs to, for the training-time LiDAR pattern
-/// augmentation (data/lidar_augmentation.h): keeping every 2nd or 4th ring of a 64-beam scan
-/// emulates a 32- or 16-beam sensor. A scan's rings are the ones the evaluation withholds.
+/// @file The laser ring (beam) of every LiDAR return: what the evaluation's ring hold-out withholds
+/// (eval/holdout.h) and what the training-time LiDAR pattern augmentation keeps (data/lidar_augmentation.h):
+/// keeping every 2nd or 4th ring of a 64-beam scan emulates a 32- or 16-beam sensor.
 
 #include <cstdint>
 #include <vector>
@@ -13,13 +13,35 @@
 
 namespace listereo::data {
 
+/// Where the ring indices came from.
+enum class RingSource {
+  kField,      ///< the scan's own ring per point (velodyne_pointcloud's `ring` field, listereo_sim)
+  kScanOrder,  ///< a new ring where the azimuth wraps (KITTI .bin scans are stored ring after ring)
+  kElevation,  ///< clusters of the elevation angle, separated by gaps (no order, no field)
+};
+const char* ringSourceName(RingSource s);
+
+struct ScanRings {
+  std::vector<int> ring;  ///< per point, 0 = lowest ring, count - 1 = highest
+  int count = 0;          ///< rings found
+  RingSource source = RingSource::kField;
+};
+
+/// Rings of `scan`: from its ring field when it has one; else from the scan order, when that gives
+/// a plausible number of rings (4 to 256, each with at least 1 % of the points of an average
+/// ring); else by elevation clustering (a gap of more than 0.15 deg between sorted elevations
+/// starts a ring; close returns of a multi-laser head can blur it, so it is the last resort).
+/// Rings found from the order or the elevation are numbered by their median elevation, lowest
+/// first, as velodyne_pointcloud numbers them. Non-finite points get ring -1.
+ScanRings assignRings(const LidarScan& scan);
+
 /// Elevation spacing assumed when rings come from elevation [deg]: about an HDL-64E's mean
 /// (26.9 deg over 64 beams).
 constexpr double kDefaultRingSpacingDeg = 0.42;
 
-/// The ring of each point, 0 = lowest, as evaluation's ring hold-out assigns it (core's
-/// assignRings: the ring field, else the scan order, else elevation clusters); 0 for a point
-/// without coordinates (it projects nowhere).
+/// The ring of each point, 0 = lowest, as evaluation's ring hold-out assigns it (assignRings: the
+/// ring field, else the scan order, else elevation clusters); 0 for a point without coordinates
+/// (it projects nowhere).
 std::vector<std::uint16_t> scanRings(const LidarScan& scan);
 
 /// Ring estimate for a projected sparse depth without a scan: the elevation of each return's ray

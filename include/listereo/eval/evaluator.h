@@ -1,7 +1,7 @@
 #pragma once
 /// @file Scores depth-completion methods frame by frame with the KITTI metrics.
 ///
-/// Protocol per frame: the hold-out (core/holdout.h) decides which LiDAR returns a method gets;
+/// Protocol per frame: the hold-out (eval/holdout.h) decides which LiDAR returns a method gets;
 /// the target is the frame's ground truth (frame.depth_gt) where it has one, else the withheld
 /// returns ("held-out LiDAR"). By default a frame with ground truth gets every return and one
 /// without gets pixels:0.2; EvalOptions::holdout applies one protocol to every frame. At each
@@ -17,11 +17,11 @@
 #include <vector>
 
 #include "listereo/core/frame.h"
-#include "listereo/core/holdout.h"
 #include "listereo/core/metrics.h"
 #include "listereo/core/pipeline_options.h"
 #include "listereo/eval/candidate_weights.h"
 #include "listereo/eval/depth_method.h"
+#include "listereo/eval/holdout.h"
 #include "listereo/eval/invented_geometry.h"
 #include "listereo/eval/reliability.h"
 

@@ -67,7 +67,7 @@ class OnlineAdapter {
   /// Starts the thread. `start` (the weights the Engine runs, as trained, on the device to adapt on)
   /// is copied: the caller's network is left as it is. @throws std::invalid_argument for bad options,
   /// `output` being `model_path`, or `output` not writable (its folder missing or read-only: probed
-  /// with a temporary, core/atomic_file.h)
+  /// with a temporary, util/atomic_file.h)
   /// Lines for the user's log (from the adapter thread, or stop()'s caller).
   using Log = std::function<void(const std::string&)>;
 

@@ -78,7 +78,7 @@ struct TrainConfig {
   /// Only the validity head learns: every other weight and BatchNorm statistic stays as loaded (the network
   /// runs in eval mode), so a head can be fitted to a trained model (init_weights) in minutes.
   bool train_only_validity = false;
-  /// Returns withheld from input and loss alike with core's holdOutSparse (the listereo_eval protocol),
+  /// Returns withheld from input and loss alike with data's holdOutSparse (the listereo_eval protocol),
   /// so a model can be fine-tuned on the frames it is later scored on without seeing the scored pixels.
   double held_out_fraction = 0;           ///< 0 = none; listereo_eval withholds 0.2
   std::uint64_t held_out_seed = 20181001; ///< listereo_eval's seed

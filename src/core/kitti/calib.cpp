@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "listereo/core/atomic_file.h"
+#include "listereo/util/atomic_file.h"
 
 namespace listereo {
 namespace {
@@ -194,7 +194,7 @@ void writeKittiRawCalib(const std::string& date_dir, const StereoLidarRig& rig) 
       << "R_rect_" << id << ": " << numbers(identity) << "\n"
       << "P_rect_" << id << ": " << numbers(rowMajor(P)) << "\n";
   }
-  writeFileAtomically(date_dir + "/calib_cam_to_cam.txt", c.str());
+  util::writeFileAtomically(date_dir + "/calib_cam_to_cam.txt", c.str());
 
   // KITTI's chain is p_cam2 = R_rect_00 * (R p_velo + T) + left_offset; here R_rect_00 = I.
   const Eigen::Vector3d T = rig.T_cam_lidar.translation() - cam.left_offset;
@@ -204,7 +204,7 @@ void writeKittiRawCalib(const std::string& date_dir, const StereoLidarRig& rig) 
     << "T: " << numbers({T.x(), T.y(), T.z()}) << "\n"
     << "delta_f: " << numbers({0, 0}) << "\n"
     << "delta_c: " << numbers({0, 0}) << "\n";
-  writeFileAtomically(date_dir + "/calib_velo_to_cam.txt", v.str());
+  util::writeFileAtomically(date_dir + "/calib_velo_to_cam.txt", v.str());
 }
 
 }  // namespace listereo

@@ -7,7 +7,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "listereo/core/image_file.h"
+#include "listereo/util/image_file.h"
 
 namespace listereo {
 namespace {
@@ -37,7 +37,7 @@ void writePng16(const std::string& path, const cv::Mat& value, const char* what)
       d[c] = static_cast<std::uint16_t>(std::min(v, 65535.0));
     }
   }
-  writeImageFile(path, raw);
+  util::writeImageFile(path, raw);
 }
 
 }  // namespace
@@ -59,6 +59,6 @@ cv::Mat readColorPng(const std::string& path, const cv::Size& expected, const st
   return img;
 }
 
-void writeColorPng(const std::string& path, const cv::Mat& image) { writeImageFile(path, image); }
+void writeColorPng(const std::string& path, const cv::Mat& image) { util::writeImageFile(path, image); }
 
 }  // namespace listereo

@@ -4,12 +4,12 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "listereo/core/atomic_file.h"
 #include "listereo/core/kitti/calib.h"
 #include "listereo/core/kitti/png.h"
 #include "listereo/core/kitti/raw_drive.h"
 #include "listereo/core/kitti/timestamps.h"
 #include "listereo/core/kitti/velodyne_bin.h"
+#include "listereo/util/atomic_file.h"
 
 namespace fs = std::filesystem;
 
@@ -89,12 +89,12 @@ void KittiRawDriveWriter::write(const StereoLidarFrame& f) {
 void KittiRawDriveWriter::close() {
   if (closed_) return;
   closed_ = true;
-  writeFileAtomically(drive_dir_ + "/image_02/timestamps.txt", stamps_);
-  writeFileAtomically(drive_dir_ + "/image_03/timestamps.txt", stamps_);
+  util::writeFileAtomically(drive_dir_ + "/image_02/timestamps.txt", stamps_);
+  util::writeFileAtomically(drive_dir_ + "/image_03/timestamps.txt", stamps_);
   if (!scans_) return;
-  writeFileAtomically(drive_dir_ + "/velodyne_points/timestamps.txt", stamps_);
-  writeFileAtomically(drive_dir_ + "/velodyne_points/timestamps_start.txt", stamps_velo_start_);
-  writeFileAtomically(drive_dir_ + "/velodyne_points/timestamps_end.txt", stamps_velo_end_);
+  util::writeFileAtomically(drive_dir_ + "/velodyne_points/timestamps.txt", stamps_);
+  util::writeFileAtomically(drive_dir_ + "/velodyne_points/timestamps_start.txt", stamps_velo_start_);
+  util::writeFileAtomically(drive_dir_ + "/velodyne_points/timestamps_end.txt", stamps_velo_end_);
 }
 
 }  // namespace listereo

@@ -3,7 +3,7 @@
 #include <fstream>
 #include <stdexcept>
 
-#include "listereo/core/atomic_file.h"
+#include "listereo/util/atomic_file.h"
 
 namespace listereo {
 
@@ -24,7 +24,7 @@ LidarScan readVelodyneBin(const std::string& path) {
 }
 
 void writeVelodyneBin(const std::string& path, const LidarScan& scan) {
-  writeFileAtomically(path, scan.xyzi.data(), scan.xyzi.size() * sizeof(float));
+  util::writeFileAtomically(path, scan.xyzi.data(), scan.xyzi.size() * sizeof(float));
 }
 
 }  // namespace listereo

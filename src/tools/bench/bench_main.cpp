@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "bench_registry.h"
-#include "listereo/core/command_line.h"
-#include "listereo/core/package_paths.h"
-#include "listereo/core/write_signals.h"
+#include "listereo/util/command_line.h"
+#include "listereo/util/package_paths.h"
+#include "listereo/util/write_signals.h"
 
 using listereo::bench::registry;
 
@@ -24,19 +24,19 @@ bool matches(const std::string& pattern, const std::string& name) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  listereo::ignoreWriteSignals();  // a write past a file-size limit or to a closed pipe is an error, not a death
+  listereo::util::ignoreWriteSignals();  // a write past a file-size limit or to a closed pipe is an error, not a death
   listereo::bench::Context ctx;
   std::vector<std::string> patterns;
   bool list = false;
-  listereo::CommandLine cl("listereo_bench", "[--list] [--runs N] [--data DIR] [NAME|PREFIX*]...",
-                           "Runs the registered benchmarks and prints one JSON object per line.");
+  listereo::util::CommandLine cl("listereo_bench", "[--list] [--runs N] [--data DIR] [NAME|PREFIX*]...",
+                                 "Runs the registered benchmarks and prints one JSON object per line.");
   cl.positional("NAME|PREFIX*", patterns, "the benchmarks to run (a trailing * matches a prefix); all by default");
   cl.flag("--list", list, "print the benchmarks' names and descriptions and exit");
   cl.option("--runs", "N", "timed runs per benchmark", std::to_string(ctx.runs),
-            [&](const std::string& v) { ctx.runs = static_cast<int>(listereo::parseInteger(v, 1, 1000000)); });
+            [&](const std::string& v) { ctx.runs = static_cast<int>(listereo::util::parseInteger(v, 1, 1000000)); });
   cl.option("--data", ctx.data_dir, "DIR", "the KITTI frames (default: the package's test/fixtures)");
   if (const auto exit_code = cl.parseOrExit(argc, argv)) return *exit_code;
-  if (ctx.data_dir.empty()) ctx.data_dir = listereo::packageFile("test/fixtures");  // the package's (run-time lookup)
+  if (ctx.data_dir.empty()) ctx.data_dir = listereo::util::packageFile("test/fixtures");  // the package's (run-time lookup)
   if (list) {
     for (const auto& b : registry()) std::cout << b.name << "\t" << b.description << "\n";
     return 0;

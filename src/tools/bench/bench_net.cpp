@@ -17,7 +17,6 @@
 #include "listereo/core/kitti/calib.h"
 #include "listereo/core/kitti/velodyne_bin.h"
 #include "listereo/core/nearest_fill.h"
-#include "listereo/core/package_paths.h"
 #include "listereo/core/projection.h"
 #include "listereo/net/disparity_regression.h"
 #include "listereo/net/engine.h"
@@ -26,6 +25,7 @@
 #include "listereo/net/losses.h"
 #include "listereo/net/memory_tuning.h"
 #include "listereo/net/profiler.h"
+#include "listereo/util/package_paths.h"
 
 namespace listereo::bench {
 namespace {
@@ -36,7 +36,7 @@ using namespace listereo::net;
 constexpr int kPaperMaxRuns = 3;
 
 ModelConfig benchConfig(const std::string& name) {
-  return loadModelConfig(listereo::packageDir() + "/config/model_" + name + ".yaml");
+  return loadModelConfig(listereo::util::packageDir() + "/config/model_" + name + ".yaml");
 }
 
 // Peak resident set size [MiB] since the last reset (Linux: VmHWM; writing 5 to clear_refs resets it).

@@ -10,10 +10,10 @@
 #include "bench_registry.h"
 #include "listereo/core/kitti/calib.h"
 #include "listereo/core/kitti/velodyne_bin.h"
-#include "listereo/core/package_paths.h"
 #include "listereo/core/statistics.h"
 #include "listereo/net/inference_copy.h"
 #include "listereo/pipeline/frame_processor.h"
+#include "listereo/util/package_paths.h"
 
 namespace listereo::bench {
 namespace {
@@ -29,7 +29,7 @@ Result frameOnKitti(const Context& ctx, const std::string& name, bool mask) {
   pipeline::FrameOptions options;  // the node's defaults
   options.pipeline.mask_above_scan.enabled = mask;
   pipeline::FrameProcessor processor(
-      std::make_unique<net::Engine>(packageFile("models/listereo_lite.pt"), net::EngineOptions{"cpu", 2}), options);
+      std::make_unique<net::Engine>(util::packageFile("models/listereo_lite.pt"), net::EngineOptions{"cpu", 2}), options);
   std::map<std::string, std::vector<double>> stages;
   Result r;
   r.name = name;

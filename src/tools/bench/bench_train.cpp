@@ -12,10 +12,10 @@
 #include <opencv2/core.hpp>
 
 #include "bench_registry.h"
-#include "listereo/core/package_paths.h"
 #include "listereo/data/sample_cache.h"
 #include "listereo/net/model_config.h"
 #include "listereo/train/trainer.h"
+#include "listereo/util/package_paths.h"
 
 namespace listereo::bench {
 namespace {
@@ -86,7 +86,7 @@ Result throughput(const Context& ctx, const std::string& model, int batch, int m
   config.precision = precision;
   config.channels_last = channels_last;
   std::ostringstream quiet;
-  train::Trainer trainer(config, net::loadModelConfig(listereo::packageDir() + "/config/model_" + model + ".yaml"),
+  train::Trainer trainer(config, net::loadModelConfig(listereo::util::packageDir() + "/config/model_" + model + ".yaml"),
                          syntheticData(scratch.dir, batch * (runs + 1)), quiet);
   trainer.run([] { return false; });
   Result r;
@@ -118,7 +118,7 @@ Result prepareBatch(const Context& ctx, bool augmented) {
     a.image = {0.05, 0.2, 0.2, 0.1, 0.02, 1.0, 0.1};
   }
   std::ostringstream quiet;
-  train::Trainer trainer(config, net::loadModelConfig(listereo::packageDir() + "/config/model_lite.yaml"),
+  train::Trainer trainer(config, net::loadModelConfig(listereo::util::packageDir() + "/config/model_lite.yaml"),
                          syntheticData(scratch.dir, 20), quiet);
   Result r;
   r.name = augmented ? "train_prepare_batch_b10_kitti_augmented" : "train_prepare_batch_b10_kitti";

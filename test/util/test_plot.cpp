@@ -5,9 +5,10 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "listereo/core/plot.h"
+#include "listereo/util/plot.h"
 
 using namespace listereo;
+using namespace listereo::util;
 
 TEST(Plot, DrawsEachSeriesInItsColourAndWritesAPng) {
   const std::vector<PlotSeries> s = {{"ip-basic", {0.01, 0.1, 1}, {3000, 1800, 1200}},

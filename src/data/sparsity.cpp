@@ -1,11 +1,11 @@
-#include "listereo/core/sparsity.h"
+#include "listereo/data/sparsity.h"
 
 #include <cmath>
 #include <stdexcept>
 
-#include "listereo/core/splitmix.h"
+#include "listereo/data/splitmix.h"
 
-namespace listereo {
+namespace listereo::data {
 namespace {
 
 void requireSparse(const cv::Mat& m, const char* what) {
@@ -47,4 +47,4 @@ HeldOutSplit holdOutSparse(const cv::Mat& sparse, double held_fraction, std::uin
   return s;
 }
 
-}  // namespace listereo
+}  // namespace listereo::data

@@ -4,10 +4,11 @@
 #include <filesystem>
 #include <fstream>
 
-#include "listereo/core/package_paths.h"
+#include "listereo/util/package_paths.h"
 
 namespace fs = std::filesystem;
 using namespace listereo;
+using namespace listereo::util;
 
 namespace {
 

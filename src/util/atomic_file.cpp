@@ -1,4 +1,4 @@
-#include "listereo/core/atomic_file.h"
+#include "listereo/util/atomic_file.h"
 
 #include <algorithm>
 #include <cerrno>
@@ -12,7 +12,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-namespace listereo {
+namespace listereo::util {
 namespace {
 
 std::string reason(int err) { return std::strerror(err); }
@@ -253,4 +253,4 @@ void requireWritable(const std::string& path, const std::string& what) {
   }
 }
 
-}  // namespace listereo
+}  // namespace listereo::util

@@ -3,9 +3,10 @@
 #include <sstream>
 
 #include "common/error_of.h"
-#include "listereo/core/command_line.h"
+#include "listereo/util/command_line.h"
 
 using namespace listereo;
+using namespace listereo::util;
 using listereo::test::errorOf;
 
 namespace {

@@ -1,9 +1,10 @@
 #include <gtest/gtest.h>
 
 #include "common/error_of.h"
-#include "listereo/core/options.h"
+#include "listereo/util/options.h"
 
 using namespace listereo;
+using namespace listereo::util;
 using listereo::test::errorOf;
 
 namespace {

@@ -1,13 +1,13 @@
-#include "listereo/core/image_file.h"
+#include "listereo/util/image_file.h"
 
 #include <filesystem>
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "listereo/core/atomic_file.h"
+#include "listereo/util/atomic_file.h"
 
-namespace listereo {
+namespace listereo::util {
 
 void writeImageFile(const std::string& path, const cv::Mat& image) {
   std::vector<unsigned char> bytes;
@@ -23,4 +23,4 @@ void writeImageFile(const std::string& path, const cv::Mat& image) {
   writeFileAtomically(path, bytes.data(), bytes.size());
 }
 
-}  // namespace listereo
+}  // namespace listereo::util

@@ -1,4 +1,4 @@
-#include "listereo/core/package_paths.h"
+#include "listereo/util/package_paths.h"
 
 #include <cstdlib>
 #include <filesystem>
@@ -9,7 +9,7 @@
 
 namespace fs = std::filesystem;
 
-namespace listereo {
+namespace listereo::util {
 namespace {
 
 // A folder is the package when its package.xml names it (a folder name alone proves nothing:
@@ -68,4 +68,4 @@ std::string packageFile(const std::string& relative) {
   return file.string();
 }
 
-}  // namespace listereo
+}  // namespace listereo::util

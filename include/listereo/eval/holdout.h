@@ -20,10 +20,10 @@
 
 #include "listereo/core/frame.h"
 #include "listereo/core/projection.h"
-#include "listereo/core/scan_rings.h"
-#include "listereo/core/sparsity.h"
+#include "listereo/data/scan_rings.h"
+#include "listereo/data/sparsity.h"
 
-namespace listereo {
+namespace listereo::eval {
 
 struct HoldoutSpec {
   enum class Kind { kNone, kPixels, kRings, kInputRings, kRows };
@@ -45,7 +45,7 @@ struct HoldoutSpec {
 /// What a ring split did, for the report.
 struct RingSplitInfo {
   int rings = 0;                   ///< rings in the scan
-  RingSource source = RingSource::kField;
+  data::RingSource source = data::RingSource::kField;
   std::size_t withheld_points = 0;  ///< returns of withheld rings
   std::size_t shared_pixels = 0;    ///< target pixels dropped because an input return fell on them too
 };
@@ -53,13 +53,13 @@ struct RingSplitInfo {
 /// The sparse depth image split by a pixel-level spec (pixels, rows, none).
 /// @param sparse CV_32FC1 [m], 0 = no return
 /// @throws std::invalid_argument for a spec that needs the scan, or a wrong type
-HeldOutSplit holdOut(const cv::Mat& sparse, const HoldoutSpec& spec);
+data::HeldOutSplit holdOut(const cv::Mat& sparse, const HoldoutSpec& spec);
 
 /// The scan split by rings and projected: input = the kept rings' returns, target = the withheld
 /// rings' returns less any pixel an input return also fell on (z-buffer per side).
 /// @param T_cam_lidar, camera, projection as projectToSparseDepth
 /// @throws std::invalid_argument for a spec that is not a ring spec, or a scan without rings
-HeldOutSplit holdOutRings(const LidarScan& scan, const HoldoutSpec& spec, const Eigen::Isometry3d& T_cam_lidar,
-                          const StereoCamera& camera, const ProjectionOptions& projection, RingSplitInfo* info = nullptr);
+data::HeldOutSplit holdOutRings(const LidarScan& scan, const HoldoutSpec& spec, const Eigen::Isometry3d& T_cam_lidar,
+                                const StereoCamera& camera, const ProjectionOptions& projection, RingSplitInfo* info = nullptr);
 
-}  // namespace listereo
+}  // namespace listereo::eval

@@ -1,4 +1,4 @@
-#include "listereo/core/options.h"
+#include "listereo/util/options.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-namespace listereo::options {
+namespace listereo::util::options {
 namespace {
 
 template <class T>
@@ -265,4 +265,4 @@ void require(bool ok, const std::string& scope, const std::string& what) {
   if (!ok) throw std::invalid_argument(scope + ": " + what);
 }
 
-}  // namespace listereo::options
+}  // namespace listereo::util::options

@@ -7,11 +7,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "common/test_util.h"
-#include "listereo/core/atomic_file.h"
-#include "listereo/core/write_signals.h"
+#include "common/error_of.h"
+#include "common/temp_dir.h"
+#include "listereo/util/atomic_file.h"
+#include "listereo/util/write_signals.h"
 
 using namespace listereo;
+using namespace listereo::util;
 namespace fs = std::filesystem;
 
 namespace {

@@ -1,8 +1,9 @@
 #include <gtest/gtest.h>
 
-#include "listereo/core/sparsity.h"
+#include "listereo/data/sparsity.h"
 
 using namespace listereo;
+using namespace listereo::data;
 
 namespace {
 

@@ -1,12 +1,12 @@
-#include "listereo/core/write_signals.h"
+#include "listereo/util/write_signals.h"
 
 #include <csignal>
 
-namespace listereo {
+namespace listereo::util {
 
 void ignoreWriteSignals() {
   std::signal(SIGXFSZ, SIG_IGN);
   std::signal(SIGPIPE, SIG_IGN);
 }
 
-}  // namespace listereo
+}  // namespace listereo::util

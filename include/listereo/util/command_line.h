@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-namespace listereo {
+namespace listereo::util {
 
 /// A command line the tool cannot run: its message names the option or argument.
 struct UsageError : std::invalid_argument {
@@ -100,4 +100,4 @@ std::vector<std::string> splitList(const std::string& text, char separator = ','
 /// "max_frames" -> "max-frames"
 std::string dashCase(std::string name);
 
-}  // namespace listereo
+}  // namespace listereo::util

@@ -9,7 +9,7 @@
 
 #include <opencv2/core.hpp>
 
-namespace listereo {
+namespace listereo::data {
 
 /// Uniform in [0,1) from (seed, row, col): splitmix64 of the packed key.
 double pixelHash(std::uint64_t seed, int row, int col);
@@ -26,4 +26,4 @@ struct HeldOutSplit {
 };
 HeldOutSplit holdOutSparse(const cv::Mat& sparse, double held_fraction = 0.2, std::uint64_t seed = 20181001);
 
-}  // namespace listereo
+}  // namespace listereo::data

@@ -1,11 +1,11 @@
-#include "listereo/core/command_line.h"
+#include "listereo/util/command_line.h"
 
 #include <cmath>
 #include <cstdlib>
 #include <set>
 #include <sstream>
 
-namespace listereo {
+namespace listereo::util {
 namespace {
 
 constexpr std::size_t kHelpColumn = 26;  // where the option descriptions start in --help
@@ -256,4 +256,4 @@ std::string dashCase(std::string name) {
   return name;
 }
 
-}  // namespace listereo
+}  // namespace listereo::util

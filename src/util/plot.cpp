@@ -1,4 +1,4 @@
-#include "listereo/core/plot.h"
+#include "listereo/util/plot.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,9 +9,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "listereo/core/image_file.h"
+#include "listereo/util/image_file.h"
 
-namespace listereo {
+namespace listereo::util {
 namespace {
 
 const cv::Scalar kPalette[] = {{180, 119, 31}, {14, 127, 255}, {44, 160, 44},  {40, 39, 214},
@@ -122,4 +122,4 @@ void writeLinePlot(const std::string& path, const std::vector<PlotSeries>& serie
   writeImageFile(path, renderLinePlot(series, options));
 }
 
-}  // namespace listereo
+}  // namespace listereo::util

@@ -1,10 +1,10 @@
-#include "listereo/core/holdout.h"
+#include "listereo/eval/holdout.h"
 
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
-namespace listereo {
+namespace listereo::eval {
 namespace {
 
 const char* const kAllowed = "none, pixels:F (0 < F < 1), rings:K, input-rings:K or rows:K (K >= 2)";
@@ -67,13 +67,13 @@ bool HoldoutSpec::withholdsRing(int ring) const {
   return false;
 }
 
-HeldOutSplit holdOut(const cv::Mat& sparse, const HoldoutSpec& spec) {
+data::HeldOutSplit holdOut(const cv::Mat& sparse, const HoldoutSpec& spec) {
   if (sparse.type() != CV_32FC1) throw std::invalid_argument("holdOut: expected CV_32FC1 depth [m]");
   switch (spec.kind) {
     case HoldoutSpec::Kind::kNone: return {sparse.clone(), cv::Mat::zeros(sparse.size(), CV_32FC1)};
-    case HoldoutSpec::Kind::kPixels: return holdOutSparse(sparse, spec.fraction, spec.seed);
+    case HoldoutSpec::Kind::kPixels: return data::holdOutSparse(sparse, spec.fraction, spec.seed);
     case HoldoutSpec::Kind::kRows: {
-      HeldOutSplit s{sparse.clone(), cv::Mat::zeros(sparse.size(), CV_32FC1)};
+      data::HeldOutSplit s{sparse.clone(), cv::Mat::zeros(sparse.size(), CV_32FC1)};
       int occupied = 0;
       for (int r = 0; r < sparse.rows; ++r) {
         if (cv::countNonZero(sparse.row(r) > 0) == 0) continue;  // NaN > 0 is false: no return
@@ -88,13 +88,13 @@ HeldOutSplit holdOut(const cv::Mat& sparse, const HoldoutSpec& spec) {
   }
 }
 
-HeldOutSplit holdOutRings(const LidarScan& scan, const HoldoutSpec& spec, const Eigen::Isometry3d& T_cam_lidar,
-                          const StereoCamera& camera, const ProjectionOptions& projection, RingSplitInfo* info) {
+data::HeldOutSplit holdOutRings(const LidarScan& scan, const HoldoutSpec& spec, const Eigen::Isometry3d& T_cam_lidar,
+                                const StereoCamera& camera, const ProjectionOptions& projection, RingSplitInfo* info) {
   if (!spec.needsScan()) throw std::invalid_argument("holdOutRings: " + spec.str() + " is not a ring hold-out");
-  const ScanRings rings = assignRings(scan);
+  const data::ScanRings rings = data::assignRings(scan);
   if (rings.count < spec.period)
     throw std::invalid_argument("holdOutRings: " + spec.str() + " on a scan of " + std::to_string(rings.count) +
-                                " rings (from its " + ringSourceName(rings.source) + ")");
+                                " rings (from its " + data::ringSourceName(rings.source) + ")");
   std::vector<float> kept, withheld;
   kept.reserve(scan.xyzi.size());
   for (std::size_t i = 0; i < scan.size(); ++i) {
@@ -102,8 +102,8 @@ HeldOutSplit holdOutRings(const LidarScan& scan, const HoldoutSpec& spec, const 
     auto& side = spec.withholdsRing(rings.ring[i]) ? withheld : kept;
     side.insert(side.end(), &scan.xyzi[4 * i], &scan.xyzi[4 * i] + 4);
   }
-  HeldOutSplit s{project(kept, T_cam_lidar, camera, projection).depth,
-                 project(withheld, T_cam_lidar, camera, projection).depth};
+  data::HeldOutSplit s{project(kept, T_cam_lidar, camera, projection).depth,
+                       project(withheld, T_cam_lidar, camera, projection).depth};
   const cv::Mat shared = (s.input > 0) & (s.target > 0);
   if (info) {
     info->rings = rings.count;
@@ -115,4 +115,4 @@ HeldOutSplit holdOutRings(const LidarScan& scan, const HoldoutSpec& spec, const 
   return s;
 }
 
-}  // namespace listereo
+}  // namespace listereo::eval

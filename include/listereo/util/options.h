@@ -16,7 +16,7 @@
 #include <variant>
 #include <vector>
 
-namespace listereo::options {
+namespace listereo::util::options {
 
 /// An enum field, read and written by its names.
 struct Choice {
@@ -145,4 +145,4 @@ std::optional<double> numberOf(const Field& field);
 /// @throws std::invalid_argument "SCOPE: WHAT" unless `ok` (validate() of a settings struct).
 void require(bool ok, const std::string& scope, const std::string& what);
 
-}  // namespace listereo::options
+}  // namespace listereo::util::options

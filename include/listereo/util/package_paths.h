@@ -6,7 +6,7 @@
 
 #include <string>
 
-namespace listereo {
+namespace listereo::util {
 
 /// The listereo package folder (the one holding package.xml, config/, models/), first of:
 ///  1. $LISTEREO_SHARE_DIR (an override for packaging or tests);
@@ -21,4 +21,4 @@ std::string packageDir();
 /// the package folder it was looked for in).
 std::string packageFile(const std::string& relative);
 
-}  // namespace listereo
+}  // namespace listereo::util

@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace listereo {
+namespace listereo::util {
 
 /// Why a file could not be written; what() names the file, the step and the system's reason.
 struct FileWriteError : std::runtime_error {
@@ -97,4 +97,4 @@ std::string fileInFolder(const std::string& folder, const std::string& name, con
 /// processes go too). `path` itself is not touched.
 void requireWritable(const std::string& path, const std::string& what);
 
-}  // namespace listereo
+}  // namespace listereo::util

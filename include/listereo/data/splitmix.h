@@ -4,7 +4,7 @@
 
 #include <cstdint>
 
-namespace listereo {
+namespace listereo::data {
 
 /// One splitmix64 step of `x`: a well-mixed 64-bit value, the same on every platform.
 inline std::uint64_t splitmix64(std::uint64_t x) {
@@ -14,4 +14,4 @@ inline std::uint64_t splitmix64(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
-}  // namespace listereo
+}  // namespace listereo::data

@@ -7,7 +7,7 @@
 
 #include <opencv2/core.hpp>
 
-namespace listereo {
+namespace listereo::util {
 
 struct PlotSeries {
   std::string label;
@@ -27,4 +27,4 @@ cv::Mat renderLinePlot(const std::vector<PlotSeries>& series, const PlotOptions&
 /// renderLinePlot written as PNG. @throws std::runtime_error when the file cannot be written.
 void writeLinePlot(const std::string& path, const std::vector<PlotSeries>& series, const PlotOptions& options);
 
-}  // namespace listereo
+}  // namespace listereo::util
