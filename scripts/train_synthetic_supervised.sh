@@ -8,8 +8,10 @@
 #   (default out/synthetic_supervised, 3600 s of wall clock, config/model_lite.yaml (with the fill fusion),
 #   from scratch; INIT_WEIGHTS: a model file to start from, e.g. an earlier run's, grafted by listereo_init_model;
 #   TRAIN_OPTIONs go to listereo_train after the script's own and override them, e.g. --fusion-depth-loss l1)
-# The run stops at the budget (SIGINT: the trainer writes its checkpoint); the model is the checkpoint at the end of
-# the budget, chosen by nothing else. Score it with scripts/eval_protocols.sh OUT/eval OUT/train/checkpoint.pt.
+# BUDGET_S in seconds stops the run at that wall-clock time (SIGINT: the trainer writes its checkpoint); NNNsteps
+# (e.g. 2032steps) stops it after that many steps instead, and 0 runs all 40 epochs: a step budget repeats exactly
+# on a machine of the same kind (one thread, the same seeds; `precision: auto` makes bfloat16 machines their own kind).
+# The model is the checkpoint at the end of the budget, chosen by nothing else. Score it with scripts/eval_protocols.sh OUT/eval OUT/train/checkpoint.pt.
 # Data (about 4.5 GB in OUT/data): 12 training streets of 30 frames whose rigs differ (camera height, focal
 # length, image noise, LiDAR: hdl64, hdl32, vlp16), validation street 999 (watched, never in a loss), held-out
 # test streets 1001 (hdl32) and 1003 (vlp16) besides eval_protocols.sh's 1000 and 1002.
@@ -18,6 +20,14 @@ set -euo pipefail
 out=$(mkdir -p "${1:-$(dirname "$0")/../out/synthetic_supervised}" &&
   cd "${1:-$(dirname "$0")/../out/synthetic_supervised}" && pwd)
 budget=${2:-3600}
+steps=()
+if [[ "$budget" =~ ^([0-9]+)steps$ ]]; then
+  steps=(--max-steps "${BASH_REMATCH[1]}")
+  budget=0  # timeout 0: no time limit
+elif ! [[ "$budget" =~ ^[0-9]+$ ]]; then
+  echo "$(basename "$0"): BUDGET must be seconds or NNNsteps, not '$budget'" >&2
+  exit 2
+fi
 source "$(dirname "$0")/ros_env.sh" "${LISTEREO_TRAIN_PORT:-11574}"
 init=()
 [ -z "${4:-}" ] || init=(--init-weights "$(realpath "$4")")
@@ -40,13 +50,13 @@ sim val_999.bag --frames 10 --seed 999
 sim test_1001_hdl32.bag --frames 8 --seed 1001 --lidar hdl32
 sim test_1003_vlp16.bag --frames 8 --seed 1003 --lidar vlp16
 
-echo "== training, ${budget} s"
+echo "== training, ${2:-3600}"
 # Every second sample keeps all rings; the others emulate 32 and 16 beams (aug_ring_keep) and a lower LoS.
 # The ground truth is the L_depth target, so the fill fusion learns what lies between the rings it was given.
 timeout -s INT "$budget" rosrun listereo listereo_train --model-config "$model_yaml" \
   --output-dir "$out/train" --gt-topic /kitti/camera_color_left/depth_gt \
   --batch-size 4 --crop-width 352 --crop-height 368 --learning-rate 3e-4 --epochs 40 --lr-milestones "[25]" \
-  "${init[@]}" --fusion-depth-loss rmse --checkpoint-every 100 --val-bags "$out/data/val_999.bag" --val-max-frames 3 --seed 7 --threads 1 \
+  "${init[@]}" "${steps[@]}" --fusion-depth-loss rmse --checkpoint-every 100 --val-bags "$out/data/val_999.bag" --val-max-frames 3 --seed 7 --threads 1 \
   --aug-ring-keep "[1,1,2,4]" --aug-los-min 0.6 --aug-flip 0.5 --aug-brightness 0.1 --aug-contrast 0.15 \
   --aug-gamma 0.15 --aug-colour 0.08 --aug-noise 0.01 --aug-blur 0.6 --aug-stereo-difference 0.2 \
   "${extra[@]}" "$out"/data/train_1*.bag > "$out/train.log" 2>&1 &
