@@ -24,7 +24,7 @@ cv::Mat dropRings(const cv::Mat& sparse, const cv::Mat& rings, int keep_every, i
     float* d = out.ptr<float>(r);
     const std::uint16_t* g = rings.ptr<std::uint16_t>(r);
     for (int c = 0; c < out.cols; ++c)
-      if (g[c] == 0 || (g[c] - 1 + phase) % keep_every != 0) d[c] = 0.f;
+      if (g[c] == kNoRing || (g[c] + phase) % keep_every != 0) d[c] = 0.f;
   }
   return out;
 }
@@ -56,7 +56,7 @@ void jitterExtrinsics(cv::Mat& sparse, cv::Mat& rings, const StereoCamera& camer
                        sz * cy, sz * sy * sx + cz * cx, sz * sy * cx - cz * sx,  //
                        -sy, cy * sx, cy * cx);
   cv::Mat depth = cv::Mat::zeros(sparse.size(), CV_32FC1);
-  cv::Mat moved_rings = rings.empty() ? cv::Mat() : cv::Mat::zeros(sparse.size(), CV_16UC1);
+  cv::Mat moved_rings = rings.empty() ? cv::Mat() : cv::Mat(sparse.size(), CV_16UC1, cv::Scalar(kNoRing));
   for (int r = 0; r < sparse.rows; ++r)
     for (int c = 0; c < sparse.cols; ++c) {
       const float z = sparse.at<float>(r, c);

@@ -13,6 +13,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "listereo/data/scan_rings.h"
 #include "listereo/util/atomic_file.h"
 
 namespace listereo::data {
@@ -28,6 +29,22 @@ constexpr std::uint64_t kFooterBytes = 8 + 8 + sizeof kEndMagic;
 
 // How a depth map is stored: most LiDAR maps hold a few percent of valid pixels.
 enum class MapKind : std::uint8_t { kNone = 0, kDense = 1, kSparse = 2 };
+
+// The rings map on disk: ring + 1 at a return, 0 where there is none (kNoRing in memory), as float, so that it
+// is stored as sparsely as a depth map. Format 2 has always stored it so: an older cache reads the same.
+cv::Mat ringsOnDisk(const cv::Mat& rings) {
+  cv::Mat out;
+  rings.convertTo(out, CV_32FC1, 1.0, 1.0);
+  out.setTo(0.f, rings == kNoRing);
+  return out;
+}
+
+cv::Mat ringsFromDisk(const cv::Mat& stored) {
+  cv::Mat out;
+  stored.convertTo(out, CV_16UC1, 1.0, -1.0);
+  out.setTo(kNoRing, stored == 0.f);
+  return out;
+}
 
 std::uint64_t fnv1a64(const std::string& s) {
   std::uint64_t h = 1469598103934665603ULL;
@@ -218,9 +235,7 @@ SampleCache SampleCache::openOrBuild(const std::string& file, const std::string&
       w.image(s.right);
       w.depthMap(s.sparse);
       w.depthMap(s.gt);
-      cv::Mat rings;  // small integers, exact as float: stored like a sparse depth map
-      if (!s.rings.empty()) s.rings.convertTo(rings, CV_32FC1);
-      w.depthMap(rings);
+      w.depthMap(s.rings.empty() ? cv::Mat() : ringsOnDisk(s.rings));
     });
     const std::uint64_t index_offset = w.offset();
     w.bytes(offsets.data(), offsets.size() * sizeof(std::uint64_t));
@@ -286,7 +301,7 @@ TrainingSample SampleCache::read(std::size_t i) const {
   depthMap(s.gt);
   cv::Mat rings;
   depthMap(rings);
-  if (!rings.empty()) rings.convertTo(s.rings, CV_16UC1);
+  if (!rings.empty()) s.rings = ringsFromDisk(rings);
   if (at != f.offsets[i + 1]) f.corrupt("sample " + std::to_string(i) + " has the wrong length");
   return s;
 }

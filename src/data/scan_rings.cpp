@@ -26,7 +26,7 @@ double elevation(const LidarScan& s, std::size_t i) {
 void sortByElevation(const LidarScan& scan, ScanRings& r) {
   std::vector<std::vector<double>> el(r.count);
   for (std::size_t i = 0; i < r.ring.size(); ++i)
-    if (r.ring[i] >= 0) el[r.ring[i]].push_back(elevation(scan, i));
+    if (r.ring[i] != kNoRing) el[r.ring[i]].push_back(elevation(scan, i));
   std::vector<double> median(r.count);
   for (int k = 0; k < r.count; ++k) {
     auto& v = el[k];
@@ -50,8 +50,8 @@ void sortByElevation(const LidarScan& scan, ScanRings& r) {
     rank[order[k]] = ring;
   }
   r.count = ring + 1;
-  for (int& k : r.ring)
-    if (k >= 0) k = rank[k];
+  for (std::uint16_t& k : r.ring)
+    if (k != kNoRing) k = static_cast<std::uint16_t>(rank[k]);
 }
 
 // A new ring where the azimuth jumps by more than half a turn between consecutive returns. A ring
@@ -59,7 +59,7 @@ void sortByElevation(const LidarScan& scan, ScanRings& r) {
 // at the start of a ring do not split it.
 bool fromScanOrder(const LidarScan& scan, ScanRings& r) {
   const std::size_t n = scan.size();
-  r.ring.assign(n, -1);
+  r.ring.assign(n, kNoRing);
   int ring = 0;
   std::size_t in_ring = 0, finite = 0;
   double prev = 0;
@@ -68,10 +68,10 @@ bool fromScanOrder(const LidarScan& scan, ScanRings& r) {
     if (!finitePoint(scan, i)) continue;
     const double az = std::atan2(scan.xyzi[4 * i + 1], scan.xyzi[4 * i]);
     if (in_ring > 0 && std::abs(az - prev) > kPi && in_ring >= kMinPerRing) {
-      ++ring;
+      if (++ring >= 256) return false;  // more rings than a LiDAR has (see below): no ring order
       in_ring = 0;
     }
-    r.ring[i] = ring;
+    r.ring[i] = static_cast<std::uint16_t>(ring);
     prev = az;
     ++in_ring;
     ++finite;
@@ -84,7 +84,7 @@ bool fromScanOrder(const LidarScan& scan, ScanRings& r) {
   std::size_t steps = 0, small = 0;
   int prev_ring = -1;
   for (std::size_t i = 0; i < n; ++i) {
-    if (r.ring[i] < 0) continue;
+    if (r.ring[i] == kNoRing) continue;
     const double az = std::atan2(scan.xyzi[4 * i + 1], scan.xyzi[4 * i]);
     if (r.ring[i] == prev_ring) {
       ++steps;
@@ -95,15 +95,15 @@ bool fromScanOrder(const LidarScan& scan, ScanRings& r) {
   }
   if (small < 0.8 * steps) return false;
   std::vector<std::size_t> size(r.count, 0);
-  for (int k : r.ring)
-    if (k >= 0) ++size[k];
+  for (std::uint16_t k : r.ring)
+    if (k != kNoRing) ++size[k];
   const double average = static_cast<double>(finite) / r.count;
   return std::all_of(size.begin(), size.end(), [&](std::size_t s) { return s >= 0.01 * average; });
 }
 
 void fromElevation(const LidarScan& scan, ScanRings& r) {
   const std::size_t n = scan.size();
-  r.ring.assign(n, -1);
+  r.ring.assign(n, kNoRing);
   std::vector<std::pair<double, std::size_t>> el;
   for (std::size_t i = 0; i < n; ++i)
     if (finitePoint(scan, i)) el.emplace_back(elevation(scan, i), i);
@@ -112,7 +112,7 @@ void fromElevation(const LidarScan& scan, ScanRings& r) {
   int ring = 0;
   for (std::size_t j = 0; j < el.size(); ++j) {
     if (j > 0 && el[j].first - el[j - 1].first > gap) ++ring;
-    r.ring[el[j].second] = ring;
+    r.ring[el[j].second] = static_cast<std::uint16_t>(ring);  // at most 180 / 0.15 clusters
   }
   r.count = el.empty() ? 0 : ring + 1;
 }
@@ -142,10 +142,11 @@ ScanRings assignRings(const LidarScan& scan) {
   const std::size_t n = scan.size();
   if (scan.ring.size() == n && n > 0) {
     r.source = RingSource::kField;
-    r.ring.assign(n, -1);
+    r.ring.assign(n, kNoRing);
     int top = -1;
     for (std::size_t i = 0; i < n; ++i)
-      if (finitePoint(scan, i)) top = std::max(top, static_cast<int>(r.ring[i] = scan.ring[i]));
+      if (finitePoint(scan, i) && scan.ring[i] != kNoRing)
+        top = std::max(top, static_cast<int>(r.ring[i] = scan.ring[i]));
     r.count = top + 1;
     return r;
   }
@@ -158,17 +159,10 @@ ScanRings assignRings(const LidarScan& scan) {
   return r;
 }
 
-std::vector<std::uint16_t> scanRings(const LidarScan& scan) {
-  const ScanRings rings = assignRings(scan);
-  std::vector<std::uint16_t> out(rings.ring.size());
-  for (std::size_t i = 0; i < out.size(); ++i) out[i] = static_cast<std::uint16_t>(std::max(0, rings.ring[i]));
-  return out;
-}
-
 cv::Mat ringsFromElevation(const cv::Mat& sparse, const StereoCamera& camera, double spacing_deg) {
   requireSpacing(spacing_deg);
   if (sparse.type() != CV_32FC1) throw std::invalid_argument("ringsFromElevation: expected CV_32FC1 depth [m]");
-  cv::Mat rings = cv::Mat::zeros(sparse.size(), CV_16UC1);
+  cv::Mat rings(sparse.size(), CV_16UC1, cv::Scalar(kNoRing));
   for (int r = 0; r < sparse.rows; ++r) {
     // The ray (x, y, 1) of row r has elevation atan(-y / hypot(x, 1)) (camera y points down).
     const double y = (r - camera.cy) / camera.fy;
@@ -176,8 +170,7 @@ cv::Mat ringsFromElevation(const cv::Mat& sparse, const StereoCamera& camera, do
       const float d = sparse.at<float>(r, c);
       if (!(d > 0) || !std::isfinite(d)) continue;
       const double x = (c - camera.cx) / camera.fx;
-      rings.at<std::uint16_t>(r, c) =
-          static_cast<std::uint16_t>(elevationBin(std::atan2(-y, std::hypot(x, 1.0)), spacing_deg) + 1);
+      rings.at<std::uint16_t>(r, c) = elevationBin(std::atan2(-y, std::hypot(x, 1.0)), spacing_deg);
     }
   }
   return rings;

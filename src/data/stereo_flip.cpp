@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "listereo/data/scan_rings.h"
+
 namespace listereo::data {
 namespace {
 
@@ -16,7 +18,7 @@ int flippedColumn(int c, float z, const StereoCamera& camera, int width) {
 void warpDepth(const cv::Mat& depth, const StereoCamera& camera, cv::Mat& out_depth, const cv::Mat* labels,
                cv::Mat* out_labels) {
   out_depth = cv::Mat::zeros(depth.size(), CV_32FC1);
-  if (labels) *out_labels = cv::Mat::zeros(labels->size(), CV_16UC1);
+  if (labels) *out_labels = cv::Mat(labels->size(), CV_16UC1, cv::Scalar(kNoRing));
   for (int r = 0; r < depth.rows; ++r)
     for (int c = 0; c < depth.cols; ++c) {
       const float z = depth.at<float>(r, c);

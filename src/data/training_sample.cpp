@@ -46,8 +46,8 @@ TrainingSample makeTrainingSample(const StereoLidarFrame& frame, const StereoLid
   if (frame.scan.size() > 0) {
     // One projection gives depth and ring: the ring rides in the intensity slot of each point.
     std::vector<float> xyzr = frame.scan.xyzi;
-    const std::vector<std::uint16_t> rings = scanRings(frame.scan);
-    for (std::size_t i = 0; i < rings.size(); ++i) xyzr[4 * i + 3] = static_cast<float>(rings[i] + 1);
+    const std::vector<std::uint16_t> rings = assignRings(frame.scan).ring;
+    for (std::size_t i = 0; i < rings.size(); ++i) xyzr[4 * i + 3] = static_cast<float>(rings[i]);
     ProjectionOptions with_ring = projection;
     with_ring.with_intensity = true;
     const SparseDepth projected =
@@ -55,6 +55,7 @@ TrainingSample makeTrainingSample(const StereoLidarFrame& frame, const StereoLid
                              with_ring);
     s.sparse = projected.depth;
     projected.intensity.convertTo(s.rings, CV_16UC1);
+    s.rings.setTo(kNoRing, s.sparse == 0);  // where no return landed (its intensity image holds 0 there)
   } else if (!frame.depth_sparse.empty()) {
     requireDepth(frame.depth_sparse, size, "depth_sparse", frame.stamp_ns);
     s.sparse = frame.depth_sparse;

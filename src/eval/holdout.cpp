@@ -98,7 +98,7 @@ data::HeldOutSplit holdOutRings(const LidarScan& scan, const HoldoutSpec& spec, 
   std::vector<float> kept, withheld;
   kept.reserve(scan.xyzi.size());
   for (std::size_t i = 0; i < scan.size(); ++i) {
-    if (rings.ring[i] < 0) continue;
+    if (rings.ring[i] == data::kNoRing) continue;
     auto& side = spec.withholdsRing(rings.ring[i]) ? withheld : kept;
     side.insert(side.end(), &scan.xyzi[4 * i], &scan.xyzi[4 * i] + 4);
   }

@@ -17,7 +17,7 @@ using namespace listereo::data;
 namespace {
 
 // A rectified pair of a textured fronto-parallel plane: right(x - d) = left(x), d = f*B / depth.
-// LiDAR returns on every 2nd row of the lower half, every column; ring + 1 = (rows - row) / 2.
+// LiDAR returns on every 2nd row of the lower half, every column; ring = (rows - row) / 2 - 1.
 TrainingSample planePair(int d = 4, int rows = 32, int cols = 64) {
   TrainingSample s;
   s.camera.fx = s.camera.fy = 100;
@@ -31,12 +31,12 @@ TrainingSample planePair(int d = 4, int rows = 32, int cols = 64) {
   s.left = wide(cv::Rect(0, 0, cols, rows)).clone();   // left(x) = wide(x)
   s.right = wide(cv::Rect(d, 0, cols, rows)).clone();  // right(x - d) = wide(x)
   s.sparse = cv::Mat::zeros(rows, cols, CV_32FC1);
-  s.rings = cv::Mat::zeros(rows, cols, CV_16UC1);
+  s.rings = cv::Mat(rows, cols, CV_16UC1, cv::Scalar(kNoRing));
   const float depth = static_cast<float>(s.focalBaseline() / d);
   for (int r = rows / 2; r < rows; r += 2)
     for (int c = 0; c < cols; ++c) {
       s.sparse.at<float>(r, c) = depth;
-      s.rings.at<std::uint16_t>(r, c) = static_cast<std::uint16_t>((rows - r) / 2);
+      s.rings.at<std::uint16_t>(r, c) = static_cast<std::uint16_t>((rows - r) / 2 - 1);
     }
   return s;
 }
@@ -54,7 +54,7 @@ std::set<int> ringsOf(const cv::Mat& sparse, const cv::Mat& rings) {
 TEST(ScanRings, FromElevationOfAProjectedDepth) {
   const TrainingSample s = planePair();
   const cv::Mat rings = ringsFromElevation(s.sparse, s.camera, 0.5);
-  EXPECT_EQ(cv::countNonZero(rings), cv::countNonZero(s.sparse));
+  EXPECT_EQ(cv::countNonZero(rings != kNoRing), cv::countNonZero(s.sparse));
   // One row: one ring near the centre column; lower rows: lower rings.
   EXPECT_EQ(rings.at<std::uint16_t>(16, 31), rings.at<std::uint16_t>(16, 33));
   EXPECT_GT(rings.at<std::uint16_t>(16, 32), rings.at<std::uint16_t>(18, 32));

@@ -8,7 +8,9 @@
 
 #include "listereo/data/sample_cache.h"
 #include "listereo/data/sample_set.h"
+#include "listereo/data/scan_rings.h"
 
+using namespace listereo;
 using namespace listereo::data;
 namespace fs = std::filesystem;
 
@@ -46,10 +48,10 @@ TrainingSample randomSample(int seed, bool with_gt, int rows = 24, int cols = 40
     rng.fill(s.gt, cv::RNG::UNIFORM, 1.f, 80.f);
   }
   if (seed % 2) {  // rings where the sparse map has returns (samples from a scan), none for the others
-    s.rings = cv::Mat::zeros(rows, cols, CV_16UC1);
+    s.rings = cv::Mat(rows, cols, CV_16UC1, cv::Scalar(kNoRing));
     for (int r = 0; r < rows; ++r)
       for (int c = 0; c < cols; ++c)
-        if (s.sparse.at<float>(r, c) > 0) s.rings.at<std::uint16_t>(r, c) = static_cast<std::uint16_t>(1 + (r + 60 * c) % 64);
+        if (s.sparse.at<float>(r, c) > 0) s.rings.at<std::uint16_t>(r, c) = static_cast<std::uint16_t>((r + 60 * c) % 64);
   }
   return s;
 }

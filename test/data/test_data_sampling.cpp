@@ -3,6 +3,7 @@
 #include <set>
 
 #include "listereo/data/sampling.h"
+#include "listereo/data/scan_rings.h"
 #include "listereo/data/sparsity.h"
 #include "listereo/data/training_sample.h"
 
@@ -166,16 +167,17 @@ TEST(TrainingSample, ProjectsTheScanWithTheCalibration) {
   EXPECT_FLOAT_EQ(s.sparse.at<float>(20, 70), 5.f);
   EXPECT_EQ(cv::countNonZero(s.sparse), 2);
   EXPECT_FALSE(s.hasGroundTruth());
-  // Each return carries its ring + 1: with no ring field and one sweep, from the elevation.
+  // Each return carries its ring: with no ring field and one sweep, from the elevation (0 and 1).
   ASSERT_EQ(s.rings.type(), CV_16UC1);
-  EXPECT_EQ(cv::countNonZero(s.rings), 2);
-  EXPECT_EQ(cv::countNonZero((s.rings > 0) & (s.sparse == 0)), 0);
+  EXPECT_EQ(cv::countNonZero(s.rings != kNoRing), 2);
+  EXPECT_EQ(cv::countNonZero((s.rings != kNoRing) & (s.sparse == 0)), 0);
+  EXPECT_EQ(s.rings.at<std::uint16_t>(20, 70), 0) << "the lower return: ring 0";
   StereoLidarFrame with_rings = frame;
   with_rings.scan.ring = {7, 3};
   const TrainingSample r = makeTrainingSample(with_rings, rig, ProjectionOptions{});
-  EXPECT_EQ(r.rings.at<std::uint16_t>(20, 50), 8);
-  EXPECT_EQ(r.rings.at<std::uint16_t>(20, 70), 4);
-  EXPECT_EQ(cv::countNonZero(cropSample(r, {40, 10, 40, 20}).rings), 2) << "a crop keeps the rings";
+  EXPECT_EQ(r.rings.at<std::uint16_t>(20, 50), 7);
+  EXPECT_EQ(r.rings.at<std::uint16_t>(20, 70), 3);
+  EXPECT_EQ(cv::countNonZero(cropSample(r, {40, 10, 40, 20}).rings != kNoRing), 2) << "a crop keeps the rings";
 
   ProjectionOptions near_only;
   near_only.max_range = 8;

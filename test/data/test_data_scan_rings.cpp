@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <random>
 #include <string>
@@ -105,27 +106,38 @@ TEST(ScanRings, RingFieldThenPointOrderThenElevation) {
       scan.xyzi.insert(scan.xyzi.end(), {static_cast<float>(10 * std::cos(az)), static_cast<float>(10 * std::sin(az)),
                                          static_cast<float>(10 * std::tan(el)), 0.f});
     }
-  const std::vector<std::uint16_t> from_order = scanRings(scan);
+  const std::vector<std::uint16_t> from_order = assignRings(scan).ring;
   ASSERT_EQ(from_order.size(), 720u);
   EXPECT_EQ(from_order.front(), 7);
   EXPECT_EQ(from_order[89], 7);
   EXPECT_EQ(from_order[90], 6);
   EXPECT_EQ(from_order.back(), 0);
   scan.ring.assign(720, 42);
-  EXPECT_EQ(scanRings(scan), scan.ring) << "the driver's ring field wins";
+  EXPECT_EQ(assignRings(scan).ring, scan.ring) << "the driver's ring field wins";
   // One sweep only (a cropped scan): the elevation decides, the higher beam in the higher ring.
   LidarScan one;
   one.xyzi = {10.f, 0.f, 0.f, 0.f, 10.f, 1.f, 1.f, 0.f};
-  const std::vector<std::uint16_t> from_elevation = scanRings(one);
+  const std::vector<std::uint16_t> from_elevation = assignRings(one).ring;
   EXPECT_EQ(from_elevation[0], 0);  // elevation 0
   EXPECT_EQ(from_elevation[1], 1);  // atan(1 / hypot(10, 1)) = 5.7 deg
+}
+
+TEST(ScanRings, APointWithoutCoordinatesHasNoRing) {
+  LidarScan scan = ringMajorScan(8, 100);
+  scan.xyzi[4 * 150] = std::numeric_limits<float>::quiet_NaN();
+  scan.ring.assign(scan.size(), 5);
+  for (const LidarScan& s : {scan, LidarScan{scan.xyzi, {}}}) {  // from the field, from the scan order
+    const ScanRings r = assignRings(s);
+    EXPECT_EQ(r.ring[150], kNoRing);
+    EXPECT_NE(r.ring[151], kNoRing);
+  }
 }
 
 TEST(ScanRings, TheBundledKittiScanSweepsOncePerRing) {
   // KITTI's HDL-64E .bin has no ring field: the point order gives the rings (64, plus the bottom
   // ring's sweep split where it wraps), each at one elevation.
   const LidarScan scan = realScan();
-  const std::vector<std::uint16_t> rings = scanRings(scan);
+  const std::vector<std::uint16_t> rings = assignRings(scan).ring;
   const int count = *std::max_element(rings.begin(), rings.end()) + 1;
   std::cout << "kitti_object scan: " << scan.size() << " points, " << count << " sweeps\n";
   EXPECT_GE(count, 64);

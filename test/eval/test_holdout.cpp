@@ -79,7 +79,7 @@ TEST(Holdout, RingSplitOfTheRealScanWithholdsWholeRingsAndSharesNoPixel) {
     // The input is exactly the projection of the kept rings.
     std::vector<float> kept;
     for (std::size_t i = 0; i < scan.size(); ++i)
-      if (rings.ring[i] >= 0 && !spec.withholdsRing(rings.ring[i]))
+      if (rings.ring[i] != data::kNoRing && !spec.withholdsRing(rings.ring[i]))
         kept.insert(kept.end(), &scan.xyzi[4 * i], &scan.xyzi[4 * i] + 4);
     const cv::Mat input =
         projectToSparseDepth(PointBuffer::fromFloats(kept.data(), kept.size() / 4), rig.T_cam_lidar, rig.camera, proj)

@@ -20,7 +20,7 @@ struct TrainingSample {
   /// it); empty when the frame has no ground truth
   cv::Mat gt;
   cv::Mat sparse_target;       ///< CV_32FC1 [m]: L_depth's self-supervised target when it is not `sparse` (empty = sparse)
-  cv::Mat rings;               ///< CV_16UC1: laser ring + 1 of each return of `sparse` (0 = none); empty = unknown
+  cv::Mat rings;               ///< CV_16UC1: laser ring of each return of `sparse` (kNoRing: none); empty = unknown
   StereoCamera camera;         ///< the rig, its size and principal point those of these images
 
   /// f*B [px*m]: disparity [px] = focalBaseline() / depth [m].
@@ -30,7 +30,7 @@ struct TrainingSample {
 };
 
 /// Builds a sample from a synced frame. The sparse depth is the frame's scan projected with
-/// core's projectToSparseDepth (the nodelet's code), with the ring of each return (scanRings); a
+/// core's projectToSparseDepth (the nodelet's code), with the ring of each return (assignRings); a
 /// frame without a scan must carry depth_sparse (bags made from KITTI's projected velodyne_raw),
 /// and its sample has no rings.
 /// @throws std::invalid_argument when images are not CV_8UC3 of rig.camera.size, there is
