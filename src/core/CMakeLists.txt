@@ -10,6 +10,7 @@ listereo_layer_library(listereo_core
   kitti/raw_drive.cpp
   kitti/raw_drive_writer.cpp
   kitti/object.cpp
+  kitti/split.cpp
   metrics.cpp
   interpolate_background.cpp
   pipeline_options.cpp
@@ -25,7 +26,7 @@ target_include_directories(listereo_core PUBLIC ${EIGEN3_INCLUDE_DIRS} ${OpenCV_
 target_link_libraries(listereo_core PUBLIC listereo_util ${OpenCV_LIBS})
 
 if(CATKIN_ENABLE_TESTING)
-  set(core_tests stereo_camera projection depth_conversions kitti_calib kitti_io metrics interpolate_background pipeline_options real_geometry ply_io kitti_folder lidar_anchoring scan_coverage statistics visualization)
+  set(core_tests stereo_camera projection depth_conversions kitti_calib kitti_io kitti_split metrics interpolate_background pipeline_options real_geometry ply_io kitti_folder lidar_anchoring scan_coverage statistics visualization)
   foreach(t ${core_tests})
     catkin_add_gtest(test_core_${t} ${PROJECT_SOURCE_DIR}/test/core/test_${t}.cpp)
     target_link_libraries(test_core_${t} listereo_core gtest_main pthread)

@@ -64,12 +64,13 @@ StereoCamera StereoCamera::fromProjections(const ProjectionMatrix& P_left, const
                                                       fmt(P_right(1, 2)) + ": rows are not aligned");
 
   cam.doffs = cam.cx - P_right(0, 2);
-  // P(0,3) = -fx * (position of the camera along the rectified x axis) (+ cx * tz).
-  cam.left_offset = cam.K().inverse() * P_left.col(3);
+  // P(0,3) = -fx * (position of the camera along the rectified x axis) (+ cx * tz). The left camera's offset
+  // from the frame its P refers to is non-zero for KITTI's (kittiLeftOffset, core/kitti/calib.h), 0 for ROS.
+  const Eigen::Vector3d left_offset = cam.K().inverse() * P_left.col(3);
   Eigen::Matrix3d K_right = cam.K();
   K_right(0, 2) = P_right(0, 2);
   const Eigen::Vector3d right_offset = K_right.inverse() * P_right.col(3);
-  cam.baseline = cam.left_offset.x() - right_offset.x();
+  cam.baseline = left_offset.x() - right_offset.x();
   require(cam.baseline > 0, "baseline " + fmt(cam.baseline) +
                                 " m is not positive: the right P(0,3) must be -fx*B (are left and right swapped?)");
   require(cam.baseline <= kMaxBaseline, "baseline " + fmt(cam.baseline) + " m is above " + fmt(kMaxBaseline) +

@@ -1,18 +1,17 @@
 # listereo_rosio: the only library that includes ROS headers (the layering of docs/development.md, "Layout"): message
-# conversions (and the depth_gt message's no-surface mask), the kitti2bag-layout bag writer, the bag reader with its message_filters sync,
+# conversions (and the depth_gt message's no-surface mask), the package's bag layout and its writer, the bag reader with its message_filters sync,
 # and the KITTI importer behind the kitti_to_bag tool.
 listereo_layer_library(listereo_rosio
   conversions.cpp
   ground_truth_msg.cpp
-  kitti_bag_writer.cpp
+  bag_writer.cpp
   bag_frame_reader.cpp
-  kitti_split.cpp
   kitti_import.cpp)
 target_include_directories(listereo_rosio PUBLIC ${PROJECT_SOURCE_DIR}/include ${catkin_INCLUDE_DIRS})
 target_link_libraries(listereo_rosio PUBLIC listereo_core ${catkin_LIBRARIES})
 
 if(CATKIN_ENABLE_TESTING)
-  set(ros_tests kitti_bag_writer bag_frame_reader conversions message_fuzz)
+  set(ros_tests bag_writer bag_frame_reader conversions message_fuzz)
   foreach(t ${ros_tests})
     catkin_add_gtest(test_rosio_${t} ${PROJECT_SOURCE_DIR}/test/rosio/test_${t}.cpp)
     target_link_libraries(test_rosio_${t} listereo_rosio gtest_main)

@@ -51,7 +51,7 @@ ImportReport importKittiRawDrive(const KittiRawDrive& drive, const std::string& 
 
   ImportReport r;
   r.bag = bag_path;
-  KittiBagWriter writer(bag_path, drive.rig, options.compression);
+  BagWriter writer(bag_path, drive.rig, options.compression);
   for (const int i : selected) {
     const StereoLidarFrame f = loadKittiRawFrame(drive, i);
     try {
@@ -74,7 +74,7 @@ ImportReport importKittiObjectFrames(const std::vector<KittiObjectFiles>& frames
   KittiObjectFrame first = loadKittiObjectFrame(frames.front(), kObjectStamp0);
   ImportReport r;
   r.bag = bag_path;
-  KittiBagWriter writer(bag_path, first.rig, options.compression);
+  BagWriter writer(bag_path, first.rig, options.compression);
   for (std::size_t k = 0; k < frames.size(); ++k) {
     const KittiObjectFrame o =
         k == 0 ? std::move(first) : loadKittiObjectFrame(frames[k], kObjectStamp0 + static_cast<std::int64_t>(k) * kObjectPeriod);

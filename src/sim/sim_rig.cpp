@@ -27,6 +27,14 @@ Eigen::Isometry3d kittiCam0FromVelo() {
   return out;
 }
 
+// P_rect_02: relative to camera 0, kKittiCam2Offset to its left.
+ProjectionMatrix leftProjection(const CameraOptions& cam) {
+  cam.validate();
+  ProjectionMatrix P2;
+  P2 << cam.fx, 0, cam.cx, cam.fx * kKittiCam2Offset, 0, cam.fx, cam.cy, 0, 0, 0, 1, 0;
+  return P2;
+}
+
 }  // namespace
 
 CameraOptions CameraOptions::kitti(const cv::Size& size) {
@@ -51,15 +59,17 @@ void CameraOptions::validate() const {
 }
 
 StereoLidarRig kittiLikeRig(const CameraOptions& cam) {
-  cam.validate();
-  ProjectionMatrix P2, P3;
-  P2 << cam.fx, 0, cam.cx, cam.fx * kKittiCam2Offset, 0, cam.fx, cam.cy, 0, 0, 0, 1, 0;
-  P3 = P2;
+  const ProjectionMatrix P2 = leftProjection(cam);
+  ProjectionMatrix P3 = P2;
   P3(0, 3) = cam.fx * (kKittiCam2Offset - cam.baseline);
   StereoLidarRig rig;
   rig.camera = StereoCamera::fromProjections(P2, P3, cam.size, cam.size);
-  rig.T_cam_lidar = kittiCamFromVelo(rig.camera, Eigen::Matrix3d::Identity(), kittiCam0FromVelo());
+  rig.T_cam_lidar = kittiCamFromVelo(kittiLeftOffset(rig.camera, P2), Eigen::Matrix3d::Identity(), kittiCam0FromVelo());
   return rig;
+}
+
+Eigen::Vector3d kittiLikeLeftOffset(const CameraOptions& cam) {
+  return kittiLeftOffset(kittiLikeRig(cam).camera, leftProjection(cam));
 }
 
 Eigen::Isometry3d Trajectory::cameraPose(double t) const {

@@ -9,7 +9,7 @@
 #include <unistd.h>
 
 #include "listereo/core/kitti/raw_drive_writer.h"
-#include "listereo/rosio/kitti_bag.h"
+#include "listereo/rosio/bag_layout.h"
 #include "listereo/sim/generator.h"
 #include "listereo/sim/sim_command_line.h"
 #include "listereo/util/write_signals.h"
@@ -52,16 +52,16 @@ int main(int argc, char** argv) {
               << "; street of " << static_cast<int>(s.x_end - s.x_begin) << " m: " << s.buildings << " buildings, "
               << s.parked_cars << " parked and " << s.moving_cars << " moving cars, " << s.trees << " trees ("
               << s.primitives.size() << " primitives)\n";
-    std::unique_ptr<rosio::KittiBagWriter> bag;
+    std::unique_ptr<rosio::BagWriter> bag;
     std::unique_ptr<KittiRawDriveWriter> folder;
     if (!cl.bag_path.empty()) {
       const std::filesystem::path parent = std::filesystem::path(cl.bag_path).parent_path();
       if (!parent.empty()) std::filesystem::create_directories(parent);
-      bag = std::make_unique<rosio::KittiBagWriter>(cl.bag_path, generator.rig(), compression(cl.compression));
+      bag = std::make_unique<rosio::BagWriter>(cl.bag_path, generator.rig(), compression(cl.compression));
     }
     if (!cl.kitti_dir.empty())
       folder = std::make_unique<KittiRawDriveWriter>(cl.kitti_dir, sim::kittiDriveName(cl.config), generator.rig(),
-                                                     cl.config.rate_hz);
+                                                     cl.config.rate_hz, sim::kittiLikeLeftOffset(cl.config.camera));
     const bool tty = isatty(STDERR_FILENO);
     const auto start = std::chrono::steady_clock::now();
     for (int i = 0; i < generator.frameCount(); ++i) {

@@ -121,18 +121,21 @@ TEST(KittiCalib, MissingFileIsAClearError) {
 
 TEST(KittiCalib, WrittenRawCalibReadsBackBitForBit) {
   // The real 2011_09_26 rig (camera 2 off camera 0, a rotated scanner), written and read again.
+  Eigen::Vector3d offset, back_offset;
   const StereoLidarRig rig =
-      loadKittiRawCalib(kRawDir + "calib_cam_to_cam.txt", kRawDir + "calib_velo_to_cam.txt");
+      loadKittiRawCalib(kRawDir + "calib_cam_to_cam.txt", kRawDir + "calib_velo_to_cam.txt", &offset);
   const std::string dir = ::testing::TempDir() + "written_calib";
   std::filesystem::create_directories(dir);
-  writeKittiRawCalib(dir, rig);
-  const StereoLidarRig back = loadKittiRawCalib(dir + "/calib_cam_to_cam.txt", dir + "/calib_velo_to_cam.txt");
+  writeKittiRawCalib(dir, rig, offset);
+  const StereoLidarRig back =
+      loadKittiRawCalib(dir + "/calib_cam_to_cam.txt", dir + "/calib_velo_to_cam.txt", &back_offset);
   EXPECT_EQ(back.camera.size, rig.camera.size);
   EXPECT_DOUBLE_EQ(back.camera.fx, rig.camera.fx);
   EXPECT_DOUBLE_EQ(back.camera.cx, rig.camera.cx);
   EXPECT_DOUBLE_EQ(back.camera.cy, rig.camera.cy);
   EXPECT_NEAR(back.camera.baseline, rig.camera.baseline, 1e-12);
-  EXPECT_LT((back.camera.left_offset - rig.camera.left_offset).norm(), 1e-12);
+  EXPECT_GT(offset.norm(), 0.05);  // camera 2 off camera 0
+  EXPECT_LT((back_offset - offset).norm(), 1e-12);
   EXPECT_LT((back.T_cam_lidar.matrix() - rig.T_cam_lidar.matrix()).cwiseAbs().maxCoeff(), 1e-12);
   EXPECT_NE(errorOf([&] { writeKittiRawCalib("/nonexistent/dir", rig); }).find("cannot write"), std::string::npos);
 }

@@ -152,13 +152,13 @@ TEST(KittiFolder, WrittenDriveReadsBack) {
   test::TempDir dir;
   StereoLidarSequence seq;
   seq.rig = test::smallRig();
-  seq.rig.camera.left_offset = Eigen::Vector3d(0.06, 0.0003, 0.003);  // as KITTI's camera 2
+  const Eigen::Vector3d left_offset(0.06, 0.0003, 0.003);  // as KITTI's camera 2
   for (int k = 0; k < 3; ++k) {
     seq.frames.push_back(test::smallFrame(seq.rig, k, 1317043079287203584 + k * 103765000, /*rings=*/false));
     if (k == 0) seq.frames.back().depth_gt.release();
   }
   {
-    KittiRawDriveWriter writer(dir / "2011_09_26", "2011_09_26_drive_0001_sync", seq.rig);
+    KittiRawDriveWriter writer(dir / "2011_09_26", "2011_09_26_drive_0001_sync", seq.rig, 10.0, left_offset);
     for (const StereoLidarFrame& f : seq.frames) writer.write(f);
   }
   const KittiRawDrive d = openKittiRawDrive(dir / "2011_09_26/2011_09_26_drive_0001_sync/");
@@ -167,7 +167,7 @@ TEST(KittiFolder, WrittenDriveReadsBack) {
   EXPECT_TRUE(d.has_scans);
   EXPECT_NEAR(d.rig.camera.fx, 50, 1e-9);
   EXPECT_NEAR(d.rig.camera.baseline, 0.5, 1e-9);
-  EXPECT_LT((d.rig.camera.left_offset - seq.rig.camera.left_offset).norm(), 1e-9);
+  EXPECT_LT((d.left_offset - left_offset).norm(), 1e-9);
   EXPECT_LT((d.rig.T_cam_lidar.matrix() - seq.rig.T_cam_lidar.matrix()).cwiseAbs().maxCoeff(), 1e-9);
   for (int k = 0; k < 3; ++k) {
     const StereoLidarFrame f = loadKittiRawFrame(d, k);

@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
+#include "listereo/core/kitti/calib.h"
 #include "listereo/core/stereo_camera.h"
 
+using listereo::kittiLeftOffset;
 using listereo::ProjectionMatrix;
 using listereo::StereoCamera;
 
@@ -19,7 +21,8 @@ const cv::Size kSize(1242, 375);
 }  // namespace
 
 TEST(StereoCamera, RosCameraInfoBaseline) {
-  const auto cam = StereoCamera::fromProjections(rosP(700, 600, 180, 0), rosP(700, 600, 180, -700 * 0.54), kSize, kSize);
+  const ProjectionMatrix left = rosP(700, 600, 180, 0);
+  const auto cam = StereoCamera::fromProjections(left, rosP(700, 600, 180, -700 * 0.54), kSize, kSize);
   EXPECT_DOUBLE_EQ(cam.fx, 700);
   EXPECT_DOUBLE_EQ(cam.fy, 700);
   EXPECT_DOUBLE_EQ(cam.cx, 600);
@@ -27,7 +30,7 @@ TEST(StereoCamera, RosCameraInfoBaseline) {
   EXPECT_NEAR(cam.baseline, 0.54, 1e-12);
   EXPECT_NEAR(cam.focalBaseline(), 378, 1e-9);
   EXPECT_DOUBLE_EQ(cam.doffs, 0);
-  EXPECT_TRUE(cam.left_offset.isZero());
+  EXPECT_TRUE(kittiLeftOffset(cam, left).isZero());
   EXPECT_EQ(cam.size, kSize);
 }
 
@@ -38,8 +41,8 @@ TEST(StereoCamera, KittiPrectRelativeToCamera0) {
   P3 << 721.5377, 0, 609.5593, -339.5242, 0, 721.5377, 172.854, 2.199936, 0, 0, 1, 0.002729905;
   const auto cam = StereoCamera::fromProjections(P2, P3, kSize, kSize);
   EXPECT_NEAR(cam.baseline, 0.5327, 1e-3);
-  EXPECT_NEAR(cam.left_offset.x(), 0.0599, 1e-3);  // camera 2 sits ~6 cm left of camera 0
-  EXPECT_NEAR(cam.left_offset.z(), 0.002745884, 1e-9);
+  EXPECT_NEAR(kittiLeftOffset(cam, P2).x(), 0.0599, 1e-3);  // camera 2 sits ~6 cm left of camera 0
+  EXPECT_NEAR(kittiLeftOffset(cam, P2).z(), 0.002745884, 1e-9);
 }
 
 TEST(StereoCamera, DifferentPrincipalPointsGiveDoffs) {

@@ -1,5 +1,5 @@
 // rostest for listereo/DenseDepthNodelet (test/nodelets/dense_depth.test starts the node).
-// The real KITTI object frame is written into a bag with KittiBagWriter and replayed from it;
+// The real KITTI object frame is written into a bag with BagWriter and replayed from it;
 // the bad-input matrix is published to the live node, and /rosout is read for its reports.
 #include <gtest/gtest.h>
 
@@ -38,11 +38,11 @@
 #include "listereo/eval/evaluator.h"
 #include "listereo/eval/holdout.h"
 #include "listereo/rosio/bag_frame_reader.h"
+#include "listereo/rosio/bag_layout.h"
 #include "listereo/rosio/conversions.h"
-#include "listereo/rosio/kitti_bag.h"
 
 using namespace listereo;
-namespace names = listereo::rosio::kitti_names;
+const listereo::rosio::BagNames& names = listereo::rosio::kKitti2BagNames;
 
 namespace {
 
@@ -80,11 +80,11 @@ class DenseDepthNodeTest : public ::testing::Test {
   static void SetUpTestSuite() {
     nh_ = new ros::NodeHandle;
     writeAndReadBag();
-    pub_left_ = nh_->advertise<sensor_msgs::Image>(names::kLeftImage, 5);
-    pub_right_ = nh_->advertise<sensor_msgs::Image>(names::kRightImage, 5);
-    pub_left_info_ = nh_->advertise<sensor_msgs::CameraInfo>(names::kLeftInfo, 5);
-    pub_right_info_ = nh_->advertise<sensor_msgs::CameraInfo>(names::kRightInfo, 5);
-    pub_cloud_ = nh_->advertise<sensor_msgs::PointCloud2>(names::kCloud, 5);
+    pub_left_ = nh_->advertise<sensor_msgs::Image>(names.left_image, 5);
+    pub_right_ = nh_->advertise<sensor_msgs::Image>(names.right_image, 5);
+    pub_left_info_ = nh_->advertise<sensor_msgs::CameraInfo>(names.left_info, 5);
+    pub_right_info_ = nh_->advertise<sensor_msgs::CameraInfo>(names.right_info, 5);
+    pub_cloud_ = nh_->advertise<sensor_msgs::PointCloud2>(names.cloud, 5);
     rosout_ = nh_->subscribe("/rosout", 100, &DenseDepthNodeTest::onLog);
     spinner_ = new ros::AsyncSpinner(2);
     spinner_->start();
@@ -100,18 +100,18 @@ class DenseDepthNodeTest : public ::testing::Test {
     const StereoLidarRig rig = loadKittiObjectCalib(kFrame + "calib.txt", f.left.size());
     const std::string path = ::testing::TempDir() + "nodelet_replay.bag";
     {
-      listereo::rosio::KittiBagWriter writer(path, rig);
+      listereo::rosio::BagWriter writer(path, rig);
       writer.write(f);
       writer.close();
     }
     rosbag::Bag bag(path, rosbag::bagmode::Read);
     for (const rosbag::MessageInstance& m : rosbag::View(bag)) {
-      if (m.getTopic() == names::kLeftImage) good_.left = *m.instantiate<sensor_msgs::Image>();
-      if (m.getTopic() == names::kRightImage) good_.right = *m.instantiate<sensor_msgs::Image>();
-      if (m.getTopic() == names::kLeftInfo) good_.left_info = *m.instantiate<sensor_msgs::CameraInfo>();
-      if (m.getTopic() == names::kRightInfo) good_.right_info = *m.instantiate<sensor_msgs::CameraInfo>();
-      if (m.getTopic() == names::kCloud) good_.cloud = *m.instantiate<sensor_msgs::PointCloud2>();
-      if (m.getTopic() == names::kTfStatic) tf_static_ = *m.instantiate<tf2_msgs::TFMessage>();
+      if (m.getTopic() == names.left_image) good_.left = *m.instantiate<sensor_msgs::Image>();
+      if (m.getTopic() == names.right_image) good_.right = *m.instantiate<sensor_msgs::Image>();
+      if (m.getTopic() == names.left_info) good_.left_info = *m.instantiate<sensor_msgs::CameraInfo>();
+      if (m.getTopic() == names.right_info) good_.right_info = *m.instantiate<sensor_msgs::CameraInfo>();
+      if (m.getTopic() == names.cloud) good_.cloud = *m.instantiate<sensor_msgs::PointCloud2>();
+      if (m.getTopic() == names.tf_static) tf_static_ = *m.instantiate<tf2_msgs::TFMessage>();
     }
     camera_ = StereoCamera::fromProjections(listereo::rosio::projectionFromCameraInfo(good_.left_info),
                                             listereo::rosio::projectionFromCameraInfo(good_.right_info),
@@ -283,7 +283,7 @@ TEST_F(DenseDepthNodeTest, ReplayedFrameGivesConsistentOutputs) {
     EXPECT_EQ(img->encoding, "32FC1");
     EXPECT_EQ(static_cast<int>(img->width), W);
     EXPECT_EQ(static_cast<int>(img->height), H);
-    EXPECT_EQ(img->header.frame_id, names::kLeftFrame);
+    EXPECT_EQ(img->header.frame_id, names.left_frame);
   }
   EXPECT_EQ(depth_info.get()->header.stamp, t);
 
@@ -312,7 +312,7 @@ TEST_F(DenseDepthNodeTest, ReplayedFrameGivesConsistentOutputs) {
   // points: organized, decimated by points_decimation (2 in the .test).
   const auto& pc = *points.get();
   EXPECT_EQ(pc.width * pc.height, static_cast<std::uint32_t>(((W + 1) / 2) * ((H + 1) / 2)));
-  EXPECT_EQ(pc.header.frame_id, names::kLeftFrame);
+  EXPECT_EQ(pc.header.frame_id, names.left_frame);
   EXPECT_EQ(pc.fields.size(), 4u);
 
   const cv::Mat sm = listereo::rosio::depthImageFromMsg(*sparse.get());
@@ -417,7 +417,7 @@ TEST_F(DenseDepthNodeTest, BadInputMatrix) {
   };
   const std::vector<Case> cases = {
       {"wrong image encoding", [](InputMsgs& m) { m.left.encoding = "16UC1"; },
-       "left image: image (frame " + std::string(names::kLeftFrame) +
+       "left image: image (frame " + std::string(names.left_frame) +
            "): encoding \"16UC1\" is not supported for colour images"},
       {"left/right size mismatch",
        [](InputMsgs& m) {
@@ -431,7 +431,7 @@ TEST_F(DenseDepthNodeTest, BadInputMatrix) {
        [](InputMsgs& m) {
          for (auto& f : m.cloud.fields) f.name = "a" + f.name;
        },
-       "cloud: PointCloud2 (frame " + std::string(names::kVeloFrame) + "): no field \"x\" (x, y, z are required)"},
+       "cloud: PointCloud2 (frame " + std::string(names.lidar_frame) + "): no field \"x\" (x, y, z are required)"},
       // Item 1 of the fault-injection report: width*height*point_step wraps around; it segfaulted.
       {"cloud header whose sizes wrap around",
        [](InputMsgs& m) {
@@ -439,7 +439,7 @@ TEST_F(DenseDepthNodeTest, BadInputMatrix) {
          m.cloud.row_step = 0;
          m.cloud.data.resize(64);
        },
-       "cloud: PointCloud2 (frame " + std::string(names::kVeloFrame) + "): data has 64 bytes, " +
+       "cloud: PointCloud2 (frame " + std::string(names.lidar_frame) + "): data has 64 bytes, " +
            std::to_string(64 / good_.cloud.point_step) + " points of point_step " +
            std::to_string(good_.cloud.point_step) + ", but width*height = 1073741824*1073741824"},
       // (The same header with one row, where row_step is not compared, is the same problem: one report per
@@ -464,12 +464,12 @@ TEST_F(DenseDepthNodeTest, BadInputMatrix) {
        },
        "empty cloud (0 points)"},
       {"missing tf", [](InputMsgs& m) { m.cloud.header.frame_id = "lidar_without_tf"; },
-       "no transform lidar_without_tf -> " + std::string(names::kLeftFrame)},
+       "no transform lidar_without_tf -> " + std::string(names.left_frame)},
       {"missing right camera_info", [](InputMsgs&) {},
-       "missing input: right camera_info (" + std::string(names::kRightInfo) + ") stopped ", true},
+       "missing input: right camera_info (" + std::string(names.right_info) + ") stopped ", true},
       // #31 item 1: a 1x1 pair passed every check and the node died in the correlation layer (SIGSEGV).
       {"1x1 stereo pair", [](InputMsgs& m) { shrink(m, 1); },
-       "camera_info: left camera_info (frame " + std::string(names::kLeftFrame) +
+       "camera_info: left camera_info (frame " + std::string(names.left_frame) +
            "): image size 1x1 px is below the smallest the network runs on, 16x16 px"},
       {"camera_info with a focal length of 1e300 px",
        [](InputMsgs& m) {
@@ -677,11 +677,11 @@ TEST_F(DenseDepthNodeTest, OnlineAdaptationStepsAreReportedAndSavedAtShutdown) {
   ros::param::set(name + "/online_adaptation", true);
   ros::param::set(name + "/adaptation_period", 1);
   ros::param::set(name + "/adaptation_output", out);
-  const nodelet::M_string remap = {{ns + "/left/image_rect_color", names::kLeftImage},
-                                   {ns + "/right/image_rect_color", names::kRightImage},
-                                   {ns + "/left/camera_info", names::kLeftInfo},
-                                   {ns + "/right/camera_info", names::kRightInfo},
-                                   {ns + "/velodyne_points", names::kCloud}};
+  const nodelet::M_string remap = {{ns + "/left/image_rect_color", names.left_image},
+                                   {ns + "/right/image_rect_color", names.right_image},
+                                   {ns + "/left/camera_info", names.left_info},
+                                   {ns + "/right/camera_info", names.right_info},
+                                   {ns + "/velodyne_points", names.cloud}};
   std::atomic<int> depth_frames{0};
   std::atomic<long> steps{-1};
   Latest<FusionStats> stats;
@@ -732,11 +732,11 @@ TEST_F(DenseDepthNodeTest, AWithheldInputIsOnDiagnosticsWithinFiveSeconds) {
   ros::param::set(name + "/model", model);
   ros::param::set(name + "/queue_size", 100);  // the largest allowed: 10 s of sets at 10 Hz, twice the 5 s here
   const std::string withheld = ns + "/withheld/camera_info";  // nobody publishes it
-  const nodelet::M_string remap = {{ns + "/left/image_rect_color", names::kLeftImage},
-                                   {ns + "/right/image_rect_color", names::kRightImage},
-                                   {ns + "/left/camera_info", names::kLeftInfo},
+  const nodelet::M_string remap = {{ns + "/left/image_rect_color", names.left_image},
+                                   {ns + "/right/image_rect_color", names.right_image},
+                                   {ns + "/left/camera_info", names.left_info},
                                    {ns + "/right/camera_info", withheld},
-                                   {ns + "/velodyne_points", names::kCloud}};
+                                   {ns + "/velodyne_points", names.cloud}};
   std::mutex m;
   diagnostic_msgs::DiagnosticStatus seen;
   ros::Subscriber diagnostics = nh_->subscribe<diagnostic_msgs::DiagnosticArray>(

@@ -13,14 +13,14 @@
 
 #include "listereo/core/kitti/calib.h"
 #include "listereo/rosio/bag_frame_reader.h"
+#include "listereo/rosio/bag_layout.h"
 #include "listereo/rosio/conversions.h"
 #include "listereo/rosio/ground_truth_msg.h"
-#include "listereo/rosio/kitti_bag.h"
 #include "common/test_util.h"
 
 using namespace listereo;
 using namespace listereo::rosio;
-namespace names = listereo::rosio::kitti_names;
+const listereo::rosio::BagNames& names = listereo::rosio::kKitti2BagNames;
 
 namespace {
 
@@ -31,7 +31,7 @@ constexpr std::int64_t kStep = 103765000;              // [ns]
 std::vector<StereoLidarFrame> writeOurBag(const std::string& path, const StereoLidarRig& rig, int n,
                                           bool with_scan = true) {
   std::vector<StereoLidarFrame> frames;
-  KittiBagWriter writer(path, rig);
+  BagWriter writer(path, rig);
   for (int k = 0; k < n; ++k) {
     frames.push_back(test::smallFrame(rig, k, kStamp0 + k * kStep));
     if (!with_scan) frames.back().scan = LidarScan();
@@ -107,10 +107,10 @@ Eigen::Isometry3d writeKitti2bagBag(const std::string& path, int n, std::vector<
     const ros::Time t_velo = rosTimeFromNs(kStamp0 + k * kStep + 6557456);
     tf2_msgs::TFMessage tf_static;
     tf_static.transforms = {transformMsg(T_base_imu, "base_link", "imu_link", t_left),
-                            transformMsg(T_velo_imu.inverse(), "imu_link", names::kVeloFrame, t_left),
-                            transformMsg((T_cam2_velo * T_velo_imu).inverse(), "imu_link", names::kLeftFrame, t_left),
-                            transformMsg((T_cam3_velo * T_velo_imu).inverse(), "imu_link", names::kRightFrame, t_left)};
-    bag.write(names::kTfStatic, t_left, tf_static);
+                            transformMsg(T_velo_imu.inverse(), "imu_link", names.lidar_frame, t_left),
+                            transformMsg((T_cam2_velo * T_velo_imu).inverse(), "imu_link", names.left_frame, t_left),
+                            transformMsg((T_cam3_velo * T_velo_imu).inverse(), "imu_link", names.right_frame, t_left)};
+    bag.write(names.tf_static, t_left, tf_static);
     tf2_msgs::TFMessage tf;
     tf.transforms = {transformMsg(Eigen::Isometry3d(translationX(k * 1.0)), "world", "base_link", t_left)};
     bag.write("/tf", t_left, tf);
@@ -129,7 +129,7 @@ Eigen::Isometry3d writeKitti2bagBag(const std::string& path, int n, std::vector<
     for (int side = 0; side < 2; ++side) {
       const bool right = side == 1;
       const ros::Time t = right ? t_right : t_left;
-      const std::string frame_id = right ? names::kRightFrame : names::kLeftFrame;
+      const std::string frame_id = right ? names.right_frame : names.left_frame;
       std_msgs::Header h;
       h.stamp = t;
       h.frame_id = frame_id;
@@ -138,16 +138,16 @@ Eigen::Isometry3d writeKitti2bagBag(const std::string& path, int n, std::vector<
       cv::cvtColor(right ? f.right : f.left, rgb, cv::COLOR_BGR2RGB);
       std::memcpy(img.data.data(), rgb.data, img.data.size());
       img.encoding = "rgb8";
-      bag.write(right ? names::kRightImage : names::kLeftImage, t, img);
-      bag.write(right ? names::kRightInfo : names::kLeftInfo, t,
+      bag.write(right ? names.right_image : names.left_image, t, img);
+      bag.write(right ? names.right_info : names.left_info, t,
                 kitti2bagInfo(cam, right ? "03" : "02", frame_id, t));
     }
     std_msgs::Header hv;
     hv.stamp = t_velo;
-    hv.frame_id = names::kVeloFrame;
+    hv.frame_id = names.lidar_frame;
     sensor_msgs::PointCloud2 cloud = cloudFromLidarScan(f.scan, hv);
     cloud.fields[3].name = "i";
-    bag.write(names::kCloud, t_velo, cloud);
+    bag.write(names.cloud, t_velo, cloud);
   }
   bag.close();
   return T_cam2_velo;
@@ -265,7 +265,7 @@ TEST(BagFrameReader, SkipsAFrameWithAMissingImage) {
   test::TempDir dir;
   const StereoLidarRig rig = test::smallRig();
   {
-    KittiBagWriter writer(dir / "full.bag", rig);
+    BagWriter writer(dir / "full.bag", rig);
     for (int k = 0; k < 5; ++k) writer.write(test::smallFrame(rig, k, kStamp0 + k * kStep));
     writer.close();
   }
@@ -273,7 +273,7 @@ TEST(BagFrameReader, SkipsAFrameWithAMissingImage) {
   {
     rosbag::Bag in(dir / "full.bag", rosbag::bagmode::Read), out(dir / "drop.bag", rosbag::bagmode::Write);
     for (const rosbag::MessageInstance& m : rosbag::View(in)) {
-      if (m.getTopic() == names::kRightImage && nsFromRosTime(m.getTime()) == kStamp0 + 2 * kStep) continue;
+      if (m.getTopic() == names.right_image && nsFromRosTime(m.getTime()) == kStamp0 + 2 * kStep) continue;
       out.write(m.getTopic(), m.getTime(), m, m.getConnectionHeader());
     }
   }
@@ -318,7 +318,7 @@ TEST(BagFrameReader, ClearErrors) {
   EXPECT_NE(msg.find("/kitti/camera_color_left/image_raw (sensor_msgs/Image)"), std::string::npos) << msg;
 
   BagReaderOptions wrong_type;
-  wrong_type.topics.left_image = names::kLeftInfo;
+  wrong_type.topics.left_image = names.left_info;
   msg = test::errorOf([&] { readAll(dir / "ours.bag", wrong_type); });
   EXPECT_NE(msg.find("has type sensor_msgs/CameraInfo, expected sensor_msgs/Image"), std::string::npos) << msg;
 
@@ -326,7 +326,7 @@ TEST(BagFrameReader, ClearErrors) {
   {
     rosbag::Bag in(dir / "ours.bag", rosbag::bagmode::Read), out(dir / "no_tf.bag", rosbag::bagmode::Write);
     for (const rosbag::MessageInstance& m : rosbag::View(in))
-      if (m.getTopic() != names::kTfStatic) out.write(m.getTopic(), m.getTime(), m, m.getConnectionHeader());
+      if (m.getTopic() != names.tf_static) out.write(m.getTopic(), m.getTime(), m, m.getConnectionHeader());
   }
   msg = test::errorOf([&] { readAll(dir / "no_tf.bag"); });
   EXPECT_NE(msg.find("no static transform from the LiDAR frame \"velo_link\" to the camera frame \"camera_color_left\""),
@@ -341,7 +341,7 @@ TEST(BagFrameReader, TheNoSurfaceMaskGoesThroughTheBagAsInfAndBagsWithoutItStill
   sky.no_surface = cv::Mat::zeros(rig.camera.size, CV_8UC1);
   sky.no_surface.rowRange(0, 5).setTo(255);  // the top rows see no surface; depth_gt is 0 there
   {
-    KittiBagWriter writer(dir / "sky.bag", rig);
+    BagWriter writer(dir / "sky.bag", rig);
     writer.write(sky);
     writer.write(older);  // no mask: written as before
     writer.close();
@@ -350,7 +350,7 @@ TEST(BagFrameReader, TheNoSurfaceMaskGoesThroughTheBagAsInfAndBagsWithoutItStill
   // depthImageFromMsg reads both as 0, as before.
   rosbag::Bag bag(dir / "sky.bag");
   std::vector<sensor_msgs::Image> gt;
-  for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(names::kDepthGt)))
+  for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery(names.depth_gt)))
     gt.push_back(*m.instantiate<sensor_msgs::Image>());
   ASSERT_EQ(gt.size(), 2u);
   const cv::Mat in_bag(gt[0].height, gt[0].width, CV_32FC1, gt[0].data.data(), gt[0].step);
@@ -370,6 +370,6 @@ TEST(BagFrameReader, TheNoSurfaceMaskGoesThroughTheBagAsInfAndBagsWithoutItStill
   // A mask of the wrong size is refused before anything is written.
   StereoLidarFrame bad = test::smallFrame(rig, 2, kStamp0 + 2 * kStep);
   bad.no_surface = cv::Mat::zeros(4, 4, CV_8UC1);
-  KittiBagWriter writer(dir / "bad.bag", rig);
+  BagWriter writer(dir / "bad.bag", rig);
   EXPECT_THROW(writer.write(bad), std::invalid_argument);
 }

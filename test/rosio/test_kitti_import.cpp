@@ -29,7 +29,7 @@
 
 using namespace listereo;
 using namespace listereo::rosio;
-namespace names = listereo::rosio::kitti_names;
+const listereo::rosio::BagNames& names = listereo::rosio::kKitti2BagNames;
 namespace fs = std::filesystem;
 
 namespace {
@@ -90,11 +90,11 @@ TEST(KittiImport, Drive0023HoldsSevenSyncedFramesWithTheOriginalStamps) {
   const std::vector<std::int64_t> original = readKittiTimestamps(kDrive + "/image_02/timestamps.txt");
   const std::vector<std::int64_t> first7(original.begin(), original.begin() + 7);
   const auto stamps = stampsPerTopic(dir / "0023.bag");
-  for (const char* topic : {names::kLeftImage, names::kLeftInfo, names::kRightImage, names::kRightInfo,
-                            names::kDepthSparse})
+  for (const char* topic : {names.left_image, names.left_info, names.right_image, names.right_info,
+                            names.depth_sparse})
     EXPECT_EQ(stamps.at(topic), first7) << topic;
-  EXPECT_EQ(stamps.count(names::kCloud), 0u);  // the bundled drive has no .bin scans
-  EXPECT_EQ(stamps.at(names::kTfStatic).size(), 1u);
+  EXPECT_EQ(stamps.count(names.cloud), 0u);  // the bundled drive has no .bin scans
+  EXPECT_EQ(stamps.at(names.tf_static).size(), 1u);
 
   // The project's reader syncs all 7, with the sparse depth image as the LiDAR input.
   std::vector<std::int64_t> read_stamps;
@@ -131,9 +131,9 @@ TEST(KittiImport, ObjectFrameCloudProjectsThroughTheBagsTfAndCameraInfo) {
   for (const rosbag::MessageInstance& m : rosbag::View(bag)) {
     if (auto t = m.instantiate<tf2_msgs::TFMessage>())
       for (const auto& x : t->transforms) tf.setTransform(x, "test", true);
-    if (m.getTopic() == names::kLeftInfo) left_info = m.instantiate<sensor_msgs::CameraInfo>();
-    if (m.getTopic() == names::kRightInfo) right_info = m.instantiate<sensor_msgs::CameraInfo>();
-    if (m.getTopic() == names::kCloud) cloud = m.instantiate<sensor_msgs::PointCloud2>();
+    if (m.getTopic() == names.left_info) left_info = m.instantiate<sensor_msgs::CameraInfo>();
+    if (m.getTopic() == names.right_info) right_info = m.instantiate<sensor_msgs::CameraInfo>();
+    if (m.getTopic() == names.cloud) cloud = m.instantiate<sensor_msgs::PointCloud2>();
   }
   ASSERT_TRUE(left_info && right_info && cloud);
   EXPECT_EQ(nsFromRosTime(cloud->header.stamp), kObjectStamp0);
@@ -275,33 +275,6 @@ TEST(KittiImport, SplitListsBecomeOneBagPerDrive) {
   const std::string msg = test::errorOf([&] { importKittiSplits(root, {dir / "bad.txt"}, dir / "bags2"); });
   EXPECT_NE(msg.find("bad.txt: frame 7 of 2011_09_28_drive_0002_sync is not in"), std::string::npos) << msg;
   EXPECT_FALSE(fs::exists(dir / "bags2"));
-}
-
-TEST(KittiSplit, ListsAndThePapersRandomSplit) {
-  test::TempDir dir;
-  std::ofstream(dir / "r.txt") << "2011_09_26_drive_0001_sync 3 r\n";
-  EXPECT_NE(test::errorOf([&] { readKittiFrameList(dir / "r.txt"); }).find("r.txt:1: names the right camera"),
-            std::string::npos);
-  std::ofstream(dir / "bad.txt") << "\n2011_09_26_drive_0001_sync\n";
-  EXPECT_NE(test::errorOf([&] { readKittiFrameList(dir / "bad.txt"); }).find("bad.txt:2: expected"), std::string::npos);
-
-  // A val folder of the depth benchmark: 2 drives, 10 annotated frames.
-  for (const auto& [drive, n] : {std::pair{"2011_09_26_drive_0002_sync", 6}, std::pair{"2011_10_03_drive_0047_sync", 4}}) {
-    const fs::path gt = dir.path() / "val" / drive / "proj_depth/groundtruth/image_02";
-    fs::create_directories(gt);
-    for (int i = 0; i < n; ++i) writeDepthPng((gt / ("000000000" + std::to_string(i) + ".png")).string(), cv::Mat::zeros(4, 4, CV_32FC1));
-  }
-  const auto all = listAnnotatedFrames(dir / "val");
-  ASSERT_EQ(all.size(), 10u);
-  const auto a = randomSplit(all, {6, 3}, 0), b = randomSplit(all, {6, 3}, 0), c = randomSplit(all, {6, 3}, 1);
-  EXPECT_EQ(a, b);  // deterministic
-  EXPECT_NE(a, c);
-  ASSERT_EQ(a[0].size(), 6u);
-  for (const auto& f : a[1]) EXPECT_EQ(std::count(a[0].begin(), a[0].end(), f), 0);  // disjoint
-  writeKittiFrameList(dir / "test.txt", a[0]);
-  EXPECT_EQ(readKittiFrameList(dir / "test.txt"), a[0]);
-  EXPECT_NE(test::errorOf([&] { randomSplit(all, {8, 3}, 0); }).find("parts of 11 frames from only 10"),
-            std::string::npos);
 }
 
 TEST(KittiToBagTool, ConvertsAndFailsCleanly) {

@@ -18,12 +18,12 @@
 
 #include "listereo/core/projection.h"
 #include "listereo/rosio/bag_frame_reader.h"
+#include "listereo/rosio/bag_layout.h"
 #include "listereo/rosio/conversions.h"
-#include "listereo/rosio/kitti_bag.h"
 #include "listereo/sim/generator.h"
 
 namespace fs = std::filesystem;
-namespace names = listereo::rosio::kitti_names;
+const listereo::rosio::BagNames& names = listereo::rosio::kKitti2BagNames;
 using namespace listereo;
 
 namespace {
@@ -68,10 +68,10 @@ TEST(SimBag, ToolWritesTheKittiTopicsAndTheyAgree) {
     ++t.second;
   }
   const std::map<std::string, std::pair<std::string, int>> expected = {
-      {names::kLeftImage, {"sensor_msgs/Image", kFrames}},       {names::kRightImage, {"sensor_msgs/Image", kFrames}},
-      {names::kLeftInfo, {"sensor_msgs/CameraInfo", kFrames}},   {names::kRightInfo, {"sensor_msgs/CameraInfo", kFrames}},
-      {names::kCloud, {"sensor_msgs/PointCloud2", kFrames}},     {names::kDepthGt, {"sensor_msgs/Image", kFrames}},
-      {names::kDepthSparse, {"sensor_msgs/Image", kFrames}},     {names::kTfStatic, {"tf2_msgs/TFMessage", 1}}};
+      {names.left_image, {"sensor_msgs/Image", kFrames}},       {names.right_image, {"sensor_msgs/Image", kFrames}},
+      {names.left_info, {"sensor_msgs/CameraInfo", kFrames}},   {names.right_info, {"sensor_msgs/CameraInfo", kFrames}},
+      {names.cloud, {"sensor_msgs/PointCloud2", kFrames}},     {names.depth_gt, {"sensor_msgs/Image", kFrames}},
+      {names.depth_sparse, {"sensor_msgs/Image", kFrames}},     {names.tf_static, {"tf2_msgs/TFMessage", 1}}};
   EXPECT_EQ(topics, expected);
 
   // The rig from the bag alone: camera_info for the intrinsics, tf_static for the LiDAR mount.
@@ -79,30 +79,30 @@ TEST(SimBag, ToolWritesTheKittiTopicsAndTheyAgree) {
     rosbag::View v(bag, rosbag::TopicQuery(topic));
     return *v.begin();
   };
-  const auto left_info = first(names::kLeftInfo).instantiate<sensor_msgs::CameraInfo>();
-  const auto right_info = first(names::kRightInfo).instantiate<sensor_msgs::CameraInfo>();
+  const auto left_info = first(names.left_info).instantiate<sensor_msgs::CameraInfo>();
+  const auto right_info = first(names.right_info).instantiate<sensor_msgs::CameraInfo>();
   const StereoCamera camera = listereo::rosio::stereoCameraFromInfos(*left_info, *right_info);
   EXPECT_EQ(camera.size, cv::Size(621, 188));
   EXPECT_NEAR(camera.baseline, 0.54, 1e-9);
-  EXPECT_EQ(left_info->header.frame_id, names::kLeftFrame);
-  const auto tf = first(names::kTfStatic).instantiate<tf2_msgs::TFMessage>();
+  EXPECT_EQ(left_info->header.frame_id, names.left_frame);
+  const auto tf = first(names.tf_static).instantiate<tf2_msgs::TFMessage>();
   Eigen::Isometry3d T_cam_lidar = Eigen::Isometry3d::Identity();
   bool found = false;
   for (const auto& t : tf->transforms)
-    if (t.header.frame_id == names::kLeftFrame && t.child_frame_id == names::kVeloFrame) {
+    if (t.header.frame_id == names.left_frame && t.child_frame_id == names.lidar_frame) {
       T_cam_lidar = tf2::transformToEigen(t);
       found = true;
     }
   ASSERT_TRUE(found) << "no camera_color_left -> velo_link transform on /tf_static";
 
-  rosbag::View clouds(bag, rosbag::TopicQuery(names::kCloud)), gts(bag, rosbag::TopicQuery(names::kDepthGt));
+  rosbag::View clouds(bag, rosbag::TopicQuery(names.cloud)), gts(bag, rosbag::TopicQuery(names.depth_gt));
   auto gt_it = gts.begin();
   int checked = 0, matched = 0;
   for (const rosbag::MessageInstance& m : clouds) {
     const auto cloud = m.instantiate<sensor_msgs::PointCloud2>();
     const auto gt_msg = gt_it->instantiate<sensor_msgs::Image>();
     ++gt_it;
-    EXPECT_EQ(cloud->header.frame_id, names::kVeloFrame);
+    EXPECT_EQ(cloud->header.frame_id, names.lidar_frame);
     EXPECT_EQ(gt_msg->encoding, "32FC1");
     EXPECT_EQ(cloud->header.stamp, gt_msg->header.stamp);
     const LidarScan scan = listereo::rosio::lidarScanFromCloud(*cloud);

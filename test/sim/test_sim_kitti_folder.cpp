@@ -26,6 +26,7 @@ struct Written {
   fs::path date;
   std::string drive;
   StereoLidarRig rig;
+  Eigen::Vector3d left_offset;
   std::vector<SimFrame> frames;
 };
 
@@ -42,7 +43,8 @@ Written writeDrive(const std::string& name, GroundTruth gt) {
   fs::remove_all(w.date);
   w.drive = kittiDriveName(c);
   w.rig = g.rig();
-  KittiRawDriveWriter writer(w.date.string(), w.drive, g.rig(), c.rate_hz);
+  KittiRawDriveWriter writer(w.date.string(), w.drive, g.rig(), c.rate_hz, kittiLikeLeftOffset(c.camera));
+  w.left_offset = kittiLikeLeftOffset(c.camera);
   for (int i = 0; i < c.frames; ++i) {
     w.frames.push_back(g.frame(i));
     writer.write(w.frames.back().frame);
@@ -58,14 +60,16 @@ double maxDiff(const cv::Mat& a, const cv::Mat& b) { return cv::norm(a, b, cv::N
 TEST(SimKittiFolder, ReadsBackWithTheCoreLoaders) {
   const Written w = writeDrive("readback", GroundTruth::SemiDense);
   EXPECT_EQ(w.drive, "2011_09_26_drive_0021_sync");
-  const StereoLidarRig c =
-      loadKittiRawCalib((w.date / "calib_cam_to_cam.txt").string(), (w.date / "calib_velo_to_cam.txt").string());
+  Eigen::Vector3d left_offset;
+  const StereoLidarRig c = loadKittiRawCalib((w.date / "calib_cam_to_cam.txt").string(),
+                                             (w.date / "calib_velo_to_cam.txt").string(), &left_offset);
   EXPECT_EQ(c.camera.size, w.rig.camera.size);
   EXPECT_DOUBLE_EQ(c.camera.fx, w.rig.camera.fx);
   EXPECT_DOUBLE_EQ(c.camera.cx, w.rig.camera.cx);
   EXPECT_DOUBLE_EQ(c.camera.cy, w.rig.camera.cy);
   EXPECT_NEAR(c.camera.baseline, w.rig.camera.baseline, 1e-12);
-  EXPECT_NEAR((c.camera.left_offset - w.rig.camera.left_offset).norm(), 0, 1e-12);
+  EXPECT_NEAR((left_offset - w.left_offset).norm(), 0, 1e-12);
+  EXPECT_NEAR(left_offset.x(), kKittiCam2Offset, 1e-12);
   EXPECT_LT((c.T_cam_lidar.matrix() - w.rig.T_cam_lidar.matrix()).cwiseAbs().maxCoeff(), 1e-12);
 
   const fs::path drive = w.date / w.drive;

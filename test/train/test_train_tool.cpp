@@ -15,14 +15,14 @@
 #include <tf2_msgs/TFMessage.h>
 
 #include "listereo/net/checkpoint.h"
+#include "listereo/rosio/bag_layout.h"
 #include "listereo/rosio/conversions.h"
-#include "listereo/rosio/kitti_bag.h"
 #include "listereo/train/training_log.h"
 #include "train_test_util.h"
 
 using namespace listereo;
 namespace fs = std::filesystem;
-namespace names = listereo::rosio::kitti_names;
+const listereo::rosio::BagNames& names = listereo::rosio::kKitti2BagNames;
 
 namespace {
 
@@ -101,7 +101,7 @@ StereoLidarFrame frameOf(const data::TrainingSample& s) {
 
 void writePlaneBag(const std::string& path, int frames, bool with_gt, int first_seed) {
   const data::TrainingSample first = test::planeSample(first_seed, 8.0, with_gt);
-  rosio::KittiBagWriter writer(path, rigOf(first));
+  rosio::BagWriter writer(path, rigOf(first));
   for (int i = 0; i < frames; ++i) writer.write(frameOf(test::planeSample(first_seed + i, 8.0 + (i * 5) % 13, with_gt)));
   writer.close();
 }
@@ -112,20 +112,20 @@ void writeUnsyncedBag(const std::string& path) {
   rosbag::Bag bag(path, rosbag::bagmode::Write);
   tf2_msgs::TFMessage tf;
   const ros::Time t0 = rosio::rosTimeFromNs(s.stamp_ns);
-  tf.transforms.push_back(rosio::transformMsg(Eigen::Isometry3d::Identity(), names::kLeftFrame, names::kVeloFrame, t0));
-  bag.write(names::kTfStatic, t0, tf);
+  tf.transforms.push_back(rosio::transformMsg(Eigen::Isometry3d::Identity(), names.left_frame, names.lidar_frame, t0));
+  bag.write(names.tf_static, t0, tf);
   for (int i = 0; i < 3; ++i) {
     std_msgs::Header h;
     h.stamp = rosio::rosTimeFromNs(s.stamp_ns + i * 100'000'000LL);
-    h.frame_id = names::kLeftFrame;
-    bag.write(names::kLeftImage, h.stamp, rosio::colorImageToMsg(s.left, h));
-    bag.write(names::kLeftInfo, h.stamp, rosio::cameraInfoFromStereo(s.camera, false, h));
-    bag.write(names::kRightImage, h.stamp, rosio::colorImageToMsg(s.right, h));
-    bag.write(names::kRightInfo, h.stamp, rosio::cameraInfoFromStereo(s.camera, true, h));
+    h.frame_id = names.left_frame;
+    bag.write(names.left_image, h.stamp, rosio::colorImageToMsg(s.left, h));
+    bag.write(names.left_info, h.stamp, rosio::cameraInfoFromStereo(s.camera, false, h));
+    bag.write(names.right_image, h.stamp, rosio::colorImageToMsg(s.right, h));
+    bag.write(names.right_info, h.stamp, rosio::cameraInfoFromStereo(s.camera, true, h));
     std_msgs::Header late = h;
     late.stamp = rosio::rosTimeFromNs(s.stamp_ns + i * 100'000'000LL + 40'000'000LL);
-    late.frame_id = names::kVeloFrame;
-    bag.write(names::kCloud, late.stamp, rosio::cloudFromLidarScan(scanOf(s), late));
+    late.frame_id = names.lidar_frame;
+    bag.write(names.cloud, late.stamp, rosio::cloudFromLidarScan(scanOf(s), late));
   }
   bag.close();
 }
@@ -217,14 +217,14 @@ TEST_F(TrainTool, CacheFollowsTheSettingsAndTheModesWork) {
       << "a projection setting changed: the bag is decoded again: " << other.output;
 
   // KEY=VALUE (a launch file's args) works like --KEY VALUE.
-  const ToolRun sup = runTool({path("val.bag"), "gt_topic=" + std::string(names::kDepthGt), "--model-config", path("tiny.yaml"),
+  const ToolRun sup = runTool({path("val.bag"), "gt_topic=" + std::string(names.depth_gt), "--model-config", path("tiny.yaml"),
                                "--batch-size", "2", "--crop-width", "256", "--crop-height", "64", "--max-steps", "1",
                                "--threads", "1", "--output-dir", path("sup")});
   ASSERT_EQ(sup.exit_code, 0) << sup.output;
-  EXPECT_NE(sup.output.find("supervised on " + std::string(names::kDepthGt)), std::string::npos) << sup.output;
+  EXPECT_NE(sup.output.find("supervised on " + std::string(names.depth_gt)), std::string::npos) << sup.output;
   EXPECT_NE(sup.output.find("gamma 0.001"), std::string::npos) << sup.output;
   // Supervised val.bag (it has a ground truth) mixed with train.bag self-supervised (it has none).
-  const ToolRun mix = runTool({path("val.bag"), "gt_topic=" + std::string(names::kDepthGt), "--self-supervised-bags",
+  const ToolRun mix = runTool({path("val.bag"), "gt_topic=" + std::string(names.depth_gt), "--self-supervised-bags",
                                path("train.bag"), "--model-config", path("tiny.yaml"), "--batch-size", "2", "--crop-width",
                                "256", "--crop-height", "64", "--max-steps", "1", "--threads", "1", "--output-dir",
                                path("mix"), "--cache-dir", path("cache")});
@@ -235,7 +235,7 @@ TEST_F(TrainTool, CacheFollowsTheSettingsAndTheModesWork) {
   ASSERT_EQ(limono.exit_code, 0) << limono.output;
   EXPECT_NE(limono.output.find("LiMono"), std::string::npos) << limono.output;
   // A training bag without ground truth cannot train supervised.
-  const ToolRun none = runTool(with(smallRun("nogt"), {"--gt-topic", names::kDepthGt, "--max-steps", "1"}));
+  const ToolRun none = runTool(with(smallRun("nogt"), {"--gt-topic", names.depth_gt, "--max-steps", "1"}));
   EXPECT_EQ(none.exit_code, 1);
   EXPECT_NE(none.output.find("has a ground truth"), std::string::npos) << none.output;
 }

@@ -22,11 +22,6 @@ struct StereoCamera {
   double doffs = 0;     ///< cx_left - cx_right [px]; 0 for KITTI and most ROS drivers
   cv::Size size;        ///< image size (both images) [px]
 
-  /// Offset of the left rectified camera from the frame its P refers to [m]:
-  /// KITTI's P_rect_02 is expressed relative to camera 0, so p_cam2 = p_cam0 + left_offset.
-  /// Zero for ROS CameraInfo, whose left P has P(0,3) = 0.
-  Eigen::Vector3d left_offset = Eigen::Vector3d::Zero();
-
   /// Smallest image side accepted [px]: two cells of the network's 1/8 features, so that its
   /// convolutions there see a neighbour (8x8 px or less gave 1x1 features and crashed the node).
   static constexpr int kMinImageSide = 16;

@@ -10,21 +10,21 @@
 #include <vector>
 
 #include "listereo/core/frame.h"
-#include "listereo/rosio/kitti_bag.h"
+#include "listereo/rosio/bag_layout.h"
 #include "listereo/rosio/stereo_lidar_sync.h"
 
 namespace listereo::rosio {
 
-/// Topic names; the defaults are kitti2bag's (kitti_bag.h).
+/// Topic names; the defaults are kitti2bag's (kKitti2BagNames, bag_layout.h).
 struct BagTopics {
-  std::string left_image = kitti_names::kLeftImage;
-  std::string left_info = kitti_names::kLeftInfo;
-  std::string right_image = kitti_names::kRightImage;
-  std::string right_info = kitti_names::kRightInfo;
-  std::string cloud = kitti_names::kCloud;
-  std::string depth_sparse = kitti_names::kDepthSparse;  ///< 32FC1 [m]
-  std::string depth_gt = kitti_names::kDepthGt;          ///< 32FC1 [m]
-  std::string tf_static = kitti_names::kTfStatic;
+  std::string left_image = kKitti2BagNames.left_image;
+  std::string left_info = kKitti2BagNames.left_info;
+  std::string right_image = kKitti2BagNames.right_image;
+  std::string right_info = kKitti2BagNames.right_info;
+  std::string cloud = kKitti2BagNames.cloud;
+  std::string depth_sparse = kKitti2BagNames.depth_sparse;  ///< 32FC1 [m]
+  std::string depth_gt = kKitti2BagNames.depth_gt;          ///< 32FC1 [m]
+  std::string tf_static = kKitti2BagNames.tf_static;
 };
 
 /// Which topic is the LiDAR input of the synchronizer.
@@ -42,7 +42,7 @@ struct BagReaderOptions {
   /// is attached to the synced frame whose left stamp is within this of its own [s].
   double attach_tolerance = 0.005;
   /// The LiDAR frame for T_cam_lidar when the input is a depth image (a cloud names its own).
-  std::string lidar_frame = kitti_names::kVeloFrame;
+  std::string lidar_frame = kKitti2BagNames.lidar_frame;
   std::size_t max_frames = 0;  ///< stop after this many frames per bag; 0 = all
 };
 

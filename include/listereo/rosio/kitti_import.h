@@ -1,7 +1,7 @@
 #pragma once
 /// @file The KITTI importer behind `kitti_to_bag`: raw drives (with depth-completion
 /// annotations), object-format frames and split lists to bags with the kitti2bag layout.
-/// KITTI folders are read by core/kitti/ (raw_drive.h, object.h), bags written by KittiBagWriter, so a failure
+/// KITTI folders are read by core/kitti/ (raw_drive.h, object.h), bags written by BagWriter, so a failure
 /// at any frame leaves no partial bag behind.
 
 #include <cstdint>
@@ -11,8 +11,8 @@
 
 #include "listereo/core/kitti/object.h"
 #include "listereo/core/kitti/raw_drive.h"
-#include "listereo/rosio/kitti_bag.h"
-#include "listereo/rosio/kitti_split.h"
+#include "listereo/core/kitti/split.h"
+#include "listereo/rosio/bag_layout.h"
 
 namespace listereo::rosio {
 

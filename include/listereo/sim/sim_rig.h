@@ -36,6 +36,9 @@ inline constexpr double kKittiCam2Offset = 0.06;
 /// calib_velo_to_cam.txt made exactly orthonormal, shifted to camera 2): the HDL-64E is 27 cm
 /// behind and 8 cm above camera 0 and turned by under a degree.
 StereoLidarRig kittiLikeRig(const CameraOptions& camera);
+/// Camera 2's offset from camera 0 in that calibration (kittiLeftOffset of its P_rect_02): what a KITTI
+/// folder of the simulated drive (KittiRawDriveWriter) writes.
+Eigen::Vector3d kittiLikeLeftOffset(const CameraOptions& camera);
 
 /// The ego vehicle's drive along the street at constant speed, swaying gently in its lane.
 struct Trajectory {

@@ -128,43 +128,52 @@ Eigen::Matrix3d CalibFile::matrix3x3(const std::string& key) const {
   return Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(v.data());
 }
 
-Eigen::Isometry3d kittiCamFromVelo(const StereoCamera& camera, const Eigen::Matrix3d& R_rect,
+Eigen::Vector3d kittiLeftOffset(const StereoCamera& camera, const ProjectionMatrix& P_left) {
+  return camera.K().inverse() * P_left.col(3);  // as StereoCamera::fromProjections computes the baseline
+}
+
+Eigen::Isometry3d kittiCamFromVelo(const Eigen::Vector3d& left_offset, const Eigen::Matrix3d& R_rect,
                                    const Eigen::Isometry3d& T_cam0_velo) {
   // P2 * R_rect * Tr = K [I | left_offset] * R_rect * Tr: rotate into the rectified frame,
   // then shift to camera 2's optical centre.
   Eigen::Isometry3d rect = isometryFromRt(R_rect, Eigen::Vector3d::Zero(), "R_rect");
   Eigen::Isometry3d T = rect * T_cam0_velo;
-  T.pretranslate(camera.left_offset);
+  T.pretranslate(left_offset);
   return T;
 }
 
-StereoLidarRig loadKittiRawCalib(const std::string& cam_to_cam_path, const std::string& velo_to_cam_path) {
+StereoLidarRig loadKittiRawCalib(const std::string& cam_to_cam_path, const std::string& velo_to_cam_path,
+                                 Eigen::Vector3d* left_offset) {
   const CalibFile cam = CalibFile::load(cam_to_cam_path);
   const CalibFile velo = CalibFile::load(velo_to_cam_path);
   const auto s2 = cam.numbers("S_rect_02", 2), s3 = cam.numbers("S_rect_03", 2);
   const cv::Size size2(static_cast<int>(std::lround(s2[0])), static_cast<int>(std::lround(s2[1])));
   const cv::Size size3(static_cast<int>(std::lround(s3[0])), static_cast<int>(std::lround(s3[1])));
   StereoLidarRig c;
-  c.camera = StereoCamera::fromProjections(cam.matrix3x4("P_rect_02"), cam.matrix3x4("P_rect_03"), size2, size3);
+  const ProjectionMatrix P2 = cam.matrix3x4("P_rect_02");
+  c.camera = StereoCamera::fromProjections(P2, cam.matrix3x4("P_rect_03"), size2, size3);
+  const Eigen::Vector3d offset = kittiLeftOffset(c.camera, P2);
+  if (left_offset) *left_offset = offset;
   const auto t = velo.numbers("T", 3);
   const Eigen::Isometry3d T_cam0_velo =
       isometryFromRt(velo.matrix3x3("R"), Eigen::Vector3d(t[0], t[1], t[2]), velo_to_cam_path + ": R");
-  c.T_cam_lidar = kittiCamFromVelo(c.camera, cam.matrix3x3("R_rect_00"), T_cam0_velo);
+  c.T_cam_lidar = kittiCamFromVelo(offset, cam.matrix3x3("R_rect_00"), T_cam0_velo);
   return c;
 }
 
 StereoLidarRig loadKittiObjectCalib(const std::string& calib_path, const cv::Size& image_size) {
   const CalibFile f = CalibFile::load(calib_path);
   StereoLidarRig c;
-  c.camera = StereoCamera::fromProjections(f.matrix3x4("P2"), f.matrix3x4("P3"), image_size, image_size);
+  const ProjectionMatrix P2 = f.matrix3x4("P2");
+  c.camera = StereoCamera::fromProjections(P2, f.matrix3x4("P3"), image_size, image_size);
   const Eigen::Matrix<double, 3, 4> tr = f.matrix3x4("Tr_velo_to_cam");
   const Eigen::Isometry3d T_cam0_velo =
       isometryFromRt(tr.leftCols<3>(), tr.col(3), calib_path + ": Tr_velo_to_cam");
-  c.T_cam_lidar = kittiCamFromVelo(c.camera, f.matrix3x3("R0_rect"), T_cam0_velo);
+  c.T_cam_lidar = kittiCamFromVelo(kittiLeftOffset(c.camera, P2), f.matrix3x3("R0_rect"), T_cam0_velo);
   return c;
 }
 
-void writeKittiRawCalib(const std::string& date_dir, const StereoLidarRig& rig) {
+void writeKittiRawCalib(const std::string& date_dir, const StereoLidarRig& rig, const Eigen::Vector3d& left_offset) {
   const StereoCamera& cam = rig.camera;
   const Eigen::Matrix3d K = cam.K();
   Eigen::Matrix3d K_right = K;
@@ -172,7 +181,7 @@ void writeKittiRawCalib(const std::string& date_dir, const StereoLidarRig& rig) 
   // Optical centres relative to camera 0 as KITTI's T_0x (p_camx = p_cam0 + T_0x): the grey pair
   // 00/01 and the colour pair 02/03 share the baseline; camera 2 keeps the calibration's offset.
   const Eigen::Vector3d t_base(-cam.baseline, 0, 0);
-  const Eigen::Vector3d offsets[4] = {Eigen::Vector3d::Zero(), t_base, cam.left_offset, cam.left_offset + t_base};
+  const Eigen::Vector3d offsets[4] = {Eigen::Vector3d::Zero(), t_base, left_offset, left_offset + t_base};
   const std::vector<double> size = {static_cast<double>(cam.size.width), static_cast<double>(cam.size.height)};
   const std::vector<double> identity = rowMajor(Eigen::Matrix3d::Identity());
 
@@ -197,7 +206,7 @@ void writeKittiRawCalib(const std::string& date_dir, const StereoLidarRig& rig) 
   util::writeFileAtomically(date_dir + "/calib_cam_to_cam.txt", c.str());
 
   // KITTI's chain is p_cam2 = R_rect_00 * (R p_velo + T) + left_offset; here R_rect_00 = I.
-  const Eigen::Vector3d T = rig.T_cam_lidar.translation() - cam.left_offset;
+  const Eigen::Vector3d T = rig.T_cam_lidar.translation() - left_offset;
   std::ostringstream v;
   v << "calib_time: written by listereo\n"
     << "R: " << numbers(rowMajor(rig.T_cam_lidar.linear())) << "\n"

@@ -87,7 +87,8 @@ KittiRawDrive openKittiRawDrive(const std::string& drive_dir, const KittiRawOpti
     if (!fs::is_regular_file(calib_dir / f))
       throw std::runtime_error("KITTI raw drive " + d.name + ": calibration file " + (calib_dir / f).string() +
                                " does not exist (give the date folder with --calib-dir)");
-  d.rig = loadKittiRawCalib((calib_dir / "calib_cam_to_cam.txt").string(), (calib_dir / "calib_velo_to_cam.txt").string());
+  d.rig = loadKittiRawCalib((calib_dir / "calib_cam_to_cam.txt").string(),
+                            (calib_dir / "calib_velo_to_cam.txt").string(), &d.left_offset);
 
   requireDir(dir / "image_02" / "data", "KITTI raw drive " + d.name);
   requireDir(dir / "image_03" / "data", "KITTI raw drive " + d.name);

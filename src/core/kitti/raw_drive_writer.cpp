@@ -33,14 +33,14 @@ void requireImage(const cv::Mat& m, int type, const cv::Size& size, const char* 
 }  // namespace
 
 KittiRawDriveWriter::KittiRawDriveWriter(const std::string& date_dir, const std::string& drive,
-                                         const StereoLidarRig& rig, double rate_hz)
+                                         const StereoLidarRig& rig, double rate_hz, const Eigen::Vector3d& left_offset)
     : rig_(rig), drive_dir_(date_dir + "/" + drive) {
   if (drive.empty() || drive.find('/') != std::string::npos)
     throw std::invalid_argument("KittiRawDriveWriter: drive name \"" + drive + "\" must be one non-empty folder name");
   if (!(rate_hz > 0)) throw std::invalid_argument("KittiRawDriveWriter: rate_hz must be positive");
   half_sweep_ns_ = static_cast<std::int64_t>(std::llround(0.5e9 / rate_hz));
   for (const char* sub : {"image_02/data", "image_03/data"}) createFolder(drive_dir_ + "/" + sub);
-  writeKittiRawCalib(date_dir, rig_);
+  writeKittiRawCalib(date_dir, rig_, left_offset);
 }
 
 KittiRawDriveWriter::~KittiRawDriveWriter() {

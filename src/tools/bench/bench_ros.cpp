@@ -10,7 +10,7 @@
 #include "listereo/core/kitti/object.h"
 #include "listereo/core/kitti/raw_drive.h"
 #include "listereo/rosio/bag_frame_reader.h"
-#include "listereo/rosio/kitti_bag.h"
+#include "listereo/rosio/bag_layout.h"
 #include "listereo/rosio/kitti_import.h"
 
 namespace listereo::bench {
@@ -35,7 +35,7 @@ KittiObjectFrame objectFrame(const Context& ctx) {
 Result writeFrame(const Context& ctx) {
   const Scratch scratch;
   KittiObjectFrame o = objectFrame(ctx);
-  rosio::KittiBagWriter writer((scratch.dir / "write.bag").string(), o.rig);
+  rosio::BagWriter writer((scratch.dir / "write.bag").string(), o.rig);
   Result r;
   r.name = "bag_write_kitti_object_frame";
   r.times_ms = timeRuns(ctx.runs, [&] {
@@ -54,7 +54,7 @@ Result readFrames(const Context& ctx) {
   const std::string bag = (scratch.dir / "read.bag").string();
   KittiObjectFrame o = objectFrame(ctx);
   {
-    rosio::KittiBagWriter writer(bag, o.rig);
+    rosio::BagWriter writer(bag, o.rig);
     for (int k = 0; k < kFrames; ++k, o.frame.stamp_ns += rosio::kObjectPeriod) writer.write(o.frame);
     writer.close();
   }
@@ -84,7 +84,7 @@ Result importDrive(const Context& ctx) {
 }
 
 const Registrar kWrite{"bag_write_kitti_object_frame",
-                       "KittiBagWriter::write of the real object frame (2 x 1242x375 bgr8, 103,344-point cloud)",
+                       "BagWriter::write of the real object frame (2 x 1242x375 bgr8, 103,344-point cloud)",
                        writeFrame};
 const Registrar kRead{"bag_read_kitti_object_10_frames",
                       "BagFrameReader over a 10-frame bag of the object frame (sync, conversions, tf)", readFrames};

@@ -34,23 +34,30 @@ class CalibFile {
   std::map<std::string, std::string> entries_;
 };
 
+/// Offset of the left rectified camera from the frame its P refers to [m]: KITTI's P_rect_02 (P2) is
+/// expressed relative to camera 0, so p_cam2 = p_cam0 + offset (K^-1 P_left.col(3), `camera` being
+/// StereoCamera::fromProjections of that P). Zero for ROS CameraInfo, whose left P has P(0,3) = 0.
+Eigen::Vector3d kittiLeftOffset(const StereoCamera& camera, const ProjectionMatrix& P_left);
+
 /// Raw drive calibration from the date folder (calib_cam_to_cam.txt + calib_velo_to_cam.txt).
-/// The image size is S_rect_02. @throws std::runtime_error / std::invalid_argument with the
-/// file name and the problem.
-StereoLidarRig loadKittiRawCalib(const std::string& cam_to_cam_path, const std::string& velo_to_cam_path);
+/// The image size is S_rect_02. `left_offset`, when given, receives kittiLeftOffset of P_rect_02.
+/// @throws std::runtime_error / std::invalid_argument with the file name and the problem.
+StereoLidarRig loadKittiRawCalib(const std::string& cam_to_cam_path, const std::string& velo_to_cam_path,
+                                 Eigen::Vector3d* left_offset = nullptr);
 
 /// Object-format calib.txt (no image size inside: pass the size of image_2).
 StereoLidarRig loadKittiObjectCalib(const std::string& calib_path, const cv::Size& image_size);
 
-/// T_cam2_velo from R_rect_00, Tr_velo_to_cam and the left P's offset (KITTI's chain
+/// T_cam2_velo from R_rect_00, Tr_velo_to_cam and the left P's offset (kittiLeftOffset; KITTI's chain
 /// P2 * R0_rect * Tr_velo_to_cam, with the intrinsics split off).
-Eigen::Isometry3d kittiCamFromVelo(const StereoCamera& camera, const Eigen::Matrix3d& R_rect,
+Eigen::Isometry3d kittiCamFromVelo(const Eigen::Vector3d& left_offset, const Eigen::Matrix3d& R_rect,
                                    const Eigen::Isometry3d& T_cam0_velo);
 
 /// Writes calib_cam_to_cam.txt and calib_velo_to_cam.txt into `date_dir` with every key of
-/// KITTI's files (cameras 00-03, camera 0 at the left camera's P origin, R_rect = identity, no
-/// distortion); loadKittiRawCalib reads them back to the same camera and T_cam_lidar. Numbers are
-/// printed with 17 significant digits. @throws std::runtime_error when a file cannot be written.
-void writeKittiRawCalib(const std::string& date_dir, const StereoLidarRig& rig);
+/// KITTI's files (cameras 00-03, camera 0 at `left_offset` from the left camera, R_rect = identity, no
+/// distortion); loadKittiRawCalib reads them back to the same camera, T_cam_lidar and left_offset. Numbers
+/// are printed with 17 significant digits. @throws std::runtime_error when a file cannot be written.
+void writeKittiRawCalib(const std::string& date_dir, const StereoLidarRig& rig,
+                        const Eigen::Vector3d& left_offset = Eigen::Vector3d::Zero());
 
 }  // namespace listereo

@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "listereo/core/frame.h"
 
 namespace listereo {
@@ -35,6 +37,7 @@ struct KittiRawDrive {
   std::string dir;   ///< the drive folder
   std::string name;  ///< e.g. 2011_09_26_drive_0023_sync
   StereoLidarRig rig;
+  Eigen::Vector3d left_offset = Eigen::Vector3d::Zero();  ///< camera 2 from camera 0 (kittiLeftOffset) [m]
   std::vector<int> frames;           ///< frame indices present in image_02 and image_03, ascending
   std::vector<std::int64_t> stamps;  ///< image_02/timestamps.txt [ns], indexed by frame index
   bool has_scans = false;            ///< velodyne_points/data holds one .bin per frame

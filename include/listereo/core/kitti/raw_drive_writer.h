@@ -17,6 +17,8 @@
 #include <fstream>
 #include <string>
 
+#include <Eigen/Core>
+
 #include "listereo/core/frame.h"
 
 namespace listereo {
@@ -28,8 +30,9 @@ class KittiRawDriveWriter {
   ///         not positive, std::runtime_error when a folder or file cannot be written.
   /// @param rate_hz LiDAR revolutions per second: velodyne_points/timestamps_start/_end.txt hold
   ///        stamp -/+ half a revolution (KITTI triggers the cameras as the LiDAR faces forward).
+  /// @param left_offset camera 2 from camera 0 in the calibration files (writeKittiRawCalib)
   KittiRawDriveWriter(const std::string& date_dir, const std::string& drive, const StereoLidarRig& rig,
-                      double rate_hz = 10.0);
+                      double rate_hz = 10.0, const Eigen::Vector3d& left_offset = Eigen::Vector3d::Zero());
 
   /// Writes frame number framesWritten(); the scan, depth_sparse and depth_gt only where present
   /// (a drive has scans on every frame or on none: openKittiRawDrive rejects a partial one).

@@ -1,4 +1,4 @@
-// KittiBagWriter: two frames written, read back with the plain rosbag API.
+// BagWriter: two frames written, read back with the plain rosbag API.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,14 +16,14 @@
 #include <tf2_eigen/tf2_eigen.h>
 #include <tf2_msgs/TFMessage.h>
 
+#include "listereo/rosio/bag_layout.h"
 #include "listereo/rosio/conversions.h"
-#include "listereo/rosio/kitti_bag.h"
 #include "listereo/util/atomic_file.h"
 #include "common/test_util.h"
 
 using namespace listereo;
 using namespace listereo::rosio;
-namespace names = listereo::rosio::kitti_names;
+const listereo::rosio::BagNames& names = listereo::rosio::kKitti2BagNames;
 namespace fs = std::filesystem;
 
 namespace {
@@ -33,14 +33,14 @@ constexpr std::int64_t kStep = 103765000;              // ~10 Hz [ns]
 
 }  // namespace
 
-TEST(KittiBagWriter, TwoFramesReadBackWithRosbag) {
+TEST(BagWriter, TwoFramesReadBackWithRosbag) {
   test::TempDir dir;
   const StereoLidarRig rig = test::smallRig();
   const StereoLidarFrame f0 = test::smallFrame(rig, 0, kStamp0);
   StereoLidarFrame f1 = test::smallFrame(rig, 1, kStamp0 + kStep);
   f1.depth_gt.release();  // GT is optional per frame (KITTI has none for the first/last 5 frames)
   {
-    KittiBagWriter writer(dir / "out.bag", rig);
+    BagWriter writer(dir / "out.bag", rig);
     writer.write(f0);
     writer.write(f1);
     EXPECT_EQ(writer.framesWritten(), 2u);
@@ -55,12 +55,12 @@ TEST(KittiBagWriter, TwoFramesReadBackWithRosbag) {
   std::map<std::string, int> count;
   std::map<std::string, std::string> type;
   for (const rosbag::ConnectionInfo* c : view.getConnections()) type[c->topic] = c->datatype;
-  EXPECT_EQ(type[names::kLeftImage], "sensor_msgs/Image");
-  EXPECT_EQ(type[names::kLeftInfo], "sensor_msgs/CameraInfo");
-  EXPECT_EQ(type[names::kCloud], "sensor_msgs/PointCloud2");
-  EXPECT_EQ(type[names::kTfStatic], "tf2_msgs/TFMessage");
+  EXPECT_EQ(type[names.left_image], "sensor_msgs/Image");
+  EXPECT_EQ(type[names.left_info], "sensor_msgs/CameraInfo");
+  EXPECT_EQ(type[names.cloud], "sensor_msgs/PointCloud2");
+  EXPECT_EQ(type[names.tf_static], "tf2_msgs/TFMessage");
   for (const rosbag::ConnectionInfo* c : view.getConnections())
-    if (c->topic == names::kTfStatic) EXPECT_EQ(c->header->at("latching"), "1");
+    if (c->topic == names.tf_static) EXPECT_EQ(c->header->at("latching"), "1");
 
   const std::int64_t stamps[2] = {kStamp0, kStamp0 + kStep};
   for (const rosbag::MessageInstance& m : view) {
@@ -70,15 +70,15 @@ TEST(KittiBagWriter, TwoFramesReadBackWithRosbag) {
     const StereoLidarFrame& f = k == 0 ? f0 : f1;
     if (auto img = m.instantiate<sensor_msgs::Image>()) {
       EXPECT_EQ(nsFromRosTime(img->header.stamp), stamps[k]);
-      if (m.getTopic() == names::kLeftImage || m.getTopic() == names::kRightImage) {
+      if (m.getTopic() == names.left_image || m.getTopic() == names.right_image) {
         EXPECT_EQ(img->encoding, "bgr8");
-        const cv::Mat expected = m.getTopic() == names::kLeftImage ? f.left : f.right;
+        const cv::Mat expected = m.getTopic() == names.left_image ? f.left : f.right;
         EXPECT_EQ(cv::norm(colorImageFromMsg(*img), expected, cv::NORM_INF), 0.0);
-        EXPECT_EQ(img->header.frame_id, names::kLeftFrame);  // both cameras: stereo_image_proc's one frame
+        EXPECT_EQ(img->header.frame_id, names.left_frame);  // both cameras: stereo_image_proc's one frame
       } else {
         EXPECT_EQ(img->encoding, "32FC1");
-        EXPECT_EQ(img->header.frame_id, names::kLeftFrame);
-        const cv::Mat& expected = m.getTopic() == names::kDepthSparse ? f.depth_sparse : f.depth_gt;
+        EXPECT_EQ(img->header.frame_id, names.left_frame);
+        const cv::Mat& expected = m.getTopic() == names.depth_sparse ? f.depth_sparse : f.depth_gt;
         EXPECT_EQ(cv::norm(depthImageFromMsg(*img), expected, cv::NORM_INF), 0.0);
         EXPECT_TRUE(std::isnan(reinterpret_cast<const float*>(img->data.data())[0]));  // REP 118: NaN = none
       }
@@ -90,11 +90,11 @@ TEST(KittiBagWriter, TwoFramesReadBackWithRosbag) {
       ASSERT_EQ(info->D.size(), 5u);
       EXPECT_EQ(info->K[0], 50.0);
       EXPECT_EQ(info->R[4], 1.0);
-      const bool right = m.getTopic() == names::kRightInfo;
+      const bool right = m.getTopic() == names.right_info;
       EXPECT_NEAR(info->P[3], right ? -25.0 : 0.0, 1e-12);
-      EXPECT_EQ(info->header.frame_id, names::kLeftFrame);  // StereoCameraModel requires one frame
+      EXPECT_EQ(info->header.frame_id, names.left_frame);  // StereoCameraModel requires one frame
     } else if (auto cloud = m.instantiate<sensor_msgs::PointCloud2>()) {
-      EXPECT_EQ(cloud->header.frame_id, names::kVeloFrame);
+      EXPECT_EQ(cloud->header.frame_id, names.lidar_frame);
       ASSERT_EQ(cloud->fields.size(), 5u);
       EXPECT_EQ(cloud->fields[3].name, "intensity");
       EXPECT_EQ(cloud->fields[4].name, "ring");
@@ -107,16 +107,16 @@ TEST(KittiBagWriter, TwoFramesReadBackWithRosbag) {
       for (const auto& t : tf->transforms) {
         EXPECT_EQ(nsFromRosTime(t.header.stamp), kStamp0);
         const Eigen::Isometry3d T = tf2::transformToEigen(t);
-        if (t.child_frame_id == names::kLeftFrame) {  // REP 105: base_link is the root, at velo_link
-          EXPECT_EQ(t.header.frame_id, names::kBaseFrame);
+        if (t.child_frame_id == names.left_frame) {  // REP 105: base_link is the root, at velo_link
+          EXPECT_EQ(t.header.frame_id, names.base_frame);
           EXPECT_LT((T.matrix() - rig.T_cam_lidar.inverse().matrix()).cwiseAbs().maxCoeff(), 1e-12);
           continue;
         }
-        EXPECT_EQ(t.header.frame_id, names::kLeftFrame);
-        if (t.child_frame_id == names::kVeloFrame) {
+        EXPECT_EQ(t.header.frame_id, names.left_frame);
+        if (t.child_frame_id == names.lidar_frame) {
           EXPECT_LT((T.matrix() - rig.T_cam_lidar.matrix()).cwiseAbs().maxCoeff(), 1e-12);
         } else {
-          EXPECT_EQ(t.child_frame_id, names::kRightFrame);
+          EXPECT_EQ(t.child_frame_id, names.right_frame);
           EXPECT_NEAR(T.translation().x(), 0.5, 1e-12);
         }
       }
@@ -124,21 +124,21 @@ TEST(KittiBagWriter, TwoFramesReadBackWithRosbag) {
       ADD_FAILURE() << "unexpected message type on " << m.getTopic();
     }
   }
-  EXPECT_EQ(count[names::kTfStatic], 1);  // latched, written once
-  for (const char* t : {names::kLeftImage, names::kLeftInfo, names::kRightImage, names::kRightInfo, names::kCloud,
-                        names::kDepthSparse})
+  EXPECT_EQ(count[names.tf_static], 1);  // latched, written once
+  for (const char* t : {names.left_image, names.left_info, names.right_image, names.right_info, names.cloud,
+                        names.depth_sparse})
     EXPECT_EQ(count[t], 2) << t;
-  EXPECT_EQ(count[names::kDepthGt], 1);
+  EXPECT_EQ(count[names.depth_gt], 1);
 }
 
-TEST(KittiBagWriter, CompressedBagReadsBack) {
+TEST(BagWriter, CompressedBagReadsBack) {
   test::TempDir dir;
   const StereoLidarRig rig = test::smallRig();
-  KittiBagWriter writer(dir / "lz4.bag", rig, BagCompression::kLz4);
+  BagWriter writer(dir / "lz4.bag", rig, BagCompression::kLz4);
   writer.write(test::smallFrame(rig, 0, kStamp0, false));
   writer.close();
   rosbag::Bag bag(dir / "lz4.bag", rosbag::bagmode::Read);
-  rosbag::View view(bag, rosbag::TopicQuery(names::kCloud));
+  rosbag::View view(bag, rosbag::TopicQuery(names.cloud));
   ASSERT_EQ(view.size(), 1u);
   const auto cloud = view.begin()->instantiate<sensor_msgs::PointCloud2>();
   ASSERT_TRUE(cloud);
@@ -146,21 +146,21 @@ TEST(KittiBagWriter, CompressedBagReadsBack) {
   EXPECT_EQ(cloud->point_step, 16u);
 }
 
-TEST(KittiBagWriter, PartialBagRemovedWithoutClose) {
+TEST(BagWriter, PartialBagRemovedWithoutClose) {
   test::TempDir dir;
   const StereoLidarRig rig = test::smallRig();
   {
-    KittiBagWriter writer(dir / "out.bag", rig);
+    BagWriter writer(dir / "out.bag", rig);
     writer.write(test::smallFrame(rig, 0, kStamp0));
     // destroyed without close(), as when an exception unwinds the importer
   }
   EXPECT_TRUE(fs::is_empty(dir.path()));
 }
 
-TEST(KittiBagWriter, RejectsBadFramesWithoutWritingHalfAFrame) {
+TEST(BagWriter, RejectsBadFramesWithoutWritingHalfAFrame) {
   test::TempDir dir;
   const StereoLidarRig rig = test::smallRig();
-  KittiBagWriter writer(dir / "out.bag", rig);
+  BagWriter writer(dir / "out.bag", rig);
   StereoLidarFrame small = test::smallFrame(rig, 0, kStamp0);
   cv::resize(small.left, small.left, cv::Size(32, 16));
   EXPECT_NE(test::errorOf([&] { writer.write(small); }).find("left image is 32x16"), std::string::npos);
@@ -177,12 +177,12 @@ TEST(KittiBagWriter, RejectsBadFramesWithoutWritingHalfAFrame) {
             std::string::npos);
 
   rosbag::Bag bag(dir / "out.bag", rosbag::bagmode::Read);
-  EXPECT_EQ(rosbag::View(bag, rosbag::TopicQuery(names::kLeftInfo)).size(), 1u);
-  EXPECT_EQ(rosbag::View(bag, rosbag::TopicQuery(names::kLeftImage)).size(), 1u);
+  EXPECT_EQ(rosbag::View(bag, rosbag::TopicQuery(names.left_info)).size(), 1u);
+  EXPECT_EQ(rosbag::View(bag, rosbag::TopicQuery(names.left_image)).size(), 1u);
 }
 
-TEST(KittiBagWriter, UnwritableFolderIsAClearError) {
-  const std::string msg = test::errorOf([] { KittiBagWriter w("/nonexistent_dir/x.bag", test::smallRig()); });
+TEST(BagWriter, UnwritableFolderIsAClearError) {
+  const std::string msg = test::errorOf([] { BagWriter w("/nonexistent_dir/x.bag", test::smallRig()); });
   EXPECT_NE(msg.find("cannot create bag /nonexistent_dir/x.bag: cannot write /nonexistent_dir/x.bag: cannot create the "
                      "folder /nonexistent_dir/x.bag.tmp."),
             std::string::npos)
@@ -192,13 +192,13 @@ TEST(KittiBagWriter, UnwritableFolderIsAClearError) {
 // The partial bag's name was fixed (<out>.bag.partial), so a link planted there made the writer
 // overwrite its target. Now it is written in a folder the writer creates itself: old and new planted
 // names are left alone, their targets unchanged.
-TEST(KittiBagWriter, APlantedSymlinkIsNotWrittenThrough) {
+TEST(BagWriter, APlantedSymlinkIsNotWrittenThrough) {
   test::TempDir dir;
   const std::string victim = dir / "victim.txt";
   { std::ofstream(victim) << "precious"; }
   fs::create_symlink(victim, dir / "out.bag.partial");
   {
-    KittiBagWriter writer(dir / "out.bag", test::smallRig());
+    BagWriter writer(dir / "out.bag", test::smallRig());
     writer.write(test::smallFrame(test::smallRig(), 0, kStamp0));
     writer.close();
   }
@@ -206,10 +206,10 @@ TEST(KittiBagWriter, APlantedSymlinkIsNotWrittenThrough) {
   EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), "precious");
   EXPECT_TRUE(fs::is_symlink(dir / "out.bag.partial"));
   rosbag::Bag bag(dir / "out.bag", rosbag::bagmode::Read);
-  EXPECT_EQ(rosbag::View(bag, rosbag::TopicQuery(names::kLeftImage)).size(), 1u);
+  EXPECT_EQ(rosbag::View(bag, rosbag::TopicQuery(names.left_image)).size(), 1u);
 
   fs::create_symlink(dir.path(), util::temporaryPathOf(dir / "second.bag"));
-  const std::string msg = test::errorOf([&] { KittiBagWriter w(dir / "second.bag", test::smallRig()); });
+  const std::string msg = test::errorOf([&] { BagWriter w(dir / "second.bag", test::smallRig()); });
   EXPECT_NE(msg.find("File exists"), std::string::npos) << msg;
   EXPECT_FALSE(fs::exists(dir / "second.bag"));
 }

@@ -1,13 +1,13 @@
 #pragma once
 /// @file Frame lists of KITTI raw drives: the paper's protocol (its 2,426 test / 1,000
 /// validation frames drawn at random from the depth-completion validation set), read from and
-/// written to list files. ROS-free; it lives here because only the importer and the bag tools use it.
+/// written to list files (rosio's importer and kitti_to_bag use them).
 
 #include <cstdint>
 #include <string>
 #include <vector>
 
-namespace listereo::rosio {
+namespace listereo {
 
 /// One stereo frame of a raw drive (image_02/image_03 file number `frame`).
 struct KittiFrameRef {
@@ -41,4 +41,4 @@ std::vector<KittiFrameRef> listAnnotatedFrames(const std::string& root);
 std::vector<std::vector<KittiFrameRef>> randomSplit(std::vector<KittiFrameRef> frames,
                                                     const std::vector<std::size_t>& sizes, std::uint64_t seed);
 
-}  // namespace listereo::rosio
+}  // namespace listereo

@@ -1,4 +1,4 @@
-#include "listereo/rosio/kitti_split.h"
+#include "listereo/core/kitti/split.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -12,7 +12,7 @@
 
 #include "listereo/util/atomic_file.h"
 
-namespace listereo::rosio {
+namespace listereo {
 namespace {
 
 namespace fs = std::filesystem;
@@ -124,4 +124,4 @@ std::vector<std::vector<KittiFrameRef>> randomSplit(std::vector<KittiFrameRef> f
   return parts;
 }
 
-}  // namespace listereo::rosio
+}  // namespace listereo
