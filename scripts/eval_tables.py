@@ -80,7 +80,7 @@ def main():
         if t not in GEOMETRY_TABLES or res is None:
             continue
         for m in methods:
-            if m not in GEOMETRY_METHODS and not m.split(":")[0] in ("listereo", "listereo_fused"):
+            if m not in GEOMETRY_METHODS and m.split(":")[0] not in ("listereo", "listereo_fused"):
                 continue
             r = res[m]
             ig = r.get("invented_geometry", {})

@@ -68,7 +68,7 @@ bool fromScanOrder(const LidarScan& scan, ScanRings& r) {
     if (!finitePoint(scan, i)) continue;
     const double az = std::atan2(scan.xyzi[4 * i + 1], scan.xyzi[4 * i]);
     if (in_ring > 0 && std::abs(az - prev) > kPi && in_ring >= kMinPerRing) {
-      if (++ring >= 256) return false;  // more rings than a LiDAR has (see below): no ring order
+      if (++ring >= 256) return false;  // a 257th ring: more than a LiDAR has, no ring order (and no uint16 wrap)
       in_ring = 0;
     }
     r.ring[i] = static_cast<std::uint16_t>(ring);
@@ -77,7 +77,7 @@ bool fromScanOrder(const LidarScan& scan, ScanRings& r) {
     ++finite;
   }
   r.count = finite ? ring + 1 : 0;
-  if (r.count < 4 || r.count > 256) return false;
+  if (r.count < 4) return false;  // too few for a ring order (at most 256: the loop stops at a 257th)
   // Along a ring the azimuth moves in small steps (0.1-0.4 deg for a Velodyne: a turn over the
   // returns of a ring); points in no order can still wrap often enough to look like rings.
   const double step = 8 * 2 * kPi * r.count / static_cast<double>(finite);
